@@ -1,0 +1,192 @@
+"""A torque-controlled arm simulated by MuJoCo, and the quantities a controller reads off it.
+
+The arm's physics are MuJoCo's: this module only loads an MJCF model, steps it, and
+reports, at the current state,
+
+- ``q``, ``dq``: joint angles [rad] and velocities [rad/s] of the arm's hinge joints,
+- ``ee_position``: the end-effector point in world coordinates [m],
+- ``jacobian()``: the 3 x n translational Jacobian of that point (``mj_jac``) [m/rad],
+- ``inertia()``: the n x n joint-space inertia matrix M(q) (``mj_fullM``) [kg m^2],
+- ``gravity()``: g = -qfrc_bias, the generalised gravity + Coriolis force [N m].
+
+Stepping uses MuJoCo's split step: :meth:`Arm.step` applies the torques and runs
+``mj_step2`` (integrate), then ``mj_step1`` (kinematics, inertia and bias forces of the
+new state). With the Euler integrator this is exactly ``mj_step`` and keeps every
+derived quantity above in sync with ``q`` and ``dq`` between steps.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+MODELS_PACKAGE = "neuroarm.models"
+
+
+def model_path(model: str) -> Path:
+    """Resolve ``model`` to an MJCF file: a name shipped in ``neuroarm/models`` or a path."""
+    candidate = Path(model)
+    if candidate.suffix == ".xml" and candidate.is_file():
+        return candidate
+    shipped = resources.files(MODELS_PACKAGE).joinpath(f"{model}.xml")
+    if not shipped.is_file():
+        available = sorted(
+            p.name.removesuffix(".xml")
+            for p in resources.files(MODELS_PACKAGE).iterdir()
+            if p.name.endswith(".xml")
+        )
+        raise ValueError(
+            f"arm model {model!r} is neither an MJCF file nor a shipped model; "
+            f"shipped models: {', '.join(available)}"
+        )
+    return Path(str(shipped))
+
+
+class Arm:
+    """One MuJoCo model and its data, seen as a serial arm with one motor per hinge joint.
+
+    Parameters
+    ----------
+    model, data
+        The MuJoCo model and its simulation state.
+    ee_body
+        Name of the (massless) body whose origin is the end-effector point.
+    home_keyframe
+        Name of the keyframe holding the start pose, used by :meth:`reset`.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        ee_body: str = "EE",
+        home_keyframe: str = "home",
+    ) -> None:
+        if model.opt.integrator != mujoco.mjtIntegrator.mjINT_EULER:
+            raise ValueError(
+                "Arm: the model must use the Euler integrator (mj_step1/mj_step2 "
+                "split stepping equals mj_step only for Euler)"
+            )
+        self.model = model
+        self.data = data
+        self.ee_body_id = _named_id(model, mujoco.mjtObj.mjOBJ_BODY, ee_body, "body")
+        self.home_key_id = _named_id(model, mujoco.mjtObj.mjOBJ_KEY, home_keyframe, "keyframe")
+        hinge = mujoco.mjtJoint.mjJNT_HINGE
+        self.joint_ids = np.array(
+            [j for j in range(model.njnt) if model.jnt_type[j] == hinge], dtype=int
+        )
+        if len(self.joint_ids) != model.nv or model.nu != model.nv:
+            raise ValueError(
+                "Arm: the model must have only hinge joints and one motor per joint "
+                f"(found {len(self.joint_ids)} hinges, nv={model.nv}, nu={model.nu})"
+            )
+        self.n_joints = int(model.nv)
+        self._jacp = np.zeros((3, model.nv))
+        self._mass = np.zeros((model.nv, model.nv))
+        self.reset()
+
+    @classmethod
+    def load(cls, model: str, ee_body: str = "EE", home_keyframe: str = "home") -> Arm:
+        """Load a shipped model by name (``"jaco2"``, ``"twolink"``) or an MJCF path."""
+        mj_model = mujoco.MjModel.from_xml_path(str(model_path(model)))
+        return cls(mj_model, mujoco.MjData(mj_model), ee_body, home_keyframe)
+
+    def copy(self) -> Arm:
+        """A second arm on the same model with its own, freshly reset state."""
+        return Arm(self.model, mujoco.MjData(self.model), self.ee_body_name, self.home_name)
+
+    @property
+    def ee_body_name(self) -> str:
+        return mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, self.ee_body_id)
+
+    @property
+    def home_name(self) -> str:
+        return mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_KEY, self.home_key_id)
+
+    @property
+    def dt(self) -> float:
+        """Physics time step [s]."""
+        return float(self.model.opt.timestep)
+
+    @property
+    def home_q(self) -> np.ndarray:
+        """Start joint angles [rad], from the home keyframe."""
+        return self.model.key_qpos[self.home_key_id].copy()
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """(n, 2) lower and upper joint limits [rad]; NaN for an unlimited joint."""
+        limits = self.model.jnt_range[self.joint_ids].copy()
+        limits[~self.model.jnt_limited[self.joint_ids].astype(bool)] = np.nan
+        return limits
+
+    def reset(self) -> None:
+        """Put the arm at rest in the home pose and compute the derived quantities."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.home_key_id)
+        mujoco.mj_step1(self.model, self.data)
+
+    def set_state(self, q: np.ndarray, dq: np.ndarray) -> None:
+        """Set joint angles [rad] and velocities [rad/s] and recompute derived quantities."""
+        self.data.qpos[:] = q
+        self.data.qvel[:] = dq
+        mujoco.mj_step1(self.model, self.data)
+
+    def step(self, torque: np.ndarray) -> None:
+        """Apply ``torque`` [N m] for one time step, then bring derived quantities up to date."""
+        self.data.ctrl[:] = torque
+        mujoco.mj_step2(self.model, self.data)
+        mujoco.mj_step1(self.model, self.data)
+
+    @property
+    def q(self) -> np.ndarray:
+        return self.data.qpos.copy()
+
+    @property
+    def dq(self) -> np.ndarray:
+        return self.data.qvel.copy()
+
+    @property
+    def ee_position(self) -> np.ndarray:
+        """End-effector point in world coordinates [m]."""
+        return self.data.xpos[self.ee_body_id].copy()
+
+    def jacobian(self) -> np.ndarray:
+        """3 x n translational Jacobian of the end-effector point [m/rad]."""
+        mujoco.mj_jac(
+            self.model,
+            self.data,
+            self._jacp,
+            None,
+            self.data.xpos[self.ee_body_id],
+            self.ee_body_id,
+        )
+        return self._jacp.copy()
+
+    def inertia(self) -> np.ndarray:
+        """n x n joint-space inertia matrix M(q) [kg m^2]."""
+        mujoco.mj_fullM(self.model, self.data, self._mass)
+        return self._mass.copy()
+
+    def gravity(self) -> np.ndarray:
+        """g = -qfrc_bias: gravity plus Coriolis/centrifugal generalised force [N m]."""
+        return -self.data.qfrc_bias.copy()
+
+    def forward_kinematics(self, q: np.ndarray) -> np.ndarray:
+        """End-effector position [m] at joint angles ``q``, without touching this arm's state."""
+        scratch = mujoco.MjData(self.model)
+        scratch.qpos[:] = q
+        mujoco.mj_kinematics(self.model, scratch)
+        return scratch.xpos[self.ee_body_id].copy()
+
+    def body_mass(self, name: str) -> float:
+        return float(self.model.body_mass[_named_id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
+
+
+def _named_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str = "") -> int:
+    index = mujoco.mj_name2id(model, kind, name)
+    if index < 0:
+        raise ValueError(f"Arm: the model has no {what or 'object'} named {name!r}")
+    return index
