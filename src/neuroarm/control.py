@@ -1,0 +1,100 @@
+"""Operational space control of the end-effector position (Khatib 1987), position only.
+
+At the arm's current state, with J the 3 x n translational Jacobian, M the joint-space
+inertia and g = -qfrc_bias (REPRODUCTION.md §3):
+
+    Mx      = (J M^-1 J^T)^-1            (pinv, rcond 1e-4, if |det(J M^-1 J^T)| < 1e-3)
+    e       = x - x_target               [m]
+    lamb    = kp / kv,  sat = vmax / lamb
+    e      <- e * sat / |e|   if |e| > sat          (velocity limiting, vmax [m/s])
+    u_task  = kv * lamb * e                         (= kp * e when not saturated)
+    u       = -kv M dq - J^T Mx u_task              <- the training signal
+    u      <- u - g                                 (gravity/Coriolis compensation)
+    u_null  = M (-kd dq),   Jbar = M^-1 J^T Mx
+    u      <- u + (I - J^T Jbar^T) u_null           (joint damping in the null space)
+
+Together this is the PD part of the paper's PID: the adaptive network supplies the rest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from neuroarm.arm import Arm
+
+SINGULAR_DET = 1e-3
+PINV_RCOND = 1e-4
+
+
+class OSC:
+    """Operational space controller with velocity limiting and null-space damping.
+
+    Parameters
+    ----------
+    arm
+        The arm whose current state the controller reads.
+    kp
+        Task-space position gain [1/s^2].
+    kv
+        Task-space velocity gain [1/s]; ``None`` gives sqrt(2 kp) (20 for kp = 200).
+    vmax
+        End-effector speed limit of the velocity-limited error [m/s].
+    null_kd
+        Joint damping gain of the null-space controller [1/s].
+    """
+
+    def __init__(
+        self,
+        arm: Arm,
+        kp: float = 200.0,
+        kv: float | None = None,
+        vmax: float = 0.5,
+        null_kd: float = 10.0,
+    ) -> None:
+        for name, value in (("kp", kp), ("vmax", vmax)):
+            if not value > 0:
+                raise ValueError(f"OSC: {name} must be > 0, got {value}")
+        if null_kd < 0:
+            raise ValueError(f"OSC: null_kd must be >= 0, got {null_kd}")
+        self.arm = arm
+        self.kp = float(kp)
+        self.kv = math.sqrt(2.0 * kp) if kv is None else float(kv)
+        if not self.kv > 0:
+            raise ValueError(f"OSC: kv must be > 0, got {kv}")
+        self.vmax = float(vmax)
+        self.null_kd = float(null_kd)
+        self.training_signal = np.zeros(arm.n_joints)
+        self._eye = np.eye(arm.n_joints)
+
+    def generate(self, target: np.ndarray) -> np.ndarray:
+        """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
+        arm = self.arm
+        jac = arm.jacobian()
+        mass = arm.inertia()
+        dq = arm.dq
+        mass_inv = np.linalg.inv(mass)
+
+        mx_inv = jac @ mass_inv @ jac.T
+        if abs(np.linalg.det(mx_inv)) >= SINGULAR_DET:
+            mx = np.linalg.inv(mx_inv)
+        else:
+            mx = np.linalg.pinv(mx_inv, rcond=PINV_RCOND)
+
+        error = arm.ee_position - np.asarray(target, dtype=float)
+        lamb = self.kp / self.kv
+        saturation = self.vmax / lamb
+        norm = np.linalg.norm(error)
+        if norm > saturation:
+            error = error * (saturation / norm)
+        u_task = self.kv * lamb * error
+
+        u = -self.kv * (mass @ dq) - jac.T @ (mx @ u_task)
+        self.training_signal = u.copy()
+
+        u = u - arm.gravity()
+
+        u_null = mass @ (-self.null_kd * dq)
+        jbar = mass_inv @ jac.T @ mx
+        return u + (self._eye - jac.T @ jbar.T) @ u_null
