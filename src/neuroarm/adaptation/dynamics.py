@@ -1,0 +1,205 @@
+"""Dynamics adaptation: the network that learns the torques the PD controller is missing.
+
+Each control step the loop hands :meth:`DynamicsAdaptation.step` the scaled joint state
+``x`` (on the unit sphere, n_input + 1 values) and the OSC's training signal u_train
+(one value per adapted joint). The network advances exactly one simulator step of
+``dt`` and returns its output u_adapt [N m]. PES moves the decoders so that the output
+follows the training signal: the error fed to PES is -u_train (REPRODUCTION.md §4).
+
+Backends step the same nengo network:
+
+- ``nengo``: nengo's reference simulator, ``nengo.Simulator(...).step()`` once per step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import nengo
+import numpy as np
+
+from neuroarm.adaptation.network import (
+    AdaptationNetwork,
+    InterceptTriangle,
+    build_network,
+    draw_encoders,
+    draw_intercepts,
+)
+
+BACKENDS = ("nengo",)
+
+
+class DynamicsAdaptation:
+    """n_ensembles LIF ensembles whose decoders PES learns online from a training signal.
+
+    Parameters
+    ----------
+    n_input
+        Joint-state inputs before the spherical transform (2 x adapted joints); the
+        ensembles represent ``n_input + 1`` dimensions.
+    n_output
+        Adapted joints (output torques).
+    n_neurons
+        Neurons per ensemble.
+    n_ensembles
+        Number of ensembles, each seeing the whole input.
+    learning_rate
+        PES learning rate the network is built with (nengo divides it by n_neurons).
+    seed
+        Seeds every random draw: encoders, intercepts, nengo's gains and biases.
+    dt
+        Simulator step [s]; one step per control step.
+    radius
+        Ensemble radius; ``None`` gives sqrt(n_input + 1).
+    intercepts, encoders
+        Per-ensemble arrays to use instead of drawing them from ``seed``.
+    intercept_triangle
+        The triangular distribution intercepts are drawn from.
+    tau_input, tau_output, tau_training, pes_pre_synapse
+        Lowpass time constants [s] of the input, output, error and PES pre-synapses.
+    tau_rc, tau_ref
+        LIF membrane and refractory time constants [s].
+    backend
+        Which simulator steps the network; see :data:`BACKENDS`.
+    """
+
+    def __init__(
+        self,
+        n_input: int,
+        n_output: int,
+        n_neurons: int,
+        n_ensembles: int = 5,
+        learning_rate: float = 5e-5,
+        seed: int = 0,
+        *,
+        dt: float = 0.001,
+        radius: float | None = None,
+        intercepts: Sequence[np.ndarray] | None = None,
+        encoders: Sequence[np.ndarray] | None = None,
+        intercept_triangle: InterceptTriangle | None = None,
+        tau_input: float = 0.012,
+        tau_output: float = 0.2,
+        tau_training: float = 0.012,
+        pes_pre_synapse: float = 0.005,
+        tau_rc: float = 0.02,
+        tau_ref: float = 0.002,
+        backend: str = "nengo",
+    ) -> None:
+        _check_positive_int("n_input", n_input)
+        _check_positive_int("n_output", n_output)
+        _check_positive_int("n_neurons", n_neurons)
+        _check_positive_int("n_ensembles", n_ensembles)
+        if not learning_rate >= 0:
+            raise ValueError(f"DynamicsAdaptation: learning_rate must be >= 0, got {learning_rate}")
+        if backend not in BACKENDS:
+            raise ValueError(
+                f"DynamicsAdaptation: unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}"
+            )
+        self.n_input = n_input
+        self.n_output = n_output
+        self.dimensions = n_input + 1
+        self.n_neurons = n_neurons
+        self.n_ensembles = n_ensembles
+        self.learning_rate = float(learning_rate)
+        self.seed = int(seed)
+        self.dt = float(dt)
+        self.backend = backend
+        self.radius = math.sqrt(self.dimensions) if radius is None else float(radius)
+
+        rng = np.random.RandomState(self.seed)
+        triangle = intercept_triangle or InterceptTriangle()
+        if intercepts is None:
+            intercepts = [
+                draw_intercepts(n_neurons, self.dimensions, triangle, rng)
+                for _ in range(n_ensembles)
+            ]
+        if encoders is None:
+            encoders = [draw_encoders(n_neurons, self.dimensions, rng) for _ in range(n_ensembles)]
+        self.intercepts = [self._checked(i, (n_neurons,), "intercepts") for i in intercepts]
+        self.encoders = [
+            self._checked(e, (n_neurons, self.dimensions), "encoders") for e in encoders
+        ]
+
+        self._x = np.zeros(self.dimensions)
+        self._minus_training = np.zeros(n_output)
+        self._output = np.zeros(n_output)
+        self.learning_gain = 1.0
+
+        self.net: AdaptationNetwork = build_network(
+            dimensions=self.dimensions,
+            n_output=n_output,
+            n_neurons=n_neurons,
+            n_ensembles=n_ensembles,
+            learning_rate=self.learning_rate,
+            seed=self.seed,
+            radius=self.radius,
+            encoders=self.encoders,
+            intercepts=self.intercepts,
+            neuron_type=nengo.LIF(tau_rc=tau_rc, tau_ref=tau_ref),
+            tau_input=tau_input,
+            tau_output=tau_output,
+            tau_training=tau_training,
+            pes_pre_synapse=pes_pre_synapse,
+            read_input=lambda t: self._x,
+            read_error=lambda t: self._minus_training,
+            apply_gate=lambda t, error: self.learning_gain * error,
+            write_output=self._write_output,
+        )
+        # No decoders are solved (all learned connections start at zero): skip the cache.
+        model = nengo.builder.Model(dt=self.dt, decoder_cache=nengo.cache.NoDecoderCache())
+        self.simulator = nengo.Simulator(
+            self.net.network, dt=self.dt, seed=self.seed, model=model, progress_bar=False
+        )
+
+    def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
+        array = np.asarray(array, dtype=float)
+        if array.shape != shape:
+            raise ValueError(
+                f"DynamicsAdaptation: {name} per ensemble must have shape {shape}, "
+                f"got {array.shape}"
+            )
+        return array
+
+    def _write_output(self, t: float, per_ensemble: np.ndarray) -> None:
+        # summed in a fixed order (ensemble 0, 1, ...) for bit-reproducible outputs
+        np.sum(per_ensemble.reshape(self.n_ensembles, self.n_output), axis=0, out=self._output)
+
+    def set_learning_rate(self, learning_rate: float) -> None:
+        """Learn at ``learning_rate`` from the next step on (via the learning gate).
+
+        A network built with learning rate 0 cannot learn; any other rate works.
+        """
+        if not learning_rate >= 0:
+            raise ValueError(f"DynamicsAdaptation: learning_rate must be >= 0, got {learning_rate}")
+        if self.learning_rate == 0.0:
+            if learning_rate != 0.0:
+                raise ValueError(
+                    "DynamicsAdaptation: built with learning_rate 0, cannot learn at "
+                    f"{learning_rate}; build with the largest rate any phase uses"
+                )
+            return
+        self.learning_gain = learning_rate / self.learning_rate
+
+    def step(self, x: np.ndarray, training_signal: np.ndarray) -> np.ndarray:
+        """Advance one step with input ``x`` and training signal; return u_adapt [N m]."""
+        self._x[:] = x
+        np.negative(training_signal, out=self._minus_training)
+        self.simulator.step()
+        return self._output.copy()
+
+    @property
+    def weights(self) -> list[np.ndarray]:
+        """Learned decoders, one (n_output, n_neurons) array per ensemble."""
+        return [
+            self.simulator.signals[self.simulator.model.sig[conn]["weights"]].copy()
+            for conn in self.net.learned_connections
+        ]
+
+    def close(self) -> None:
+        self.simulator.close()
+
+
+def _check_positive_int(name: str, value: int) -> None:
+    if int(value) != value or value < 1:
+        raise ValueError(f"DynamicsAdaptation: {name} must be an integer >= 1, got {value}")

@@ -1,0 +1,135 @@
+"""The adaptive network of DeWolf et al. (2016) as nengo objects (REPRODUCTION.md §4).
+
+    input Node (n+1 values on the unit sphere)
+      │ Lowpass(tau_input)                                     for each of n_ensembles:
+      ▼
+    Ensemble: n_neurons LIF, n+1 dims, radius, encoders ~ ScatteredHypersphere(surface),
+              intercepts = CosineSimilarity(n+3).ppf(1 - u), u ~ triangular(0.35, 0.45, 0.55)
+      │ .neurons, transform zeros(n_output, n_neurons), Lowpass(tau_output),
+      │ learning_rule_type PES(learning_rate, pre_synapse)
+      ▼
+    output Node: one slice of n_output per ensemble; the output is their sum [N m]
+
+    training Node (-training signal) ─Lowpass(tau_training)─► gate Node ─► learning rules
+
+The gate node multiplies the filtered error by ``learning_gain`` (1 by default). PES is
+linear in its error, so a gain k makes the rule learn at k * learning_rate from that step
+on: this is how a phase runs at another learning rate (0 for a frozen test phase) in
+one built network. With k = 1 the error reaching PES is bit-for-bit the spec's.
+
+Each ensemble writes its own slice of the output node and the slices are summed in a
+fixed order outside the network. This equals all ensembles feeding one n_output node,
+but nengo's operator order (and so the order it adds several connections into one
+signal, which changes the last bit) varies from build to build; with one writer per
+element the result is bit-for-bit reproducible.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import nengo
+import numpy as np
+from nengo.dists import CosineSimilarity, ScatteredHypersphere
+
+
+@dataclass(frozen=True)
+class InterceptTriangle:
+    """Triangular distribution of u = the active proportion of the sphere per neuron."""
+
+    left: float = 0.35
+    mode: float = 0.45
+    right: float = 0.55
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.left <= self.mode <= self.right <= 1.0 or self.left == self.right:
+            raise ValueError(
+                "intercepts: need 0 <= left <= mode <= right <= 1 with left < right, "
+                f"got left={self.left}, mode={self.mode}, right={self.right}"
+            )
+
+
+def draw_intercepts(
+    n_neurons: int, dimensions: int, triangle: InterceptTriangle, rng: np.random.RandomState
+) -> np.ndarray:
+    """intercept = CosineSimilarity(d + 2).ppf(1 - u), u ~ triangular(left, mode, right)."""
+    u = rng.triangular(triangle.left, triangle.mode, triangle.right, size=n_neurons)
+    return CosineSimilarity(dimensions + 2).ppf(1.0 - u)
+
+
+def draw_encoders(n_neurons: int, dimensions: int, rng: np.random.RandomState) -> np.ndarray:
+    """Encoders scattered over the surface of the unit hypersphere."""
+    return ScatteredHypersphere(surface=True).sample(n_neurons, dimensions, rng=rng)
+
+
+@dataclass
+class AdaptationNetwork:
+    """The built-to-be nengo network and the objects a simulator backend needs."""
+
+    network: nengo.Network
+    ensembles: list[nengo.Ensemble]
+    learned_connections: list[nengo.Connection]
+    input_node: nengo.Node
+    training_node: nengo.Node
+    gate_node: nengo.Node
+    output_node: nengo.Node
+
+
+def build_network(
+    *,
+    dimensions: int,
+    n_output: int,
+    n_neurons: int,
+    n_ensembles: int,
+    learning_rate: float,
+    seed: int,
+    radius: float,
+    encoders: list[np.ndarray],
+    intercepts: list[np.ndarray],
+    neuron_type: nengo.neurons.NeuronType,
+    tau_input: float,
+    tau_output: float,
+    tau_training: float,
+    pes_pre_synapse: float,
+    read_input: Callable[[float], np.ndarray],
+    read_error: Callable[[float], np.ndarray],
+    apply_gate: Callable[[float, np.ndarray], np.ndarray],
+    write_output: Callable[[float, np.ndarray], None],
+) -> AdaptationNetwork:
+    """Assemble the network; the callables connect its nodes to the control loop."""
+    with nengo.Network(label="dynamics adaptation", seed=seed) as network:
+        input_node = nengo.Node(read_input, size_out=dimensions, label="input")
+        training_node = nengo.Node(read_error, size_out=n_output, label="minus training signal")
+        gate_node = nengo.Node(apply_gate, size_in=n_output, label="learning gate")
+        output_node = nengo.Node(write_output, size_in=n_ensembles * n_output, label="output")
+        nengo.Connection(training_node, gate_node, synapse=nengo.Lowpass(tau_training))
+
+        ensembles, learned = [], []
+        for index in range(n_ensembles):
+            ensemble = nengo.Ensemble(
+                n_neurons,
+                dimensions,
+                radius=radius,
+                encoders=encoders[index],
+                intercepts=intercepts[index],
+                neuron_type=neuron_type,
+                label=f"adapt[{index}]",
+            )
+            nengo.Connection(input_node, ensemble, synapse=nengo.Lowpass(tau_input))
+            connection = nengo.Connection(
+                ensemble.neurons,
+                output_node[index * n_output : (index + 1) * n_output],
+                transform=np.zeros((n_output, n_neurons)),
+                synapse=nengo.Lowpass(tau_output),
+                learning_rule_type=nengo.PES(
+                    learning_rate=learning_rate, pre_synapse=nengo.Lowpass(pes_pre_synapse)
+                ),
+            )
+            nengo.Connection(gate_node, connection.learning_rule, synapse=None)
+            ensembles.append(ensemble)
+            learned.append(connection)
+
+    return AdaptationNetwork(
+        network, ensembles, learned, input_node, training_node, gate_node, output_node
+    )

@@ -1,0 +1,58 @@
+"""Input scaling onto the unit sphere and its calibration fit."""
+
+import numpy as np
+import pytest
+from nengo.dists import ScatteredHypersphere
+
+from neuroarm.scaling import InputScaling, fit_scaling
+
+
+def test_scaled_input_lies_on_the_unit_sphere_with_one_more_dimension():
+    scaling = InputScaling(np.zeros(10), np.ones(10))
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        x = scaling(rng.normal(size=5), rng.normal(size=5))
+        assert x.shape == (11,)
+        assert np.linalg.norm(x) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_the_formula_step_by_step():
+    means = np.array([1.0, -1.0, 0.5, 0.0])
+    variances = np.array([2.0, 0.5, 1.0, 4.0])
+    q, dq = np.array([2.0, -1.2]), np.array([0.5, 100.0])
+    cube = np.clip((np.concatenate([q, dq]) - means) / variances / 2 + 0.5, 0, 1)
+    np.testing.assert_allclose(cube, [0.75, 0.3, 0.5, 1.0])
+    expected = ScatteredHypersphere.spherical_transform_tfww(cube[None].copy())[0]
+    np.testing.assert_array_equal(InputScaling(means, variances)(q, dq), expected)
+
+
+def test_out_of_range_states_are_clipped_not_nan():
+    scaling = InputScaling(np.zeros(4), np.full(4, 0.1))
+    x = scaling(np.array([1e6, -1e6]), np.array([np.pi, -50.0]))
+    assert np.all(np.isfinite(x))
+    assert np.linalg.norm(x) == pytest.approx(1.0)
+
+
+def test_inputs_are_not_modified():
+    scaling = InputScaling(np.zeros(4), np.ones(4))
+    q, dq = np.array([0.2, 0.3]), np.array([0.1, -0.1])
+    scaling(q, dq)
+    np.testing.assert_array_equal(q, [0.2, 0.3])
+    np.testing.assert_array_equal(dq, [0.1, -0.1])
+
+
+def test_fit_scaling_uses_mean_and_n_std_times_std_with_a_floor():
+    rng = np.random.default_rng(1)
+    states = np.column_stack([rng.normal(3.0, 0.5, 5000), np.full(5000, 7.0)])
+    fitted = fit_scaling(states, n_std=2.0, min_variance=1e-3)
+    np.testing.assert_allclose(fitted.means, states.mean(axis=0))
+    np.testing.assert_allclose(fitted.variances, [2.0 * states[:, 0].std(), 1e-3])
+
+
+@pytest.mark.parametrize(
+    ("means", "variances", "message"),
+    [([0.0, 0.0], [1.0], "equal length"), ([0.0], [0.0], "must all be > 0")],
+)
+def test_bad_scaling_is_refused(means, variances, message):
+    with pytest.raises(ValueError, match=message):
+        InputScaling(np.array(means), np.array(variances))
