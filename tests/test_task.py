@@ -1,0 +1,59 @@
+"""Targets and the task schedule of REPRODUCTION.md §6."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from neuroarm.arm import Arm
+from neuroarm.task import TEST, TRAIN, TargetRegion, sample_targets, schedule
+
+JACO2_REGION = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4))
+
+
+def test_targets_satisfy_every_rule_of_the_region():
+    arm = Arm.load("jaco2")
+    targets = sample_targets(arm, 9, JACO2_REGION, np.random.default_rng(0))
+    assert targets.shape == (9, 3)
+    assert np.all(targets[:, 2] > 0.25)
+    assert np.all(np.hypot(targets[:, 0], targets[:, 1]) > 0.25)
+    assert np.all(np.linalg.norm(np.diff(targets, axis=0), axis=1) >= 0.15)
+
+
+def test_targets_depend_only_on_the_seed():
+    arm = Arm.load("jaco2")
+    a = sample_targets(arm, 4, JACO2_REGION, np.random.default_rng(3))
+    b = sample_targets(arm, 4, JACO2_REGION, np.random.default_rng(3))
+    c = sample_targets(arm, 4, JACO2_REGION, np.random.default_rng(4))
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+def test_an_impossible_region_says_so():
+    region = TargetRegion(perturbed_joints=(0,), z_min=10.0, max_draws=50)
+    with pytest.raises(RuntimeError, match="found only 0 of 2 targets in 50 draws"):
+        sample_targets(Arm.load("jaco2"), 2, region, np.random.default_rng(0))
+
+
+def test_schedule_is_training_cycles_then_test_tasks_without_repeats():
+    tasks = schedule(3, train_cycles=2, n_test_tasks=500, rng=np.random.default_rng(0))
+    train = [t for t in tasks if t.phase == TRAIN]
+    test = [t for t in tasks if t.phase == TEST]
+    assert [t.target for t in train] == [0, 1, 2, 0, 1, 2]
+    assert [t.cycle for t in train] == [0, 0, 0, 1, 1, 1]
+    assert [t.task for t in train] == list(range(6))
+    assert [t.task for t in test] == list(range(500))
+    sequence = [t.target for t in tasks]
+    assert all(a != b for a, b in itertools.pairwise(sequence[5:]))
+    counts = np.bincount([t.target for t in test], minlength=3)
+    assert np.all(counts > 120), "test targets are drawn from all training targets"
+
+
+def test_schedule_without_training_is_test_only():
+    tasks = schedule(3, train_cycles=0, n_test_tasks=4, rng=np.random.default_rng(0))
+    assert [t.phase for t in tasks] == [TEST] * 4
+
+
+def test_a_test_phase_needs_two_targets():
+    with pytest.raises(ValueError, match="n_targets >= 2"):
+        schedule(1, train_cycles=1, n_test_tasks=1, rng=np.random.default_rng(0))
