@@ -1,0 +1,14 @@
+# DeWolf et al. 2016 dynamics adaptation (spec §4); n_neurons is the top-level key.
+backend: nengo          # nengo (reference simulator)
+n_ensembles: 5          # choice (reference example); 1 is the "one SNN of 5000" reading
+radius: null            # null -> sqrt(n_input + 1) = sqrt(11) for the Jaco2
+intercepts:             # u ~ triangular; intercept = CosineSimilarity(d + 2).ppf(1 - u)
+  left: 0.35
+  mode: 0.45
+  right: 0.55
+tau_input: 0.012        # s
+tau_output: 0.2         # s
+tau_training: 0.012     # s
+pes_pre_synapse: 0.005  # s
+tau_rc: 0.02            # s, LIF membrane
+tau_ref: 0.002          # s, LIF refractory period

@@ -1,0 +1,22 @@
+# Kinova Jaco2, 6 DOF (spec §9); MJCF shipped in neuroarm/models/jaco2.xml.
+name: jaco2
+model: jaco2              # a shipped model name or a path to an MJCF file
+ee_body: EE
+home_keyframe: home       # start angles 2.0 3.14 1.57 4.71 0.0 3.04
+adapted_joints: [0, 1, 2, 3, 4]   # choice: the reference example adapts the first 5
+targets:
+  perturbed_joints: [0, 1, 2, 3, 4]
+  perturbation: 0.6       # rad, uniform ± around the start pose
+  limit_margin: 0.2       # rad inside each limited joint's range
+  z_min: 0.25             # m
+  radius_min: 0.25        # m, horizontal distance from the base axis
+  min_separation: 0.15    # m from the previous target
+  max_draws: 100000
+input_scaling:
+  mode: calibrate         # calibrate | fixed (then means and variances below are used)
+  means: null             # [q..., dq...] of the adapted joints
+  variances: null
+  calibration_cycles: 1   # PD-only visits of the targets the scaling is fitted to
+  calibration_load: run   # run: under the run's load; none: the unloaded PD reach
+  n_std: 2.0              # variances = n_std * std of the calibration states
+  min_variance: 1.0e-3

@@ -1,0 +1,22 @@
+# A planar two-link arm in the vertical x-z plane (neuroarm's own, not the paper's).
+name: twolink
+model: twolink
+ee_body: EE
+home_keyframe: home       # 0.4 0.8 rad
+adapted_joints: [0, 1]
+targets:
+  perturbed_joints: [0, 1]
+  perturbation: 0.6
+  limit_margin: 0.2
+  z_min: 0.2
+  radius_min: 0.15
+  min_separation: 0.15
+  max_draws: 100000
+input_scaling:
+  mode: calibrate
+  means: null
+  variances: null
+  calibration_cycles: 1   # PD-only visits of the targets the scaling is fitted to
+  calibration_load: run   # run: under the run's load; none: the unloaded PD reach
+  n_std: 2.0
+  min_variance: 1.0e-3

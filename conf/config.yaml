@@ -1,0 +1,31 @@
+# neuroarm: one run of the paper's protocol. Every group holds one concern;
+# `+experiment=<figure>` layers a figure's settings and its sweep on top.
+defaults:
+  - arm: jaco2
+  - load: extra_gravity
+  - controller: osc
+  - adaptation: default
+  - task: paper
+  - _self_
+
+# The keys the paper varies (spec §7).
+n_neurons: 5000         # neurons per ensemble: the paper's "ensemble size"
+learning_rate: 5.0e-5   # PES learning rate (phases may override: task.*_learning_rate)
+n_targets: 3
+seed: 0
+
+# Where results go: <results_root>/<experiment_name>/<run_name>/ ; run_name ends in
+# a digest of the run-defining config, so a changed setting never reuses a directory.
+experiment_name: default
+results_root: results
+run_name: ${arm.name}_${load.name}_${task.name}_n${n_neurons}x${adaptation.n_ensembles}_lr${learning_rate}_t${n_targets}_s${seed}_${config_hash:}
+force: false            # rerun even if a complete record of this config exists
+
+hydra:
+  run:
+    dir: ${results_root}/${experiment_name}/${run_name}
+  sweep:
+    dir: ${results_root}/${experiment_name}
+    subdir: ${run_name}
+  job:
+    chdir: false

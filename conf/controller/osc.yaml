@@ -1,0 +1,6 @@
+# Operational space control (spec §3). The paper's "Kd = 10" is read as the
+# null-space damping gain (null_kd); the other reading is `controller.kv=10`.
+kp: 200.0        # 1/s^2
+kv: null         # 1/s; null -> sqrt(2 kp) = 20
+vmax: 0.5        # m/s
+null_kd: 10.0    # 1/s

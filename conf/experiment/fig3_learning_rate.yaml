@@ -1,0 +1,9 @@
+# @package _global_
+# Fig 3: learning rate. python reproduce/run.py -m +experiment=fig3_learning_rate
+experiment_name: fig3_learning_rate
+n_targets: 3
+n_neurons: 5000
+hydra:
+  sweeper:
+    params:
+      learning_rate: 1.0e-3,1.0e-4,5.0e-5,1.0e-5

@@ -1,0 +1,8 @@
+# The paper's protocol (spec §6): 20 training cycles over the targets, 1000 test tasks.
+name: paper
+train_cycles: 20
+n_test_tasks: 1000
+max_steps: 2000            # timeout, steps of dt = 1 ms
+threshold: 0.02            # m, reach criterion
+train_learning_rate: ${learning_rate}
+test_learning_rate: ${learning_rate}

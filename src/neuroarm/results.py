@@ -1,0 +1,162 @@
+"""Run records on disk: what one run wrote, and how later stages find all runs.
+
+A run directory ``<results_root>/<experiment_name>/<run_name>/`` holds
+
+- ``config.yaml``: the resolved config of the run,
+- ``tasks.jsonl``: one JSON line per finished task, appended and flushed as each task
+  ends, so a crash loses no finished task,
+- ``tasks.parquet``: the same rows as a table, written when the run completes,
+- ``metadata.json``: seed, package versions, calibration values, wall time, status.
+
+Task columns: phase, task, cycle, target, target_xyz [m], steps, reached,
+final_error [m], wall_s [s].
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import subprocess
+from dataclasses import asdict, dataclass
+from importlib import metadata as importlib_metadata
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+CONFIG_FILE = "config.yaml"
+TASKS_LOG = "tasks.jsonl"
+TASKS_TABLE = "tasks.parquet"
+METADATA_FILE = "metadata.json"
+STATUS_RUNNING = "running"
+STATUS_COMPLETE = "complete"
+TRACKED_PACKAGES = ("neuroarm", "nengo", "mujoco", "numpy", "scipy", "hydra-core", "omegaconf")
+TASK_COLUMNS = (
+    "phase",
+    "task",
+    "cycle",
+    "target",
+    "target_xyz",
+    "steps",
+    "reached",
+    "final_error",
+    "wall_s",
+)
+
+
+@dataclass(frozen=True)
+class TaskRecord:
+    phase: str
+    task: int
+    cycle: int
+    target: int
+    target_xyz: list[float]
+    steps: int
+    reached: bool
+    final_error: float
+    wall_s: float
+
+
+def package_versions() -> dict[str, str]:
+    versions = {"python": platform.python_version()}
+    for name in TRACKED_PACKAGES:
+        try:
+            versions[name] = importlib_metadata.version(name)
+        except importlib_metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+def git_commit(path: Path) -> str | None:
+    """The commit of the checkout ``path`` lies in, if it is one."""
+    try:
+        result = subprocess.run(
+            ["git", "-C", str(path), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=False,
+            timeout=10,
+        )
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return result.stdout.strip() or None
+
+
+class RunRecorder:
+    """Writes one run's record as the run goes."""
+
+    def __init__(self, run_dir: Path, config_yaml: str, metadata: dict[str, Any]) -> None:
+        self.run_dir = Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        (self.run_dir / CONFIG_FILE).write_text(config_yaml)
+        for stale in (TASKS_LOG, TASKS_TABLE):
+            (self.run_dir / stale).unlink(missing_ok=True)
+        self.metadata = {**metadata, "status": STATUS_RUNNING}
+        self._write_metadata()
+        self._log = open(self.run_dir / TASKS_LOG, "a", encoding="utf-8")
+
+    def update_metadata(self, **values: Any) -> None:
+        self.metadata.update(values)
+        self._write_metadata()
+
+    def append(self, record: TaskRecord) -> None:
+        self._log.write(json.dumps(asdict(record)) + "\n")
+        self._log.flush()
+        os.fsync(self._log.fileno())
+
+    def finish(self, **values: Any) -> pd.DataFrame:
+        self._log.close()
+        tasks = read_task_log(self.run_dir)
+        tasks.to_parquet(self.run_dir / TASKS_TABLE, index=False)
+        self.update_metadata(status=STATUS_COMPLETE, n_tasks=len(tasks), **values)
+        return tasks
+
+    def _write_metadata(self) -> None:
+        partial = self.run_dir / (METADATA_FILE + ".tmp")
+        partial.write_text(json.dumps(self.metadata, indent=2, default=str))
+        partial.replace(self.run_dir / METADATA_FILE)
+
+
+def read_task_log(run_dir: Path) -> pd.DataFrame:
+    """The finished tasks of a run, complete or not (a torn last line is skipped)."""
+    rows = []
+    log = Path(run_dir) / TASKS_LOG
+    if log.exists():
+        for line in log.read_text(encoding="utf-8").splitlines():
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError:
+                break
+    return pd.DataFrame(rows, columns=list(TASK_COLUMNS))
+
+
+def read_metadata(run_dir: Path) -> dict[str, Any]:
+    return json.loads((Path(run_dir) / METADATA_FILE).read_text())
+
+
+def load_tasks(run_dir: Path) -> pd.DataFrame:
+    """The task table of a run: the parquet file if complete, else the live log."""
+    table = Path(run_dir) / TASKS_TABLE
+    return pd.read_parquet(table) if table.exists() else read_task_log(run_dir)
+
+
+def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:
+    """One row per run under ``results_root`` (optionally one experiment's), newest last.
+
+    Columns: experiment, run_name, run_dir, status, plus the metadata's flat summary.
+    """
+    root = Path(results_root)
+    pattern = f"{experiment}/*/{METADATA_FILE}" if experiment else f"*/*/{METADATA_FILE}"
+    rows = []
+    for path in sorted(root.glob(pattern)):
+        meta = read_metadata(path.parent)
+        rows.append(
+            {
+                "experiment": path.parent.parent.name,
+                "run_name": path.parent.name,
+                "run_dir": path.parent,
+                **{k: v for k, v in meta.items() if not isinstance(v, dict | list)},
+            }
+        )
+    return pd.DataFrame(rows)

@@ -1,0 +1,43 @@
+"""Shared fixtures: composing the project's Hydra configs the way reproduce/run.py does."""
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
+
+import neuroarm  # noqa: F401  (registers the ${config_hash:} resolver)
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF_DIR = ROOT / "conf"
+
+# A closed loop that finishes in about a second: few neurons, few short tasks.
+TINY = [
+    "n_neurons=50",
+    "adaptation.n_ensembles=2",
+    "task.train_cycles=1",
+    "task.n_test_tasks=2",
+    "task.max_steps=300",
+]
+
+
+@pytest.fixture
+def compose_config() -> Callable[..., DictConfig]:
+    def _compose(*overrides: str, return_hydra_config: bool = False) -> DictConfig:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            return compose(
+                "config", overrides=list(overrides), return_hydra_config=return_hydra_config
+            )
+
+    return _compose
+
+
+@pytest.fixture
+def tiny_config(compose_config, tmp_path) -> Callable[..., DictConfig]:
+    """A composed config at tiny scale whose results go to a temporary directory."""
+
+    def _tiny(*overrides: str) -> DictConfig:
+        return compose_config(*TINY, f"results_root={tmp_path / 'results'}", *overrides)
+
+    return _tiny

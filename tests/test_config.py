@@ -1,0 +1,153 @@
+"""The Hydra configs compose into the paper's runs, and bad values stop before simulating."""
+
+import pytest
+from omegaconf import OmegaConf
+
+from neuroarm.runner import ConfigError, prepare, validate
+
+EXPERIMENTS = {
+    "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},
+    "fig3_learning_rate": {"learning_rate": "1.0e-3,1.0e-4,5.0e-5,1.0e-5"},
+    "fig4_target_count": {"n_targets": "range(4,10)"},
+    "fig5_training_variants": {"task": "no_learning,frozen_test,test_only,paper"},
+}
+
+
+def test_default_is_the_papers_run(compose_config):
+    cfg = compose_config()
+    assert cfg.n_neurons == 5000
+    assert cfg.learning_rate == 5e-5
+    assert cfg.n_targets == 3
+    assert cfg.seed == 0
+    assert cfg.arm.name == "jaco2" and cfg.load.name == "extra_gravity"
+    assert cfg.load.factor == 4.0
+    assert cfg.controller.kp == 200.0 and cfg.controller.null_kd == 10.0
+    assert cfg.controller.kv is None and cfg.controller.vmax == 0.5
+    assert cfg.adaptation.n_ensembles == 5 and cfg.adaptation.backend == "nengo"
+    task = cfg.task
+    assert (task.train_cycles, task.n_test_tasks, task.max_steps) == (20, 1000, 2000)
+    assert task.threshold == 0.02
+    assert task.train_learning_rate == task.test_learning_rate == 5e-5
+    validate(cfg)
+
+
+def test_the_keys_users_rely_on_are_overridable(compose_config):
+    cfg = compose_config(
+        "n_neurons=123",
+        "learning_rate=0.001",
+        "n_targets=4",
+        "seed=7",
+        "arm=twolink",
+        "load=point_mass",
+        "adaptation.n_ensembles=1",
+        "task.train_cycles=2",
+        "task.n_test_tasks=3",
+        "task.max_steps=100",
+        "task.threshold=0.05",
+    )
+    assert (cfg.n_neurons, cfg.learning_rate, cfg.n_targets, cfg.seed) == (123, 1e-3, 4, 7)
+    assert cfg.arm.adapted_joints == [0, 1] and cfg.load.mass_kg == 1.0
+    assert cfg.task.train_learning_rate == 1e-3, "phase rates follow learning_rate"
+    assert cfg.run_name.startswith("twolink_point_mass_paper_n123x1_lr0.001_t4_s7_")
+
+
+@pytest.mark.parametrize(("experiment", "sweep"), EXPERIMENTS.items())
+def test_each_figure_has_an_experiment_with_its_sweep(compose_config, experiment, sweep):
+    cfg = compose_config(f"+experiment={experiment}", return_hydra_config=True)
+    assert cfg.experiment_name == experiment
+    assert dict(cfg.hydra.sweeper.params) == sweep
+    assert cfg.hydra.sweep.dir == f"results/{experiment}"
+
+
+def test_fig5_variants_set_the_phase_learning_rates(compose_config):
+    variants = {
+        name: compose_config("+experiment=fig5_training_variants", f"task={name}").task
+        for name in ("no_learning", "frozen_test", "test_only", "paper")
+    }
+    assert (
+        variants["no_learning"].train_learning_rate,
+        variants["no_learning"].test_learning_rate,
+    ) == (0, 0)
+    assert variants["frozen_test"].train_learning_rate == 5e-5
+    assert variants["frozen_test"].test_learning_rate == 0
+    assert variants["test_only"].train_cycles == 0 and variants["test_only"].n_test_tasks == 1000
+    assert variants["paper"].train_cycles == 20
+    assert len({v.name for v in variants.values()}) == 4, "variants land in distinct run dirs"
+
+
+def test_run_directory_is_discoverable_without_timestamps(compose_config):
+    cfg = compose_config(
+        "+experiment=fig3_learning_rate", "learning_rate=1e-4", return_hydra_config=True
+    )
+    assert cfg.hydra.run.dir == "results/fig3_learning_rate/" + cfg.run_name
+    assert cfg.hydra.sweep.subdir == cfg.run_name
+    assert "lr0.0001" in cfg.run_name
+
+
+def test_every_distinct_config_gets_its_own_run_directory(compose_config):
+    default = compose_config().run_name
+    assert compose_config().run_name == default
+    assert compose_config("task.threshold=0.05").run_name != default
+    assert compose_config("adaptation.radius=1.0").run_name != default
+    assert compose_config("results_root=elsewhere", "force=true").run_name == default
+
+
+def test_the_other_kd_reading_is_one_override_away(compose_config):
+    assert compose_config("controller.kv=10").controller.kv == 10
+
+
+BAD_VALUES = [
+    ("n_neurons=0", "n_neurons=0 is not allowed: an integer >= 1"),
+    ("learning_rate=-1e-5", "learning_rate=-1e-05 is not allowed: a number >= 0"),
+    ("n_targets=0", "n_targets=0 is not allowed"),
+    ("n_targets=1", "a test phase needs >= 2 targets"),
+    ("seed=-1", "seed=-1 is not allowed"),
+    ("adaptation.n_ensembles=0", "adaptation.n_ensembles=0"),
+    ("adaptation.backend=gpu", "adaptation.backend='gpu' is not allowed: one of ('nengo',)"),
+    ("task.threshold=0", "task.threshold=0 is not allowed: metres > 0"),
+    ("task.max_steps=0", "task.max_steps=0"),
+    ("task.train_cycles=-1", "task.train_cycles=-1"),
+    ("task.test_learning_rate=-1", "task.test_learning_rate=-1"),
+    ("controller.kp=0", "controller.kp=0"),
+    ("arm.input_scaling.mode=guess", "arm.input_scaling.mode='guess'"),
+    (
+        "load.name=anvil",
+        "load='anvil' is not allowed: one of ('none', 'extra_gravity', 'point_mass')",
+    ),
+]
+
+
+@pytest.mark.parametrize(("override", "message"), BAD_VALUES)
+def test_bad_values_give_one_line_naming_key_value_and_rule(compose_config, override, message):
+    cfg = compose_config(override)
+    with pytest.raises(ConfigError) as error:
+        validate(cfg)
+    assert message in str(error.value)
+    assert "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["arm.adapted_joints=[0,9]"], "arm.adapted_joints=[0, 9] is not allowed"),
+        (["arm.input_scaling.mode=fixed"], "arm.input_scaling.means=None is not allowed: 10"),
+        (
+            [
+                "arm.input_scaling.mode=fixed",
+                "arm.input_scaling.means=[0,0]",
+                "arm.input_scaling.variances=[1,1]",
+            ],
+            "arm.input_scaling.means=[0, 0] is not allowed: 10 numbers",
+        ),
+        (["arm.targets.z_min=5.0"], "found only 0 of 3 targets"),
+    ],
+)
+def test_arm_dependent_errors_are_found_before_simulating(compose_config, overrides, message):
+    cfg = compose_config("n_neurons=10", *overrides)
+    with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        prepare(cfg)
+
+
+def test_resolved_config_is_plain_yaml(compose_config):
+    text = OmegaConf.to_yaml(compose_config(), resolve=True)
+    assert "${" not in text

@@ -1,0 +1,142 @@
+"""Whole runs, as a user starts them: records on disk, determinism, learning, the CLI."""
+
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+from conftest import ROOT, TINY
+
+from neuroarm.results import TASK_COLUMNS, find_runs, load_tasks, read_metadata
+from neuroarm.runner import run
+from neuroarm.summary import summarize_runs
+
+
+def test_a_run_writes_a_complete_record(tiny_config):
+    run_dir = run(tiny_config())
+    assert {p.name for p in run_dir.iterdir()} >= {
+        "config.yaml",
+        "tasks.jsonl",
+        "tasks.parquet",
+        "metadata.json",
+    }
+    tasks = pd.read_parquet(run_dir / "tasks.parquet")
+    assert tuple(tasks.columns) == TASK_COLUMNS
+    assert list(tasks.phase) == ["train"] * 3 + ["test"] * 2
+    assert list(tasks.target[:3]) == [0, 1, 2]
+    assert tasks.steps.between(1, 300).all()
+    assert (tasks.steps[~tasks.reached] == 300).all()
+    assert all(len(xyz) == 3 for xyz in tasks.target_xyz)
+    meta = read_metadata(run_dir)
+    assert meta["status"] == "complete" and meta["n_tasks"] == 5 and meta["seed"] == 0
+    assert meta["versions"]["nengo"] and meta["versions"]["mujoco"]
+    assert len(meta["calibration"]["means"]) == len(meta["calibration"]["variances"]) == 10
+    assert meta["calibration"]["n_states"] > 0
+    assert meta["wall_s"] > 0 and meta["total_steps"] == tasks.steps.sum()
+
+
+def test_same_seed_same_config_same_tasks(tiny_config, tmp_path):
+    first = load_tasks(run(tiny_config("results_root=" + str(tmp_path / "a"))))
+    second = load_tasks(run(tiny_config("results_root=" + str(tmp_path / "b"))))
+    # wall_s is the machine's time, the one column that may differ
+    pd.testing.assert_frame_equal(first.drop(columns="wall_s"), second.drop(columns="wall_s"))
+    other_seed = load_tasks(run(tiny_config("seed=1", "results_root=" + str(tmp_path / "c"))))
+    assert not first.target_xyz.equals(other_seed.target_xyz)
+
+
+def test_a_complete_run_is_not_recomputed_unless_forced(tiny_config):
+    cfg = tiny_config()
+    run_dir = run(cfg)
+    stamp = read_metadata(run_dir)["finished_at"]
+    assert run(cfg) == run_dir
+    assert read_metadata(run_dir)["finished_at"] == stamp
+    run(tiny_config("force=true"))
+    assert read_metadata(run_dir)["finished_at"] != stamp
+
+
+def test_training_can_be_skipped_and_phases_have_their_own_rates(
+    compose_config, tiny_config, tmp_path
+):
+    no_cycles = [o for o in TINY if not o.startswith("task.train_cycles")]
+    tasks = load_tasks(
+        run(compose_config(*no_cycles, "task=test_only", f"results_root={tmp_path}"))
+    )
+    assert set(tasks.phase) == {"test"}
+    meta = read_metadata(run(tiny_config("task=frozen_test")))
+    assert (meta["train_learning_rate"], meta["test_learning_rate"]) == (5e-5, 0.0)
+
+
+def test_runs_are_found_by_experiment(tiny_config, tmp_path):
+    run(tiny_config("experiment_name=alpha"))
+    run(tiny_config("experiment_name=alpha", "seed=1"))
+    run(tiny_config("experiment_name=beta"))
+    runs = find_runs(tmp_path / "results", "alpha")
+    assert sorted(runs.seed) == [0, 1]
+    assert set(find_runs(tmp_path / "results").experiment) == {"alpha", "beta"}
+
+
+def test_the_twolink_arm_runs_the_same_protocol(tiny_config):
+    meta = read_metadata(run(tiny_config("arm=twolink", "load=point_mass")))
+    assert meta["arm"] == "twolink" and len(meta["calibration"]["means"]) == 4
+
+
+@pytest.mark.learning
+def test_learning_beats_no_learning_under_extra_gravity(compose_config, tmp_path):
+    """lr 0 times out; the same run with 5e-5 reaches most targets in its test phase.
+
+    Seed 1: seed 0's first target lies high in the workspace (z = 0.82 m) and at this
+    scale needs more than 10 training cycles before it is reached at all.
+    """
+    scale = [
+        "n_neurons=300",
+        "seed=1",
+        "task.train_cycles=10",
+        "task.n_test_tasks=10",
+        f"results_root={tmp_path}",
+    ]
+    frozen = load_tasks(run(compose_config(*scale, "learning_rate=0")))
+    learning = load_tasks(run(compose_config(*scale, "learning_rate=5e-5")))
+    assert (~frozen.reached).mean() >= 0.9, "without learning the arm cannot lift the load"
+    test = learning[learning.phase == "test"]
+    assert test.reached.mean() > 0.5, "after training, the network holds the load"
+    assert test.steps.mean() < frozen[frozen.phase == "test"].steps.mean() - 200
+
+
+def run_cli(*args: str, cwd) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, str(ROOT / "reproduce" / "run.py"), *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+
+
+def test_cli_sweep_writes_one_record_per_point(tmp_path):
+    result = run_cli("-m", "n_neurons=30,40", *TINY[1:], "experiment_name=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    runs = find_runs(tmp_path / "results", "sweep")
+    assert sorted(runs.n_neurons) == [30, 40]
+    assert set(runs.status) == {"complete"}
+    for run_dir in runs.run_dir:
+        assert json.loads((run_dir / "metadata.json").read_text())["n_tasks"] == 5
+
+
+def test_cli_refuses_bad_input_with_one_line(tmp_path):
+    result = run_cli("n_neurons=-5", cwd=tmp_path)
+    assert result.returncode != 0
+    lines = result.stderr.strip().splitlines()
+    assert lines == ["neuroarm: invalid config: n_neurons=-5 is not allowed: an integer >= 1"]
+    assert not list(tmp_path.rglob("metadata.json")), "no run started"
+
+
+def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
+    run_dir = run(tiny_config())
+    table = summarize_runs(tmp_path / "results")
+    assert list(table.phase) == ["train", "test"]
+    tasks = load_tasks(run_dir)
+    train = tasks[tasks.phase == "train"]
+    assert table.iloc[0].mean_steps == train.steps.mean()
+    assert table.iloc[0].reached == train.reached.mean()
