@@ -139,7 +139,7 @@ def test_bad_values_give_one_line_naming_key_value_and_rule(compose_config, over
             ],
             "arm.input_scaling.means=[0, 0] is not allowed: 10 numbers",
         ),
-        (["arm.targets.z_min=5.0"], "found only 0 of 3 targets"),
+        (["arm.targets.z_min=5.0", "arm.targets.max_draws=500"], "found only 0 of 3 targets"),
     ],
 )
 def test_arm_dependent_errors_are_found_before_simulating(compose_config, overrides, message):

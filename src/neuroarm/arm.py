@@ -86,6 +86,7 @@ class Arm:
         self.n_joints = int(model.nv)
         self._jacp = np.zeros((3, model.nv))
         self._mass = np.zeros((model.nv, model.nv))
+        self._scratch = mujoco.MjData(model)
         self.reset()
 
     @classmethod
@@ -176,10 +177,9 @@ class Arm:
 
     def forward_kinematics(self, q: np.ndarray) -> np.ndarray:
         """End-effector position [m] at joint angles ``q``, without touching this arm's state."""
-        scratch = mujoco.MjData(self.model)
-        scratch.qpos[:] = q
-        mujoco.mj_kinematics(self.model, scratch)
-        return scratch.xpos[self.ee_body_id].copy()
+        self._scratch.qpos[:] = q
+        mujoco.mj_kinematics(self.model, self._scratch)
+        return self._scratch.xpos[self.ee_body_id].copy()
 
     def body_mass(self, name: str) -> float:
         return float(self.model.body_mass[_named_id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
