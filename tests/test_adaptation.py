@@ -82,11 +82,14 @@ def test_pes_moves_the_output_along_the_training_signal():
     assert np.all(np.isfinite(outputs))
 
 
-def test_same_seed_same_network_and_outputs():
-    a, b = small(learning_rate=1e-4), small(learning_rate=1e-4)
-    np.testing.assert_array_equal(drive(a, 400), drive(b, 400))
-    for wa, wb in zip(a.weights, b.weights, strict=True):
-        np.testing.assert_array_equal(wa, wb)
+def test_same_seed_same_network_and_outputs_to_the_last_bit():
+    """Builds differ in nengo's operator order; the numbers must not."""
+    builds = [small(learning_rate=1e-4, n_ensembles=5) for _ in range(4)]
+    outputs = [drive(build, 400) for build in builds]
+    for other, build in zip(outputs[1:], builds[1:], strict=True):
+        np.testing.assert_array_equal(other, outputs[0])
+        for wa, wb in zip(build.weights, builds[0].weights, strict=True):
+            np.testing.assert_array_equal(wa, wb)
 
 
 def test_a_learning_gain_equals_building_at_that_rate():

@@ -148,8 +148,18 @@ class DynamicsAdaptation:
         )
         # No decoders are solved (all learned connections start at zero): skip the cache.
         model = nengo.builder.Model(dt=self.dt, decoder_cache=nengo.cache.NoDecoderCache())
+        # optimize=False: nengo's operator merging depends on the memory addresses of its
+        # operators, so with it the same network computes some dot products with BLAS in
+        # one build and with a merged sparse product in the next, and results differ in
+        # the last bit from build to build. Unmerged, every build computes the same
+        # numbers (and, measured here, just as fast).
         self.simulator = nengo.Simulator(
-            self.net.network, dt=self.dt, seed=self.seed, model=model, progress_bar=False
+            self.net.network,
+            dt=self.dt,
+            seed=self.seed,
+            model=model,
+            optimize=False,
+            progress_bar=False,
         )
 
     def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
