@@ -8,7 +8,10 @@ follows the training signal: the error fed to PES is -u_train (REPRODUCTION.md Â
 
 Backends step the same nengo network:
 
-- ``nengo``: nengo's reference simulator, ``nengo.Simulator(...).step()`` once per step.
+- ``nengo``: nengo's reference simulator, ``nengo.Simulator(...).step()`` once per step
+  (:mod:`neuroarm.adaptation.reference`).
+- ``fused``: the same built network advanced by one compiled kernel per step
+  (:mod:`neuroarm.adaptation.fused`), tested equal to the reference.
 """
 
 from __future__ import annotations
@@ -19,15 +22,18 @@ from collections.abc import Sequence
 import nengo
 import numpy as np
 
+from neuroarm.adaptation.fused import FusedSimulator
 from neuroarm.adaptation.network import (
     AdaptationNetwork,
     InterceptTriangle,
+    NodeIO,
     build_network,
     draw_encoders,
     draw_intercepts,
 )
+from neuroarm.adaptation.reference import ReferenceSimulator
 
-BACKENDS = ("nengo",)
+BACKENDS = ("nengo", "fused")
 
 
 class DynamicsAdaptation:
@@ -121,11 +127,7 @@ class DynamicsAdaptation:
             self._checked(e, (n_neurons, self.dimensions), "encoders") for e in encoders
         ]
 
-        self._x = np.zeros(self.dimensions)
-        self._minus_training = np.zeros(n_output)
-        self._output = np.zeros(n_output)
-        self.learning_gain = 1.0
-
+        self.io = NodeIO.zeros(self.dimensions, n_output)
         self.net: AdaptationNetwork = build_network(
             dimensions=self.dimensions,
             n_output=n_output,
@@ -141,26 +143,14 @@ class DynamicsAdaptation:
             tau_output=tau_output,
             tau_training=tau_training,
             pes_pre_synapse=pes_pre_synapse,
-            read_input=lambda t: self._x,
-            read_error=lambda t: self._minus_training,
-            apply_gate=lambda t, error: self.learning_gain * error,
-            write_output=self._write_output,
+            io=self.io,
         )
-        # No decoders are solved (all learned connections start at zero): skip the cache.
-        model = nengo.builder.Model(dt=self.dt, decoder_cache=nengo.cache.NoDecoderCache())
-        # optimize=False: nengo's operator merging depends on the memory addresses of its
-        # operators, so with it the same network computes some dot products with BLAS in
-        # one build and with a merged sparse product in the next, and results differ in
-        # the last bit from build to build. Unmerged, every build computes the same
-        # numbers (and, measured here, just as fast).
-        self.simulator = nengo.Simulator(
-            self.net.network,
-            dt=self.dt,
-            seed=self.seed,
-            model=model,
-            optimize=False,
-            progress_bar=False,
-        )
+        if backend == "fused":
+            self.simulator: ReferenceSimulator | FusedSimulator = FusedSimulator(
+                self.net, self.io, self.dt
+            )
+        else:
+            self.simulator = ReferenceSimulator(self.net, self.dt, self.seed)
 
     def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
         array = np.asarray(array, dtype=float)
@@ -170,10 +160,6 @@ class DynamicsAdaptation:
                 f"got {array.shape}"
             )
         return array
-
-    def _write_output(self, t: float, per_ensemble: np.ndarray) -> None:
-        # summed in a fixed order (ensemble 0, 1, ...) for bit-reproducible outputs
-        np.sum(per_ensemble.reshape(self.n_ensembles, self.n_output), axis=0, out=self._output)
 
     def set_learning_rate(self, learning_rate: float) -> None:
         """Learn at ``learning_rate`` from the next step on (via the learning gate).
@@ -189,22 +175,23 @@ class DynamicsAdaptation:
                     f"{learning_rate}; build with the largest rate any phase uses"
                 )
             return
-        self.learning_gain = learning_rate / self.learning_rate
+        self.io.learning_gain = learning_rate / self.learning_rate
 
     def step(self, x: np.ndarray, training_signal: np.ndarray) -> np.ndarray:
         """Advance one step with input ``x`` and training signal; return u_adapt [N m]."""
-        self._x[:] = x
-        np.negative(training_signal, out=self._minus_training)
+        self.io.x[:] = x
+        np.negative(training_signal, out=self.io.minus_training)
         self.simulator.step()
-        return self._output.copy()
+        return self.io.output.copy()
 
     @property
     def weights(self) -> list[np.ndarray]:
         """Learned decoders, one (n_output, n_neurons) array per ensemble."""
-        return [
-            self.simulator.signals[self.simulator.model.sig[conn]["weights"]].copy()
-            for conn in self.net.learned_connections
-        ]
+        return self.simulator.weights
+
+    @property
+    def learning_gain(self) -> float:
+        return self.io.learning_gain
 
     def close(self) -> None:
         self.simulator.close()

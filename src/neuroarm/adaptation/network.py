@@ -26,7 +26,6 @@ element the result is bit-for-bit reproducible.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import nengo
@@ -64,6 +63,24 @@ def draw_encoders(n_neurons: int, dimensions: int, rng: np.random.RandomState) -
 
 
 @dataclass
+class NodeIO:
+    """What the network's nodes read and write each step: the loop's side of the network.
+
+    ``x``: scaled joint state (input node); ``minus_training``: -u_train (training node);
+    ``learning_gain``: the gate's gain; ``output``: u_adapt, summed over ensembles [N m].
+    """
+
+    x: np.ndarray
+    minus_training: np.ndarray
+    output: np.ndarray
+    learning_gain: float = 1.0
+
+    @classmethod
+    def zeros(cls, dimensions: int, n_output: int) -> NodeIO:
+        return cls(np.zeros(dimensions), np.zeros(n_output), np.zeros(n_output))
+
+
+@dataclass
 class AdaptationNetwork:
     """The built-to-be nengo network and the objects a simulator backend needs."""
 
@@ -92,16 +109,22 @@ def build_network(
     tau_output: float,
     tau_training: float,
     pes_pre_synapse: float,
-    read_input: Callable[[float], np.ndarray],
-    read_error: Callable[[float], np.ndarray],
-    apply_gate: Callable[[float, np.ndarray], np.ndarray],
-    write_output: Callable[[float, np.ndarray], None],
+    io: NodeIO,
 ) -> AdaptationNetwork:
-    """Assemble the network; the callables connect its nodes to the control loop."""
+    """Assemble the network; its nodes read and write ``io``."""
+
+    def write_output(t: float, per_ensemble: np.ndarray) -> None:
+        # summed in a fixed order (ensemble 0, 1, ...) for bit-reproducible outputs
+        np.sum(per_ensemble.reshape(n_ensembles, n_output), axis=0, out=io.output)
+
     with nengo.Network(label="dynamics adaptation", seed=seed) as network:
-        input_node = nengo.Node(read_input, size_out=dimensions, label="input")
-        training_node = nengo.Node(read_error, size_out=n_output, label="minus training signal")
-        gate_node = nengo.Node(apply_gate, size_in=n_output, label="learning gate")
+        input_node = nengo.Node(lambda t: io.x, size_out=dimensions, label="input")
+        training_node = nengo.Node(
+            lambda t: io.minus_training, size_out=n_output, label="minus training signal"
+        )
+        gate_node = nengo.Node(
+            lambda t, error: io.learning_gain * error, size_in=n_output, label="learning gate"
+        )
         output_node = nengo.Node(write_output, size_in=n_ensembles * n_output, label="output")
         nengo.Connection(training_node, gate_node, synapse=nengo.Lowpass(tau_training))
 

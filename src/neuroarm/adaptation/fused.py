@@ -1,0 +1,303 @@
+"""The ``fused`` backend: the network as nengo built it, advanced by one compiled kernel.
+
+Everything numerical is read from nengo's builder: gains, biases, scaled encoders,
+initial voltages and refractory times, learned-weight initial values, the discretised
+coefficients of every Lowpass synapse (``synapse.make_step``), the LIF parameters and the
+PES learning rate. One step does, in the order of nengo's reference simulator
+(``optimize=False``; per ensemble, in parallel over ensembles):
+
+    W      += outer(alpha * e_prev, p)              PES delta of the previous step
+    J       = bias + sum_k enc[:, k] * xf[k]        xf: input filter state (k = 0, 1, ...)
+    xf      = xf * a_in + b_in * x                  input synapse, output used next step
+    LIF     rt -= dt; dlt = clip(dt - rt, 0, dt); v -= (J - v) * expm1(-dlt / tau_rc);
+            spike where v > 1: rt = tau_ref + dt + tau_rc * log1p(-(v - 1) / (J - 1)),
+            v = 0; elsewhere v = max(v, min_voltage); s = spiked / dt
+    p       = p * a_pre + b_pre * s                 PES pre-synapse, used this step
+    of      = of * a_out + b_out * (W @ s)          output synapse, output used next step
+    e       = gain * ef;  ef = ef * a_err + b_err * (-u_train)   (gate, error synapse)
+    alpha   = -learning_rate * dt / n_neurons
+
+and the output this step is the sum over ensembles of ``of`` before its update.
+
+Where this differs from nengo's reference simulator, and why (bounded by the tests):
+
+- The sums ``J`` and ``W @ s`` are computed in index order; nengo hands them to BLAS,
+  whose kernels may add in another order, so J and the outputs can differ in the last
+  bit or two. That never changed a spike in the tests (a spike needs v within ~1e-16 of
+  threshold), and outputs and weights stay equal to ~1e-13.
+- expm1 and log1p of the few neurons whose refractory period ends mid-step or that
+  spike come from the C library; numpy uses its own SIMD versions, which differ in the
+  last bit for a few percent of arguments. The common factor expm1(-dt / tau_rc) of all
+  other neurons is numpy's, so those updates are bit-identical.
+- Filter states that fall below the smallest normal float (2.2e-308) are set to zero.
+  nengo keeps them as subnormals: a silent neuron's filter decays into the smallest
+  subnormal and stays there (times a decay factor above 1/2 it rounds back to itself),
+  and every product with a subnormal costs x86 a microcode assist; that makes nengo's
+  step 2-3x slower inside a run. A subnormal changes nothing above ~1e-300.
+"""
+
+from __future__ import annotations
+
+import math
+
+import nengo
+import numba
+import numpy as np
+
+from neuroarm.adaptation.network import AdaptationNetwork, NodeIO
+
+
+def lowpass_coefficients(synapse: nengo.synapses.LinearFilter, size: int, dt: float):
+    """(a, b) of nengo's one-state step ``X = X * a + b * u`` for this synapse at dt."""
+    shape = (size,)
+    state = synapse.make_state(shape, shape, dt)
+    step = synapse.make_step(shape, shape, dt, rng=None, state=state)
+    if not isinstance(step, nengo.synapses.LinearFilter.OneX):
+        raise ValueError(f"fused backend: {synapse} is not a one-state filter (Lowpass)")
+    return float(step.a), float(step.b)
+
+
+SPLIT = 2  # blocks per ensemble, so that 2 threads share 5 ensembles evenly
+
+
+@numba.njit(cache=True, inline="always")
+def _flush(value: float) -> float:
+    """Subnormal to zero (see the module docstring)."""
+    return value if abs(value) >= 2.2250738585072014e-308 else 0.0
+
+
+@numba.njit(cache=True, fastmath=False, parallel=True)
+def _fused_step(
+    enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
+    current, partial_weighted, lif, synapses, error_state, output_state, x,
+    minus_training, gain, alpha, output,
+):  # fmt: skip
+    """Advance every neuron one step, SPLIT blocks per ensemble in parallel.
+
+    Per block, in nengo's order: J; then one vectorisable pass doing the pending PES
+    delta, the LIF update of neurons not refractory this step, and the PES pre-synapse
+    as if no neuron spiked; then a pass over the rare neurons (refractoriness ending
+    mid-step, spikes) that finishes them. A block's spikes add into its own partial
+    weighted sum in index order; the caller adds the blocks in order, so the result does
+    not depend on the number of threads.
+    """
+    n_ensembles, dimensions, n_neurons = enc.shape
+    n_output = weights.shape[1]
+    size = (n_neurons + SPLIT - 1) // SPLIT
+    dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre = lif
+    a_in, b_in, a_err, b_err, a_out, b_out = synapses
+    # the output node reads the output synapses' state before this step updates it
+    gate = np.empty(n_output)
+    for i in range(n_output):
+        total = output_state[0, i]
+        for e in range(1, n_ensembles):
+            total = total + output_state[e, i]
+        output[i] = total
+        # learning gate on the error synapse's state, then the error synapse
+        gate[i] = gain * error_state[i]
+        error_state[i] = _flush(error_state[i] * a_err + b_err * minus_training[i])
+    partial_weighted[:] = 0.0
+    for block in numba.prange(n_ensembles * SPLIT):
+        e = block // SPLIT
+        start = (block % SPLIT) * size
+        stop = min(start + size, n_neurons)
+        m = stop - start
+        # 0-based loops over slices: numba then knows indices are >= 0 and vectorises
+        J = current[e, start:stop]
+        v_b = voltage[e, start:stop]
+        rt_b = refractory[e, start:stop]
+        p_b = pre[e, start:stop]
+        s_b = spikes[e, start:stop]
+        # J = bias + scaled_encoders @ xf, each neuron summed over k = 0, 1, ...
+        J[:] = 0.0
+        for k in range(dimensions):
+            xk = input_state[e, k]
+            row = enc[e, k, start:stop]
+            for j in range(m):
+                J[j] = J[j] + row[j] * xk
+        b_b = bias[e, start:stop]
+        for j in range(m):
+            J[j] = b_b[j] + J[j]
+        # pending PES delta W += outer(alpha * e_prev, p_prev), then the common case
+        for i in range(n_output):
+            ae = alpha_error[e, i]
+            if ae != 0.0:
+                w_i = weights[e, i, start:stop]
+                for j in range(m):
+                    w_i[j] = w_i[j] + ae * p_b[j]
+        for j in range(m):
+            rt = rt_b[j] - dt
+            delta_t = min(max(dt - rt, 0.0), dt)
+            v = v_b[j]
+            updated = v - (J[j] - v) * full_factor
+            v = updated if delta_t == dt else v
+            v_b[j] = min_voltage if v < min_voltage else v
+            rt_b[j] = rt
+            s_b[j] = 0.0
+            value = p_b[j] * a_pre
+            p_b[j] = _flush(value)
+        # the rare neurons: refractoriness ending mid-step, and spikes
+        for j in range(m):
+            rt = rt_b[j]
+            delta_t = min(max(dt - rt, 0.0), dt)
+            v = v_b[j]
+            if delta_t != dt and delta_t > 0.0:
+                v = v - (J[j] - v) * math.expm1(-delta_t / tau_rc)
+                v_b[j] = min_voltage if v < min_voltage else v
+            if v > 1.0:
+                t_spike = dt + tau_rc * math.log1p(-(v - 1.0) / (J[j] - 1.0))
+                rt_b[j] = tau_ref + t_spike
+                v_b[j] = 0.0
+                s_b[j] = spike_height
+                # p was p_prev * a_pre + b_pre * 0 = p_prev * a_pre exactly
+                p_b[j] = p_b[j] + b_pre * spike_height
+                for i in range(n_output):
+                    partial_weighted[block, i] += weights[e, i, start + j] * spike_height
+    # output synapses (blocks added in order), input synapses, and this step's PES error
+    for e in range(n_ensembles):
+        for i in range(n_output):
+            weighted = 0.0
+            for b in range(SPLIT):
+                weighted = weighted + partial_weighted[e * SPLIT + b, i]
+            output_state[e, i] = _flush(output_state[e, i] * a_out + b_out * weighted)
+            alpha_error[e, i] = alpha * gate[i]
+        for k in range(dimensions):
+            input_state[e, k] = _flush(input_state[e, k] * a_in + b_in * x[k])
+
+
+class FusedSimulator:
+    """Advances the built adaptation network with :func:`_fused_step`.
+
+    Parameters
+    ----------
+    net
+        The nengo network; it is built here with nengo's builder and read.
+    io
+        The node buffers the control loop writes and reads (as for the reference).
+    dt
+        Step [s].
+    """
+
+    def __init__(self, net: AdaptationNetwork, io: NodeIO, dt: float) -> None:
+        self.net = net
+        self.io = io
+        self.dt = float(dt)
+        model = nengo.builder.Model(dt=self.dt, decoder_cache=nengo.cache.NoDecoderCache())
+        model.build(net.network)
+        self._read_built_model(model)
+
+    def _read_built_model(self, model: nengo.builder.Model) -> None:
+        net, dt = self.net, self.dt
+        ensembles = net.ensembles
+        neuron_types = {type(e.neuron_type) for e in ensembles}
+        if neuron_types != {nengo.LIF}:
+            raise ValueError(f"fused backend: needs LIF neurons, got {neuron_types}")
+        lif = ensembles[0].neuron_type
+        parameters = {
+            (e.neuron_type.tau_rc, e.neuron_type.tau_ref, e.neuron_type.min_voltage,
+             e.neuron_type.amplitude)
+            for e in ensembles
+        }  # fmt: skip
+        if len(parameters) != 1:
+            raise ValueError("fused backend: all ensembles need the same LIF parameters")
+        n_neurons = {e.n_neurons for e in ensembles}
+        if len(n_neurons) != 1:
+            raise ValueError("fused backend: all ensembles need the same n_neurons")
+
+        built = [model.params[e] for e in ensembles]
+        self.enc = np.ascontiguousarray(np.stack([b.scaled_encoders.T for b in built]))
+        self.bias = np.stack([b.bias for b in built]).astype(np.float64)
+        self.voltage = np.stack(
+            [model.sig[e.neurons]["voltage"].initial_value for e in ensembles]
+        ).astype(np.float64)
+        self.refractory = np.stack(
+            [model.sig[e.neurons]["refractory_time"].initial_value for e in ensembles]
+        ).astype(np.float64)
+        self.decoders = np.ascontiguousarray(
+            np.stack(
+                [model.sig[c]["weights"].initial_value for c in net.learned_connections]
+            ).astype(np.float64)
+        )
+        n_ens, dims, n = self.enc.shape
+        n_out = self.decoders.shape[1]
+        self.pre = np.zeros((n_ens, n))
+        self.spike_output = np.zeros((n_ens, n))
+        self._current = np.zeros((n_ens, n))
+        self._n_ensembles, self._n_output = n_ens, n_out
+        self._partial_weighted = np.zeros((n_ens * SPLIT, n_out))
+        self.input_state = np.zeros((n_ens, dims))
+        self.output_state = np.zeros((n_ens, n_out))
+        self.error_state = np.zeros(n_out)
+        self.alpha_error = np.zeros((n_ens, n_out))
+
+        input_synapses = {
+            c.synapse for c in net.network.all_connections if c.pre_obj is net.input_node
+        }
+        learned = net.learned_connections[0]
+        error_connection = next(
+            c for c in net.network.all_connections if c.pre_obj is net.training_node
+        )
+        pes = {c.learning_rule_type for c in net.learned_connections}
+        if len(input_synapses) != 1 or len(pes) != 1:
+            raise ValueError("fused backend: ensembles need one input synapse and one PES rule")
+        (input_synapse,) = input_synapses
+        (rule,) = pes
+        pre_a, pre_b = lowpass_coefficients(rule.pre_synapse, n, dt)
+        self.synapses = np.array(
+            [
+                *lowpass_coefficients(input_synapse, dims, dt),
+                *lowpass_coefficients(error_connection.synapse, n_out, dt),
+                *lowpass_coefficients(learned.synapse, n_out, dt),
+            ]
+        )
+        # exactly nengo's expressions (LIF.step and SimPES.make_step)
+        full_factor = np.expm1(-np.full(1, dt) / lif.tau_rc)[0]
+        self.lif = np.array(
+            [dt, lif.tau_rc, lif.tau_ref, lif.min_voltage, lif.amplitude / dt, full_factor,
+             pre_a, pre_b]
+        )  # fmt: skip
+        self.alpha = -rule.learning_rate * dt / n
+
+    def step(self) -> None:
+        io = self.io
+        _fused_step(
+            self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
+            self.alpha_error, self.input_state, self.spike_output, self._current,
+            self._partial_weighted, self.lif, self.synapses, self.error_state,
+            self.output_state, io.x, io.minus_training, io.learning_gain, self.alpha,
+            io.output,
+        )  # fmt: skip
+
+    STATE_KEYS = (
+        "voltage", "refractory", "pre", "decoders", "alpha_error", "input_state",
+        "output_state", "error_state", "spike_output",
+    )  # fmt: skip
+
+    def state(self) -> dict[str, np.ndarray]:
+        """Everything that changes: voltages, refractory times, filters, weights."""
+        return {key: getattr(self, key).copy() for key in self.STATE_KEYS}
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        for key in self.STATE_KEYS:
+            getattr(self, key)[...] = state[key]
+
+    @property
+    def weights(self) -> list[np.ndarray]:
+        """Learned decoders, one (n_output, n_neurons) array per ensemble."""
+        return list(self.decoders.copy())
+
+    @property
+    def spikes(self) -> list[np.ndarray]:
+        """This step's neuron outputs (1/dt where a neuron spiked, else 0)."""
+        return list(self.spike_output.copy())
+
+    @property
+    def voltages(self) -> list[np.ndarray]:
+        return list(self.voltage.copy())
+
+    @property
+    def refractory_times(self) -> list[np.ndarray]:
+        return list(self.refractory.copy())
+
+    def close(self) -> None:
+        return None

@@ -1,0 +1,62 @@
+"""The ``nengo`` backend: nengo's reference simulator, one ``Simulator.step()`` per step."""
+
+from __future__ import annotations
+
+import nengo
+import numpy as np
+
+from neuroarm.adaptation.network import AdaptationNetwork
+
+
+class ReferenceSimulator:
+    """nengo.Simulator on the adaptation network, with its learned weights and state.
+
+    optimize=False: nengo's operator merging depends on the memory addresses of its
+    operators, so with it the same network computes some dot products with BLAS in one
+    build and with a merged sparse product in the next, and results differ in the last
+    bit from build to build. Unmerged, every build computes the same numbers (and,
+    measured here, just as fast).
+    """
+
+    def __init__(self, net: AdaptationNetwork, dt: float, seed: int) -> None:
+        self.net = net
+        # No decoders are solved (all learned connections start at zero): skip the cache.
+        model = nengo.builder.Model(dt=dt, decoder_cache=nengo.cache.NoDecoderCache())
+        self.simulator = nengo.Simulator(
+            net.network, dt=dt, seed=seed, model=model, optimize=False, progress_bar=False
+        )
+
+    def step(self) -> None:
+        self.simulator.step()
+
+    def _signal(self, obj: object, key: str) -> np.ndarray:
+        return self.simulator.signals[self.simulator.model.sig[obj][key]]
+
+    @property
+    def weights(self) -> list[np.ndarray]:
+        """Learned decoders, one (n_output, n_neurons) array per ensemble."""
+        return [self._signal(c, "weights").copy() for c in self.net.learned_connections]
+
+    @property
+    def voltages(self) -> list[np.ndarray]:
+        return [self._signal(e.neurons, "voltage").copy() for e in self.net.ensembles]
+
+    @property
+    def refractory_times(self) -> list[np.ndarray]:
+        return [self._signal(e.neurons, "refractory_time").copy() for e in self.net.ensembles]
+
+    @property
+    def spikes(self) -> list[np.ndarray]:
+        """This step's neuron outputs (1/dt where a neuron spiked, else 0)."""
+        return [self._signal(e.neurons, "out").copy() for e in self.net.ensembles]
+
+    def state(self) -> dict[str, np.ndarray]:
+        """Every signal of the simulator, by position in nengo's signal dict."""
+        return {str(i): np.array(a) for i, a in enumerate(self.simulator.signals.values())}
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        for i, array in enumerate(self.simulator.signals.values()):
+            array[...] = state[str(i)]
+
+    def close(self) -> None:
+        self.simulator.close()
