@@ -1,19 +1,26 @@
-"""Time one network step and one closed-loop step (run by hand, never in CI).
+"""Time the network step and the closed-loop step on both backends (by hand, never in CI).
 
-    python benchmarks/step_time.py                       # 5 x 5000 neurons, as the paper
-    python benchmarks/step_time.py --sizes 5x1000 5x5000 1x5000 --steps 2000
+    python benchmarks/step_time.py                         # 5x2500 5x5000 5x10000 1x5000
+    python benchmarks/step_time.py --sizes 5x5000 --aged   # also after 6 s of activity
 
-For each size: the network alone (``DynamicsAdaptation.step``) and the full closed loop
-(OSC + network + load + MuJoCo step) of the default config, after a warm-up, as the
-median over repeats of the mean time per step. Run it on an otherwise idle machine:
-two processes on the two cores share caches and slow each other 2-3x.
+Each size builds the same network for the ``nengo`` reference simulator and the
+``fused`` backend in this one process, drives both with the same input stream (a random
+walk of the joint state), excludes a warm-up, and reports the median over repeats of
+the mean time per 1 ms step, and the ratio nengo / fused. The closed loop is the
+default run's control step (OSC + network + load + MuJoCo) from ``prepare()``.
+
+``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
+silent and nengo's filter states decay into subnormals, as inside a real run.
+Run it on an otherwise idle machine: two processes on two cores share caches.
 """
 
 import argparse
 import statistics
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numba
 import numpy as np
 from hydra import compose, initialize_config_dir
 
@@ -23,11 +30,22 @@ from neuroarm.runner import prepare
 from neuroarm.scaling import InputScaling
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
+SCALING = InputScaling(np.zeros(10), np.ones(10))
 
 
-def median_ms_per_step(step, steps: int, repeats: int, warmup: int) -> float:
-    for _ in range(warmup):
-        step()
+def input_stream(seed: int = 0, jump_at: int | None = None) -> Iterator[tuple]:
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=5)
+    step = 0
+    while True:
+        q = q + 0.02 * rng.normal(size=5)
+        if step == jump_at:
+            q = q + 2.5
+        yield SCALING(np.sin(q), np.cos(q)), 2.0 * np.sin(0.004 * step + np.arange(5))
+        step += 1
+
+
+def median_ms(step: Callable[[], None], steps: int, repeats: int) -> float:
     times = []
     for _ in range(repeats):
         started = time.perf_counter()
@@ -37,44 +55,73 @@ def median_ms_per_step(step, steps: int, repeats: int, warmup: int) -> float:
     return statistics.median(times)
 
 
-def network_step(n_ensembles: int, n_neurons: int):
-    network = DynamicsAdaptation(10, 5, n_neurons, n_ensembles, learning_rate=5e-5, seed=0)
-    scaling = InputScaling(np.zeros(10), np.ones(10))
-    rng = np.random.default_rng(0)
-    x = scaling(rng.normal(size=5), rng.normal(size=5))
-    training = rng.normal(size=5)
-    return lambda: network.step(x, training)
-
-
-def closed_loop_step(n_ensembles: int, n_neurons: int):
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(
-            "config",
-            overrides=[f"n_neurons={n_neurons}", f"adaptation.n_ensembles={n_ensembles}"],
+def network_times(size: str, args: argparse.Namespace) -> dict[str, float]:
+    n_ensembles, n_neurons = (int(v) for v in size.split("x"))
+    result = {}
+    for backend in ("nengo", "fused"):
+        network = DynamicsAdaptation(
+            10, 5, n_neurons, n_ensembles, learning_rate=5e-5, seed=0, backend=backend
         )
-    prepared = prepare(cfg)
-    target = prepared.targets[0]
-    return lambda: prepared.loop.step(target)
+        stream = input_stream(jump_at=args.aged_steps // 2 if args.aged else None)
+        for _ in range(args.aged_steps if args.aged else args.warmup):
+            network.step(*next(stream))
+        result[backend] = median_ms(
+            lambda network=network, stream=stream: network.step(*next(stream)),
+            args.steps,
+            args.repeats,
+        )
+    return result
+
+
+def closed_loop_times(size: str, args: argparse.Namespace) -> dict[str, float]:
+    n_ensembles, n_neurons = (int(v) for v in size.split("x"))
+    result = {}
+    for backend in ("nengo", "fused"):
+        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+            cfg = compose(
+                "config",
+                overrides=[
+                    f"n_neurons={n_neurons}",
+                    f"adaptation.n_ensembles={n_ensembles}",
+                    f"adaptation.backend={backend}",
+                ],
+            )
+        prepared = prepare(cfg)
+        target = prepared.targets[0]
+        for _ in range(args.warmup):
+            prepared.loop.step(target)
+        result[backend] = median_ms(
+            lambda loop=prepared.loop, target=target: loop.step(target), args.steps, args.repeats
+        )
+    return result
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", nargs="+", default=["5x5000"], help="ENSEMBLESxNEURONS")
+    parser.add_argument("--sizes", nargs="+", default=["5x2500", "5x5000", "5x10000", "1x5000"])
     parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--warmup", type=int, default=200)
+    parser.add_argument("--warmup", type=int, default=300)
+    parser.add_argument("--aged", action="store_true", help="time after 6 s of activity")
+    parser.add_argument("--aged-steps", type=int, default=6000)
+    parser.add_argument("--no-closed-loop", action="store_true")
     args = parser.parse_args()
-    print(f"neuroarm {neuroarm.__version__}; ms per 1 ms step, median of {args.repeats}")
-    print(f"{'size':>8} {'network':>9} {'closed loop':>12} {'real-time factor':>17}")
+    print(
+        f"neuroarm {neuroarm.__version__}, {numba.get_num_threads()} numba threads; "
+        f"ms per 1 ms step, median of {args.repeats} x {args.steps} steps"
+        + (f", after {args.aged_steps} aged steps" if args.aged else "")
+    )
+    print(f"{'size':>8} | {'network nengo':>13} {'fused':>7} {'ratio':>6} | "
+          f"{'closed loop nengo':>17} {'fused':>7} {'ratio':>6}")  # fmt: skip
     for size in args.sizes:
-        n_ensembles, n_neurons = (int(v) for v in size.split("x"))
-        net = median_ms_per_step(
-            network_step(n_ensembles, n_neurons), args.steps, args.repeats, args.warmup
-        )
-        loop = median_ms_per_step(
-            closed_loop_step(n_ensembles, n_neurons), args.steps, args.repeats, args.warmup
-        )
-        print(f"{size:>8} {net:9.3f} {loop:12.3f} {1.0 / loop:16.2f}x")
+        net = network_times(size, args)
+        line = f"{size:>8} | {net['nengo']:13.3f} {net['fused']:7.3f} "
+        line += f"{net['nengo'] / net['fused']:5.1f}x |"
+        if not args.no_closed_loop:
+            loop = closed_loop_times(size, args)
+            line += f" {loop['nengo']:17.3f} {loop['fused']:7.3f} "
+            line += f"{loop['nengo'] / loop['fused']:5.1f}x"
+        print(line, flush=True)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ def test_network_is_made_of_nengo_objects_as_the_spec_says():
         assert connection.synapse.tau == 0.2
         assert connection.pre_obj is ensemble.neurons or connection.pre_obj == ensemble.neurons
         np.testing.assert_array_equal(connection.transform.init, np.zeros((2, 60)))
-    sim = adaptation.simulator
+    sim = adaptation.simulator.simulator
     for ensemble in net.ensembles:
         encoders = sim.data[ensemble].encoders
         np.testing.assert_allclose(np.linalg.norm(encoders, axis=1), 1.0)
@@ -58,7 +58,7 @@ def test_intercepts_and_encoders_are_drawn_from_the_seed_as_the_spec_says():
         np.testing.assert_array_equal(got, expected)
     for got, expected in zip(adaptation.encoders, expected_encoders, strict=True):
         np.testing.assert_array_equal(got, expected)
-    built = adaptation.simulator.data[adaptation.net.ensembles[0]]
+    built = adaptation.simulator.simulator.data[adaptation.net.ensembles[0]]
     np.testing.assert_allclose(built.intercepts, expected_intercepts[0])
 
 
@@ -67,7 +67,7 @@ def test_given_intercepts_and_encoders_are_used():
     intercepts = [np.full(60, 0.1)] * 2
     adaptation = small(encoders=encoders, intercepts=intercepts)
     np.testing.assert_allclose(
-        adaptation.simulator.data[adaptation.net.ensembles[1]].encoders, encoders[1]
+        adaptation.simulator.simulator.data[adaptation.net.ensembles[1]].encoders, encoders[1]
     )
 
 
@@ -120,7 +120,7 @@ def test_a_network_built_without_learning_cannot_be_switched_on():
     [
         ({"n_neurons": 0}, "n_neurons must be an integer >= 1"),
         ({"learning_rate": -1.0}, "learning_rate must be >= 0"),
-        ({"backend": "loihi"}, "unknown backend 'loihi'; allowed: nengo"),
+        ({"backend": "loihi"}, "unknown backend 'loihi'; allowed: nengo, fused"),
         ({"intercepts": [np.zeros(3)] * 2}, r"intercepts per ensemble must have shape \(60,\)"),
     ],
 )

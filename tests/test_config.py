@@ -23,7 +23,7 @@ def test_default_is_the_papers_run(compose_config):
     assert cfg.load.factor == 4.0
     assert cfg.controller.kp == 200.0 and cfg.controller.null_kd == 10.0
     assert cfg.controller.kv is None and cfg.controller.vmax == 0.5
-    assert cfg.adaptation.n_ensembles == 5 and cfg.adaptation.backend == "nengo"
+    assert cfg.adaptation.n_ensembles == 5 and cfg.adaptation.backend == "fused"
     task = cfg.task
     assert (task.train_cycles, task.n_test_tasks, task.max_steps) == (20, 1000, 2000)
     assert task.threshold == 0.02
@@ -103,7 +103,11 @@ BAD_VALUES = [
     ("n_targets=1", "a test phase needs >= 2 targets"),
     ("seed=-1", "seed=-1 is not allowed"),
     ("adaptation.n_ensembles=0", "adaptation.n_ensembles=0"),
-    ("adaptation.backend=gpu", "adaptation.backend='gpu' is not allowed: one of ('nengo',)"),
+    (
+        "adaptation.backend=gpu",
+        "adaptation.backend='gpu' is not allowed: one of ('nengo', 'fused')",
+    ),
+    ("adaptation.threads=0", "adaptation.threads=0 is not allowed: null (all cores) or an integer"),
     ("task.threshold=0", "task.threshold=0 is not allowed: metres > 0"),
     ("task.max_steps=0", "task.max_steps=0"),
     ("task.train_cycles=-1", "task.train_cycles=-1"),

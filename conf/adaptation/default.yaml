@@ -1,5 +1,6 @@
 # DeWolf et al. 2016 dynamics adaptation (spec §4); n_neurons is the top-level key.
-backend: nengo          # nengo (reference simulator)
+backend: fused          # fused (compiled kernel, tested equal) | nengo (reference simulator)
+threads: null           # numba threads of the fused kernel; null = all cores (1 per job in parallel sweeps)
 n_ensembles: 5          # choice (reference example); 1 is the "one SNN of 5000" reading
 radius: null            # null -> sqrt(n_input + 1) = sqrt(11) for the Jaco2
 intercepts:             # u ~ triangular; intercept = CosineSimilarity(d + 2).ppf(1 - u)

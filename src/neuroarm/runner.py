@@ -15,6 +15,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import numba
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
@@ -38,6 +39,7 @@ from neuroarm.task import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targe
 
 log = logging.getLogger(__name__)
 
+MAX_THREADS = numba.config.NUMBA_NUM_THREADS
 SCALING_MODES = ("calibrate", "fixed")
 CALIBRATION_LOADS = ("none", "run")
 
@@ -124,6 +126,12 @@ def validate(cfg: DictConfig) -> None:
         "an integer >= 1",
     )
     _require(a.backend in BACKENDS, "adaptation.backend", a.backend, f"one of {BACKENDS}")
+    _require(
+        a.threads is None or (_is_int(a.threads) and 1 <= a.threads <= MAX_THREADS),
+        "adaptation.threads",
+        a.threads,
+        f"null (all cores) or an integer from 1 to {MAX_THREADS}",
+    )
     _require(
         a.radius is None or (_is_number(a.radius) and a.radius > 0),
         "adaptation.radius",
@@ -284,6 +292,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
     used_phases = {task.phase for task in tasks}
     built_rate = max(rate for phase, rate in phase_rates.items() if phase in used_phases)
     a = cfg.adaptation
+    numba.set_num_threads(MAX_THREADS if a.threads is None else a.threads)
     started = time.perf_counter()
     network = DynamicsAdaptation(
         n_input=2 * len(joints),
@@ -314,6 +323,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
         "load": cfg.load.name,
         "task_name": cfg.task.name,
         "backend": a.backend,
+        "threads": numba.get_num_threads(),
         "n_neurons": cfg.n_neurons,
         "n_ensembles": a.n_ensembles,
         "learning_rate": cfg.learning_rate,

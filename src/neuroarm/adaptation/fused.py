@@ -69,7 +69,7 @@ def _flush(value: float) -> float:
 @numba.njit(cache=True, fastmath=False, parallel=True)
 def _fused_step(
     enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
-    current, partial_weighted, lif, synapses, error_state, output_state, x,
+    current, rare, partial_weighted, lif, synapses, error_state, output_state, x,
     minus_training, gain, alpha, output,
 ):  # fmt: skip
     """Advance every neuron one step, SPLIT blocks per ensemble in parallel.
@@ -125,19 +125,24 @@ def _fused_step(
                 w_i = weights[e, i, start:stop]
                 for j in range(m):
                     w_i[j] = w_i[j] + ae * p_b[j]
+        r_b = rare[e, start:stop]
         for j in range(m):
             rt = rt_b[j] - dt
             delta_t = min(max(dt - rt, 0.0), dt)
             v = v_b[j]
             updated = v - (J[j] - v) * full_factor
-            v = updated if delta_t == dt else v
+            full = delta_t == dt
+            v = updated if full else v
             v_b[j] = min_voltage if v < min_voltage else v
             rt_b[j] = rt
             s_b[j] = 0.0
-            value = p_b[j] * a_pre
-            p_b[j] = _flush(value)
-        # the rare neurons: refractoriness ending mid-step, and spikes
+            p_b[j] = _flush(p_b[j] * a_pre)
+            # mid-step end of refractoriness, or a spike: finished below
+            r_b[j] = (not full and delta_t > 0.0) or v > 1.0
+        # the rare neurons
         for j in range(m):
+            if not r_b[j]:
+                continue
             rt = rt_b[j]
             delta_t = min(max(dt - rt, 0.0), dt)
             v = v_b[j]
@@ -223,6 +228,7 @@ class FusedSimulator:
         self.pre = np.zeros((n_ens, n))
         self.spike_output = np.zeros((n_ens, n))
         self._current = np.zeros((n_ens, n))
+        self._rare = np.zeros((n_ens, n), dtype=np.bool_)
         self._n_ensembles, self._n_output = n_ens, n_out
         self._partial_weighted = np.zeros((n_ens * SPLIT, n_out))
         self.input_state = np.zeros((n_ens, dims))
@@ -263,7 +269,7 @@ class FusedSimulator:
         _fused_step(
             self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
             self.alpha_error, self.input_state, self.spike_output, self._current,
-            self._partial_weighted, self.lif, self.synapses, self.error_state,
+            self._rare, self._partial_weighted, self.lif, self.synapses, self.error_state,
             self.output_state, io.x, io.minus_training, io.learning_gain, self.alpha,
             io.output,
         )  # fmt: skip

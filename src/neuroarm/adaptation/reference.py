@@ -50,12 +50,16 @@ class ReferenceSimulator:
         """This step's neuron outputs (1/dt where a neuron spiked, else 0)."""
         return [self._signal(e.neurons, "out").copy() for e in self.net.ensembles]
 
+    def _mutable_signals(self) -> list[np.ndarray]:
+        """Every signal the simulator writes (read-only ones are built constants)."""
+        return [a for a in self.simulator.signals.values() if a.flags.writeable]
+
     def state(self) -> dict[str, np.ndarray]:
-        """Every signal of the simulator, by position in nengo's signal dict."""
-        return {str(i): np.array(a) for i, a in enumerate(self.simulator.signals.values())}
+        """Every mutable signal of the simulator, by its position in nengo's signals."""
+        return {str(i): a.copy() for i, a in enumerate(self._mutable_signals())}
 
     def set_state(self, state: dict[str, np.ndarray]) -> None:
-        for i, array in enumerate(self.simulator.signals.values()):
+        for i, array in enumerate(self._mutable_signals()):
             array[...] = state[str(i)]
 
     def close(self) -> None:

@@ -1,0 +1,130 @@
+"""The fused backend against nengo's reference simulator on the same built network."""
+
+import numba
+import numpy as np
+import pytest
+from nengo.builder.learning_rules import SimPES
+
+from neuroarm.adaptation import DynamicsAdaptation
+from neuroarm.scaling import InputScaling
+
+SCALING = InputScaling(np.zeros(10), np.ones(10))
+
+
+def twins(**kwargs):
+    params = {"n_input": 10, "n_output": 5, "n_neurons": 120, "n_ensembles": 3, "seed": 0}
+    params.update(kwargs)
+    return (
+        DynamicsAdaptation(**params, backend="nengo"),
+        DynamicsAdaptation(**params, backend="fused"),
+    )
+
+
+def inputs(steps, seed=0, jump_at=None):
+    """A random walk of the joint state and a slowly varying training signal.
+
+    With ``jump_at``, the state jumps there to a far corner and stays, so that neurons
+    active before fall silent for the rest of the run.
+    """
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=5)
+    for step in range(steps):
+        q = q + 0.02 * rng.normal(size=5) if jump_at is None or step < jump_at else q
+        if step == jump_at:
+            q = np.full(5, 3.0)
+        training = 2.0 * np.sin(0.004 * step + np.arange(5)) + 0.3 * rng.normal(size=5)
+        yield SCALING(np.sin(q), np.cos(q)), training
+
+
+def assert_equivalent_over(reference, fused, steps, seed=0, jump_at=None, switch=None):
+    spikes_compared = 0
+    for step, (x, training) in enumerate(inputs(steps, seed, jump_at)):
+        if switch and step in switch:
+            reference.set_learning_rate(switch[step])
+            fused.set_learning_rate(switch[step])
+        out_ref = reference.step(x, training)
+        out_fused = fused.step(x, training)
+        ref_spikes = np.concatenate(reference.simulator.spikes)
+        np.testing.assert_array_equal(np.concatenate(fused.simulator.spikes), ref_spikes)
+        spikes_compared += int(np.count_nonzero(ref_spikes))
+        scale = max(np.abs(out_ref).max(), 1e-12)
+        np.testing.assert_allclose(out_fused, out_ref, rtol=0, atol=1e-12 * scale)
+    for w_fused, w_ref in zip(fused.weights, reference.weights, strict=True):
+        scale = max(np.abs(w_ref).max(), 1e-30)
+        np.testing.assert_allclose(w_fused, w_ref, rtol=0, atol=1e-12 * scale)
+    for v_fused, v_ref in zip(fused.simulator.voltages, reference.simulator.voltages, strict=True):
+        np.testing.assert_allclose(v_fused, v_ref, rtol=0, atol=1e-12)
+    assert spikes_compared > 1000, "the test must exercise spiking neurons"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "steps"),
+    [
+        ({"learning_rate": 1e-3, "seed": 0}, 2000),
+        ({"learning_rate": 5e-5, "seed": 1, "n_ensembles": 5, "n_neurons": 80}, 2000),
+        ({"learning_rate": 0.0, "seed": 2, "n_ensembles": 1, "n_neurons": 300}, 2000),
+        ({"learning_rate": 1e-4, "seed": 3, "n_ensembles": 2, "n_neurons": 101}, 2000),
+    ],
+    ids=["lr1e-3", "lr5e-5-5ens", "lr0-1ens", "lr1e-4-odd-size"],
+)
+def test_spikes_identical_and_outputs_weights_equal(kwargs, steps):
+    reference, fused = twins(**kwargs)
+    assert_equivalent_over(reference, fused, steps, seed=kwargs["seed"])
+
+
+def test_equal_across_learning_rate_phases():
+    reference, fused = twins(learning_rate=2e-4)
+    assert_equivalent_over(reference, fused, 1500, switch={500: 5e-5, 1000: 0.0})
+
+
+def test_silent_neurons_subnormals_are_the_only_difference():
+    """After 3.5 s of silence nengo's pre-synapse states are subnormal; ours are zero."""
+    reference, fused = twins(learning_rate=1e-3, n_neurons=100, n_ensembles=2)
+    assert_equivalent_over(reference, fused, 5000, jump_at=500)
+    sim = reference.simulator.simulator
+    pes_ops = [op for op in sim.model.operators if isinstance(op, SimPES)]
+    ref_pre = np.concatenate([sim.signals[op.pre_filtered] for op in pes_ops])
+    ours = fused.simulator.pre.ravel()
+    tiny = np.finfo(float).tiny
+    subnormal = (ref_pre != 0) & (np.abs(ref_pre) < tiny)
+    assert subnormal.sum() > 10, "the scenario must produce subnormal states"
+    assert np.all(ours[subnormal] == 0.0)
+    np.testing.assert_array_equal(ours[~subnormal], ref_pre[~subnormal])
+    assert np.abs(ours - ref_pre).max() < 1e-300
+
+
+def test_result_does_not_depend_on_the_thread_count():
+    outputs = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, numba.config.NUMBA_NUM_THREADS):
+            numba.set_num_threads(threads)
+            _, fused = twins(learning_rate=1e-3)
+            outputs.append(np.array([fused.step(x, t) for x, t in inputs(500)]))
+    finally:
+        numba.set_num_threads(before)
+    np.testing.assert_array_equal(outputs[0], outputs[1])
+
+
+@pytest.mark.parametrize("backend", ["nengo", "fused"])
+def test_state_can_be_saved_and_restored(backend):
+    network = DynamicsAdaptation(10, 5, 60, 2, learning_rate=1e-3, seed=4, backend=backend)
+    stream = list(inputs(600, seed=4))
+    for x, training in stream[:300]:
+        network.step(x, training)
+    saved = network.simulator.state()
+    first = [network.step(x, t) for x, t in stream[300:]]
+    network.simulator.set_state(saved)
+    again = [network.step(x, t) for x, t in stream[300:]]
+    np.testing.assert_array_equal(np.array(again), np.array(first))
+
+
+def test_a_closed_loop_run_is_the_same_on_both_backends(tiny_config):
+    from neuroarm.results import load_tasks
+    from neuroarm.runner import run
+
+    reference = load_tasks(run(tiny_config("adaptation.backend=nengo")))
+    fused = load_tasks(run(tiny_config("adaptation.backend=fused")))
+    columns = ["phase", "target", "steps", "reached"]
+    assert reference[columns].equals(fused[columns])
+    np.testing.assert_allclose(fused.final_error, reference.final_error, rtol=1e-9)
