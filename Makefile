@@ -1,7 +1,12 @@
 # neuroarm: the everyday commands. `make help` lists them.
 PYTHON ?= python
+SEEDS ?= 0
+EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
+# the same grid at reduced scale: 5 training cycles and 50 test tasks per run
+QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 
-.PHONY: help setup test test-fast lint format smoke smoke-sweep summary
+.PHONY: help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+	reproduce-quick load-sensitivity load-sensitivity-quick
 
 help:
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/'
@@ -29,3 +34,26 @@ smoke-sweep: ## a two-point sweep at tiny scale
 
 summary: ## per-run, per-phase summary of every stored run
 	$(PYTHON) analysis/summarize.py
+
+figures: ## every figure, Table 1 and the comparison report from the stored runs
+	$(PYTHON) analysis/make_figures.py
+
+reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
+	for experiment in $(EXPERIMENTS); do \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) || exit 1; \
+	done
+	$(MAKE) figures
+
+reproduce-quick: ## the same grid at reduced scale (minutes), then figures
+	for experiment in $(EXPERIMENTS); do \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(QUICK) || exit 1; \
+	done
+	$(MAKE) figures
+
+load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside extra_gravity
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS)
+	$(MAKE) figures
+
+load-sensitivity-quick: ## the load sensitivity at reduced scale
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(QUICK)
+	$(MAKE) figures

@@ -14,6 +14,8 @@ learning_rate: 5.0e-5   # PES learning rate (phases may override: task.*_learnin
 n_targets: 3
 seed: 0
 
+profile: paper          # paper: the paper's scale; quick: the reduced grid of make reproduce-quick
+
 # Where results go: <results_root>/<experiment_name>/<run_name>/ ; run_name ends in
 # a digest of the run-defining config, so a changed setting never reuses a directory.
 experiment_name: default

@@ -70,7 +70,7 @@ def test_fig5_variants_set_the_phase_learning_rates(compose_config):
     ) == (0, 0)
     assert variants["frozen_test"].train_learning_rate == 5e-5
     assert variants["frozen_test"].test_learning_rate == 0
-    assert variants["test_only"].train_cycles == 0 and variants["test_only"].n_test_tasks == 1000
+    assert variants["test_only"].train_phase is False and variants["test_only"].n_test_tasks == 1000
     assert variants["paper"].train_cycles == 20
     assert len({v.name for v in variants.values()}) == 4, "variants land in distinct run dirs"
 

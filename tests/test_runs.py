@@ -55,13 +55,8 @@ def test_a_complete_run_is_not_recomputed_unless_forced(tiny_config):
     assert read_metadata(run_dir)["finished_at"] != stamp
 
 
-def test_training_can_be_skipped_and_phases_have_their_own_rates(
-    compose_config, tiny_config, tmp_path
-):
-    no_cycles = [o for o in TINY if not o.startswith("task.train_cycles")]
-    tasks = load_tasks(
-        run(compose_config(*no_cycles, "task=test_only", f"results_root={tmp_path}"))
-    )
+def test_training_can_be_skipped_and_phases_have_their_own_rates(tiny_config):
+    tasks = load_tasks(run(tiny_config("task=test_only")))
     assert set(tasks.phase) == {"test"}
     meta = read_metadata(run(tiny_config("task=frozen_test")))
     assert (meta["train_learning_rate"], meta["test_learning_rate"]) == (5e-5, 0.0)

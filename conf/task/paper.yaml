@@ -1,5 +1,6 @@
 # The paper's protocol (spec §6): 20 training cycles over the targets, 1000 test tasks.
 name: paper
+train_phase: true          # false: test phase only (Fig 5 C)
 train_cycles: 20
 n_test_tasks: 1000
 max_steps: 2000            # timeout, steps of dt = 1 ms

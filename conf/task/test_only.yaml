@@ -3,4 +3,4 @@ defaults:
   - paper
   - _self_
 name: test_only
-train_cycles: 0
+train_phase: false

@@ -146,11 +146,12 @@ def validate(cfg: DictConfig) -> None:
     t = cfg.task
     for key in ("train_cycles", "n_test_tasks"):
         _require(_is_int(t[key]) and t[key] >= 0, f"task.{key}", t[key], "an integer >= 0")
+    _require(isinstance(t.train_phase, bool), "task.train_phase", t.train_phase, "true or false")
     _require(
-        t.train_cycles + t.n_test_tasks > 0,
+        training_cycles(cfg) + t.n_test_tasks > 0,
         "task.n_test_tasks",
         t.n_test_tasks,
-        "a run needs tasks: task.train_cycles and task.n_test_tasks are both 0",
+        "a run needs tasks: no training cycles and task.n_test_tasks is 0",
     )
     _require(
         t.n_test_tasks == 0 or cfg.n_targets >= 2,
@@ -225,6 +226,11 @@ def _validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
     return np.array(joints, dtype=int)
 
 
+def training_cycles(cfg: DictConfig) -> int:
+    """Training cycles the run does: 0 when the training phase is off (Fig 5 C)."""
+    return int(cfg.task.train_cycles) if cfg.task.train_phase else 0
+
+
 def _phase_learning_rates(cfg: DictConfig) -> dict[str, float]:
     return {TRAIN: float(cfg.task.train_learning_rate), TEST: float(cfg.task.test_learning_rate)}
 
@@ -254,7 +260,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
         raise ConfigError(str(error)) from error
     tasks = schedule(
         cfg.n_targets,
-        cfg.task.train_cycles,
+        training_cycles(cfg),
         cfg.task.n_test_tasks,
         np.random.default_rng(schedule_seed),
     )
@@ -317,6 +323,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
 
     metadata = {
         "experiment_name": cfg.experiment_name,
+        "profile": cfg.profile,
         "run_name": cfg.run_name,
         "seed": cfg.seed,
         "arm": cfg.arm.name,

@@ -1,0 +1,36 @@
+"""Write every figure, Table 1 and the comparison report into paper_figures/.
+
+python analysis/make_figures.py                        # from results/
+python analysis/make_figures.py results_root=elsewhere n_resamples=2000
+"""
+
+import logging
+import sys
+from pathlib import Path
+
+import hydra
+from omegaconf import DictConfig
+
+from neuroarm.paper import AnalysisSettings, build
+
+log = logging.getLogger(__name__)
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="analysis")
+def main(cfg: DictConfig) -> None:
+    try:
+        settings = AnalysisSettings(
+            results_root=Path(cfg.results_root),
+            out_dir=Path(cfg.out_dir),
+            n_resamples=cfg.n_resamples,
+            seed=cfg.seed,
+            rolling_window=cfg.rolling_window,
+        )
+    except ValueError as error:
+        sys.exit(f"neuroarm: invalid analysis config: {error}")
+    written = build(settings)
+    log.info("wrote %d files to %s", len(written), settings.out_dir)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,120 @@
+"""The statistics of the paper's comparisons, all from scipy.stats.
+
+Time to target is in steps; a timeout counts as its full ``max_steps`` (2000), as in the
+paper. For one run:
+
+- mean and 95% bootstrap CI of the mean per phase (``scipy.stats.bootstrap``, BCa,
+  seeded, ``n_resamples`` a config value),
+- Welch's t-test between the training and test phase (``scipy.stats.ttest_ind`` with
+  ``equal_var=False``),
+- the speed-up of test over training in percent, 100 (m_train - m_test) / m_train, with
+  its own two-sample bootstrap CI,
+- the completion rate (fraction of tasks that reached the target) per phase.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+CONFIDENCE = 0.95
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A value with its 95% CI (NaN where it cannot be computed)."""
+
+    value: float
+    low: float = float("nan")
+    high: float = float("nan")
+
+    def contains(self, x: float) -> bool:
+        return bool(self.low <= x <= self.high)
+
+
+def bootstrap_mean(values: np.ndarray, n_resamples: int, seed: int) -> Estimate:
+    """Mean and its 95% bootstrap (BCa) CI."""
+    values = np.asarray(values, dtype=float)
+    if len(values) == 0:
+        return Estimate(float("nan"))
+    if len(values) < 2 or np.all(values == values[0]):
+        return Estimate(float(values.mean()), float(values.mean()), float(values.mean()))
+    result = stats.bootstrap(
+        (values,),
+        np.mean,
+        confidence_level=CONFIDENCE,
+        n_resamples=n_resamples,
+        rng=np.random.default_rng(seed),
+    )
+    ci = result.confidence_interval
+    return Estimate(float(values.mean()), float(ci.low), float(ci.high))
+
+
+def speedup_percent(train: np.ndarray, test: np.ndarray) -> float:
+    return float(100.0 * (np.mean(train) - np.mean(test)) / np.mean(train))
+
+
+def bootstrap_speedup(train: np.ndarray, test: np.ndarray, n_resamples: int, seed: int) -> Estimate:
+    """100 (m_train - m_test) / m_train and its two-sample 95% bootstrap CI."""
+    train, test = np.asarray(train, float), np.asarray(test, float)
+    if len(train) < 2 or len(test) < 2:
+        return Estimate(float("nan"))
+    value = speedup_percent(train, test)
+    if np.all(train == train[0]) and np.all(test == test[0]):
+        return Estimate(value, value, value)
+    result = stats.bootstrap(
+        (train, test),
+        lambda a, b, axis=-1: 100.0 * (a.mean(axis=axis) - b.mean(axis=axis)) / a.mean(axis=axis),
+        confidence_level=CONFIDENCE,
+        n_resamples=n_resamples,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    ci = result.confidence_interval
+    return Estimate(value, float(ci.low), float(ci.high))
+
+
+def welch_p(train: np.ndarray, test: np.ndarray) -> float:
+    """Two-sided p of Welch's t-test; NaN if either phase has < 2 tasks or no spread."""
+    train, test = np.asarray(train, float), np.asarray(test, float)
+    if len(train) < 2 or len(test) < 2 or (np.ptp(train) == 0 and np.ptp(test) == 0):
+        return float("nan")
+    return float(stats.ttest_ind(train, test, equal_var=False).pvalue)
+
+
+@dataclass(frozen=True)
+class PhaseComparison:
+    """Everything the paper reports about one run's two phases."""
+
+    train: Estimate
+    test: Estimate
+    speedup: Estimate
+    p_value: float
+    completion_train: float
+    completion_test: float
+    n_train: int
+    n_test: int
+
+
+def compare_phases(tasks: pd.DataFrame, n_resamples: int, seed: int) -> PhaseComparison:
+    """Phase statistics of one run's task table (columns phase, steps, reached)."""
+    train = tasks.loc[tasks.phase == "train", "steps"].to_numpy(float)
+    test = tasks.loc[tasks.phase == "test", "steps"].to_numpy(float)
+
+    def completion(phase: str) -> float:
+        reached = tasks.loc[tasks.phase == phase, "reached"]
+        return float(reached.mean()) if len(reached) else float("nan")
+
+    return PhaseComparison(
+        train=bootstrap_mean(train, n_resamples, seed),
+        test=bootstrap_mean(test, n_resamples, seed + 1),
+        speedup=bootstrap_speedup(train, test, n_resamples, seed + 2),
+        p_value=welch_p(train, test),
+        completion_train=completion("train"),
+        completion_test=completion("test"),
+        n_train=len(train),
+        n_test=len(test),
+    )

@@ -1,0 +1,136 @@
+"""The paper's experiments as stored runs: which run answers which condition.
+
+An experiment (spec §7) varies one thing; a *condition* is one value of it. For every
+experiment and condition this module picks the stored runs, one per seed, preferring
+the ``paper`` profile over ``quick`` (so ``make reproduce-quick`` and full runs can sit
+side by side and the report says which it used). Missing conditions are simply absent:
+later stages say "not run yet".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from neuroarm.results import find_runs, load_tasks
+
+PROFILE_PREFERENCE = ("paper", "quick")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One figure's grid: the run key it varies and the values the paper shows."""
+
+    name: str
+    figure: str
+    key: str | tuple[str, ...]
+    values: tuple[Any, ...]
+    label: str
+
+
+EXPERIMENTS = (
+    Experiment("fig2_ensemble_size", "Fig 2", "n_neurons", (2500, 5000, 10000), "neurons"),
+    Experiment("fig3_learning_rate", "Fig 3", "learning_rate", (1e-3, 1e-4, 5e-5, 1e-5), "lr"),
+    Experiment("fig4_target_count", "Fig 4", "n_targets", (4, 5, 6, 7, 8, 9), "targets"),
+    Experiment(
+        "fig5_training_variants",
+        "Fig 5",
+        "task_name",
+        ("no_learning", "frozen_test", "test_only", "paper"),
+        "variant",
+    ),
+    Experiment(
+        "load_sensitivity",
+        "Load",
+        ("load", "learning_rate"),
+        tuple(
+            (load, lr)
+            for load in ("extra_gravity", "point_mass")
+            for lr in (1e-3, 1e-4, 5e-5, 1e-5, 0.0)
+        ),
+        "load, lr",
+    ),
+)
+FIG5_PANELS = {
+    "no_learning": "A: lr 0 throughout",
+    "frozen_test": "B: lr 0 in test",
+    "test_only": "C: no training phase",
+    "paper": "D: training then test",
+}
+
+
+def experiment(name: str) -> Experiment:
+    return next(e for e in EXPERIMENTS if e.name == name)
+
+
+def condition_label(exp: Experiment, value: Any) -> str:
+    if exp.name == "fig5_training_variants":
+        return FIG5_PANELS[value]
+    if isinstance(value, tuple):
+        return ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value)
+    return f"{value:g} {exp.label}" if isinstance(value, float) else f"{value} {exp.label}"
+
+
+@dataclass
+class ConditionRuns:
+    """The runs of one condition: one per seed, all of one profile."""
+
+    value: Any
+    profile: str | None = None
+    runs: dict[int, Path] = field(default_factory=dict)
+    complete: dict[int, bool] = field(default_factory=dict)
+
+    def tasks(self, seed: int) -> pd.DataFrame:
+        return load_tasks(self.runs[seed])
+
+    @property
+    def seeds(self) -> list[int]:
+        return sorted(self.runs)
+
+
+def _matches(row: pd.Series, key: str | tuple[str, ...], value: Any) -> bool:
+    keys = key if isinstance(key, tuple) else (key,)
+    values = value if isinstance(value, tuple) else (value,)
+    return all(_equal(row.get(k), v) for k, v in zip(keys, values, strict=True))
+
+
+def _equal(a: Any, b: Any) -> bool:
+    if isinstance(b, float) and a is not None:
+        return abs(float(a) - b) <= 1e-12 * max(abs(b), 1e-300)
+    return a == b
+
+
+def collect(results_root: Path) -> dict[str, dict[Any, ConditionRuns]]:
+    """experiment name -> condition value -> its runs (only conditions with runs)."""
+    runs = find_runs(results_root)
+    study: dict[str, dict[Any, ConditionRuns]] = {e.name: {} for e in EXPERIMENTS}
+    if runs.empty:
+        return study
+    for exp in EXPERIMENTS:
+        mine = runs[runs.experiment == exp.name]
+        for value in exp.values:
+            rows = mine[[_matches(r, exp.key, value) for _, r in mine.iterrows()]]
+            for profile in PROFILE_PREFERENCE:
+                chosen = rows[rows.get("profile", pd.Series("paper", rows.index)) == profile]
+                if chosen.empty:
+                    continue
+                condition = ConditionRuns(value, profile)
+                for _, row in chosen.sort_values("run_dir").iterrows():
+                    seed = int(row.seed)
+                    if seed not in condition.runs or row.status == "complete":
+                        condition.runs[seed] = Path(row.run_dir)
+                        condition.complete[seed] = row.status == "complete"
+                study[exp.name][value] = condition
+                break
+    return study
+
+
+def published() -> dict[str, Any]:
+    """The paper's numbers (src/neuroarm/data/published.yaml)."""
+    text = resources.files("neuroarm.data").joinpath("published.yaml").read_text()
+    return yaml.safe_load(text)
