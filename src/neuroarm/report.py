@@ -190,8 +190,10 @@ def _timeouts_rule(phase: str | None, mode_only: bool) -> Evaluator:
         steps = _all_steps(tasks, phase)
         fraction = float(np.mean(steps >= MAX_STEPS)) if len(steps) else float("nan")
         if mode_only:
-            counts = np.histogram(steps, bins=np.arange(0, MAX_STEPS + 200, 100))[0]
-            ok = fraction >= 0.5 and int(np.argmax(counts)) == len(counts) - 2
+            edges = np.arange(0, MAX_STEPS + 200, 100)
+            counts = np.histogram(steps, bins=edges)[0]
+            timeout_bin = int(np.searchsorted(edges, MAX_STEPS, side="right")) - 1
+            ok = fraction >= 0.5 and int(np.argmax(counts)) == timeout_bin
             verdict = REPRODUCED if ok else NOT_REPRODUCED
         elif fraction >= 0.99:
             verdict = REPRODUCED

@@ -1,0 +1,285 @@
+"""The analysis stage on synthetic run records whose distributions we know."""
+
+import json
+
+import matplotlib.image
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from neuroarm import figures
+from neuroarm.paper import AnalysisSettings, build
+from neuroarm.report import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED, Comparison
+from neuroarm.results import METADATA_FILE, TASKS_TABLE
+from neuroarm.stats import bootstrap_mean, compare_phases
+from neuroarm.study import collect, published
+
+N_RESAMPLES = 999
+
+
+def write_run(root, experiment, name, *, train, test, seed=0, profile="paper", **meta):
+    """A run record with the given training and test steps (2000 = timeout)."""
+    run_dir = root / experiment / name
+    run_dir.mkdir(parents=True)
+    rows = [
+        {
+            "phase": phase,
+            "task": i,
+            "cycle": 0,
+            "target": i % 3,
+            "target_xyz": [0.0, 0.0, 0.5],
+            "steps": float(s),
+            "reached": bool(s < 2000),
+            "final_error": 0.01,
+            "wall_s": 0.1,
+        }
+        for phase, steps in (("train", train), ("test", test))
+        for i, s in enumerate(steps)
+    ]
+    pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
+    metadata = {
+        "experiment_name": experiment,
+        "seed": seed,
+        "profile": profile,
+        "status": "complete",
+        "load": "extra_gravity",
+        **meta,
+    }
+    (run_dir / METADATA_FILE).write_text(json.dumps(metadata))
+    (run_dir / "config.yaml").write_text(CONFIG_YAML)
+    return run_dir
+
+
+CONFIG_YAML = """
+load: {name: extra_gravity, factor: 4.0}
+task: {threshold: 0.02, max_steps: 2000}
+arm:
+  adapted_joints: [0, 1, 2, 3, 4]
+  input_scaling: {mode: calibrate, calibration_load: run, n_std: 2.0}
+adaptation: {radius: null, n_ensembles: 5, backend: fused}
+controller: {kv: null, null_kd: 10.0}
+"""
+
+
+def exact_steps(mean, n):
+    """n values spread symmetrically +-100 around ``mean``: their mean is ``mean``."""
+    half = (np.arange(n // 2) % 100) + 1.0
+    return np.r_[mean - half, mean + half]
+
+
+def normal_steps(mean, sd, n, seed):
+    rng = np.random.default_rng(seed)
+    return np.clip(rng.normal(mean, sd, n), 1, 2000).round()
+
+
+@pytest.fixture
+def fig4_root(tmp_path):
+    """Fig 4 runs whose means sit on the paper's Table 1 values (4 and 5 targets)."""
+    rows = {r["targets"]: r for r in published()["table1"]["rows"]}
+    for n in (4, 5):
+        write_run(
+            tmp_path,
+            "fig4_target_count",
+            f"t{n}",
+            train=normal_steps(rows[n]["mean_train"], 60, 400, n),
+            test=normal_steps(rows[n]["mean_test"], 60, 1000, 10 + n),
+            n_targets=n,
+            n_neurons=5000,
+            learning_rate=5e-5,
+            task_name="paper",
+        )
+    return tmp_path
+
+
+def test_bootstrap_and_t_test_are_scipys(fig4_root):
+    tasks = pd.read_parquet(fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE)
+    result = compare_phases(tasks, N_RESAMPLES, seed=3)
+    test = tasks[tasks.phase == "test"].steps.to_numpy(float)
+    train = tasks[tasks.phase == "train"].steps.to_numpy(float)
+    expected = stats.bootstrap(
+        (test,), np.mean, n_resamples=N_RESAMPLES, rng=np.random.default_rng(4)
+    ).confidence_interval
+    assert result.test.value == pytest.approx(test.mean())
+    assert (result.test.low, result.test.high) == pytest.approx((expected.low, expected.high))
+    assert result.p_value == pytest.approx(stats.ttest_ind(train, test, equal_var=False).pvalue)
+    assert result.speedup.value == pytest.approx(100 * (train.mean() - test.mean()) / train.mean())
+    assert result.speedup.low < result.speedup.value < result.speedup.high
+    assert result.completion_test == 1.0
+
+
+def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
+    rng = np.random.default_rng(0)
+    hits = sum(
+        bootstrap_mean(rng.normal(800, 100, 200), N_RESAMPLES, seed).contains(800)
+        for seed in range(40)
+    )
+    assert 32 <= hits <= 40, "a 95% interval covers the true mean about 38 times in 40"
+
+
+def test_table1_rows_follow_the_verdict_rule(fig4_root):
+    comparison = Comparison(collect(fig4_root), published(), N_RESAMPLES, 0)
+    rows = {r.id: r for r in comparison.table1_rows()}
+    # the synthetic means equal the published ones: inside our CI
+    assert rows["table1_5_mean_test"].verdict == REPRODUCED
+    assert rows["table1_5_mean_train"].verdict == REPRODUCED
+    assert rows["table1_5_p_value"].verdict == REPRODUCED  # 1207 vs 1390: p < 0.05
+    assert rows["table1_4_test_ci"].verdict == REPRODUCED
+    for n in (6, 7, 8, 9):
+        assert rows[f"table1_{n}_mean_test"].verdict == NOT_RUN
+    assert "flagged" in rows["table1_6_train_ci"].published
+
+
+def test_a_shifted_mean_is_direction_only_or_not_reproduced(tmp_path):
+    write_run(
+        tmp_path,
+        "fig4_target_count",
+        "t5",
+        n_targets=5,
+        train=normal_steps(1700, 50, 300, 1),
+        test=normal_steps(1500, 50, 300, 2),
+    )
+    write_run(
+        tmp_path,
+        "fig4_target_count",
+        "t9",
+        n_targets=9,
+        train=normal_steps(600, 50, 300, 3),
+        test=normal_steps(900, 50, 300, 4),
+    )
+    rows = {r.id: r for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()}
+    assert rows["table1_5_mean_test"].verdict == DIRECTION, "test faster, as published"
+    assert rows["table1_9_mean_test"].verdict == NOT_REPRODUCED, "test slower: opposite"
+    assert rows["speedup_5_6_9_5"].verdict == REPRODUCED  # 11.8% is within 5 pp of 15
+    assert rows["speedup_5_6_9_9"].verdict == NOT_REPRODUCED
+
+
+def test_timeout_claims(tmp_path):
+    write_run(
+        tmp_path,
+        "fig5_training_variants",
+        "A",
+        task_name="no_learning",
+        train=np.full(60, 2000),
+        test=np.full(100, 2000),
+    )
+    write_run(
+        tmp_path,
+        "fig3_learning_rate",
+        "lr1e-5",
+        learning_rate=1e-5,
+        train=np.r_[np.full(40, 2000), [1500] * 20],
+        test=np.r_[np.full(30, 2000), [800] * 20],
+    )
+    write_run(
+        tmp_path,
+        "fig5_training_variants",
+        "B",
+        task_name="frozen_test",
+        train=normal_steps(900, 100, 60, 1),
+        test=np.r_[np.full(60, 2000), [900] * 40],
+    )
+    rows = {r.id: r for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()}
+    assert rows["fig5a_all_timeouts"].verdict == REPRODUCED
+    assert rows["fig5a_all_timeouts"].ours == "100.0"
+    assert rows["fig5b_test_timeouts"].verdict == DIRECTION  # 60% of the test tasks
+    assert rows["fig5d_train_mean"].verdict == NOT_RUN
+    assert rows["lr_1e-5_timeouts"].verdict == REPRODUCED  # 64% time out, mode at 2000
+
+
+def test_seeds_give_per_seed_verdicts_and_spread(tmp_path):
+    for seed, shift in enumerate((0, 0, 400)):
+        write_run(
+            tmp_path,
+            "fig4_target_count",
+            f"t4s{seed}",
+            n_targets=4,
+            seed=seed,
+            train=exact_steps(714.071 + shift, 300),
+            test=exact_steps(757.324 + shift, 600),
+        )
+    row = next(
+        r
+        for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()
+        if r.id == "table1_4_mean_test"
+    )
+    assert row.verdict == REPRODUCED
+    assert row.seeds.startswith("2/3 reproduced")
+    assert "±" in row.spread
+
+
+def test_paper_profile_is_preferred_over_quick(tmp_path):
+    write_run(
+        tmp_path,
+        "fig4_target_count",
+        "quick",
+        n_targets=4,
+        profile="quick",
+        train=np.full(10, 100),
+        test=np.full(10, 100),
+    )
+    assert collect(tmp_path)["fig4_target_count"][4].profile == "quick"
+    write_run(
+        tmp_path,
+        "fig4_target_count",
+        "paper",
+        n_targets=4,
+        train=np.full(10, 700),
+        test=np.full(10, 750),
+    )
+    chosen = collect(tmp_path)["fig4_target_count"][4]
+    assert chosen.profile == "paper" and chosen.runs[0].name == "paper"
+
+
+def test_histogram_panels_axes_and_missing_runs():
+    tasks = pd.DataFrame(
+        {
+            "phase": ["train"] * 5 + ["test"] * 5,
+            "steps": [2000, 1500, 900, 800, 700, 650, 600, 2000, 500, 550],
+        }
+    )
+    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
+    first, second = figure.axes
+    assert first.get_title() == "2500 neurons" and second.get_title() == "5000 neurons"
+    assert first.get_xlabel() == figures.STEPS_LABEL and first.get_ylabel() == "tasks"
+    labels = [t.get_text() for t in first.get_legend().get_texts()]
+    assert labels == ["training (n=5)", "test (n=5)"]
+    colors = {p.get_facecolor()[:3] for p in first.patches}
+    assert len(colors) == 2, "blue training bars and red test bars"
+    assert any(t.get_text() == figures.NOT_RUN for t in second.texts)
+
+
+def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
+    out = tmp_path / "figures"
+    written = build(AnalysisSettings(fig4_root, out, n_resamples=N_RESAMPLES))
+    names = {p.name for p in written}
+    for stem in (
+        "fig1_block_diagram",
+        "fig2_ensemble_size",
+        "fig3_learning_rate",
+        "fig4_target_count",
+        "fig5_training_variants",
+        "load_sensitivity",
+        "learning_curves_fig4_target_count",
+    ):
+        assert {f"{stem}.png", f"{stem}.pdf"} <= names
+        image = matplotlib.image.imread(out / f"{stem}.png")
+        assert image.shape[0] > 200 and image.std() > 0.01, f"{stem}.png is not blank"
+    table = pd.read_csv(out / "table1.csv")
+    assert list(table.targets) == [4, 5, 6, 7, 8, 9]
+    assert not np.isnan(table.loc[0, "mean test (ours)"])
+    assert np.isnan(table.loc[2, "mean test (ours)"])
+    assert "\\toprule" in (out / "table1.tex").read_text()
+    report = (out / "comparison.md").read_text()
+    assert report.startswith("# Does the paper hold?")
+    assert "Verdicts" in report and NOT_RUN in report and "fig4_target_count / 4 targets" in report
+    assert "load: extra_gravity, factor=4.0" in report
+    comparison = pd.read_csv(out / "comparison.csv")
+    assert set(comparison.verdict) <= {REPRODUCED, NOT_REPRODUCED, DIRECTION, NOT_RUN}
+    assert len(comparison) == 30 + 13
+
+
+def test_build_with_no_runs_at_all(tmp_path):
+    written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
+    assert len(written) == 27
+    assert set(pd.read_csv(tmp_path / "out" / "comparison.csv").verdict) == {NOT_RUN}
