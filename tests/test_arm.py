@@ -159,3 +159,9 @@ def test_twolink_is_a_second_arm_with_two_joints():
 def test_unknown_model_names_the_shipped_ones():
     with pytest.raises(ValueError, match="shipped models: jaco2, twolink"):
         Arm.load("ur5")
+
+
+def test_mujoco_warnings_are_reported(jaco2):
+    assert jaco2.warnings() == {}
+    jaco2.step(np.full(6, np.nan))
+    assert "BADCTRL" in jaco2.warnings()

@@ -181,6 +181,16 @@ class Arm:
         mujoco.mj_kinematics(self.model, self._scratch)
         return self._scratch.xpos[self.ee_body_id].copy()
 
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo's warning counters that fired (e.g. BADQACC: it reset the state)."""
+        names = [n for n in dir(mujoco.mjtWarning) if n.startswith("mjWARN_")]
+        counts = {n.removeprefix("mjWARN_"): getattr(mujoco.mjtWarning, n) for n in names}
+        return {
+            name: int(self.data.warning[int(index)].number)
+            for name, index in counts.items()
+            if self.data.warning[int(index)].number > 0
+        }
+
     def body_mass(self, name: str) -> float:
         return float(self.model.body_mass[_named_id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
+from omegaconf import OmegaConf
 
 from neuroarm import figures
 from neuroarm.report import RULES, Comparison, run_choices
@@ -94,6 +95,9 @@ def table1_frame(comparison: Comparison) -> pd.DataFrame:
                 "training 95% CI (ours)": _interval(get("train_ci_low"), get("train_ci_high")),
                 "t-test p (paper)": entry["p_value"],
                 "t-test p (ours)": get("p_value"),
+                "completed test (ours)": get("completion_test"),
+                "completed training (ours)": get("completion_train"),
+                "speed-up % (ours)": get("speedup_percent"),
             }
         )
     return pd.DataFrame(rows)
@@ -149,6 +153,39 @@ def build(settings: AnalysisSettings) -> list[Path]:
     return written
 
 
+def _run_summary(run_dir: Path) -> str:
+    cfg = OmegaConf.load(run_dir / "config.yaml")
+    return (
+        f"{cfg.n_neurons}x{cfg.adaptation.n_ensembles} neurons, lr {cfg.learning_rate:g}, "
+        f"{cfg.n_targets} targets, {cfg.task.train_cycles if cfg.task.train_phase else 0} "
+        f"cycles, {cfg.task.n_test_tasks} test tasks, load {cfg.load.name}"
+    )
+
+
+def _load_sensitivity_markdown(study, comparison: Comparison) -> str:
+    exp = next(e for e in EXPERIMENTS if e.name == "load_sensitivity")
+    records = []
+    for value in exp.values:
+        condition = study[exp.name].get(value)
+        if condition is None:
+            records.append({"load": value[0], "lr": value[1], "status": "not run yet"})
+            continue
+        _, c = comparison.stats(exp.name, value, condition.seeds[0])
+        records.append(
+            {
+                "load": value[0],
+                "lr": value[1],
+                "status": condition.profile,
+                "mean training [steps]": c.train.value,
+                "mean test [steps]": c.test.value,
+                "test 95% CI": _interval(c.test.low, c.test.high),
+                "completed training": c.completion_train,
+                "completed test": c.completion_test,
+            }
+        )
+    return _markdown(pd.DataFrame(records))
+
+
 def _comparison_markdown(rows: pd.DataFrame, study, comparison: Comparison) -> str:
     counts = rows.verdict.value_counts().to_dict()
     summary = ", ".join(f"{v}: {counts[v]}" for v in sorted(counts))
@@ -167,9 +204,12 @@ def _comparison_markdown(rows: pd.DataFrame, study, comparison: Comparison) -> s
                 state = "complete" if condition.complete[seed] else "partial"
                 run_lines.append(
                     f"- {exp.name} / {condition_label(exp, value)} / seed {seed} "
-                    f"[{condition.profile}, {state}]: `{condition.runs[seed]}`"
+                    f"[{condition.profile}, {state}, {_run_summary(condition.runs[seed])}]: "
+                    f"`{condition.runs[seed]}`"
                 )
     parts.append("\n".join(run_lines) + "\n" if run_lines else "No runs stored yet.\n")
+    parts.append("\n## Load sensitivity (no published numbers: our runs side by side)\n")
+    parts.append(_load_sensitivity_markdown(study, comparison))
     parts.append("\n## Choices the runs depend on (REPRODUCTION.md)\n")
     choices = {}
     for exp in EXPERIMENTS:

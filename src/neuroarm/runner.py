@@ -396,7 +396,10 @@ def execute(run: PreparedRun) -> Path:
         total_steps=total_steps,
         ms_per_step=1000.0 * wall_s / max(total_steps, 1),
         finished_at=datetime.now(UTC).isoformat(),
+        mujoco_warnings=run.loop.arm.warnings(),
     )
+    if run.loop.arm.warnings():
+        log.warning("MuJoCo warnings during the run: %s", run.loop.arm.warnings())
     log.info(
         "done: %d tasks, %.1f%% reached, mean %.1f steps, %.1f s (%.3f ms/step)",
         len(tasks),
