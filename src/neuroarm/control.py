@@ -14,12 +14,15 @@ inertia and g = -qfrc_bias (REPRODUCTION.md §3):
     u      <- u + (I - J^T Jbar^T) u_null           (joint damping in the null space)
 
 Together this is the PD part of the paper's PID: the adaptive network supplies the rest.
+The law is one numba-compiled function (LAPACK inv/det/pinv as numpy's), tested
+against an independent numpy formulation of the same equations.
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from neuroarm.arm import Arm
@@ -66,35 +69,51 @@ class OSC:
         self.vmax = float(vmax)
         self.null_kd = float(null_kd)
         self.training_signal = np.zeros(arm.n_joints)
-        self._eye = np.eye(arm.n_joints)
 
     def generate(self, target: np.ndarray) -> np.ndarray:
         """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
         arm = self.arm
-        jac = arm.jacobian()
-        mass = arm.inertia()
-        dq = arm.dq
-        mass_inv = np.linalg.inv(mass)
+        u = np.empty(arm.n_joints)
+        _osc_law(
+            arm.jacobian(),
+            arm.inertia(),
+            arm.data.qvel,
+            arm.data.xpos[arm.ee_body_id] - np.asarray(target, dtype=float),
+            arm.data.qfrc_bias,
+            self.kp,
+            self.kv,
+            self.vmax,
+            self.null_kd,
+            u,
+            self.training_signal,
+        )
+        return u
 
-        mx_inv = jac @ mass_inv @ jac.T
-        if abs(np.linalg.det(mx_inv)) >= SINGULAR_DET:
-            mx = np.linalg.inv(mx_inv)
-        else:
-            mx = np.linalg.pinv(mx_inv, rcond=PINV_RCOND)
 
-        error = arm.ee_position - np.asarray(target, dtype=float)
-        lamb = self.kp / self.kv
-        saturation = self.vmax / lamb
-        norm = np.linalg.norm(error)
-        if norm > saturation:
-            error = error * (saturation / norm)
-        u_task = self.kv * lamb * error
+@numba.njit(cache=True)
+def _osc_law(jac, mass, dq, error, bias, kp, kv, vmax, kd, u, training):
+    """The control law of the module docstring, compiled (one call per control step).
 
-        u = -self.kv * (mass @ dq) - jac.T @ (mx @ u_task)
-        self.training_signal = u.copy()
+    ``error`` = x - x_target [m]; ``bias`` = qfrc_bias = -g. Writes the torques into
+    ``u`` and the training signal into ``training``.
+    """
+    mass_inv = np.linalg.inv(mass)
+    mx_inv = jac @ mass_inv @ jac.T
+    if abs(np.linalg.det(mx_inv)) >= SINGULAR_DET:
+        mx = np.linalg.inv(mx_inv)
+    else:
+        mx = np.linalg.pinv(mx_inv, rcond=PINV_RCOND)
 
-        u = u - arm.gravity()
+    lamb = kp / kv
+    saturation = vmax / lamb
+    norm = np.sqrt(np.sum(error * error))
+    if norm > saturation:
+        error = error * (saturation / norm)
+    u_task = kv * lamb * error
 
-        u_null = mass @ (-self.null_kd * dq)
-        jbar = mass_inv @ jac.T @ mx
-        return u + (self._eye - jac.T @ jbar.T) @ u_null
+    train = -kv * (mass @ dq) - jac.T @ (mx @ u_task)
+    training[:] = train
+    u_null = mass @ (-kd * dq)
+    jbar = mass_inv @ jac.T @ mx
+    projector = np.eye(len(dq)) - jac.T @ jbar.T
+    u[:] = (train + bias) + projector @ u_null
