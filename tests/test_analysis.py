@@ -52,8 +52,11 @@ def write_run(root, experiment, name, *, train, test, seed=0, profile="paper", *
 
 
 CONFIG_YAML = """
+n_neurons: 5000
+learning_rate: 5.0e-05
+n_targets: 4
 load: {name: extra_gravity, factor: 4.0}
-task: {threshold: 0.02, max_steps: 2000}
+task: {threshold: 0.02, max_steps: 2000, train_phase: true, train_cycles: 20, n_test_tasks: 1000}
 arm:
   adapted_joints: [0, 1, 2, 3, 4]
   input_scaling: {mode: calibrate, calibration_load: run, n_std: 2.0}
