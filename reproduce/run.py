@@ -8,6 +8,8 @@ python reproduce/run.py -m +experiment=fig3_learning_rate
 import sys
 
 import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from neuroarm.runner import ConfigError, run
@@ -16,7 +18,7 @@ from neuroarm.runner import ConfigError, run
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
     try:
-        run(cfg)
+        run(cfg, multirun=HydraConfig.get().mode == RunMode.MULTIRUN)
     except ConfigError as error:
         sys.exit(f"neuroarm: invalid config: {error}")
 

@@ -135,3 +135,25 @@ def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
     train = tasks[tasks.phase == "train"]
     assert table.iloc[0].mean_steps == train.steps.mean()
     assert table.iloc[0].reached == train.reached.mean()
+
+
+def test_stored_trajectories_and_run_plots(tiny_config):
+    from neuroarm.trajectories import load as load_trajectories
+
+    run_dir = run(tiny_config("record.trajectories.first=1", "record.trajectories.last=1"))
+    stored = load_trajectories(run_dir)
+    assert set(stored) == {("train", 0), ("train", 2), ("test", 0), ("test", 1)}
+    tasks = load_tasks(run_dir).set_index(["phase", "task"])
+    for key, frame in stored.items():
+        assert len(frame) == tasks.loc[key, "steps"]
+        assert {"q0", "q5", "ee_x", "target_z", "distance", "adapt_torque_norm"} <= set(frame)
+        assert frame.distance.iloc[-1] == pytest.approx(tasks.loc[key, "final_error"], abs=1e-6)
+    assert (run_dir / "learning_curve.png").stat().st_size > 1000
+    assert (run_dir / "paths.png").stat().st_size > 1000
+
+
+def test_no_progress_bar_when_stdout_is_not_a_terminal(tmp_path):
+    result = run_cli(*TINY, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "task/s" not in result.stderr and "%|" not in result.stderr
+    assert "done: 5 tasks" in result.stderr + result.stdout

@@ -1,6 +1,12 @@
 """neuroarm: Supic & Stewart (ICONS 2022) reproduced, a Jaco2 in MuJoCo learning its load
 online with a Nengo spiking adaptive controller."""
 
+import os
+
+# Offscreen rendering on machines without a display: EGL (set before mujoco loads).
+if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
+    os.environ["MUJOCO_GL"] = "egl"
+
 from neuroarm import config_hash
 
 # conf/config.yaml names run directories with ${config_hash:}; compose needs it registered.

@@ -1,8 +1,9 @@
 """A short digest of a run's config, so that every distinct config gets its own run directory.
 
 ``run_name`` in ``conf/config.yaml`` ends in ``${config_hash:}``: the first 8 hex digits
-of the SHA-256 of the resolved config without the keys that say where or whether a run
-is stored (``run_name``, ``results_root``, ``force``, ``hydra``). Changing any setting
+of the SHA-256 of the resolved config without the keys that say where, whether and how visibly a run
+is stored (``run_name``, ``results_root``, ``force``, ``hydra``, ``progress``,
+``record``). Changing any setting
 that changes the run, e.g. ``task.threshold=0.05``, therefore lands in a new directory
 instead of colliding with the default run; the same config always maps to the same one.
 """
@@ -14,7 +15,7 @@ import json
 
 from omegaconf import DictConfig, OmegaConf
 
-NOT_HASHED = ("run_name", "results_root", "force", "hydra")
+NOT_HASHED = ("run_name", "results_root", "force", "hydra", "progress", "record")
 RESOLVER = "config_hash"
 
 

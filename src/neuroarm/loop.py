@@ -58,6 +58,7 @@ class ClosedLoop:
         self.load = load
         self.adapter = adapter
         self._target_mocap = 0 if arm.model.nmocap else None
+        self.last_adapt: np.ndarray | None = None  # u_adapt of the last step [N m]
         load.attach(arm)
 
     def step(self, target: np.ndarray) -> None:
@@ -67,7 +68,8 @@ class ClosedLoop:
         if self.adapter is not None:
             joints = self.adapter.joints
             x = self.adapter.scaling(arm.data.qpos[joints], arm.data.qvel[joints])
-            u[joints] += self.adapter.network.step(x, self.osc.training_signal[joints])
+            self.last_adapt = self.adapter.network.step(x, self.osc.training_signal[joints])
+            u[joints] += self.last_adapt
         extra = self.load.torque(arm)
         if extra is not None:
             u += extra

@@ -22,9 +22,11 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.adaptation import BACKENDS, DynamicsAdaptation, InterceptTriangle
 from neuroarm.arm import Arm
 from neuroarm.calibration import calibrate_scaling
+from neuroarm.config_hash import NOT_HASHED
 from neuroarm.control import OSC
 from neuroarm.loads import LOADS, NoLoad, make_load
 from neuroarm.loop import Adapter, ClosedLoop
+from neuroarm.progress import PROGRESS_MODES, RunProgress, wants_bar
 from neuroarm.results import (
     CONFIG_FILE,
     STATUS_COMPLETE,
@@ -34,8 +36,11 @@ from neuroarm.results import (
     package_versions,
     read_metadata,
 )
+from neuroarm.run_plots import write_run_plots
 from neuroarm.scaling import InputScaling
 from neuroarm.task import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targets, schedule
+from neuroarm.trajectories import TrajectoryRecorder, chosen_tasks
+from neuroarm.trajectories import load as load_trajectories
 
 log = logging.getLogger(__name__)
 
@@ -77,8 +82,9 @@ def completed_record(cfg: DictConfig) -> Path | None:
         return None
     stored = OmegaConf.load(run_dir / CONFIG_FILE)
     ours = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
-    stored.pop("force", None)
-    ours.pop("force", None)
+    for key in NOT_HASHED:
+        stored.pop(key, None)
+        ours.pop(key, None)
     if stored != ours:
         if cfg.force:
             return None
@@ -180,6 +186,15 @@ def validate(cfg: DictConfig) -> None:
     _require(
         _is_number(c.null_kd) and c.null_kd >= 0, "controller.null_kd", c.null_kd, "a number >= 0"
     )
+    _require(cfg.progress in PROGRESS_MODES, "progress", cfg.progress, f"one of {PROGRESS_MODES}")
+    for key in ("first", "last"):
+        value = cfg.record.trajectories[key]
+        _require(
+            _is_int(value) and value >= 0,
+            f"record.trajectories.{key}",
+            value,
+            "an integer >= 0 (tasks per phase)",
+        )
     s = cfg.arm.input_scaling
     _require(s.mode in SCALING_MODES, "arm.input_scaling.mode", s.mode, f"one of {SCALING_MODES}")
     _require(
@@ -348,7 +363,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
     return PreparedRun(cfg, run_dir_of(cfg), loop, network, targets, tasks, phase_rates, metadata)
 
 
-def execute(run: PreparedRun) -> Path:
+def execute(run: PreparedRun, multirun: bool = False) -> Path:
     """Run every scheduled task, writing each to the run record as it finishes."""
     cfg = run.cfg
     recorder = RunRecorder(
@@ -357,14 +372,25 @@ def execute(run: PreparedRun) -> Path:
         {**run.metadata, "started_at": datetime.now(UTC).isoformat()},
     )
     log.info(
-        "run %s: %d tasks, %s x %d neurons, backend %s, load %s",
+        "run %s: %d tasks, %s x %d neurons, seed %d, backend %s, load %s",
         run.run_dir,
         len(run.tasks),
         run.network.n_ensembles,
         cfg.n_neurons,
+        cfg.seed,
         cfg.adaptation.backend,
         cfg.load.name,
     )
+    calibration = run.metadata["calibration"]
+    log.info(
+        "input scaling (%s): means %s, variances %s",
+        calibration["mode"],
+        np.round(calibration["means"], 3).tolist(),
+        np.round(calibration["variances"], 3).tolist(),
+    )
+    chosen = chosen_tasks(run.tasks, cfg.record.trajectories.first, cfg.record.trajectories.last)
+    trajectories = TrajectoryRecorder(run.run_dir, run.loop.arm.n_joints) if chosen else None
+    progress = RunProgress(len(run.tasks), wants_bar(cfg.progress, multirun))
     started = time.perf_counter()
     total_steps = 0
     phase = None
@@ -375,7 +401,17 @@ def execute(run: PreparedRun) -> Path:
             log.info("phase %s (learning rate %g)", phase, run.phase_learning_rates[phase])
         target = run.targets[scheduled.target]
         task_started = time.perf_counter()
-        reach = run.loop.reach(target, cfg.task.max_steps, cfg.task.threshold)
+        observe = None
+        if trajectories is not None and (scheduled.phase, scheduled.task) in chosen:
+            trajectories.start(target)
+
+            def observe(arm: Arm, recorder: TrajectoryRecorder = trajectories) -> None:
+                recorder.observe(arm, run.loop.last_adapt)
+
+        reach = run.loop.reach(target, cfg.task.max_steps, cfg.task.threshold, observe)
+        if observe is not None:
+            trajectories.write(scheduled.phase, scheduled.task, reach.reached)
+        progress.update(scheduled.phase, reach.steps, reach.reached)
         total_steps += reach.steps
         recorder.append(
             TaskRecord(
@@ -390,6 +426,7 @@ def execute(run: PreparedRun) -> Path:
                 wall_s=time.perf_counter() - task_started,
             )
         )
+    progress.close()
     wall_s = time.perf_counter() - started
     tasks = recorder.finish(
         wall_s=wall_s,
@@ -409,14 +446,19 @@ def execute(run: PreparedRun) -> Path:
         1000.0 * wall_s / max(total_steps, 1),
     )
     run.network.close()
+    if cfg.record.plots:
+        write_run_plots(run.run_dir, tasks, load_trajectories(run.run_dir), run.targets)
     return run.run_dir
 
 
-def run(cfg: DictConfig) -> Path:
-    """Run ``cfg`` unless a complete record of it exists; return its run directory."""
+def run(cfg: DictConfig, multirun: bool = False) -> Path:
+    """Run ``cfg`` unless a complete record of it exists; return its run directory.
+
+    ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
+    """
     validate(cfg)
     done = completed_record(cfg)
     if done is not None:
         log.info("%s already holds a complete run of this config (force=true reruns it)", done)
         return done
-    return execute(prepare(cfg))
+    return execute(prepare(cfg), multirun)

@@ -8,6 +8,11 @@
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler"/>
 
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.82 0.9" rgb2="0.3 0.35 0.45"
+             width="256" height="256"/>
+  </asset>
+
   <default>
     <geom type="capsule" contype="0" conaffinity="0" rgba="0.25 0.25 0.3 1"/>
     <joint type="hinge" axis="0 1 0" damping="0" armature="0"/>

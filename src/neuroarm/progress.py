@@ -1,0 +1,50 @@
+"""Progress of a run: a tqdm bar in a terminal, one line per finished run elsewhere.
+
+The bar shows the phase, tasks done of all, the mean steps and reach rate of the last
+``window`` tasks, and tqdm's ETA. It is off when stdout is not a terminal (CI logs,
+files) and in Hydra multiruns, where a summary line per run is logged instead.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections import deque
+
+from tqdm import tqdm
+
+PROGRESS_MODES = ("auto", "bar", "off")
+
+
+def wants_bar(mode: str, multirun: bool) -> bool:
+    if mode not in PROGRESS_MODES:
+        raise ValueError(f"progress={mode!r} is not allowed: one of {PROGRESS_MODES}")
+    if mode == "auto":
+        return sys.stdout.isatty() and not multirun
+    return mode == "bar"
+
+
+class RunProgress:
+    """A bar over a run's tasks (or nothing); ``update`` after every finished task."""
+
+    def __init__(self, total: int, enabled: bool, window: int = 20) -> None:
+        self._steps: deque[int] = deque(maxlen=window)
+        self._reached: deque[bool] = deque(maxlen=window)
+        self._bar = tqdm(total=total, unit="task", dynamic_ncols=True) if enabled else None
+
+    def update(self, phase: str, steps: int, reached: bool) -> None:
+        if self._bar is None:
+            return
+        self._steps.append(steps)
+        self._reached.append(reached)
+        n = len(self._steps)
+        self._bar.set_description(phase, refresh=False)
+        self._bar.set_postfix(
+            steps=f"{sum(self._steps) / n:.0f}",
+            reached=f"{100 * sum(self._reached) / n:.0f}%",
+            refresh=False,
+        )
+        self._bar.update(1)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()

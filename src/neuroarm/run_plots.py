@@ -1,0 +1,60 @@
+"""Two plots written next to every run's results.
+
+- ``learning_curve.png``: steps per task with a rolling mean, the training phase shaded.
+- ``paths.png``: the targets and the end-effector paths of the tasks whose trajectories
+  were stored, in 3-D [m], green where the task reached its target, red where not.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from neuroarm import figures
+
+
+def write_run_plots(
+    run_dir: Path,
+    tasks: pd.DataFrame,
+    trajectories: dict[tuple[str, int], pd.DataFrame],
+    targets: np.ndarray,
+) -> list[Path]:
+    figures.set_style()
+    curve = figures.learning_curves(f"{Path(run_dir).name}", [("learning curve", tasks)])
+    written = [Path(run_dir) / "learning_curve.png"]
+    curve.savefig(written[0], dpi=120, bbox_inches="tight")
+    plt.close(curve)
+    written.append(Path(run_dir) / "paths.png")
+    paths = end_effector_paths(trajectories, targets)
+    paths.savefig(written[1], dpi=120, bbox_inches="tight")
+    plt.close(paths)
+    return written
+
+
+def end_effector_paths(
+    trajectories: dict[tuple[str, int], pd.DataFrame], targets: np.ndarray
+) -> plt.Figure:
+    figure = plt.figure(figsize=(6, 5.5))
+    ax = figure.add_subplot(projection="3d")
+    targets = np.asarray(targets)
+    ax.scatter(*targets.T, s=80, color="black", marker="*", label="targets")
+    for index, xyz in enumerate(targets):
+        ax.text(*xyz, f" {index}", fontsize=9)
+    for _, frame in sorted(trajectories.items()):
+        reached = bool(frame.reached.iloc[-1]) if "reached" in frame else False
+        ax.plot(frame.ee_x, frame.ee_y, frame.ee_z, lw=1,
+                color="tab:green" if reached else "tab:red", alpha=0.7)  # fmt: skip
+    ax.plot([], [], color="tab:green", label="reached")
+    ax.plot([], [], color="tab:red", label="timed out")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title(f"end-effector paths of {len(trajectories)} stored tasks")
+    ax.legend(loc="upper left", fontsize="small")
+    return figure
