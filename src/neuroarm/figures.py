@@ -96,9 +96,10 @@ def learning_curves(
     panels: Sequence[tuple[str, pd.DataFrame | None]],
     window: int = 20,
     max_steps: int = 2000,
+    width: float = 4.2,
 ) -> plt.Figure:
     """Time to target against task number, with a rolling mean; training shaded."""
-    figure, axes = _panel_grid(len(panels), width=4.2)
+    figure, axes = _panel_grid(len(panels), width=width, height=3.2)
     for ax, (label, tasks) in zip(axes, panels, strict=True):
         ax.set_title(label)
         ax.set_xlabel("task (training, then test)")
@@ -117,7 +118,7 @@ def learning_curves(
                        alpha=0.3, label=PHASE_NAMES[phase])  # fmt: skip
         rolling = tasks.steps.rolling(window, min_periods=1).mean()
         ax.plot(order, rolling, color="black", linewidth=1.2, label=f"mean of last {window}")
-        ax.legend(loc="upper right", fontsize="small")
+        ax.legend(loc="lower right", fontsize="small", framealpha=0.9)
     figure.suptitle(title)
     figure.tight_layout()
     return figure

@@ -24,8 +24,8 @@ from PIL import Image, ImageDraw
 from neuroarm.arm import Arm
 from neuroarm.trajectories import load as load_trajectories
 
-RED = (0.9, 0.2, 0.2, 0.7)
-GREEN = (0.2, 0.8, 0.2, 0.7)
+RED = (0.95, 0.1, 0.1, 1.0)
+GREEN = (0.1, 0.85, 0.1, 1.0)
 
 
 class RenderError(RuntimeError):
@@ -40,8 +40,9 @@ def _renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer
     except Exception as error:  # any GL backend failure ends up here
         raise RenderError(
             f"no OpenGL backend for offscreen rendering (MUJOCO_GL="
-            f"{os.environ.get('MUJOCO_GL', 'unset')}): {error}. Install "
-            "Debian's libegl1 and libegl-mesa0 (EGL) or libosmesa6 with MUJOCO_GL=osmesa"
+            f"{os.environ.get('MUJOCO_GL', 'unset')}): {error}. Install Debian's libegl1 "
+            "and libegl-mesa0 (EGL) or libosmesa6 with MUJOCO_GL=osmesa, and import "
+            "neuroarm (or set MUJOCO_GL) before mujoco"
         ) from error
 
 
@@ -49,7 +50,7 @@ def _camera() -> mujoco.MjvCamera:
     camera = mujoco.MjvCamera()
     camera.lookat[:] = (0.1, 0.25, 0.45)
     camera.distance = 1.7
-    camera.azimuth = 135.0
+    camera.azimuth = -45.0
     camera.elevation = -20.0
     return camera
 

@@ -26,7 +26,7 @@ def write_run_plots(
     targets: np.ndarray,
 ) -> list[Path]:
     figures.set_style()
-    curve = figures.learning_curves(f"{Path(run_dir).name}", [("learning curve", tasks)])
+    curve = figures.learning_curves(f"{Path(run_dir).name}", [("learning curve", tasks)], width=9.0)
     written = [Path(run_dir) / "learning_curve.png"]
     curve.savefig(written[0], dpi=120, bbox_inches="tight")
     plt.close(curve)

@@ -11,6 +11,7 @@
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.82 0.9" rgb2="0.3 0.35 0.45"
              width="256" height="256"/>
+    <material name="target" rgba="0.9 0.2 0.2 1" emission="0.7"/>
   </asset>
 
   <default>
@@ -38,7 +39,7 @@
       </body>
     </body>
     <body name="target" mocap="true" pos="0 0 -1">
-      <geom type="sphere" size="0.02" density="0" rgba="0.9 0.2 0.2 0.6"/>
+      <geom type="sphere" size="0.025" density="0" material="target"/>
     </body>
   </worldbody>
 
