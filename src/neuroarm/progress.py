@@ -7,10 +7,12 @@ files) and in Hydra multiruns, where a summary line per run is logged instead.
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from collections import deque
 
 from tqdm import tqdm
+from tqdm.contrib.logging import logging_redirect_tqdm
 
 PROGRESS_MODES = ("auto", "bar", "off")
 
@@ -44,6 +46,10 @@ class RunProgress:
             refresh=False,
         )
         self._bar.update(1)
+
+    def logging(self) -> contextlib.AbstractContextManager:
+        """Route log lines around the bar (through tqdm) while it is shown."""
+        return logging_redirect_tqdm() if self._bar is not None else contextlib.nullcontext()
 
     def close(self) -> None:
         if self._bar is not None:

@@ -394,38 +394,39 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
     started = time.perf_counter()
     total_steps = 0
     phase = None
-    for scheduled in run.tasks:
-        if scheduled.phase != phase:
-            phase = scheduled.phase
-            run.network.set_learning_rate(run.phase_learning_rates[phase])
-            log.info("phase %s (learning rate %g)", phase, run.phase_learning_rates[phase])
-        target = run.targets[scheduled.target]
-        task_started = time.perf_counter()
-        observe = None
-        if trajectories is not None and (scheduled.phase, scheduled.task) in chosen:
-            trajectories.start(target)
+    with progress.logging():
+        for scheduled in run.tasks:
+            if scheduled.phase != phase:
+                phase = scheduled.phase
+                run.network.set_learning_rate(run.phase_learning_rates[phase])
+                log.info("phase %s (learning rate %g)", phase, run.phase_learning_rates[phase])
+            target = run.targets[scheduled.target]
+            task_started = time.perf_counter()
+            observe = None
+            if trajectories is not None and (scheduled.phase, scheduled.task) in chosen:
+                trajectories.start(target)
 
-            def observe(arm: Arm, recorder: TrajectoryRecorder = trajectories) -> None:
-                recorder.observe(arm, run.loop.last_adapt)
+                def observe(arm: Arm, recorder: TrajectoryRecorder = trajectories) -> None:
+                    recorder.observe(arm, run.loop.last_adapt)
 
-        reach = run.loop.reach(target, cfg.task.max_steps, cfg.task.threshold, observe)
-        if observe is not None:
-            trajectories.write(scheduled.phase, scheduled.task, reach.reached)
-        progress.update(scheduled.phase, reach.steps, reach.reached)
-        total_steps += reach.steps
-        recorder.append(
-            TaskRecord(
-                phase=scheduled.phase,
-                task=scheduled.task,
-                cycle=scheduled.cycle,
-                target=scheduled.target,
-                target_xyz=target.tolist(),
-                steps=reach.steps,
-                reached=reach.reached,
-                final_error=reach.final_error,
-                wall_s=time.perf_counter() - task_started,
+            reach = run.loop.reach(target, cfg.task.max_steps, cfg.task.threshold, observe)
+            if observe is not None:
+                trajectories.write(scheduled.phase, scheduled.task, reach.reached)
+            progress.update(scheduled.phase, reach.steps, reach.reached)
+            total_steps += reach.steps
+            recorder.append(
+                TaskRecord(
+                    phase=scheduled.phase,
+                    task=scheduled.task,
+                    cycle=scheduled.cycle,
+                    target=scheduled.target,
+                    target_xyz=target.tolist(),
+                    steps=reach.steps,
+                    reached=reach.reached,
+                    final_error=reach.final_error,
+                    wall_s=time.perf_counter() - task_started,
+                )
             )
-        )
     progress.close()
     wall_s = time.perf_counter() - started
     tasks = recorder.finish(
