@@ -69,7 +69,7 @@ def _flush(value: float) -> float:
 @numba.njit(cache=True, fastmath=False, parallel=True)
 def _fused_step(
     enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
-    current, rare, partial_weighted, lif, synapses, error_state, output_state, x,
+    rare, partial_weighted, lif, synapses, error_state, output_state, x,
     minus_training, gain, alpha, output,
 ):  # fmt: skip
     """Advance every neuron one step, SPLIT blocks per ensemble in parallel.
@@ -103,7 +103,7 @@ def _fused_step(
         stop = min(start + size, n_neurons)
         m = stop - start
         # 0-based loops over slices: numba then knows indices are >= 0 and vectorises
-        J = current[e, start:stop]
+        J = np.empty(m)  # per block: stays in cache, unlike one array for all
         v_b = voltage[e, start:stop]
         rt_b = refractory[e, start:stop]
         p_b = pre[e, start:stop]
@@ -135,7 +135,7 @@ def _fused_step(
             v = updated if full else v
             v_b[j] = min_voltage if v < min_voltage else v
             rt_b[j] = rt
-            s_b[j] = 0.0
+            s_b[j] = False
             p_b[j] = _flush(p_b[j] * a_pre)
             # mid-step end of refractoriness, or a spike: finished below
             r_b[j] = (not full and delta_t > 0.0) or v > 1.0
@@ -153,7 +153,7 @@ def _fused_step(
                 t_spike = dt + tau_rc * math.log1p(-(v - 1.0) / (J[j] - 1.0))
                 rt_b[j] = tau_ref + t_spike
                 v_b[j] = 0.0
-                s_b[j] = spike_height
+                s_b[j] = True
                 # p was p_prev * a_pre + b_pre * 0 = p_prev * a_pre exactly
                 p_b[j] = p_b[j] + b_pre * spike_height
                 for i in range(n_output):
@@ -226,8 +226,7 @@ class FusedSimulator:
         n_ens, dims, n = self.enc.shape
         n_out = self.decoders.shape[1]
         self.pre = np.zeros((n_ens, n))
-        self.spike_output = np.zeros((n_ens, n))
-        self._current = np.zeros((n_ens, n))
+        self.spiked = np.zeros((n_ens, n), dtype=np.bool_)
         self._rare = np.zeros((n_ens, n), dtype=np.bool_)
         self._n_ensembles, self._n_output = n_ens, n_out
         self._partial_weighted = np.zeros((n_ens * SPLIT, n_out))
@@ -268,7 +267,7 @@ class FusedSimulator:
         io = self.io
         _fused_step(
             self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
-            self.alpha_error, self.input_state, self.spike_output, self._current,
+            self.alpha_error, self.input_state, self.spiked,
             self._rare, self._partial_weighted, self.lif, self.synapses, self.error_state,
             self.output_state, io.x, io.minus_training, io.learning_gain, self.alpha,
             io.output,
@@ -276,7 +275,7 @@ class FusedSimulator:
 
     STATE_KEYS = (
         "voltage", "refractory", "pre", "decoders", "alpha_error", "input_state",
-        "output_state", "error_state", "spike_output",
+        "output_state", "error_state", "spiked",
     )  # fmt: skip
 
     def state(self) -> dict[str, np.ndarray]:
@@ -295,7 +294,7 @@ class FusedSimulator:
     @property
     def spikes(self) -> list[np.ndarray]:
         """This step's neuron outputs (1/dt where a neuron spiked, else 0)."""
-        return list(self.spike_output.copy())
+        return list(np.where(self.spiked, self.lif[4], 0.0))
 
     @property
     def voltages(self) -> list[np.ndarray]:
