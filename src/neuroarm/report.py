@@ -282,7 +282,7 @@ class Comparison:
         rows = []
         for claim in self.published["claims"]:
             exp = claim["experiment"]
-            key, values = next(iter(claim["conditions"].items()))
+            (values,) = claim["conditions"].values()
             values = values if isinstance(values, list) else [values]
             kind = claim["kind"]
             phase = claim.get("phase")
@@ -297,10 +297,7 @@ class Comparison:
                 continue
             quantity, published, rule = self._claim_rule(kind, claim, phase)
             row = Row(claim["id"], claim["where"], quantity, published)
-            value = values[0]
-            if exp == "fig5_training_variants" and key == "task_name":
-                value = values[0]
-            rows.append(self._evaluate(row, exp, value, rule))
+            rows.append(self._evaluate(row, exp, values[0], rule))
         return rows
 
     def _claim_rule(self, kind: str, claim: dict, phase: str | None):

@@ -189,10 +189,6 @@ class DynamicsAdaptation:
         """Learned decoders, one (n_output, n_neurons) array per ensemble."""
         return self.simulator.weights
 
-    @property
-    def learning_gain(self) -> float:
-        return self.io.learning_gain
-
     def close(self) -> None:
         self.simulator.close()
 

@@ -300,9 +300,5 @@ class FusedSimulator:
     def voltages(self) -> list[np.ndarray]:
         return list(self.voltage.copy())
 
-    @property
-    def refractory_times(self) -> list[np.ndarray]:
-        return list(self.refractory.copy())
-
     def close(self) -> None:
         return None

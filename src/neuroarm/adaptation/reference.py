@@ -42,10 +42,6 @@ class ReferenceSimulator:
         return [self._signal(e.neurons, "voltage").copy() for e in self.net.ensembles]
 
     @property
-    def refractory_times(self) -> list[np.ndarray]:
-        return [self._signal(e.neurons, "refractory_time").copy() for e in self.net.ensembles]
-
-    @property
     def spikes(self) -> list[np.ndarray]:
         """This step's neuron outputs (1/dt where a neuron spiked, else 0)."""
         return [self._signal(e.neurons, "out").copy() for e in self.net.ensembles]
