@@ -244,7 +244,8 @@ def test_histogram_panels_axes_and_missing_runs():
     figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
     first, second = figure.axes
     assert first.get_title() == "2500 neurons" and second.get_title() == "5000 neurons"
-    assert first.get_xlabel() == figures.STEPS_LABEL and first.get_ylabel() == "tasks"
+    assert first.get_xlabel() == figures.STEPS_LABEL
+    assert first.get_ylabel() == figures.TASKS_LABEL
     labels = [t.get_text() for t in first.get_legend().get_texts()]
     assert labels == ["training (n=5)", "test (n=5)"]
     colors = {p.get_facecolor()[:3] for p in first.patches}
@@ -286,3 +287,9 @@ def test_build_with_no_runs_at_all(tmp_path):
     written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
     assert len(written) == 27
     assert set(pd.read_csv(tmp_path / "out" / "comparison.csv").verdict) == {NOT_RUN}
+
+
+def test_means_are_printed_as_steps_and_p_values_as_p(fig4_root):
+    rows = {r.id: r for r in Comparison(collect(fig4_root), published(), N_RESAMPLES, 0).rows()}
+    assert rows["table1_5_mean_train"].ours == f"{float(rows['table1_5_mean_train'].ours):.1f}"
+    assert "e" in rows["table1_5_p_value"].ours or float(rows["table1_5_p_value"].ours) < 1

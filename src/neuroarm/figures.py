@@ -29,6 +29,7 @@ PHASE_COLORS = {"train": "tab:blue", "test": "tab:red"}
 PHASE_NAMES = {"train": "training", "test": "test"}
 NOT_RUN = "not run yet"
 STEPS_LABEL = "time to target [steps of 1 ms]"
+TASKS_LABEL = "tasks [% of the phase]"
 
 
 def set_style() -> None:
@@ -67,7 +68,7 @@ def histograms(
     for ax, (label, tasks) in zip(axes, panels, strict=True):
         ax.set_title(label)
         ax.set_xlabel(STEPS_LABEL)
-        ax.set_ylabel("tasks")
+        ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
         if tasks is None or tasks.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
@@ -78,13 +79,14 @@ def histograms(
                 sns.histplot(
                     x=steps,
                     bins=bins,
+                    stat="percent",  # of the phase's tasks: 60 training vs 1000 test
                     ax=ax,
                     color=PHASE_COLORS[phase],
                     alpha=0.5,
                     label=f"{PHASE_NAMES[phase]} (n={len(steps)})",
                 )
         ax.set_xlabel(STEPS_LABEL)
-        ax.set_ylabel("tasks")
+        ax.set_ylabel(TASKS_LABEL)
         ax.legend(loc="upper center", fontsize="small")
     figure.suptitle(title)
     figure.tight_layout()

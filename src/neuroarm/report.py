@@ -238,7 +238,8 @@ class Comparison:
             return row
         evaluations = {s: rule(*self.stats(exp, value, s)) for s in condition.seeds}
         first = evaluations[condition.seeds[0]]
-        row.ours = _fmt_p(first.value) if "p" in row.quantity else _fmt(first.value, digits)
+        is_p = row.quantity == "t-test p"
+        row.ours = _fmt_p(first.value) if is_p else _fmt(first.value, digits)
         row.ci = first.ci
         row.verdict = first.verdict
         row.profile = condition.profile or ""
