@@ -66,28 +66,27 @@ def histograms(
     figure, axes = _panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)
     for ax, (label, tasks) in zip(axes, panels, strict=True):
+        if tasks is None or tasks.empty:
+            ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
+        else:
+            for phase in ("train", "test"):
+                steps = tasks.loc[tasks.phase == phase, "steps"]
+                if len(steps):
+                    sns.histplot(
+                        x=steps,
+                        bins=bins,
+                        stat="percent",  # of the phase's tasks: 60 training vs 1000 test
+                        ax=ax,
+                        color=PHASE_COLORS[phase],
+                        alpha=0.5,
+                        label=f"{PHASE_NAMES[phase]} (n={len(steps)})",
+                    )
+            ax.legend(loc="upper center", fontsize="small")
+        # after seaborn, which sets its own labels
         ax.set_title(label)
         ax.set_xlabel(STEPS_LABEL)
         ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
-        if tasks is None or tasks.empty:
-            ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
-            continue
-        for phase in ("train", "test"):
-            steps = tasks.loc[tasks.phase == phase, "steps"]
-            if len(steps):
-                sns.histplot(
-                    x=steps,
-                    bins=bins,
-                    stat="percent",  # of the phase's tasks: 60 training vs 1000 test
-                    ax=ax,
-                    color=PHASE_COLORS[phase],
-                    alpha=0.5,
-                    label=f"{PHASE_NAMES[phase]} (n={len(steps)})",
-                )
-        ax.set_xlabel(STEPS_LABEL)
-        ax.set_ylabel(TASKS_LABEL)
-        ax.legend(loc="upper center", fontsize="small")
     figure.suptitle(title)
     figure.tight_layout()
     return figure

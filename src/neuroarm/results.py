@@ -18,7 +18,7 @@ import json
 import os
 import platform
 import subprocess
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
@@ -32,17 +32,6 @@ METADATA_FILE = "metadata.json"
 STATUS_RUNNING = "running"
 STATUS_COMPLETE = "complete"
 TRACKED_PACKAGES = ("neuroarm", "nengo", "mujoco", "numpy", "scipy", "hydra-core", "omegaconf")
-TASK_COLUMNS = (
-    "phase",
-    "task",
-    "cycle",
-    "target",
-    "target_xyz",
-    "steps",
-    "reached",
-    "final_error",
-    "wall_s",
-)
 
 
 @dataclass(frozen=True)
@@ -56,6 +45,9 @@ class TaskRecord:
     reached: bool
     final_error: float
     wall_s: float
+
+
+TASK_COLUMNS = tuple(field.name for field in fields(TaskRecord))
 
 
 def package_versions() -> dict[str, str]:

@@ -429,22 +429,24 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
             )
     progress.close()
     wall_s = time.perf_counter() - started
+    ms_per_step = 1000.0 * wall_s / max(total_steps, 1)
+    warnings = run.loop.arm.warnings()
     tasks = recorder.finish(
         wall_s=wall_s,
         total_steps=total_steps,
-        ms_per_step=1000.0 * wall_s / max(total_steps, 1),
+        ms_per_step=ms_per_step,
         finished_at=datetime.now(UTC).isoformat(),
-        mujoco_warnings=run.loop.arm.warnings(),
+        mujoco_warnings=warnings,
     )
-    if run.loop.arm.warnings():
-        log.warning("MuJoCo warnings during the run: %s", run.loop.arm.warnings())
+    if warnings:
+        log.warning("MuJoCo warnings during the run: %s", warnings)
     log.info(
         "done: %d tasks, %.1f%% reached, mean %.1f steps, %.1f s (%.3f ms/step)",
         len(tasks),
         100.0 * tasks.reached.mean(),
         tasks.steps.mean(),
         wall_s,
-        1000.0 * wall_s / max(total_steps, 1),
+        ms_per_step,
     )
     run.network.close()
     if cfg.record.plots:
