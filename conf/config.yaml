@@ -1,6 +1,7 @@
 # neuroarm: one run of the paper's protocol. Every group holds one concern;
 # `+experiment=<figure>` layers a figure's settings and its sweep on top.
 defaults:
+  - neuroarm_schema
   - arm: jaco2
   - load: extra_gravity
   - controller: osc
@@ -28,6 +29,19 @@ record:
     first: 2
     last: 2
   plots: true           # learning_curve.png and paths.png in the run directory
+checkpoint:             # full simulation state in checkpoint.npz, so a killed run resumes
+  every_tasks: 10       # and at every phase boundary
+  resume: true          # false: a rerun of an unfinished run starts over
+
+# A task diverges when a joint speed exceeds max_joint_speed or a value turns
+# non-finite (spec §10: lr 1e-3). It is recorded with the step it happened at.
+divergence:
+  max_joint_speed: 50.0 # rad/s (choice; normal reaches stay below a few rad/s)
+  on_divergence: stop   # stop: end the run, keeping every task | reset: arm back home, go on
+
+guards:                 # change the dynamics, so all off by default (spec §10)
+  torque_limits: false  # true: MuJoCo ctrlrange = ±arm.torque_limits
+  training_signal_clip: null   # N m: clip each joint's training signal to ±this
 
 hydra:
   run:

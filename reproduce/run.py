@@ -3,25 +3,27 @@
 python reproduce/run.py                                  # the paper's default run
 python reproduce/run.py -m n_neurons=2500,5000,10000     # a sweep
 python reproduce/run.py -m +experiment=fig3_learning_rate
+python reproduce/run.py -m +experiment=fig2_ensemble_size hydra/launcher=parallel
+
+Rerunning a command continues its unfinished runs from their checkpoints and skips the
+finished ones. A bad config exits with status 2 and one line on stderr.
 """
 
 import sys
 
 import hydra
-from hydra.core.hydra_config import HydraConfig
-from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from neuroarm.runner import ConfigError, run
+from neuroarm.cli import exit_on_config_error, run_app
+from neuroarm.launch import multirun, parallel_jobs
+from neuroarm.runner import run
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
-    try:
-        run(cfg, multirun=HydraConfig.get().mode == RunMode.MULTIRUN)
-    except ConfigError as error:
-        sys.exit(f"neuroarm: invalid config: {error}")
+    with exit_on_config_error():
+        run(cfg, multirun=multirun(), parallel_jobs=parallel_jobs())
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_app(main))

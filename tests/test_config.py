@@ -1,9 +1,17 @@
 """The Hydra configs compose into the paper's runs, and bad values stop before simulating."""
 
-import pytest
-from omegaconf import OmegaConf
+import subprocess
+import sys
 
-from neuroarm.runner import ConfigError, prepare, validate
+import pytest
+from conftest import ROOT
+from hydra.errors import HydraException
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from neuroarm.cli import describe
+from neuroarm.runner import prepare
+from neuroarm.validation import ConfigError, validate
 
 EXPERIMENTS = {
     "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},
@@ -96,38 +104,102 @@ def test_the_other_kd_reading_is_one_override_away(compose_config):
     assert compose_config("controller.kv=10").controller.kv == 10
 
 
-BAD_VALUES = [
-    ("n_neurons=0", "n_neurons=0 is not allowed: an integer >= 1"),
-    ("learning_rate=-1e-5", "learning_rate=-1e-05 is not allowed: a number >= 0"),
-    ("n_targets=0", "n_targets=0 is not allowed"),
-    ("n_targets=1", "a test phase needs >= 2 targets"),
-    ("seed=-1", "seed=-1 is not allowed"),
-    ("adaptation.n_ensembles=0", "adaptation.n_ensembles=0"),
+# (overrides, what the one error line must say): types are Hydra's (schema), the rest ours
+BAD_INPUTS = [
+    (["n_neurons=0"], "n_neurons=0 is not allowed: an integer >= 1"),
+    (["n_neurons=abc"], "n_neurons: Value 'abc' of type 'str' could not be converted to Integer"),
+    (["n_neurons=2.5"], "n_neurons: Value '2.5' of type 'float' could not be converted"),
+    (["learning_rate=-1e-5"], "learning_rate=-1e-05 is not allowed: a number >= 0"),
+    (["learning_rate=fast"], "learning_rate: Value 'fast' of type 'str' could not be converted"),
+    (["n_targets=0"], "n_targets=0 is not allowed: an integer >= 1"),
+    (["n_targets=1"], "n_targets=1 is not allowed: a test phase needs >= 2 targets"),
+    (["seed=-1"], "seed=-1 is not allowed: an integer >= 0"),
+    (["adaptation.n_ensembles=0"], "adaptation.n_ensembles=0 is not allowed: an integer >= 1"),
     (
-        "adaptation.backend=gpu",
+        ["adaptation.backend=gpu"],
         "adaptation.backend='gpu' is not allowed: one of ('nengo', 'fused')",
     ),
-    ("adaptation.threads=0", "adaptation.threads=0 is not allowed: null (all cores) or an integer"),
-    ("task.threshold=0", "task.threshold=0 is not allowed: metres > 0"),
-    ("task.max_steps=0", "task.max_steps=0"),
-    ("task.train_cycles=-1", "task.train_cycles=-1"),
-    ("task.test_learning_rate=-1", "task.test_learning_rate=-1"),
-    ("controller.kp=0", "controller.kp=0"),
-    ("arm.input_scaling.mode=guess", "arm.input_scaling.mode='guess'"),
     (
-        "load.name=anvil",
+        ["adaptation.threads=0"],
+        "adaptation.threads=0 is not allowed: null (all cores) or an integer",
+    ),
+    (["adaptation.tau_rc=0"], "adaptation.tau_rc=0.0 is not allowed: seconds > 0"),
+    (["task.threshold=0"], "task.threshold=0.0 is not allowed: metres > 0"),
+    (["task.threshold=-0.01"], "task.threshold=-0.01 is not allowed: metres > 0"),
+    (["task.max_steps=0"], "task.max_steps=0 is not allowed: an integer >= 1"),
+    (["task.train_cycles=-1"], "task.train_cycles=-1 is not allowed: an integer >= 0"),
+    (["task.test_learning_rate=-1"], "task.test_learning_rate=-1.0 is not allowed: a number >= 0"),
+    (["task.train_phase=maybe"], "task.train_phase: Value 'maybe' is not a valid bool"),
+    (
+        ["task.train_phase=false", "task.n_test_tasks=0"],
+        "task.n_test_tasks=0 is not allowed: a run needs tasks",
+    ),
+    (["controller.kp=0"], "controller.kp=0.0 is not allowed: a number > 0"),
+    (["controller.vmax=-1"], "controller.vmax=-1.0 is not allowed: m/s > 0"),
+    (["arm.input_scaling.mode=guess"], "arm.input_scaling.mode='guess' is not allowed: one of"),
+    (["arm=foo"], "Could not find 'arm/foo' Available options in 'arm':"),
+    (["load=anvil"], "Could not find 'load/anvil'"),
+    (
+        ["load.name=anvil"],
         "load='anvil' is not allowed: one of ('none', 'extra_gravity', 'point_mass')",
     ),
+    (
+        ["load.factor=heavy"],
+        "load.factor: Value 'heavy' of type 'str' could not be converted to Float",
+    ),
+    (["load=point_mass", "load.factor=2"], "load.factor is not a key of this config; allowed keys"),
+    (["nneurons=3"], "nneurons is not a key of this config; allowed keys here: arm, load"),
+    (["+nneurons=3"], "nneurons=3 is not allowed: not a key of this config"),
+    (["+arm.speed=3"], "arm.speed=3 is not allowed: not a key of this config"),
+    (["profile=fast"], "profile='fast' is not allowed: one of ('paper', 'quick')"),
+    (["progress=loud"], "progress='loud' is not allowed: one of ('auto', 'bar', 'off')"),
+    (["checkpoint.every_tasks=0"], "checkpoint.every_tasks=0 is not allowed: an integer >= 1"),
+    (["divergence.max_joint_speed=0"], "divergence.max_joint_speed=0.0 is not allowed: rad/s > 0"),
+    (["divergence.on_divergence=explode"], "divergence.on_divergence='explode' is not allowed"),
+    (["guards.training_signal_clip=0"], "guards.training_signal_clip=0.0 is not allowed"),
 ]
 
 
-@pytest.mark.parametrize(("override", "message"), BAD_VALUES)
-def test_bad_values_give_one_line_naming_key_value_and_rule(compose_config, override, message):
-    cfg = compose_config(override)
-    with pytest.raises(ConfigError) as error:
-        validate(cfg)
-    assert message in str(error.value)
-    assert "\n" not in str(error.value)
+def first_error_line(compose_config, overrides: list[str]) -> str:
+    """What a user sees for ``overrides``: the one line of the first error found."""
+    try:
+        validate(compose_config(*overrides))
+    except (ConfigError, HydraException, OmegaConfBaseException) as error:
+        line = describe(error)
+        assert line is not None
+        return line
+    raise AssertionError(f"{overrides} composed and validated without an error")
+
+
+@pytest.mark.parametrize(("overrides", "message"), BAD_INPUTS, ids=lambda v: " ".join(v))
+def test_bad_inputs_give_one_line_naming_key_value_and_rule(compose_config, overrides, message):
+    line = first_error_line(compose_config, overrides)
+    assert message in line
+    assert "\n" not in line
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [["n_neurons=abc"], ["+nneurons=3"], ["learning_rate=-1"], ["arm=foo"]],
+    ids=" ".join,
+)
+def test_the_command_line_prints_one_line_and_exits_2(overrides, tmp_path):
+    result = subprocess.run(
+        [sys.executable, str(ROOT / "reproduce" / "run.py"), *overrides],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("neuroarm: invalid config: "), result.stderr
+    assert not list(tmp_path.rglob("metadata.json")), "no run may start"
+
+
+def test_guards_that_need_arm_values_are_checked_before_simulating(compose_config):
+    with pytest.raises(ConfigError, match=r"arm.torque_limits=None is not allowed: 2 torques"):
+        prepare(compose_config("n_neurons=10", "arm=twolink", "guards.torque_limits=true"))
 
 
 @pytest.mark.parametrize(
@@ -141,7 +213,7 @@ def test_bad_values_give_one_line_naming_key_value_and_rule(compose_config, over
                 "arm.input_scaling.means=[0,0]",
                 "arm.input_scaling.variances=[1,1]",
             ],
-            "arm.input_scaling.means=[0, 0] is not allowed: 10 numbers",
+            "arm.input_scaling.means=[0.0, 0.0] is not allowed: 10 numbers",
         ),
         (["arm.targets.z_min=5.0", "arm.targets.max_draws=500"], "found only 0 of 3 targets"),
     ],

@@ -1,4 +1,7 @@
 # DeWolf et al. 2016 dynamics adaptation (spec §4); n_neurons is the top-level key.
+defaults:
+  - base_adaptation
+  - _self_
 backend: fused          # fused (compiled kernel, tested equal) | nengo (reference simulator)
 threads: null           # numba threads of the fused kernel; null = all cores (1 per job in parallel sweeps)
 n_ensembles: 5          # choice (reference example); 1 is the "one SNN of 5000" reading

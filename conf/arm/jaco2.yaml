@@ -1,9 +1,13 @@
 # Kinova Jaco2, 6 DOF (spec §9); MJCF shipped in neuroarm/models/jaco2.xml.
+defaults:
+  - base_arm
+  - _self_
 name: jaco2
 model: jaco2              # a shipped model name or a path to an MJCF file
 ee_body: EE
 home_keyframe: home       # start angles 2.0 3.14 1.57 4.71 0.0 3.04
 adapted_joints: [0, 1, 2, 3, 4]   # choice: the reference example adapts the first 5
+torque_limits: [30.5, 30.5, 30.5, 6.8, 6.8, 6.8]  # N m, real Jaco2 peaks; used only with guards.torque_limits=true
 targets:
   perturbed_joints: [0, 1, 2, 3, 4]
   perturbation: 0.6       # rad, uniform ± around the start pose

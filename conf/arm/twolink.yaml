@@ -1,9 +1,13 @@
 # A planar two-link arm in the vertical x-z plane (neuroarm's own, not the paper's).
+defaults:
+  - base_arm
+  - _self_
 name: twolink
 model: twolink
 ee_body: EE
 home_keyframe: home       # 0.4 0.8 rad
 adapted_joints: [0, 1]
+torque_limits: null       # N m per joint; none known for this arm (set one to use guards.torque_limits)
 targets:
   perturbed_joints: [0, 1]
   perturbation: 0.6

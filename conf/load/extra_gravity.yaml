@@ -1,3 +1,6 @@
 # u += factor * g(q): the reference example's "extra gravity" (spec §5, paper choice).
+defaults:
+  - base_extra_gravity
+  - _self_
 name: extra_gravity
 factor: 4.0

@@ -1,1 +1,4 @@
+defaults:
+  - base_none
+  - _self_
 name: none

@@ -1,4 +1,7 @@
 # The paper's protocol (spec §6): 20 training cycles over the targets, 1000 test tasks.
+defaults:
+  - base_task
+  - _self_
 name: paper
 train_phase: true          # false: test phase only (Fig 5 C)
 train_cycles: 20

@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 
 MODELS_PACKAGE = "neuroarm.models"
+STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
 def model_path(model: str) -> Path:
@@ -133,6 +134,35 @@ class Arm:
         """Set joint angles [rad] and velocities [rad/s] and recompute derived quantities."""
         self.data.qpos[:] = q
         self.data.qvel[:] = dq
+        mujoco.mj_step1(self.model, self.data)
+
+    def limit_torques(self, limits: np.ndarray) -> None:
+        """Clamp every motor's torque to ±``limits`` [N m] (MuJoCo's ctrlrange)."""
+        limits = np.asarray(limits, dtype=float)
+        if limits.shape != (self.model.nu,) or not (limits > 0).all():
+            raise ValueError(
+                f"Arm: torque limits must be {self.model.nu} values > 0 [N m], got {limits}"
+            )
+        self.model.actuator_ctrllimited[:] = 1
+        self.model.actuator_ctrlrange[:] = np.stack([-limits, limits], axis=1)
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Everything the next steps depend on: MuJoCo's integration state and warnings.
+
+        The integration state (``mjSTATE_INTEGRATION``) holds time, qpos, qvel, act,
+        the solver's warm start, ctrl, applied forces and mocap poses.
+        """
+        state = np.empty(mujoco.mj_stateSize(self.model, STATE_SPEC))
+        mujoco.mj_getState(self.model, self.data, state, STATE_SPEC)
+        warnings = np.array([[w.number, w.lastinfo] for w in self.data.warning], dtype=np.int64)
+        return {"physics": state, "warnings": warnings}
+
+    def set_state_from(self, state: dict[str, np.ndarray]) -> None:
+        """Restore :meth:`get_state`'s result and recompute the derived quantities."""
+        mujoco.mj_setState(self.model, self.data, state["physics"], STATE_SPEC)
+        for warning, (number, lastinfo) in zip(self.data.warning, state["warnings"], strict=True):
+            warning.number = int(number)
+            warning.lastinfo = int(lastinfo)
         mujoco.mj_step1(self.model, self.data)
 
     def step(self, torque: np.ndarray) -> None:

@@ -5,14 +5,18 @@
 3. u[adapted] += network.step(scale(q, dq)[adapted], u_train[adapted])
 4. the load acts (extra torque, or the force it keeps on the end-effector)
 5. one MuJoCo step
-6. the reach criterion |x_EE - target| < threshold
+6. the reach criterion |x_EE - target| < threshold, and the divergence check: a joint
+   speed above ``max_joint_speed`` or a non-finite torque or position ends the task as
+   diverged (MuJoCo would otherwise reset a non-finite state silently and go on)
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from neuroarm.adaptation import DynamicsAdaptation
@@ -21,14 +25,21 @@ from neuroarm.control import OSC
 from neuroarm.loads import Load
 from neuroarm.scaling import InputScaling
 
+# MuJoCo's warning when it finds a non-finite or huge acceleration and resets the state
+BAD_ACCELERATION = int(mujoco.mjtWarning.mjWARN_BADQACC)
+
 
 @dataclass(frozen=True)
 class Reach:
-    """Outcome of one task: steps taken, whether the target was reached, final error [m]."""
+    """Outcome of one task: steps taken, whether the target was reached, final error [m].
+
+    A diverged task stopped at step ``steps``, where the state first became unphysical.
+    """
 
     steps: int
     reached: bool
     final_error: float
+    diverged: bool = False
 
 
 @dataclass
@@ -50,16 +61,49 @@ class Adapter:
 
 
 class ClosedLoop:
-    """Arm + OSC + load, and optionally the adaptive network adding its torques."""
+    """Arm + OSC + load, and optionally the adaptive network adding its torques.
 
-    def __init__(self, arm: Arm, osc: OSC, load: Load, adapter: Adapter | None = None) -> None:
+    Parameters
+    ----------
+    max_joint_speed
+        A task diverges when any joint speed exceeds this [rad/s].
+    training_signal_clip
+        If given, each joint's training signal is clipped to ±this [N m] before the
+        network learns from it (a guard; the paper has none).
+    """
+
+    def __init__(
+        self,
+        arm: Arm,
+        osc: OSC,
+        load: Load,
+        adapter: Adapter | None = None,
+        *,
+        max_joint_speed: float = math.inf,
+        training_signal_clip: float | None = None,
+    ) -> None:
+        if not max_joint_speed > 0:
+            raise ValueError(f"ClosedLoop: max_joint_speed must be > 0, got {max_joint_speed}")
+        if training_signal_clip is not None and not training_signal_clip > 0:
+            raise ValueError(
+                f"ClosedLoop: training_signal_clip must be None or > 0, got {training_signal_clip}"
+            )
         self.arm = arm
         self.osc = osc
         self.load = load
         self.adapter = adapter
+        self.max_joint_speed = float(max_joint_speed)
+        self.training_signal_clip = training_signal_clip
         self._target_mocap = 0 if arm.model.nmocap else None
         self.last_adapt: np.ndarray | None = None  # u_adapt of the last step [N m]
+        self._torque_finite = True
         load.attach(arm)
+
+    def reset_arm(self) -> None:
+        """The arm back at rest in its home pose, the load re-attached; the network keeps
+        what it learned."""
+        self.arm.reset()
+        self.load.attach(self.arm)
 
     def step(self, target: np.ndarray) -> None:
         """Advance the arm one time step towards ``target`` [m]."""
@@ -68,11 +112,15 @@ class ClosedLoop:
         if self.adapter is not None:
             joints = self.adapter.joints
             x = self.adapter.scaling(arm.data.qpos[joints], arm.data.qvel[joints])
-            self.last_adapt = self.adapter.network.step(x, self.osc.training_signal[joints])
+            training = self.osc.training_signal[joints]
+            if self.training_signal_clip is not None:
+                np.clip(training, -self.training_signal_clip, self.training_signal_clip, training)
+            self.last_adapt = self.adapter.network.step(x, training)
             u[joints] += self.last_adapt
         extra = self.load.torque(arm)
         if extra is not None:
             u += extra
+        self._torque_finite = math.isfinite(float(u.sum()))
         arm.step(u)
 
     def reach(
@@ -90,11 +138,21 @@ class ClosedLoop:
         if self._target_mocap is not None:
             self.arm.data.mocap_pos[self._target_mocap] = target
         error = float("nan")
+        qvel = self.arm.data.qvel
+        bad_acceleration = self.arm.data.warning[BAD_ACCELERATION]
+        resets = bad_acceleration.number
         for step in range(1, max_steps + 1):
             self.step(target)
             if observe is not None:
                 observe(self.arm)
             error = float(np.linalg.norm(self.arm.ee_position - target))
+            if not (
+                self._torque_finite
+                and math.isfinite(error)
+                and bad_acceleration.number == resets
+                and float(np.abs(qvel).max()) <= self.max_joint_speed
+            ):
+                return Reach(step, False, error, diverged=True)
             if error < threshold:
                 return Reach(step, True, error)
         return Reach(max_steps, False, error)

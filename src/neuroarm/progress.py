@@ -26,12 +26,17 @@ def wants_bar(mode: str, multirun: bool) -> bool:
 
 
 class RunProgress:
-    """A bar over a run's tasks (or nothing); ``update`` after every finished task."""
+    """A bar over a run's tasks (or nothing); ``update`` after every finished task.
 
-    def __init__(self, total: int, enabled: bool, window: int = 20) -> None:
+    ``done``: tasks finished before this process started (a resumed run).
+    """
+
+    def __init__(self, total: int, enabled: bool, window: int = 20, done: int = 0) -> None:
         self._steps: deque[int] = deque(maxlen=window)
         self._reached: deque[bool] = deque(maxlen=window)
-        self._bar = tqdm(total=total, unit="task", dynamic_ncols=True) if enabled else None
+        self._bar = (
+            tqdm(total=total, initial=done, unit="task", dynamic_ncols=True) if enabled else None
+        )
 
     def update(self, phase: str, steps: int, reached: bool) -> None:
         if self._bar is None:

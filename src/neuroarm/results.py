@@ -6,10 +6,12 @@ A run directory ``<results_root>/<experiment_name>/<run_name>/`` holds
 - ``tasks.jsonl``: one JSON line per finished task, appended and flushed as each task
   ends, so a crash loses no finished task,
 - ``tasks.parquet``: the same rows as a table, written when the run completes,
-- ``metadata.json``: seed, package versions, calibration values, wall time, status.
+- ``metadata.json``: seed, package versions, calibration values, wall time, status
+  (``running``; ``complete``; or ``diverged``: the run stopped at a diverged task),
+- ``checkpoint.npz`` while the run is unfinished (:mod:`neuroarm.checkpoint`).
 
-Task columns: phase, task, cycle, target, target_xyz [m], steps, reached,
-final_error [m], wall_s [s].
+Task columns: phase, task, cycle, target, target_xyz [m], steps, reached, diverged,
+final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged at.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ TASKS_TABLE = "tasks.parquet"
 METADATA_FILE = "metadata.json"
 STATUS_RUNNING = "running"
 STATUS_COMPLETE = "complete"
+STATUS_DIVERGED = "diverged"
+FINAL_STATUSES = (STATUS_COMPLETE, STATUS_DIVERGED)
 TRACKED_PACKAGES = ("neuroarm", "nengo", "mujoco", "numpy", "scipy", "hydra-core", "omegaconf")
 
 
@@ -43,6 +47,7 @@ class TaskRecord:
     target_xyz: list[float]
     steps: int
     reached: bool
+    diverged: bool
     final_error: float
     wall_s: float
 
@@ -76,14 +81,23 @@ def git_commit(path: Path) -> str | None:
 
 
 class RunRecorder:
-    """Writes one run's record as the run goes."""
+    """Writes one run's record as the run goes.
 
-    def __init__(self, run_dir: Path, config_yaml: str, metadata: dict[str, Any]) -> None:
+    ``keep_tasks``: resuming, the first this many rows of the task log stay (those up to
+    the checkpoint); later ones are dropped, the run computes them again.
+    """
+
+    def __init__(
+        self, run_dir: Path, config_yaml: str, metadata: dict[str, Any], keep_tasks: int = 0
+    ) -> None:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         (self.run_dir / CONFIG_FILE).write_text(config_yaml)
-        for stale in (TASKS_LOG, TASKS_TABLE):
-            (self.run_dir / stale).unlink(missing_ok=True)
+        (self.run_dir / TASKS_TABLE).unlink(missing_ok=True)
+        if keep_tasks:
+            self._truncate_log(keep_tasks)
+        else:
+            (self.run_dir / TASKS_LOG).unlink(missing_ok=True)
         self.metadata = {**metadata, "status": STATUS_RUNNING}
         self._write_metadata()
         self._log = open(self.run_dir / TASKS_LOG, "a", encoding="utf-8")
@@ -97,12 +111,29 @@ class RunRecorder:
         self._log.flush()
         os.fsync(self._log.fileno())
 
-    def finish(self, **values: Any) -> pd.DataFrame:
+    def finish(self, status: str = STATUS_COMPLETE, **values: Any) -> pd.DataFrame:
         self._log.close()
         tasks = read_task_log(self.run_dir)
         tasks.to_parquet(self.run_dir / TASKS_TABLE, index=False)
-        self.update_metadata(status=STATUS_COMPLETE, n_tasks=len(tasks), **values)
+        n_diverged = int(tasks.diverged.sum())
+        self.update_metadata(status=status, n_tasks=len(tasks), n_diverged=n_diverged, **values)
         return tasks
+
+    def _truncate_log(self, keep: int) -> None:
+        log = self.run_dir / TASKS_LOG
+        lines = log.read_text(encoding="utf-8").splitlines(keepends=True) if log.exists() else []
+        whole = [line for line in lines[:keep] if line.endswith("\n")]
+        if len(whole) < keep:
+            raise RuntimeError(
+                f"{log} holds {len(whole)} finished tasks but the checkpoint {keep}; "
+                "rerun with force=true to start this run over"
+            )
+        partial = log.with_name(log.name + ".tmp")
+        with open(partial, "w", encoding="utf-8") as file:
+            file.writelines(whole)
+            file.flush()
+            os.fsync(file.fileno())
+        partial.replace(log)
 
     def _write_metadata(self) -> None:
         partial = self.run_dir / (METADATA_FILE + ".tmp")
@@ -130,7 +161,11 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
 def load_tasks(run_dir: Path) -> pd.DataFrame:
     """The task table of a run: the parquet file if complete, else the live log."""
     table = Path(run_dir) / TASKS_TABLE
-    return pd.read_parquet(table) if table.exists() else read_task_log(run_dir)
+    tasks = pd.read_parquet(table) if table.exists() else read_task_log(run_dir)
+    if "diverged" not in tasks.columns:  # a record from before divergence was detected
+        tasks.insert(tasks.columns.get_loc("reached") + 1, "diverged", False)
+    tasks["diverged"] = tasks["diverged"].fillna(False).astype(bool)
+    return tasks
 
 
 def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:

@@ -2,13 +2,14 @@
 
 Everything that can be wrong with a config is found in :func:`prepare` before the first
 simulation step and raised as one :class:`ConfigError` line. :func:`execute` then runs
-the training and test phases and writes the run record task by task.
+the training and test phases, writes the run record task by task and checkpoints the
+simulation state, so that a killed run continues where its last checkpoint left it.
 """
 
 from __future__ import annotations
 
 import logging
-import math
+import os
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -19,17 +20,21 @@ import numba
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.adaptation import BACKENDS, DynamicsAdaptation, InterceptTriangle
+from neuroarm import checkpoint
+from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 from neuroarm.arm import Arm
 from neuroarm.calibration import calibrate_scaling
+from neuroarm.checkpoint import Checkpoint
 from neuroarm.config_hash import NOT_HASHED
 from neuroarm.control import OSC
-from neuroarm.loads import LOADS, NoLoad, make_load
+from neuroarm.loads import NoLoad, make_load
 from neuroarm.loop import Adapter, ClosedLoop
-from neuroarm.progress import PROGRESS_MODES, RunProgress, wants_bar
+from neuroarm.progress import RunProgress, wants_bar
 from neuroarm.results import (
     CONFIG_FILE,
+    FINAL_STATUSES,
     STATUS_COMPLETE,
+    STATUS_DIVERGED,
     RunRecorder,
     TaskRecord,
     git_commit,
@@ -41,16 +46,9 @@ from neuroarm.scaling import InputScaling
 from neuroarm.task import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targets, schedule
 from neuroarm.trajectories import TrajectoryRecorder, chosen_tasks
 from neuroarm.trajectories import load as load_trajectories
+from neuroarm.validation import MAX_THREADS, ConfigError, validate, validate_against_arm
 
 log = logging.getLogger(__name__)
-
-MAX_THREADS = numba.config.NUMBA_NUM_THREADS
-SCALING_MODES = ("calibrate", "fixed")
-CALIBRATION_LOADS = ("none", "run")
-
-
-class ConfigError(ValueError):
-    """A config value that cannot run; the message is one line naming key, value, rule."""
 
 
 @dataclass
@@ -92,153 +90,8 @@ def completed_record(cfg: DictConfig) -> Path | None:
             f"run_name: {run_dir} holds a run of a different config; "
             "choose another run_name or results_root, or set force=true to replace it"
         )
-    complete = read_metadata(run_dir).get("status") == STATUS_COMPLETE
-    return run_dir if complete and not cfg.force else None
-
-
-def _require(ok: bool, key: str, value: Any, rule: str) -> None:
-    if not ok:
-        raise ConfigError(f"{key}={value!r} is not allowed: {rule}")
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def validate(cfg: DictConfig) -> None:
-    """Check every value that does not need the arm model; raise one ConfigError line."""
-    _require(
-        _is_int(cfg.n_neurons) and cfg.n_neurons >= 1, "n_neurons", cfg.n_neurons, "an integer >= 1"
-    )
-    _require(
-        _is_number(cfg.learning_rate) and cfg.learning_rate >= 0,
-        "learning_rate",
-        cfg.learning_rate,
-        "a number >= 0",
-    )
-    _require(
-        _is_int(cfg.n_targets) and cfg.n_targets >= 1, "n_targets", cfg.n_targets, "an integer >= 1"
-    )
-    _require(_is_int(cfg.seed) and cfg.seed >= 0, "seed", cfg.seed, "an integer >= 0")
-    a = cfg.adaptation
-    _require(
-        _is_int(a.n_ensembles) and a.n_ensembles >= 1,
-        "adaptation.n_ensembles",
-        a.n_ensembles,
-        "an integer >= 1",
-    )
-    _require(a.backend in BACKENDS, "adaptation.backend", a.backend, f"one of {BACKENDS}")
-    _require(
-        a.threads is None or (_is_int(a.threads) and 1 <= a.threads <= MAX_THREADS),
-        "adaptation.threads",
-        a.threads,
-        f"null (all cores) or an integer from 1 to {MAX_THREADS}",
-    )
-    _require(
-        a.radius is None or (_is_number(a.radius) and a.radius > 0),
-        "adaptation.radius",
-        a.radius,
-        "null (sqrt of the dimensions) or a number > 0",
-    )
-    for key in ("tau_input", "tau_output", "tau_training", "pes_pre_synapse", "tau_rc"):
-        _require(_is_number(a[key]) and a[key] > 0, f"adaptation.{key}", a[key], "seconds > 0")
-    _require(
-        _is_number(a.tau_ref) and a.tau_ref >= 0, "adaptation.tau_ref", a.tau_ref, "seconds >= 0"
-    )
-    t = cfg.task
-    for key in ("train_cycles", "n_test_tasks"):
-        _require(_is_int(t[key]) and t[key] >= 0, f"task.{key}", t[key], "an integer >= 0")
-    _require(isinstance(t.train_phase, bool), "task.train_phase", t.train_phase, "true or false")
-    _require(
-        training_cycles(cfg) + t.n_test_tasks > 0,
-        "task.n_test_tasks",
-        t.n_test_tasks,
-        "a run needs tasks: no training cycles and task.n_test_tasks is 0",
-    )
-    _require(
-        t.n_test_tasks == 0 or cfg.n_targets >= 2,
-        "n_targets",
-        cfg.n_targets,
-        "a test phase needs >= 2 targets (a test task never repeats the current one)",
-    )
-    _require(
-        _is_int(t.max_steps) and t.max_steps >= 1, "task.max_steps", t.max_steps, "an integer >= 1"
-    )
-    _require(
-        _is_number(t.threshold) and t.threshold > 0, "task.threshold", t.threshold, "metres > 0"
-    )
-    for key in ("train_learning_rate", "test_learning_rate"):
-        _require(_is_number(t[key]) and t[key] >= 0, f"task.{key}", t[key], "a number >= 0")
-    _require(cfg.load.name in LOADS, "load", cfg.load.name, f"one of {tuple(LOADS)}")
-    c = cfg.controller
-    _require(_is_number(c.kp) and c.kp > 0, "controller.kp", c.kp, "a number > 0")
-    _require(
-        c.kv is None or (_is_number(c.kv) and c.kv > 0),
-        "controller.kv",
-        c.kv,
-        "null (sqrt(2 kp)) or a number > 0",
-    )
-    _require(_is_number(c.vmax) and c.vmax > 0, "controller.vmax", c.vmax, "m/s > 0")
-    _require(
-        _is_number(c.null_kd) and c.null_kd >= 0, "controller.null_kd", c.null_kd, "a number >= 0"
-    )
-    _require(cfg.progress in PROGRESS_MODES, "progress", cfg.progress, f"one of {PROGRESS_MODES}")
-    for key in ("first", "last"):
-        value = cfg.record.trajectories[key]
-        _require(
-            _is_int(value) and value >= 0,
-            f"record.trajectories.{key}",
-            value,
-            "an integer >= 0 (tasks per phase)",
-        )
-    s = cfg.arm.input_scaling
-    _require(s.mode in SCALING_MODES, "arm.input_scaling.mode", s.mode, f"one of {SCALING_MODES}")
-    _require(
-        s.calibration_load in CALIBRATION_LOADS,
-        "arm.input_scaling.calibration_load",
-        s.calibration_load,
-        f"one of {CALIBRATION_LOADS}",
-    )
-
-
-def _validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
-    joints = list(cfg.arm.adapted_joints)
-    _require(
-        len(joints) >= 1
-        and len(set(joints)) == len(joints)
-        and all(_is_int(j) and 0 <= j < arm.n_joints for j in joints),
-        "arm.adapted_joints",
-        joints,
-        f"distinct joint indices in 0..{arm.n_joints - 1}",
-    )
-    perturbed = list(cfg.arm.targets.perturbed_joints)
-    _require(
-        all(_is_int(j) and 0 <= j < arm.n_joints for j in perturbed),
-        "arm.targets.perturbed_joints",
-        perturbed,
-        f"joint indices in 0..{arm.n_joints - 1}",
-    )
-    s = cfg.arm.input_scaling
-    if s.mode == "fixed":
-        for key in ("means", "variances"):
-            values = None if s[key] is None else list(s[key])
-            _require(
-                values is not None and len(values) == 2 * len(joints),
-                f"arm.input_scaling.{key}",
-                values,
-                f"{2 * len(joints)} numbers ([q..., dq...] of the adapted joints) with mode=fixed",
-            )
-        _require(
-            all(v > 0 for v in s.variances),
-            "arm.input_scaling.variances",
-            list(s.variances),
-            "all > 0",
-        )
-    return np.array(joints, dtype=int)
+    finished = read_metadata(run_dir).get("status") in FINAL_STATUSES
+    return run_dir if finished and not cfg.force else None
 
 
 def training_cycles(cfg: DictConfig) -> int:
@@ -250,20 +103,30 @@ def _phase_learning_rates(cfg: DictConfig) -> dict[str, float]:
     return {TRAIN: float(cfg.task.train_learning_rate), TEST: float(cfg.task.test_learning_rate)}
 
 
-def prepare(cfg: DictConfig) -> PreparedRun:
+def numba_threads(threads: int | None, parallel_jobs: int = 1) -> int:
+    """Threads of the fused kernel: ``threads``, or this process's share of its cores."""
+    if threads is not None:
+        return threads
+    cores = min(len(os.sched_getaffinity(0)), MAX_THREADS)
+    return max(1, cores // max(1, parallel_jobs))
+
+
+def prepare(cfg: DictConfig, parallel_jobs: int = 1) -> PreparedRun:
     """Validate, then build arm, targets, scaling, network and schedule. No run yet."""
     validate(cfg)
     try:
-        return _prepare_checked(cfg)
+        return _prepare_checked(cfg, parallel_jobs)
     except ConfigError:
         raise
     except ValueError as error:
         raise ConfigError(str(error)) from error
 
 
-def _prepare_checked(cfg: DictConfig) -> PreparedRun:
+def _prepare_checked(cfg: DictConfig, parallel_jobs: int) -> PreparedRun:
     arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
-    joints = _validate_against_arm(cfg, arm)
+    joints = validate_against_arm(cfg, arm)
+    if cfg.guards.torque_limits:
+        arm.limit_torques(np.array(cfg.arm.torque_limits))
     target_seed, schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)
     region_cfg = OmegaConf.to_container(cfg.arm.targets, resolve=True)
     region = TargetRegion(
@@ -313,7 +176,7 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
     used_phases = {task.phase for task in tasks}
     built_rate = max(rate for phase, rate in phase_rates.items() if phase in used_phases)
     a = cfg.adaptation
-    numba.set_num_threads(MAX_THREADS if a.threads is None else a.threads)
+    numba.set_num_threads(numba_threads(a.threads, parallel_jobs))
     started = time.perf_counter()
     network = DynamicsAdaptation(
         n_input=2 * len(joints),
@@ -334,7 +197,14 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
         backend=a.backend,
     )
     build_s = time.perf_counter() - started
-    loop = ClosedLoop(arm, make_osc(arm), load, Adapter(network, joints, scaling))
+    loop = ClosedLoop(
+        arm,
+        make_osc(arm),
+        load,
+        Adapter(network, joints, scaling),
+        max_joint_speed=cfg.divergence.max_joint_speed,
+        training_signal_clip=cfg.guards.training_signal_clip,
+    )
 
     metadata = {
         "experiment_name": cfg.experiment_name,
@@ -363,13 +233,53 @@ def _prepare_checked(cfg: DictConfig) -> PreparedRun:
     return PreparedRun(cfg, run_dir_of(cfg), loop, network, targets, tasks, phase_rates, metadata)
 
 
-def execute(run: PreparedRun, multirun: bool = False) -> Path:
-    """Run every scheduled task, writing each to the run record as it finishes."""
+def _resume_point(run: PreparedRun) -> Checkpoint | None:
+    """The checkpoint this run continues from, restored into arm and network; or None."""
     cfg = run.cfg
+    if not cfg.checkpoint.resume or cfg.force:
+        checkpoint.remove(run.run_dir)
+        return None
+    saved = checkpoint.load(run.run_dir)
+    if saved is None:
+        return None
+    run.loop.arm.set_state_from(saved.arm)
+    run.network.set_state(saved.network)
+    log.info("resuming %s after task %d of %d", run.run_dir, saved.tasks_done, len(run.tasks))
+    return saved
+
+
+def _metadata_at_start(run: PreparedRun, resumed: Checkpoint | None) -> dict[str, Any]:
+    now = datetime.now(UTC).isoformat()
+    if resumed is None:
+        return {**run.metadata, "started_at": now, "resumed": []}
+    previous = read_metadata(run.run_dir)
+    resumes = [*previous.get("resumed", []), {"at": now, "after_task": resumed.tasks_done}]
+    return {**run.metadata, "started_at": previous.get("started_at", now), "resumed": resumes}
+
+
+def _wants_checkpoint(run: PreparedRun, done: int) -> bool:
+    """After ``done`` tasks: every checkpoint.every_tasks tasks and at phase boundaries."""
+    if done >= len(run.tasks):
+        return False
+    boundary = run.tasks[done].phase != run.tasks[done - 1].phase
+    return boundary or done % run.cfg.checkpoint.every_tasks == 0
+
+
+def execute(run: PreparedRun, multirun: bool = False) -> Path:
+    """Run every scheduled task, writing each to the run record as it finishes.
+
+    Continues from the run directory's checkpoint if there is one (and
+    ``checkpoint.resume``); stops at a diverged task if ``divergence.on_divergence`` is
+    ``stop``, else puts the arm back home and goes on.
+    """
+    cfg = run.cfg
+    resumed = _resume_point(run)
+    start = resumed.tasks_done if resumed else 0
     recorder = RunRecorder(
         run.run_dir,
         OmegaConf.to_yaml(cfg, resolve=True),
-        {**run.metadata, "started_at": datetime.now(UTC).isoformat()},
+        _metadata_at_start(run, resumed),
+        keep_tasks=start,
     )
     log.info(
         "run %s: %d tasks, %s x %d neurons, seed %d, backend %s, load %s",
@@ -390,12 +300,15 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
     )
     chosen = chosen_tasks(run.tasks, cfg.record.trajectories.first, cfg.record.trajectories.last)
     trajectories = TrajectoryRecorder(run.run_dir, run.loop.arm.n_joints) if chosen else None
-    progress = RunProgress(len(run.tasks), wants_bar(cfg.progress, multirun))
+    progress = RunProgress(len(run.tasks), wants_bar(cfg.progress, multirun), done=start)
     started = time.perf_counter()
-    total_steps = 0
+    earlier_wall_s = resumed.wall_s if resumed else 0.0
+    total_steps = resumed.total_steps if resumed else 0
+    status = STATUS_COMPLETE
     phase = None
     with progress.logging():
-        for scheduled in run.tasks:
+        for index in range(start, len(run.tasks)):
+            scheduled = run.tasks[index]
             if scheduled.phase != phase:
                 phase = scheduled.phase
                 run.network.set_learning_rate(run.phase_learning_rates[phase])
@@ -423,27 +336,55 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
                     target_xyz=target.tolist(),
                     steps=reach.steps,
                     reached=reach.reached,
+                    diverged=reach.diverged,
                     final_error=reach.final_error,
                     wall_s=time.perf_counter() - task_started,
                 )
             )
+            if reach.diverged:
+                log.warning(
+                    "%s task %d diverged at step %d (%s)",
+                    scheduled.phase,
+                    scheduled.task,
+                    reach.steps,
+                    cfg.divergence.on_divergence,
+                )
+                if cfg.divergence.on_divergence == "stop":
+                    status = STATUS_DIVERGED
+                    break
+                run.loop.reset_arm()
+            if _wants_checkpoint(run, index + 1):
+                checkpoint.save(
+                    run.run_dir,
+                    Checkpoint(
+                        tasks_done=index + 1,
+                        total_steps=total_steps,
+                        wall_s=earlier_wall_s + time.perf_counter() - started,
+                        arm=run.loop.arm.get_state(),
+                        network=run.network.state(),
+                    ),
+                )
     progress.close()
-    wall_s = time.perf_counter() - started
+    wall_s = earlier_wall_s + time.perf_counter() - started
     ms_per_step = 1000.0 * wall_s / max(total_steps, 1)
     warnings = run.loop.arm.warnings()
     tasks = recorder.finish(
+        status=status,
         wall_s=wall_s,
         total_steps=total_steps,
         ms_per_step=ms_per_step,
         finished_at=datetime.now(UTC).isoformat(),
         mujoco_warnings=warnings,
     )
+    checkpoint.remove(run.run_dir)
     if warnings:
         log.warning("MuJoCo warnings during the run: %s", warnings)
     log.info(
-        "done: %d tasks, %.1f%% reached, mean %.1f steps, %.1f s (%.3f ms/step)",
+        "done: %d tasks (%s), %.1f%% reached, %d diverged, mean %.1f steps, %.1f s (%.3f ms/step)",
         len(tasks),
+        status,
         100.0 * tasks.reached.mean(),
+        tasks.diverged.sum(),
         tasks.steps.mean(),
         wall_s,
         ms_per_step,
@@ -454,14 +395,17 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
     return run.run_dir
 
 
-def run(cfg: DictConfig, multirun: bool = False) -> Path:
-    """Run ``cfg`` unless a complete record of it exists; return its run directory.
+def run(cfg: DictConfig, multirun: bool = False, parallel_jobs: int = 1) -> Path:
+    """Run ``cfg`` unless a finished record of it exists; return its run directory.
 
+    An unfinished record (a killed run) is continued from its last checkpoint.
     ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
+    ``parallel_jobs``: runs sharing this machine at once; with ``adaptation.threads``
+    null each gets an equal share of the cores.
     """
     validate(cfg)
     done = completed_record(cfg)
     if done is not None:
-        log.info("%s already holds a complete run of this config (force=true reruns it)", done)
+        log.info("%s already holds a finished run of this config (force=true reruns it)", done)
         return done
-    return execute(prepare(cfg), multirun)
+    return execute(prepare(cfg, parallel_jobs), multirun)

@@ -189,6 +189,17 @@ class DynamicsAdaptation:
         """Learned decoders, one (n_output, n_neurons) array per ensemble."""
         return self.simulator.weights
 
+    def state(self) -> dict[str, np.ndarray]:
+        """The simulator's full state (voltages, refractory times, filters, weights).
+
+        The learning gain is not part of it: it follows the phase (set_learning_rate).
+        """
+        return self.simulator.state()
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        """Restore a :meth:`state` of a network built from the same parameters."""
+        self.simulator.set_state(state)
+
     def close(self) -> None:
         self.simulator.close()
 

@@ -1,0 +1,73 @@
+"""Command-line error reporting: a bad config is one line on stderr and exit status 2.
+
+Hydra reports errors it finds while composing (a value of the wrong type, an unknown
+key, a missing config file) over several lines of its own. :func:`run_app` asks Hydra to
+re-raise them instead and prints each as one line that names the key, the value and what
+is allowed. Any other exception keeps its full traceback: it is a bug, not bad input.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import os
+import sys
+from collections.abc import Callable, Iterator
+
+from hydra.errors import HydraException
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
+
+from neuroarm.validation import ConfigError
+
+EXIT_INVALID_CONFIG = 2
+PREFIX = "neuroarm: invalid config: "
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+def _allowed_keys(error: OmegaConfBaseException) -> str:
+    schema = getattr(error, "object_type", None)
+    if schema is None or not dataclasses.is_dataclass(schema):
+        return ""
+    return "; allowed keys here: " + ", ".join(f.name for f in dataclasses.fields(schema))
+
+
+def describe(error: BaseException) -> str | None:
+    """One line for a config error found while composing or validating, else None."""
+    if isinstance(error, ConfigError):
+        return str(error)
+    cause = error.__cause__ if isinstance(error, HydraException) else error
+    if isinstance(cause, OmegaConfBaseException) and getattr(cause, "full_key", None):
+        key = cause.full_key
+        if isinstance(cause, ConfigAttributeError | ConfigKeyError):
+            return f"{key} is not a key of this config{_allowed_keys(cause)}"
+        return f"{key}: {cause.msg.strip().splitlines()[0]}"
+    if isinstance(error, HydraException | OmegaConfBaseException):
+        return _one_line(str(error).split("Config search path")[0])
+    return None
+
+
+@contextlib.contextmanager
+def exit_on_config_error() -> Iterator[None]:
+    """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2."""
+    try:
+        yield
+    except ConfigError as error:
+        print(PREFIX + str(error), file=sys.stderr)
+        sys.exit(EXIT_INVALID_CONFIG)
+
+
+def run_app(app: Callable[[], None]) -> int:
+    """Run a ``@hydra.main`` function; a config error becomes one line and status 2."""
+    os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
+    try:
+        app()
+    except (ConfigError, HydraException, OmegaConfBaseException) as error:
+        line = describe(error)
+        if line is None:
+            raise
+        print(PREFIX + line, file=sys.stderr)
+        return EXIT_INVALID_CONFIG
+    return 0
