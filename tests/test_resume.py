@@ -1,0 +1,151 @@
+"""A run that was killed continues from its checkpoint and ends exactly as if never stopped."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import ROOT, TINY
+
+from neuroarm import checkpoint
+from neuroarm.loop import ClosedLoop
+from neuroarm.results import TASKS_LOG, load_tasks, read_metadata, read_task_log
+from neuroarm.runner import run
+
+# Long enough (54 tasks, a few seconds of stepping) to be killed at many points.
+RESUMABLE = [
+    *TINY,
+    "n_neurons=200",
+    "task.train_cycles=2",
+    "task.n_test_tasks=48",
+    "checkpoint.every_tasks=2",
+    "record.plots=false",
+]
+
+
+def same_tasks(a: pd.DataFrame, b: pd.DataFrame) -> None:
+    """Equal in every column but wall_s, the machine's time."""
+    pd.testing.assert_frame_equal(a.drop(columns="wall_s"), b.drop(columns="wall_s"))
+
+
+@pytest.mark.parametrize("backend", ["fused", "nengo"])
+def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypatch, backend):
+    # 3 training then 2 test tasks: the one checkpoint is at the phase boundary
+    overrides = [f"adaptation.backend={backend}", "checkpoint.every_tasks=10"]
+    reference = load_tasks(run(tiny_config(*overrides, f"results_root={tmp_path / 'a'}")))
+
+    cfg = tiny_config(*overrides, f"results_root={tmp_path / 'b'}")
+    reach = ClosedLoop.reach
+    calls = {"n": 0}
+
+    def crash_in_task_five(self, *args, **kwargs):
+        calls["n"] += self.adapter is not None  # not the PD-only calibration reaches
+        if calls["n"] == 5:
+            raise RuntimeError("simulated crash")
+        return reach(self, *args, **kwargs)
+
+    monkeypatch.setattr(ClosedLoop, "reach", crash_in_task_five)
+    with pytest.raises(RuntimeError, match="simulated crash"):
+        run(cfg)
+    monkeypatch.setattr(ClosedLoop, "reach", reach)
+    run_dir = Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+    assert len(read_task_log(run_dir)) == 4 and checkpoint.load(run_dir).tasks_done == 3
+
+    resumed = load_tasks(run(cfg))
+    same_tasks(resumed, reference)
+    meta = read_metadata(run_dir)
+    assert meta["status"] == "complete"
+    assert [r["after_task"] for r in meta["resumed"]] == [3]
+    assert checkpoint.load(run_dir) is None, "a finished run keeps no checkpoint"
+
+
+def test_resume_false_starts_over(tiny_config, monkeypatch):
+    cfg = tiny_config("checkpoint.every_tasks=1")
+    reach = ClosedLoop.reach
+
+    def crash_in_task_three(self, *args, **kwargs):
+        if len(read_task_log(Path(cfg.results_root) / "default" / cfg.run_name)) == 2:
+            raise RuntimeError("simulated crash")
+        return reach(self, *args, **kwargs)
+
+    monkeypatch.setattr(ClosedLoop, "reach", crash_in_task_three)
+    with pytest.raises(RuntimeError):
+        run(cfg)
+    monkeypatch.setattr(ClosedLoop, "reach", reach)
+    run_dir = run(tiny_config("checkpoint.every_tasks=1", "checkpoint.resume=false"))
+    assert read_metadata(run_dir)["resumed"] == []
+    assert len(load_tasks(run_dir)) == 5
+
+
+def test_checkpoints_restore_arm_and_network_exactly(tiny_config, tmp_path):
+    """Save mid-run, run on; restore into a fresh build, run on: the same steps."""
+    from neuroarm.runner import prepare
+
+    first = prepare(tiny_config())
+    target = first.targets[0]
+    for _ in range(150):
+        first.loop.step(target)
+    saved = checkpoint.Checkpoint(3, 150, 0.0, first.loop.arm.get_state(), first.network.state())
+    checkpoint.save(tmp_path, saved)
+    for _ in range(100):
+        first.loop.step(target)
+
+    second = prepare(tiny_config())
+    restored = checkpoint.load(tmp_path)
+    second.loop.arm.set_state_from(restored.arm)
+    second.network.set_state(restored.network)
+    for _ in range(100):
+        second.loop.step(target)
+    np.testing.assert_array_equal(second.loop.arm.data.qpos, first.loop.arm.data.qpos)
+    np.testing.assert_array_equal(second.loop.arm.data.qvel, first.loop.arm.data.qvel)
+    for a, b in zip(second.network.weights, first.network.weights, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def _start(cwd: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, str(ROOT / "reproduce" / "run.py"), *RESUMABLE],
+        cwd=cwd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+
+
+def _kill_after(process: subprocess.Popen, log: Path, rows: int, rng: random.Random) -> int:
+    """SIGKILL ``process`` a random moment after the task log reaches ``rows`` rows."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and process.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= rows:
+            break
+        time.sleep(0.002)
+    time.sleep(rng.uniform(0.0, 0.05))
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    return process.returncode
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_killed_twice_at_random_points_gives_the_uninterrupted_tasks(tiny_config, tmp_path, seed):
+    rng = random.Random(seed)
+    reference_dir = run(tiny_config(*RESUMABLE[len(TINY) :], f"results_root={tmp_path / 'ref'}"))
+    reference = load_tasks(reference_dir)
+    log = tmp_path / "results" / "default" / reference_dir.name / TASKS_LOG
+
+    first, second = sorted(rng.sample(range(3, 45), 2))
+    for rows in (first, second):
+        code = _kill_after(_start(tmp_path), log, rows, rng)
+        assert code == -signal.SIGKILL, f"the run ended before it was killed (seed {seed})"
+        assert len(read_task_log(log.parent)) >= rows - 1
+
+    finisher = _start(tmp_path)
+    assert finisher.wait(timeout=300) == 0, finisher.stderr.read().decode()
+    same_tasks(load_tasks(log.parent), reference)
+    meta = read_metadata(log.parent)
+    assert meta["status"] == "complete" and len(meta["resumed"]) >= 2, (seed, first, second)
