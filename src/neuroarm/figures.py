@@ -25,10 +25,13 @@ import pandas as pd
 import seaborn as sns
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
+from neuroarm.results import diverged_mask
+
 PHASE_COLORS = {"train": "tab:blue", "test": "tab:red"}
 PHASE_NAMES = {"train": "training", "test": "test"}
 NOT_RUN = "not run yet"
 STEPS_LABEL = "time to target [steps of 1 ms]"
+DIVERGED_COLOR = "tab:purple"  # apart from both phase colours
 TASKS_LABEL = "tasks [% of the phase]"
 
 
@@ -69,8 +72,11 @@ def histograms(
         if tasks is None or tasks.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         else:
+            diverged = diverged_mask(tasks)
+            timed = tasks[~diverged]
             for phase in ("train", "test"):
-                steps = tasks.loc[tasks.phase == phase, "steps"]
+                steps = timed.loc[timed.phase == phase, "steps"]
+                n_diverged = int((diverged & (tasks.phase == phase)).sum())
                 if len(steps):
                     sns.histplot(
                         x=steps,
@@ -79,7 +85,8 @@ def histograms(
                         ax=ax,
                         color=PHASE_COLORS[phase],
                         alpha=0.5,
-                        label=f"{PHASE_NAMES[phase]} (n={len(steps)})",
+                        label=f"{PHASE_NAMES[phase]} (n={len(steps)})"
+                        + (f", {n_diverged} diverged" if n_diverged else ""),
                     )
             ax.legend(loc="upper center", fontsize="small")
         # after seaborn, which sets its own labels
@@ -113,11 +120,15 @@ def learning_curves(
         n_train = int((tasks.phase == "train").sum())
         if n_train:
             ax.axvspan(-0.5, n_train - 0.5, color=PHASE_COLORS["train"], alpha=0.08)
+        diverged = diverged_mask(tasks).to_numpy()
         for phase in ("train", "test"):
-            mask = (tasks.phase == phase).to_numpy()
+            mask = (tasks.phase == phase).to_numpy() & ~diverged
             ax.scatter(order[mask], tasks.steps[mask], s=4, color=PHASE_COLORS[phase],
                        alpha=0.3, label=PHASE_NAMES[phase])  # fmt: skip
-        rolling = tasks.steps.rolling(window, min_periods=1).mean()
+        if diverged.any():
+            ax.scatter(order[diverged], tasks.steps[diverged], s=30, marker="x",
+                       color=DIVERGED_COLOR, label="diverged (at its step)")  # fmt: skip
+        rolling = tasks.steps.where(~diverged).rolling(window, min_periods=1).mean()
         ax.plot(order, rolling, color="black", linewidth=1.2, label=f"mean of last {window}")
         ax.legend(loc="lower right", fontsize="small", framealpha=0.9)
     figure.suptitle(title)

@@ -6,8 +6,9 @@
 4. the load acts (extra torque, or the force it keeps on the end-effector)
 5. one MuJoCo step
 6. the reach criterion |x_EE - target| < threshold, and the divergence check: a joint
-   speed above ``max_joint_speed`` or a non-finite torque or position ends the task as
-   diverged (MuJoCo would otherwise reset a non-finite state silently and go on)
+   speed above ``max_joint_speed``, a non-finite torque or position, or MuJoCo's own
+   instability handling (it zeroes huge controls, resets a bad state and goes on) ends
+   the task as diverged
 """
 
 from __future__ import annotations
@@ -25,8 +26,12 @@ from neuroarm.control import OSC
 from neuroarm.loads import Load
 from neuroarm.scaling import InputScaling
 
-# MuJoCo's warning when it finds a non-finite or huge acceleration and resets the state
-BAD_ACCELERATION = int(mujoco.mjtWarning.mjWARN_BADQACC)
+# MuJoCo's warnings when it finds a non-finite or huge value: it zeroes the controls
+# (BADCTRL) or resets the state (BADQPOS, BADQVEL, BADQACC) and goes on
+INSTABILITY_WARNINGS = tuple(
+    int(getattr(mujoco.mjtWarning, f"mjWARN_{name}"))
+    for name in ("BADCTRL", "BADQPOS", "BADQVEL", "BADQACC")
+)
 
 
 @dataclass(frozen=True)
@@ -139,8 +144,8 @@ class ClosedLoop:
             self.arm.data.mocap_pos[self._target_mocap] = target
         error = float("nan")
         qvel = self.arm.data.qvel
-        bad_acceleration = self.arm.data.warning[BAD_ACCELERATION]
-        resets = bad_acceleration.number
+        instability = [self.arm.data.warning[i] for i in INSTABILITY_WARNINGS]
+        resets = sum(w.number for w in instability)
         for step in range(1, max_steps + 1):
             self.step(target)
             if observe is not None:
@@ -149,7 +154,7 @@ class ClosedLoop:
             if not (
                 self._torque_finite
                 and math.isfinite(error)
-                and bad_acceleration.number == resets
+                and sum(w.number for w in instability) == resets
                 and float(np.abs(qvel).max()) <= self.max_joint_speed
             ):
                 return Reach(step, False, error, diverged=True)

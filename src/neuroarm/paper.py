@@ -201,7 +201,7 @@ def _comparison_markdown(rows: pd.DataFrame, study, comparison: Comparison) -> s
     for exp in EXPERIMENTS:
         for value, condition in study[exp.name].items():
             for seed in condition.seeds:
-                state = "complete" if condition.complete[seed] else "partial"
+                state = condition.status[seed] if condition.complete[seed] else "partial"
                 run_lines.append(
                     f"- {exp.name} / {condition_label(exp, value)} / seed {seed} "
                     f"[{condition.profile}, {state}, {_run_summary(condition.runs[seed])}]: "

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
+from neuroarm.results import diverged_mask
 from neuroarm.stats import Estimate, PhaseComparison, compare_phases
 from neuroarm.study import ConditionRuns, experiment
 
@@ -24,6 +25,7 @@ REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
 DIRECTION = "direction only"
 NOT_RUN = "not run yet"
+DIVERGED = "diverged"
 MAX_STEPS = 2000
 
 RULES = """\
@@ -49,6 +51,9 @@ Verdicts (a timeout counts as 2000 steps; CI = 95% bootstrap CI of our mean):
   only` if >= 50% do; otherwise `not reproduced`. **"not completed, peak at 2000"**:
   `reproduced` if the 2000-step bin is the histogram's mode and >= 50% time out;
   otherwise `not reproduced`.
+- `diverged`: a task of the run diverged (a joint speed above
+  `divergence.max_joint_speed` or a non-finite state); the number is not computed, the
+  row says where it happened.
 - `not run yet`: the runs the number needs are not stored.
 """
 
@@ -155,6 +160,16 @@ def _speedup_rule(value: float) -> Evaluator:
     return evaluate
 
 
+def _diverged(tasks: pd.DataFrame) -> Evaluation | None:
+    """The verdict of a run with a diverged task, naming the first; None if it has none."""
+    diverged = tasks[diverged_mask(tasks)]
+    if diverged.empty:
+        return None
+    first = diverged.iloc[0]
+    where = f"{first.phase} task {first.task}, step {first.steps} ({len(diverged)} diverged)"
+    return Evaluation(float("nan"), where, DIVERGED)
+
+
 def _all_steps(tasks: pd.DataFrame, phase: str | None) -> np.ndarray:
     chosen = tasks if phase is None else tasks[tasks.phase == phase]
     return chosen.steps.to_numpy(float)
@@ -236,17 +251,23 @@ class Comparison:
         condition = self.study.get(exp, {}).get(value)
         if condition is None or not condition.runs:
             return row
-        evaluations = {s: rule(*self.stats(exp, value, s)) for s in condition.seeds}
+        evaluations = {
+            s: _diverged(self.stats(exp, value, s)[0]) or rule(*self.stats(exp, value, s))
+            for s in condition.seeds
+        }
         first = evaluations[condition.seeds[0]]
         is_p = row.quantity == "t-test p"
-        row.ours = _fmt_p(first.value) if is_p else _fmt(first.value, digits)
-        row.ci = first.ci
+        if first.verdict == DIVERGED:
+            row.ours = first.ci  # where it diverged
+        else:
+            row.ours = _fmt_p(first.value) if is_p else _fmt(first.value, digits)
+        row.ci = "" if first.verdict == DIVERGED else first.ci
         row.verdict = first.verdict
         row.profile = condition.profile or ""
         if not all(condition.complete.values()):
             row.profile += " (partial)"
         if len(evaluations) > 1:
-            values = np.array([e.value for e in evaluations.values()])
+            values = np.array([e.value for e in evaluations.values() if e.verdict != DIVERGED])
             n_repro = sum(e.verdict == REPRODUCED for e in evaluations.values())
             row.seeds = f"{n_repro}/{len(evaluations)} reproduced; " + ", ".join(
                 f"s{s}: {e.verdict}" for s, e in evaluations.items()

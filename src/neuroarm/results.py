@@ -154,6 +154,13 @@ def read_task_log(run_dir: Path) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(TASK_COLUMNS))
 
 
+def diverged_mask(tasks: pd.DataFrame) -> pd.Series:
+    """Which tasks diverged (all False for a table without the column)."""
+    if "diverged" not in tasks.columns:
+        return pd.Series(False, index=tasks.index)
+    return tasks["diverged"].fillna(False).astype(bool)
+
+
 def read_metadata(run_dir: Path) -> dict[str, Any]:
     return json.loads((Path(run_dir) / METADATA_FILE).read_text())
 
@@ -162,9 +169,9 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     """The task table of a run: the parquet file if complete, else the live log."""
     table = Path(run_dir) / TASKS_TABLE
     tasks = pd.read_parquet(table) if table.exists() else read_task_log(run_dir)
-    if "diverged" not in tasks.columns:  # a record from before divergence was detected
-        tasks.insert(tasks.columns.get_loc("reached") + 1, "diverged", False)
-    tasks["diverged"] = tasks["diverged"].fillna(False).astype(bool)
+    mask = diverged_mask(tasks)  # a record from before divergence was detected has none
+    tasks = tasks.drop(columns="diverged", errors="ignore")
+    tasks.insert(tasks.columns.get_loc("reached") + 1, "diverged", mask)
     return tasks
 
 

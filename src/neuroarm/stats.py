@@ -10,6 +10,9 @@ paper. For one run:
 - the speed-up of test over training in percent, 100 (m_train - m_test) / m_train, with
   its own two-sample bootstrap CI,
 - the completion rate (fraction of tasks that reached the target) per phase.
+
+A diverged task (``diverged`` column) has no time to target: it is left out of the
+means and counted on its own; it counts as not completed.
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from scipy import stats
+
+from neuroarm.results import diverged_mask
 
 CONFIDENCE = 0.95
 
@@ -97,12 +102,15 @@ class PhaseComparison:
     completion_test: float
     n_train: int
     n_test: int
+    n_diverged: int = 0
 
 
 def compare_phases(tasks: pd.DataFrame, n_resamples: int, seed: int) -> PhaseComparison:
-    """Phase statistics of one run's task table (columns phase, steps, reached)."""
-    train = tasks.loc[tasks.phase == "train", "steps"].to_numpy(float)
-    test = tasks.loc[tasks.phase == "test", "steps"].to_numpy(float)
+    """Phase statistics of one run's task table (columns phase, steps, reached, diverged)."""
+    diverged = diverged_mask(tasks).to_numpy()
+    timed = tasks[~diverged]
+    train = timed.loc[timed.phase == "train", "steps"].to_numpy(float)
+    test = timed.loc[timed.phase == "test", "steps"].to_numpy(float)
 
     def completion(phase: str) -> float:
         reached = tasks.loc[tasks.phase == phase, "reached"]
@@ -117,4 +125,5 @@ def compare_phases(tasks: pd.DataFrame, n_resamples: int, seed: int) -> PhaseCom
         completion_test=completion("test"),
         n_train=len(train),
         n_test=len(test),
+        n_diverged=int(diverged.sum()),
     )

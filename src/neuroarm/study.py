@@ -17,7 +17,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from neuroarm.results import find_runs, load_tasks
+from neuroarm.results import FINAL_STATUSES, find_runs, load_tasks
 
 PROFILE_PREFERENCE = ("paper", "quick")
 
@@ -83,7 +83,8 @@ class ConditionRuns:
     value: Any
     profile: str | None = None
     runs: dict[int, Path] = field(default_factory=dict)
-    complete: dict[int, bool] = field(default_factory=dict)
+    complete: dict[int, bool] = field(default_factory=dict)  # finished: complete or diverged
+    status: dict[int, str] = field(default_factory=dict)
 
     def tasks(self, seed: int) -> pd.DataFrame:
         return load_tasks(self.runs[seed])
@@ -122,9 +123,10 @@ def collect(results_root: Path) -> dict[str, dict[Any, ConditionRuns]]:
                 condition = ConditionRuns(value, profile)
                 for _, row in chosen.sort_values("run_dir").iterrows():
                     seed = int(row.seed)
-                    if seed not in condition.runs or row.status == "complete":
+                    if seed not in condition.runs or row.status in FINAL_STATUSES:
                         condition.runs[seed] = Path(row.run_dir)
-                        condition.complete[seed] = row.status == "complete"
+                        condition.complete[seed] = row.status in FINAL_STATUSES
+                        condition.status[seed] = str(row.status)
                 study[exp.name][value] = condition
                 break
     return study

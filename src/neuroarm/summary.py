@@ -1,6 +1,7 @@
 """Per-run, per-phase summary of stored runs: the first look at whether learning happened.
 
-Time to target counts a timeout as its full ``max_steps``, as the paper does.
+Time to target counts a timeout as its full ``max_steps``, as the paper does; a diverged
+task has none and is counted in its own column.
 """
 
 from __future__ import annotations
@@ -21,14 +22,16 @@ def summarize_runs(results_root: Path, experiment: str | None = None) -> pd.Data
     for run in runs.itertuples(index=False):
         tasks = load_tasks(run.run_dir)
         for phase, group in tasks.groupby("phase", sort=False):
+            timed = group[~group.diverged]
             rows.append(
                 {
                     **{key: getattr(run, key) for key in SUMMARY_KEYS},
                     "phase": phase,
                     "tasks": len(group),
                     "reached": group.reached.mean(),
-                    "mean_steps": group.steps.mean(),
-                    "median_steps": group.steps.median(),
+                    "diverged": int(group.diverged.sum()),
+                    "mean_steps": timed.steps.mean(),
+                    "median_steps": timed.steps.median(),
                 }
             )
     return pd.DataFrame(rows)
