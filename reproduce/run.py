@@ -3,7 +3,8 @@
 python reproduce/run.py                                  # the paper's default run
 python reproduce/run.py -m n_neurons=2500,5000,10000     # a sweep
 python reproduce/run.py -m +experiment=fig3_learning_rate
-python reproduce/run.py -m +experiment=fig2_ensemble_size hydra/launcher=parallel
+python reproduce/run.py -m +experiment=fig2_ensemble_size hydra/launcher=joblib  # parallel here
+python reproduce/run.py -m +experiment=fig2_ensemble_size hydra/launcher=slurm   # on a cluster
 
 Rerunning a command continues its unfinished runs from their checkpoints and skips the
 finished ones. A bad config exits with status 2 and one line on stderr.

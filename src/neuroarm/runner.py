@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import os
+import platform
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -216,6 +217,8 @@ def _prepare_checked(cfg: DictConfig, parallel_jobs: int) -> PreparedRun:
         "task_name": cfg.task.name,
         "backend": a.backend,
         "threads": numba.get_num_threads(),
+        "host": platform.node(),
+        "pid": os.getpid(),
         "n_neurons": cfg.n_neurons,
         "n_ensembles": a.n_ensembles,
         "learning_rate": cfg.learning_rate,
