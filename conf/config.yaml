@@ -44,6 +44,9 @@ guards:                 # change the dynamics, so all off by default (spec §10)
   training_signal_clip: null   # N m: clip each joint's training signal to ±this
 
 hydra:
+  callbacks:
+    check_sweep:          # check every run of a sweep before the first one starts
+      _target_: neuroarm.launch.CheckSweep
   run:
     dir: ${results_root}/${experiment_name}/${run_name}
   sweep:

@@ -16,14 +16,14 @@ import hydra
 from omegaconf import DictConfig
 
 from neuroarm.cli import exit_on_config_error, run_app
-from neuroarm.launch import multirun, parallel_jobs
+from neuroarm.launch import multirun
 from neuroarm.runner import run
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
     with exit_on_config_error():
-        run(cfg, multirun=multirun(), parallel_jobs=parallel_jobs())
+        run(cfg, multirun=multirun())
 
 
 if __name__ == "__main__":

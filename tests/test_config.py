@@ -98,6 +98,9 @@ def test_every_distinct_config_gets_its_own_run_directory(compose_config):
     assert compose_config("task.threshold=0.05").run_name != default
     assert compose_config("adaptation.radius=1.0").run_name != default
     assert compose_config("results_root=elsewhere", "force=true").run_name == default
+    # settings that change no number of the run (tested elsewhere) keep its directory
+    assert compose_config("adaptation.threads=1", "checkpoint.every_tasks=3").run_name == default
+    assert compose_config("guards.training_signal_clip=5").run_name != default
 
 
 def test_the_other_kd_reading_is_one_override_away(compose_config):
@@ -180,7 +183,15 @@ def test_bad_inputs_give_one_line_naming_key_value_and_rule(compose_config, over
 
 @pytest.mark.parametrize(
     "overrides",
-    [["n_neurons=abc"], ["+nneurons=3"], ["learning_rate=-1"], ["arm=foo"]],
+    [
+        ["n_neurons=abc"],
+        ["+nneurons=3"],
+        ["learning_rate=-1"],
+        ["arm=foo"],
+        # a sweep is checked point by point before its first run starts
+        ["-m", "n_neurons=10,0", "task.train_cycles=1", "task.n_test_tasks=2"],
+        ["-m", "+experiment=fig2_ensemble_size", "arm.adapted_joints=[0,9]"],
+    ],
     ids=" ".join,
 )
 def test_the_command_line_prints_one_line_and_exits_2(overrides, tmp_path):

@@ -18,7 +18,7 @@ SHARE_OF_CORES = max(1, len(os.sched_getaffinity(0)) // 2)
     ("launcher", "threads"),
     [
         (["hydra/launcher=submitit_local", "adaptation.threads=1"], 1),
-        # joblib: with adaptation.threads null each of the 2 jobs gets half the cores
+        # joblib limits its workers' numba threads to their share of the cores
         (["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"], SHARE_OF_CORES),
     ],
     ids=["submitit_local", "joblib"],

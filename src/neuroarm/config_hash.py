@@ -1,29 +1,53 @@
 """A short digest of a run's config, so that every distinct config gets its own run directory.
 
 ``run_name`` in ``conf/config.yaml`` ends in ``${config_hash:}``: the first 8 hex digits
-of the SHA-256 of the resolved config without the keys that say where, whether and how visibly a run
-is stored (``run_name``, ``results_root``, ``force``, ``hydra``, ``progress``,
-``record``). Changing any setting
-that changes the run, e.g. ``task.threshold=0.05``, therefore lands in a new directory
-instead of colliding with the default run; the same config always maps to the same one.
+of the SHA-256 of the resolved config without the keys of :data:`NOT_HASHED`, which say
+where, whether and how visibly a run is stored, or how it is computed without changing a
+number of it (``adaptation.threads``: results do not depend on the thread count;
+``checkpoint``: a resumed run equals an uninterrupted one; both are tested). Changing any
+setting that changes the run, e.g. ``task.threshold=0.05``, therefore lands in a new
+directory instead of colliding with the default run; the same config always maps to the
+same one.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-NOT_HASHED = ("run_name", "results_root", "force", "hydra", "progress", "record")
+NOT_HASHED = (
+    "run_name",
+    "results_root",
+    "force",
+    "hydra",
+    "progress",
+    "record",
+    "checkpoint",
+    "adaptation.threads",
+)
 RESOLVER = "config_hash"
+
+
+def run_defining(root: DictConfig) -> dict[str, Any]:
+    """The resolved config as plain containers, without the keys of NOT_HASHED."""
+    kept = [key for key in root if key not in NOT_HASHED]
+    content = OmegaConf.to_container(OmegaConf.masked_copy(root, kept), resolve=True)
+    for dotted in NOT_HASHED:
+        *parents, leaf = dotted.split(".")
+        node = content
+        for parent in parents:
+            node = node.get(parent, {}) if isinstance(node, dict) else {}
+        if parents and isinstance(node, dict):
+            node.pop(leaf, None)
+    return content
 
 
 def config_digest(root: DictConfig) -> str:
     """8 hex digits identifying the run-defining part of ``root``."""
-    kept = [key for key in root if key not in NOT_HASHED]
-    content = OmegaConf.to_container(OmegaConf.masked_copy(root, kept), resolve=True)
-    text = json.dumps(content, sort_keys=True, default=str)
+    text = json.dumps(run_defining(root), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 

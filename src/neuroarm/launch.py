@@ -1,28 +1,46 @@
-"""What a run needs to know about how Hydra launched it.
-
-- :func:`multirun`: one of several runs of a sweep (``-m``)?
-- :func:`parallel_jobs`: how many runs share this machine at once: ``n_jobs`` of the
-  joblib launcher, else 1 (the basic launcher runs one after another; submitit gives
-  each job its own CPUs, which ``os.sched_getaffinity`` already reports).
-"""
+"""How Hydra launches runs: whether a run is part of a sweep, and a sweep's pre-flight."""
 
 from __future__ import annotations
 
-import os
+from typing import Any
 
+from hydra import compose
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.experimental.callback import Callback
 from hydra.types import RunMode
+from omegaconf import DictConfig
+
+from neuroarm.cli import exit_on_config_error
+from neuroarm.validation import check
 
 
 def multirun() -> bool:
+    """One of several runs of a sweep (``-m``)?"""
     return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
 
 
-def parallel_jobs() -> int:
-    if not HydraConfig.initialized():
-        return 1
-    launcher = HydraConfig.get().launcher
-    if "Joblib" not in str(launcher.get("_target_", "")):
-        return 1
-    n_jobs = int(launcher.get("n_jobs", 1) or 1)
-    return len(os.sched_getaffinity(0)) if n_jobs < 0 else n_jobs
+class CheckSweep(Callback):
+    """Before a sweep launches anything, check every run of it (Hydra callback).
+
+    Hydra itself composes each job only as its batch is launched, and our rules run
+    inside each job, so a bad value in the last point of a sweep would show only after
+    the others ran. This callback expands the sweep as Hydra's basic sweeper does
+    (``hydra.sweeper.params`` then the command line), composes every point and checks
+    it with :func:`neuroarm.validation.check`. The first broken rule ends the sweep
+    with one line and exit status 2 (by ``SystemExit``: Hydra turns exceptions raised in
+    callbacks into warnings). Sweepers other than the basic one are left to their jobs'
+    own checks.
+    """
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        if not str(config.hydra.sweeper.get("_target_", "")).endswith("BasicSweeper"):
+            return
+        params = [f"{key}={value}" for key, value in (config.hydra.sweeper.params or {}).items()]
+        arguments = [*params, *config.hydra.overrides.task]
+        parsed = OverridesParser.create().parse_overrides(arguments)
+        with exit_on_config_error():
+            for batch in BasicSweeper.split_arguments(parsed, None):
+                for overrides in batch:
+                    check(compose(config.hydra.job.config_name, overrides=list(overrides)))

@@ -26,7 +26,7 @@ from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 from neuroarm.arm import Arm
 from neuroarm.calibration import calibrate_scaling
 from neuroarm.checkpoint import Checkpoint
-from neuroarm.config_hash import NOT_HASHED
+from neuroarm.config_hash import run_defining
 from neuroarm.control import OSC
 from neuroarm.loads import NoLoad, make_load
 from neuroarm.loop import Adapter, ClosedLoop
@@ -79,12 +79,7 @@ def completed_record(cfg: DictConfig) -> Path | None:
     run_dir = run_dir_of(cfg)
     if not (run_dir / CONFIG_FILE).exists():
         return None
-    stored = OmegaConf.load(run_dir / CONFIG_FILE)
-    ours = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
-    for key in NOT_HASHED:
-        stored.pop(key, None)
-        ours.pop(key, None)
-    if stored != ours:
+    if run_defining(OmegaConf.load(run_dir / CONFIG_FILE)) != run_defining(cfg):
         if cfg.force:
             return None
         raise ConfigError(
@@ -104,26 +99,29 @@ def _phase_learning_rates(cfg: DictConfig) -> dict[str, float]:
     return {TRAIN: float(cfg.task.train_learning_rate), TEST: float(cfg.task.test_learning_rate)}
 
 
-def numba_threads(threads: int | None, parallel_jobs: int = 1) -> int:
-    """Threads of the fused kernel: ``threads``, or this process's share of its cores."""
+def numba_threads(threads: int | None) -> int:
+    """Threads of the fused kernel: ``threads``, or every core this process may use.
+
+    "May use" is the CPU affinity (what SLURM allocated the job) capped by numba's
+    thread limit, which joblib's workers set to their share of the cores.
+    """
     if threads is not None:
         return threads
-    cores = min(len(os.sched_getaffinity(0)), MAX_THREADS)
-    return max(1, cores // max(1, parallel_jobs))
+    return min(len(os.sched_getaffinity(0)), MAX_THREADS)
 
 
-def prepare(cfg: DictConfig, parallel_jobs: int = 1) -> PreparedRun:
+def prepare(cfg: DictConfig) -> PreparedRun:
     """Validate, then build arm, targets, scaling, network and schedule. No run yet."""
     validate(cfg)
     try:
-        return _prepare_checked(cfg, parallel_jobs)
+        return _prepare_checked(cfg)
     except ConfigError:
         raise
     except ValueError as error:
         raise ConfigError(str(error)) from error
 
 
-def _prepare_checked(cfg: DictConfig, parallel_jobs: int) -> PreparedRun:
+def _prepare_checked(cfg: DictConfig) -> PreparedRun:
     arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
     joints = validate_against_arm(cfg, arm)
     if cfg.guards.torque_limits:
@@ -177,7 +175,7 @@ def _prepare_checked(cfg: DictConfig, parallel_jobs: int) -> PreparedRun:
     used_phases = {task.phase for task in tasks}
     built_rate = max(rate for phase, rate in phase_rates.items() if phase in used_phases)
     a = cfg.adaptation
-    numba.set_num_threads(numba_threads(a.threads, parallel_jobs))
+    numba.set_num_threads(numba_threads(a.threads))
     started = time.perf_counter()
     network = DynamicsAdaptation(
         n_input=2 * len(joints),
@@ -398,17 +396,15 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
     return run.run_dir
 
 
-def run(cfg: DictConfig, multirun: bool = False, parallel_jobs: int = 1) -> Path:
+def run(cfg: DictConfig, multirun: bool = False) -> Path:
     """Run ``cfg`` unless a finished record of it exists; return its run directory.
 
     An unfinished record (a killed run) is continued from its last checkpoint.
     ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
-    ``parallel_jobs``: runs sharing this machine at once; with ``adaptation.threads``
-    null each gets an equal share of the cores.
     """
     validate(cfg)
     done = completed_record(cfg)
     if done is not None:
         log.info("%s already holds a finished run of this config (force=true reruns it)", done)
         return done
-    return execute(prepare(cfg, parallel_jobs), multirun)
+    return execute(prepare(cfg), multirun)

@@ -232,3 +232,14 @@ def validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
             "all > 0",
         )
     return np.array(joints, dtype=int)
+
+
+def check(cfg: DictConfig) -> None:
+    """Every rule a run can be held to without simulating: :func:`validate`, then the
+    rules that need the arm model (loaded, not simulated)."""
+    validate(cfg)
+    try:
+        arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
+    except ValueError as error:
+        raise ConfigError(f"arm.model={cfg.arm.model!r} is not allowed: {error}") from error
+    validate_against_arm(cfg, arm)
