@@ -114,7 +114,7 @@ class RunRecorder:
     def finish(self, status: str = STATUS_COMPLETE, **values: Any) -> pd.DataFrame:
         self._log.close()
         tasks = read_task_log(self.run_dir)
-        tasks.to_parquet(self.run_dir / TASKS_TABLE, index=False)
+        write_parquet(tasks, self.run_dir / TASKS_TABLE)
         n_diverged = int(tasks.diverged.sum())
         self.update_metadata(status=status, n_tasks=len(tasks), n_diverged=n_diverged, **values)
         return tasks
@@ -139,6 +139,13 @@ class RunRecorder:
         partial = self.run_dir / (METADATA_FILE + ".tmp")
         partial.write_text(json.dumps(self.metadata, indent=2, default=str))
         partial.replace(self.run_dir / METADATA_FILE)
+
+
+def write_parquet(frame: pd.DataFrame, path: Path) -> None:
+    """Write ``frame`` so that a reader (or a kill) never sees half a file."""
+    partial = Path(path).with_name(Path(path).name + ".tmp")
+    frame.to_parquet(partial, index=False)
+    partial.replace(path)
 
 
 def read_task_log(run_dir: Path) -> pd.DataFrame:

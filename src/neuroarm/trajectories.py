@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.arm import Arm
+from neuroarm.results import write_parquet
 from neuroarm.task import ScheduledTask
 
 DIRECTORY = "trajectories"
@@ -57,7 +58,7 @@ class TrajectoryRecorder:
         frame = pd.DataFrame(np.array(self._rows, dtype=np.float32), columns=names)
         frame.insert(0, "step", np.arange(1, len(frame) + 1, dtype=np.int32))
         path = self.directory / f"{phase}_{task:05d}.parquet"
-        frame.assign(reached=reached).to_parquet(path, index=False)
+        write_parquet(frame.assign(reached=reached), path)
         return path
 
 
