@@ -1,6 +1,8 @@
 # neuroarm: the everyday commands. `make help` lists them.
 PYTHON ?= python
 SEEDS ?= 0
+# extra overrides for every run, e.g. ARGS="hydra/launcher=joblib hydra.launcher.n_jobs=2"
+ARGS ?=
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run
 QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
@@ -40,20 +42,20 @@ figures: ## every figure, Table 1 and the comparison report from the stored runs
 
 reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 reproduce-quick: ## the same grid at reduced scale (minutes), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(QUICK) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(QUICK) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside extra_gravity
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(ARGS)
 	$(MAKE) figures
 
 load-sensitivity-quick: ## the load sensitivity at reduced scale
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(QUICK)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(QUICK) $(ARGS)
 	$(MAKE) figures
