@@ -5,9 +5,10 @@
 
 Each size builds the same network for the ``nengo`` reference simulator and the
 ``fused`` backend in this one process, drives both with the same input stream (a random
-walk of the joint state), excludes a warm-up, and reports the median over repeats of
-the mean time per 1 ms step, and the ratio nengo / fused. The closed loop is the
-default run's control step (OSC + network + load + MuJoCo) from ``prepare()``.
+walk of the joint state, scaled before timing starts), excludes a warm-up, and reports
+the median over repeats of the mean time per 1 ms step, and the ratio nengo / fused.
+The closed loop is the default run's control step (OSC + scaling + network + load +
+MuJoCo) from ``prepare()``.
 
 ``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
 silent and nengo's filter states decay into subnormals, as inside a real run.
@@ -65,8 +66,11 @@ def network_times(size: str, args: argparse.Namespace) -> dict[str, float]:
         stream = input_stream(jump_at=args.aged_steps // 2 if args.aged else None)
         for _ in range(args.aged_steps if args.aged else args.warmup):
             network.step(*next(stream))
+        # the inputs are computed before the clock starts: scaling them (nengo's
+        # spherical transform, ~25 us) is the closed loop's work, not the network's
+        timed = iter([next(stream) for _ in range(args.steps * args.repeats)])
         result[backend] = median_ms(
-            lambda network=network, stream=stream: network.step(*next(stream)),
+            lambda network=network, timed=timed: network.step(*next(timed)),
             args.steps,
             args.repeats,
         )

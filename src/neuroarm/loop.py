@@ -6,9 +6,9 @@
 4. the load acts (extra torque, or the force it keeps on the end-effector)
 5. one MuJoCo step
 6. the reach criterion |x_EE - target| < threshold, and the divergence check: a joint
-   speed above ``max_joint_speed``, a non-finite torque or position, or MuJoCo's own
-   instability handling (it zeroes huge controls, resets a bad state and goes on) ends
-   the task as diverged
+   speed above ``max_joint_speed``, a non-finite position, or MuJoCo's own instability
+   handling (it zeroes non-finite or huge controls, resets a bad state and goes on)
+   ends the task as diverged
 """
 
 from __future__ import annotations
@@ -101,7 +101,6 @@ class ClosedLoop:
         self.training_signal_clip = training_signal_clip
         self._target_mocap = 0 if arm.model.nmocap else None
         self.last_adapt: np.ndarray | None = None  # u_adapt of the last step [N m]
-        self._torque_finite = True
         load.attach(arm)
 
     def reset_arm(self) -> None:
@@ -125,7 +124,6 @@ class ClosedLoop:
         extra = self.load.torque(arm)
         if extra is not None:
             u += extra
-        self._torque_finite = math.isfinite(float(u.sum()))
         arm.step(u)
 
     def reach(
@@ -152,8 +150,7 @@ class ClosedLoop:
                 observe(self.arm)
             error = float(np.linalg.norm(self.arm.ee_position - target))
             if not (
-                self._torque_finite
-                and math.isfinite(error)
+                math.isfinite(error)
                 and sum(w.number for w in instability) == resets
                 and float(np.abs(qvel).max()) <= self.max_joint_speed
             ):
