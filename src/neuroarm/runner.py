@@ -254,7 +254,8 @@ def _metadata_at_start(run: PreparedRun, resumed: Checkpoint | None) -> dict[str
     if resumed is None:
         return {**run.metadata, "started_at": now, "resumed": []}
     previous = read_metadata(run.run_dir)
-    resumes = [*previous.get("resumed", []), {"at": now, "after_task": resumed.tasks_done}]
+    resume = {"at": now, "after_task": resumed.tasks_done, "git_commit": run.metadata["git_commit"]}
+    resumes = [*previous.get("resumed", []), resume]
     return {**run.metadata, "started_at": previous.get("started_at", now), "resumed": resumes}
 
 
