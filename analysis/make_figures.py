@@ -11,6 +11,7 @@ from pathlib import Path
 import hydra
 from omegaconf import DictConfig
 
+from neuroarm.cli import run_app
 from neuroarm.paper import AnalysisSettings, build
 
 log = logging.getLogger(__name__)
@@ -33,4 +34,4 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_app(main))
