@@ -15,7 +15,14 @@ from conftest import ROOT, TINY
 
 from neuroarm import checkpoint
 from neuroarm.loop import ClosedLoop
-from neuroarm.results import TASKS_LOG, load_tasks, read_metadata, read_task_log
+from neuroarm.results import (
+    TASKS_LOG,
+    RunInProgress,
+    load_tasks,
+    read_metadata,
+    read_task_log,
+    run_lock,
+)
 from neuroarm.runner import run
 
 # Long enough (54 tasks, a few seconds of stepping) to be killed at many points.
@@ -149,3 +156,11 @@ def test_killed_twice_at_random_points_gives_the_uninterrupted_tasks(tiny_config
     same_tasks(load_tasks(log.parent), reference)
     meta = read_metadata(log.parent)
     assert meta["status"] == "complete" and len(meta["resumed"]) >= 2, (seed, first, second)
+
+
+def test_two_processes_never_write_one_run(tiny_config):
+    cfg = tiny_config()
+    run_dir = Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+    with run_lock(run_dir), pytest.raises(RunInProgress, match=f"pid {os.getpid()}"):
+        run(cfg)
+    assert (run(cfg) / "tasks.parquet").exists(), "free again once the holder is done"

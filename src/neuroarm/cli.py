@@ -17,9 +17,11 @@ from collections.abc import Callable, Iterator
 from hydra.errors import HydraException
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
+from neuroarm.results import RunInProgress
 from neuroarm.validation import ConfigError
 
 EXIT_INVALID_CONFIG = 2
+EXIT_RUN_IN_PROGRESS = 3
 PREFIX = "neuroarm: invalid config: "
 
 
@@ -51,12 +53,16 @@ def describe(error: BaseException) -> str | None:
 
 @contextlib.contextmanager
 def exit_on_config_error() -> Iterator[None]:
-    """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2."""
+    """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2; a
+    run another process is running (:class:`RunInProgress`), one line and status 3."""
     try:
         yield
     except ConfigError as error:
         print(PREFIX + str(error), file=sys.stderr)
         sys.exit(EXIT_INVALID_CONFIG)
+    except RunInProgress as error:
+        print(f"neuroarm: {error}", file=sys.stderr)
+        sys.exit(EXIT_RUN_IN_PROGRESS)
 
 
 def run_app(app: Callable[[], None]) -> int:

@@ -16,10 +16,13 @@ final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import platform
 import subprocess
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, fields
 from importlib import metadata as importlib_metadata
 from pathlib import Path
@@ -28,6 +31,7 @@ from typing import Any
 import pandas as pd
 
 CONFIG_FILE = "config.yaml"
+LOCK_FILE = ".lock"
 TASKS_LOG = "tasks.jsonl"
 TASKS_TABLE = "tasks.parquet"
 METADATA_FILE = "metadata.json"
@@ -78,6 +82,35 @@ def git_commit(path: Path) -> str | None:
     except (OSError, subprocess.TimeoutExpired):
         return None
     return result.stdout.strip() or None
+
+
+class RunInProgress(RuntimeError):
+    """Another process is running this run (it holds the run directory's lock)."""
+
+
+@contextlib.contextmanager
+def run_lock(run_dir: Path) -> Iterator[None]:
+    """Hold the run directory for this process, so two never write one run at once.
+
+    An advisory ``flock`` on ``<run_dir>/.lock``; the kernel releases it when the holder
+    exits, however it exits, so a killed run never leaves it locked.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    with open(run_dir / LOCK_FILE, "a+", encoding="utf-8") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            holder = lock.read().strip() or "unknown"
+            raise RunInProgress(
+                f"{run_dir} is being run by another process (pid {holder}); "
+                "wait for it or stop it, then rerun to continue"
+            ) from None
+        lock.truncate(0)
+        lock.write(str(os.getpid()))
+        lock.flush()
+        yield
 
 
 class RunRecorder:

@@ -41,6 +41,7 @@ from neuroarm.results import (
     git_commit,
     package_versions,
     read_metadata,
+    run_lock,
 )
 from neuroarm.run_plots import write_run_plots
 from neuroarm.scaling import InputScaling
@@ -400,12 +401,14 @@ def execute(run: PreparedRun, multirun: bool = False) -> Path:
 def run(cfg: DictConfig, multirun: bool = False) -> Path:
     """Run ``cfg`` unless a finished record of it exists; return its run directory.
 
-    An unfinished record (a killed run) is continued from its last checkpoint.
+    An unfinished record (a killed run) is continued from its last checkpoint. Raises
+    :class:`RunInProgress` if another process is running the same run.
     ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
     """
     validate(cfg)
-    done = completed_record(cfg)
-    if done is not None:
-        log.info("%s already holds a finished run of this config (force=true reruns it)", done)
-        return done
-    return execute(prepare(cfg), multirun)
+    with run_lock(run_dir_of(cfg)):
+        done = completed_record(cfg)
+        if done is not None:
+            log.info("%s already holds a finished run of this config (force=true reruns it)", done)
+            return done
+        return execute(prepare(cfg), multirun)
