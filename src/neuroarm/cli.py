@@ -22,6 +22,7 @@ from neuroarm.validation import ConfigError
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 PREFIX = "neuroarm: invalid config: "
 
 
@@ -66,10 +67,18 @@ def exit_on_config_error() -> Iterator[None]:
 
 
 def run_app(app: Callable[[], None]) -> int:
-    """Run a ``@hydra.main`` function; a config error becomes one line and status 2."""
+    """Run a ``@hydra.main`` function; a config error becomes one line and status 2, an
+    interrupt (Ctrl-C) one line and status 130."""
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
     try:
         app()
+    except KeyboardInterrupt:
+        print(
+            "neuroarm: interrupted; finished tasks are kept, the same command continues "
+            "from the last checkpoint",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     except (ConfigError, HydraException, OmegaConfBaseException) as error:
         line = describe(error)
         if line is None:
