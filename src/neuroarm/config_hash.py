@@ -35,13 +35,10 @@ def run_defining(root: DictConfig) -> dict[str, Any]:
     """The resolved config as plain containers, without the keys of NOT_HASHED."""
     kept = [key for key in root if key not in NOT_HASHED]
     content = OmegaConf.to_container(OmegaConf.masked_copy(root, kept), resolve=True)
-    for dotted in NOT_HASHED:
-        *parents, leaf = dotted.split(".")
-        node = content
-        for parent in parents:
-            node = node.get(parent, {}) if isinstance(node, dict) else {}
-        if parents and isinstance(node, dict):
-            node.pop(leaf, None)
+    for dotted in NOT_HASHED:  # top-level keys are masked above; group.key ones here
+        group, _, key = dotted.partition(".")
+        if key:
+            content.get(group, {}).pop(key, None)
     return content
 
 

@@ -251,10 +251,12 @@ class Comparison:
         condition = self.study.get(exp, {}).get(value)
         if condition is None or not condition.runs:
             return row
-        evaluations = {
-            s: _diverged(self.stats(exp, value, s)[0]) or rule(*self.stats(exp, value, s))
-            for s in condition.seeds
-        }
+
+        def evaluate(seed: int) -> Evaluation:
+            tasks, comparison = self.stats(exp, value, seed)
+            return _diverged(tasks) or rule(tasks, comparison)
+
+        evaluations = {s: evaluate(s) for s in condition.seeds}
         first = evaluations[condition.seeds[0]]
         is_p = row.quantity == "t-test p"
         if first.verdict == DIVERGED:

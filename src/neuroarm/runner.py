@@ -48,7 +48,13 @@ from neuroarm.scaling import InputScaling
 from neuroarm.task import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targets, schedule
 from neuroarm.trajectories import TrajectoryRecorder, chosen_tasks
 from neuroarm.trajectories import load as load_trajectories
-from neuroarm.validation import MAX_THREADS, ConfigError, validate, validate_against_arm
+from neuroarm.validation import (
+    MAX_THREADS,
+    ConfigError,
+    checked_arm,
+    training_cycles,
+    validate,
+)
 
 log = logging.getLogger(__name__)
 
@@ -91,11 +97,6 @@ def completed_record(cfg: DictConfig) -> Path | None:
     return run_dir if finished and not cfg.force else None
 
 
-def training_cycles(cfg: DictConfig) -> int:
-    """Training cycles the run does: 0 when the training phase is off (Fig 5 C)."""
-    return int(cfg.task.train_cycles) if cfg.task.train_phase else 0
-
-
 def _phase_learning_rates(cfg: DictConfig) -> dict[str, float]:
     return {TRAIN: float(cfg.task.train_learning_rate), TEST: float(cfg.task.test_learning_rate)}
 
@@ -113,18 +114,16 @@ def numba_threads(threads: int | None) -> int:
 
 def prepare(cfg: DictConfig) -> PreparedRun:
     """Validate, then build arm, targets, scaling, network and schedule. No run yet."""
-    validate(cfg)
+    arm, joints = checked_arm(cfg)
     try:
-        return _prepare_checked(cfg)
+        return _prepare_checked(cfg, arm, joints)
     except ConfigError:
         raise
     except ValueError as error:
         raise ConfigError(str(error)) from error
 
 
-def _prepare_checked(cfg: DictConfig) -> PreparedRun:
-    arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
-    joints = validate_against_arm(cfg, arm)
+def _prepare_checked(cfg: DictConfig, arm: Arm, joints: np.ndarray) -> PreparedRun:
     if cfg.guards.torque_limits:
         arm.limit_torques(np.array(cfg.arm.torque_limits))
     target_seed, schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)

@@ -83,8 +83,12 @@ class ConditionRuns:
     value: Any
     profile: str | None = None
     runs: dict[int, Path] = field(default_factory=dict)
-    complete: dict[int, bool] = field(default_factory=dict)  # finished: complete or diverged
-    status: dict[int, str] = field(default_factory=dict)
+    status: dict[int, str] = field(default_factory=dict)  # metadata status per seed
+
+    @property
+    def complete(self) -> dict[int, bool]:
+        """Per seed: is the run finished (complete, or stopped at a diverged task)?"""
+        return {seed: status in FINAL_STATUSES for seed, status in self.status.items()}
 
     def tasks(self, seed: int) -> pd.DataFrame:
         return load_tasks(self.runs[seed])
@@ -125,7 +129,6 @@ def collect(results_root: Path) -> dict[str, dict[Any, ConditionRuns]]:
                     seed = int(row.seed)
                     if seed not in condition.runs or row.status in FINAL_STATUSES:
                         condition.runs[seed] = Path(row.run_dir)
-                        condition.complete[seed] = row.status in FINAL_STATUSES
                         condition.status[seed] = str(row.status)
                 study[exp.name][value] = condition
                 break

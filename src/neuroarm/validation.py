@@ -32,6 +32,11 @@ class ConfigError(ValueError):
     """A config value that cannot run; the message is one line naming key, value, rule."""
 
 
+def training_cycles(cfg: DictConfig) -> int:
+    """Training cycles the run does: 0 when the training phase is off (Fig 5 C)."""
+    return int(cfg.task.train_cycles) if cfg.task.train_phase else 0
+
+
 def _require(ok: bool, key: str, value: Any, rule: str) -> None:
     if not ok:
         raise ConfigError(f"{key}={value!r} is not allowed: {rule}")
@@ -112,7 +117,7 @@ def validate(cfg: DictConfig) -> None:
         _require(_is_int(t[key]) and t[key] >= 0, f"task.{key}", t[key], "an integer >= 0")
     _require(isinstance(t.train_phase, bool), "task.train_phase", t.train_phase, "true or false")
     _require(
-        (t.train_cycles if t.train_phase else 0) + t.n_test_tasks > 0,
+        training_cycles(cfg) + t.n_test_tasks > 0,
         "task.n_test_tasks",
         t.n_test_tasks,
         "a run needs tasks: no training cycles and task.n_test_tasks is 0",
@@ -234,12 +239,13 @@ def validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
     return np.array(joints, dtype=int)
 
 
-def check(cfg: DictConfig) -> None:
+def checked_arm(cfg: DictConfig) -> tuple[Arm, np.ndarray]:
     """Every rule a run can be held to without simulating: :func:`validate`, then the
-    rules that need the arm model (loaded, not simulated)."""
+    rules that need the arm model (loaded, not simulated). Returns the arm and the
+    indices of its adapted joints."""
     validate(cfg)
     try:
         arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
     except ValueError as error:
         raise ConfigError(f"arm.model={cfg.arm.model!r} is not allowed: {error}") from error
-    validate_against_arm(cfg, arm)
+    return arm, validate_against_arm(cfg, arm)
