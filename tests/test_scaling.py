@@ -26,6 +26,26 @@ def test_the_formula_step_by_step():
     np.testing.assert_array_equal(InputScaling(means, variances)(q, dq), expected)
 
 
+@pytest.mark.parametrize("n_joints", [1, 2, 5, 7])
+def test_equals_nengos_transform_bit_for_bit(n_joints):
+    """The fast path against nengo's own function, one sample per call as in the loop;
+    a third of the inputs fall outside the cube and are clipped to exactly 0 or 1."""
+    rng = np.random.default_rng(n_joints)
+    means, variances = rng.normal(size=2 * n_joints), rng.uniform(0.2, 2.0, 2 * n_joints)
+    scaling = InputScaling(means, variances)
+    for _ in range(5000):
+        q, dq = rng.normal(means.reshape(2, -1), 1.4 * variances.reshape(2, -1))
+        cube = np.clip((np.concatenate([q, dq]) - means) / variances / 2 + 0.5, 0, 1)
+        expected = ScatteredHypersphere.spherical_transform_tfww(cube[None].copy())[0]
+        got = scaling(q, dq)
+        np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64))
+
+
+def test_nan_state_stays_nan():
+    x = InputScaling(np.zeros(4), np.ones(4))(np.array([np.nan, 0.0]), np.zeros(2))
+    assert np.isnan(x).any()
+
+
 def test_out_of_range_states_are_clipped_not_nan():
     scaling = InputScaling(np.zeros(4), np.full(4, 0.1))
     x = scaling(np.array([1e6, -1e6]), np.array([np.pi, -50.0]))
@@ -51,7 +71,11 @@ def test_fit_scaling_uses_mean_and_n_std_times_std_with_a_floor():
 
 @pytest.mark.parametrize(
     ("means", "variances", "message"),
-    [([0.0, 0.0], [1.0], "equal length"), ([0.0], [0.0], "must all be > 0")],
+    [
+        ([0.0, 0.0], [1.0], "equal length"),
+        ([0.0], [0.0], "must all be > 0"),
+        ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], "an even number"),
+    ],
 )
 def test_bad_scaling_is_refused(means, variances, message):
     with pytest.raises(ValueError, match=message):
