@@ -60,6 +60,16 @@ def test_a_healthy_reach_does_not_diverge():
     assert not reach.diverged
 
 
+def test_the_reach_error_is_numpys_norm_bit_for_bit():
+    arm = Arm.load("jaco2")
+    loop = ClosedLoop(arm, OSC(arm), NoLoad())
+    target = arm.ee_position + np.array([0.1, -0.05, 0.02])
+    for steps in (1, 7, 40):
+        reach = loop.reach(target, steps, 1e-9)
+        assert reach.steps == steps
+        assert reach.final_error == float(np.linalg.norm(arm.ee_position - target))
+
+
 def test_a_diverged_run_stops_and_keeps_every_task(tiny_config):
     run_dir = run(tiny_config(*UNSTABLE))
     tasks = load_tasks(run_dir)

@@ -69,6 +69,10 @@ class OSC:
         self.vmax = float(vmax)
         self.null_kd = float(null_kd)
         self.training_signal = np.zeros(arm.n_joints)
+        # views of MuJoCo's buffers, current after every Arm.step
+        self._dq = arm.data.qvel
+        self._bias = arm.data.qfrc_bias
+        self._ee_position = arm.data.xpos[arm.ee_body_id]
 
     def generate(self, target: np.ndarray) -> np.ndarray:
         """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
@@ -77,9 +81,9 @@ class OSC:
         _osc_law(
             arm.jacobian(),
             arm.inertia(),
-            arm.data.qvel,
-            arm.data.xpos[arm.ee_body_id] - np.asarray(target, dtype=float),
-            arm.data.qfrc_bias,
+            self._dq,
+            self._ee_position - np.asarray(target, dtype=float),
+            self._bias,
             self.kp,
             self.kv,
             self.vmax,

@@ -18,6 +18,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
+import numba
 import numpy as np
 
 from neuroarm.adaptation import DynamicsAdaptation
@@ -141,20 +142,32 @@ class ClosedLoop:
         if self._target_mocap is not None:
             self.arm.data.mocap_pos[self._target_mocap] = target
         error = float("nan")
+        # views of MuJoCo's buffers, current after every step
         qvel = self.arm.data.qvel
+        ee_position = self.arm.data.xpos[self.arm.ee_body_id]
         instability = [self.arm.data.warning[i] for i in INSTABILITY_WARNINGS]
-        resets = sum(w.number for w in instability)
+        resets = sum([w.number for w in instability])
         for step in range(1, max_steps + 1):
             self.step(target)
             if observe is not None:
                 observe(self.arm)
-            error = float(np.linalg.norm(self.arm.ee_position - target))
+            offset = ee_position - target
+            error = math.sqrt(offset.dot(offset))  # np.linalg.norm's own two operations
             if not (
                 math.isfinite(error)
-                and sum(w.number for w in instability) == resets
-                and float(np.abs(qvel).max()) <= self.max_joint_speed
+                and _speeds_within(qvel, self.max_joint_speed)
+                and sum([w.number for w in instability]) == resets
             ):
                 return Reach(step, False, error, diverged=True)
             if error < threshold:
                 return Reach(step, True, error)
         return Reach(max_steps, False, error)
+
+
+@numba.njit(cache=True)
+def _speeds_within(qvel: np.ndarray, limit: float) -> bool:
+    """|qvel| <= limit for every joint (False for NaN)."""
+    for value in qvel:
+        if not abs(value) <= limit:
+            return False
+    return True

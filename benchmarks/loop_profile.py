@@ -1,0 +1,110 @@
+"""Where a closed-loop step's time goes, inside the loop and alone (by hand, never in CI).
+
+    python benchmarks/loop_profile.py                       # the default run, fused
+    python benchmarks/loop_profile.py adaptation.backend=nengo n_neurons=10000
+
+Builds the default run (any Hydra overrides apply), lets it reach its first target for
+a warm-up, then times one ``ClosedLoop.reach`` of ``--steps`` steps with every part of
+the step wrapped in a timer (~0.1 us each): the OSC, the input scaling, the network, the load and
+MuJoCo's step. What is left of the step's time is the loop's own Python (indexing,
+the reach and divergence checks). Each part is then timed alone, repeated back to back
+on the state the loop ended in, so the two columns show what running beside the others
+costs each part (caches, branch predictors). Medians over ``--repeats``.
+"""
+
+import argparse
+import statistics
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+
+from neuroarm.runner import prepare
+
+CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
+PARTS = ("OSC", "input scaling", "network", "load", "MuJoCo step")
+
+
+class Timed:
+    """Calls ``function`` and adds its time [ns] to ``total``."""
+
+    def __init__(self, function: Callable) -> None:
+        self.function = function
+        self.total = 0
+
+    def __call__(self, *args):
+        started = time.perf_counter_ns()
+        result = self.function(*args)
+        self.total += time.perf_counter_ns() - started
+        return result
+
+
+def alone_us(function: Callable[[], object], steps: int) -> float:
+    started = time.perf_counter_ns()
+    for _ in range(steps):
+        function()
+    return (time.perf_counter_ns() - started) / steps / 1e3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the run config")
+    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=args.overrides)
+    run = prepare(cfg)
+    loop, target = run.loop, run.targets[0]
+    arm, osc, adapter = loop.arm, loop.osc, loop.adapter
+    loop.reach(target, 300, 0.0)
+
+    scaling, network_step = adapter.scaling, adapter.network.step
+    timers = {
+        "OSC": Timed(osc.generate),
+        "input scaling": Timed(scaling),
+        "network": Timed(network_step),
+        "load": Timed(loop.load.torque),
+        "MuJoCo step": Timed(arm.step),
+    }
+    osc.generate, adapter.scaling = timers["OSC"], timers["input scaling"]
+    adapter.network.step, loop.load.torque = timers["network"], timers["load"]
+    arm.step = timers["MuJoCo step"]
+    inside: dict[str, list[float]] = {name: [] for name in (*PARTS, "loop's own", "step")}
+    for _ in range(args.repeats):
+        for timer in timers.values():
+            timer.total = 0
+        started = time.perf_counter_ns()
+        reach = loop.reach(target, args.steps, 0.0)
+        total = (time.perf_counter_ns() - started) / reach.steps / 1e3
+        for name, timer in timers.items():
+            inside[name].append(timer.total / reach.steps / 1e3)
+        inside["loop's own"].append(total - sum(inside[name][-1] for name in PARTS))
+        inside["step"].append(total)
+
+    q, dq = arm.data.qpos[adapter.joints].copy(), arm.data.qvel[adapter.joints].copy()
+    x, training = scaling(q, dq), osc.training_signal[adapter.joints].copy()
+    hold = arm.gravity()  # alone, MuJoCo steps the arm held against gravity
+    alone = {
+        "OSC": lambda: timers["OSC"].function(target),
+        "input scaling": lambda: scaling(q, dq),
+        "network": lambda: network_step(x, training),
+        "load": lambda: timers["load"].function(arm),
+        "MuJoCo step": lambda: timers["MuJoCo step"].function(hold),
+    }
+    print(
+        f"{cfg.adaptation.n_ensembles} x {cfg.n_neurons} neurons, backend "
+        f"{cfg.adaptation.backend}; us per step, median of {args.repeats} x {args.steps}"
+    )
+    print(f"{'part':<14} {'in the loop':>11} {'alone':>7}")
+    for name in (*PARTS, "loop's own", "step"):
+        line = f"{name:<14} {statistics.median(inside[name]):11.1f}"
+        if name in alone:
+            times = [alone_us(alone[name], args.steps) for _ in range(args.repeats)]
+            line += f" {statistics.median(times):7.1f}"
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
