@@ -66,8 +66,8 @@ def network_times(size: str, args: argparse.Namespace) -> dict[str, float]:
         stream = input_stream(jump_at=args.aged_steps // 2 if args.aged else None)
         for _ in range(args.aged_steps if args.aged else args.warmup):
             network.step(*next(stream))
-        # the inputs are computed before the clock starts: scaling them (nengo's
-        # spherical transform, ~25 us) is the closed loop's work, not the network's
+        # the inputs are computed before the clock starts: scaling them onto the
+        # sphere is the closed loop's work, not the network's
         timed = iter([next(stream) for _ in range(args.steps * args.repeats)])
         result[backend] = median_ms(
             lambda network=network, timed=timed: network.step(*next(timed)),

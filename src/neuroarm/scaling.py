@@ -17,10 +17,11 @@ nengo's ``spherical_transform_tfww`` costs ~30 numpy calls for one sample (~25 u
 control step, more than the physics). :meth:`InputScaling.__call__` evaluates the same
 expressions in the same order, for the odd sphere dimension n + 1 that [q, dq] gives:
 the powers with one ``np.power`` call (numpy's SIMD power differs from the C library's
-in the last bit for ~6% of arguments, so it must be numpy's), everything else in one
-compiled function (IEEE arithmetic, ``sqrt``, and ``sin``/``cos`` of the C library, as
-numpy's). ``tests/test_scaling.py`` checks it bit for bit against nengo's function. With
-m = n / 2 (TFWW, Fang and Wang 1994, section 4.3 and eq. 1.5.28):
+in the last bit for ~6% of arguments, so it must be numpy's), the unit cube before and
+the rest of the transform after it compiled (IEEE arithmetic, ``sqrt``, and
+``sin``/``cos`` of the C library, as numpy's). ``tests/test_scaling.py`` checks it
+bit for bit against nengo's function. With m = n / 2 (TFWW, Fang and Wang 1994,
+section 4.3 and eq. 1.5.28):
 
     g_m = 1,  g_j = g_(j+1) c_(j-1)^(2 / (2j + 1))  (j = m-1 ... 1),  g_0 = 0
     d_k = sqrt(g_(k+1) - g_k),  phi = c_(m-1 ...),  phi_k <- 2 pi phi_k (k >= 1)
@@ -35,6 +36,8 @@ from dataclasses import dataclass, field
 
 import numba
 import numpy as np
+
+TWO_PI = 2 * np.pi  # nengo's factor of the angles phi_k, k >= 1
 
 
 @dataclass(frozen=True)
@@ -120,9 +123,6 @@ def _unit_cube(q, dq, means, variances, cube):
         # np.clip's result for every value, NaN included
         value = 1.0 if value > 1.0 else value
         cube[i] = 0.0 if value < 0.0 else value
-
-
-TWO_PI = 2 * np.pi
 
 
 @numba.njit(cache=True)
