@@ -15,3 +15,10 @@ hydra:
   output_subdir: null
   job:
     chdir: false
+
+# The readings study (issue 13); its rule is src/neuroarm/data/readings_rule.md.
+readings:
+  margin: 0.15            # equivalence margin of a mean or an interval's centre
+  fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
+        fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]
+  holdout: [table1, speedup_5_6_9, fewer_tasks_2500]

@@ -7,6 +7,8 @@ defaults:
   - controller: osc
   - adaptation: default
   - task: paper
+  - geometry: null    # optional target region (conf/geometry/), over arm.targets
+  - reading: spec     # which reading of the paper's silent choices (conf/reading/)
   - _self_
 
 # The keys the paper varies (spec §7).
