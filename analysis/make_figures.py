@@ -11,8 +11,8 @@ from pathlib import Path
 import hydra
 from omegaconf import DictConfig
 
+from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.cli import run_app
-from neuroarm.paper import AnalysisSettings, build
 
 log = logging.getLogger(__name__)
 

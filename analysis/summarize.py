@@ -6,7 +6,7 @@ python analysis/summarize.py [results_root] [experiment]
 import sys
 from pathlib import Path
 
-from neuroarm.summary import summarize_runs
+from neuroarm.analysis.summary import summarize_runs
 
 if __name__ == "__main__":
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results")

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
-from neuroarm.runner import prepare
+from neuroarm.runs.runner import prepare
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 PARTS = ("OSC", "input scaling", "network", "load", "MuJoCo step")

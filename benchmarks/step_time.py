@@ -27,8 +27,8 @@ from hydra import compose, initialize_config_dir
 
 import neuroarm
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.runner import prepare
-from neuroarm.scaling import InputScaling
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.runs.runner import prepare
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SCALING = InputScaling(np.zeros(10), np.ones(10))

@@ -48,7 +48,7 @@ guards:                 # change the dynamics, so all off by default (spec §10)
 hydra:
   callbacks:
     check_sweep:          # check every run of a sweep before the first one starts
-      _target_: neuroarm.launch.CheckSweep
+      _target_: neuroarm.config.sweep.CheckSweep
   run:
     dir: ${results_root}/${experiment_name}/${run_name}
   sweep:

@@ -9,7 +9,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from neuroarm.render import RenderError, render_video
+from neuroarm.viz.render import RenderError, render_video
 
 
 def parse_task(text: str) -> tuple[str, int]:

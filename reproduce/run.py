@@ -16,8 +16,8 @@ import hydra
 from omegaconf import DictConfig
 
 from neuroarm.cli import exit_on_config_error, run_app
-from neuroarm.launch import multirun
-from neuroarm.runner import run
+from neuroarm.config.sweep import multirun
+from neuroarm.runs.runner import run
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")

@@ -8,12 +8,12 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm import figures
-from neuroarm.paper import AnalysisSettings, build
-from neuroarm.report import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED, Comparison
-from neuroarm.results import METADATA_FILE, TASKS_TABLE
-from neuroarm.stats import bootstrap_mean, compare_phases
-from neuroarm.study import collect, published
+from neuroarm.analysis.paper import AnalysisSettings, build
+from neuroarm.analysis.report import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED, Comparison
+from neuroarm.analysis.stats import bootstrap_mean, compare_phases
+from neuroarm.analysis.study import collect, published
+from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.viz import figures
 
 N_RESAMPLES = 999
 

@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from neuroarm.arm import Arm
+from neuroarm.plant.arm import Arm
 
 # body: (pos in parent, inertial pos, mass, diag inertia, joint axis, joint ref, range)
 JACO2_TABLE = {

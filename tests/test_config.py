@@ -10,8 +10,8 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import describe
-from neuroarm.runner import prepare
-from neuroarm.validation import ConfigError, validate
+from neuroarm.config.validation import ConfigError, validate
+from neuroarm.runs.runner import prepare
 
 EXPERIMENTS = {
     "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},

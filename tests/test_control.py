@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from neuroarm.arm import Arm
-from neuroarm.control import OSC
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
 
 
 def reference_osc(jac, mass, g, dq, x, target, kp, kv, vmax, kd):

@@ -4,17 +4,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.arm import Arm
-from neuroarm.control import OSC
-from neuroarm.figures import learning_curves
-from neuroarm.loads import NoLoad
-from neuroarm.loop import Adapter, ClosedLoop
-from neuroarm.report import DIVERGED, _diverged
-from neuroarm.results import load_tasks, read_metadata
-from neuroarm.runner import run
-from neuroarm.scaling import InputScaling
-from neuroarm.stats import compare_phases
-from neuroarm.summary import summarize_runs
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.analysis.report import DIVERGED, _diverged
+from neuroarm.analysis.stats import compare_phases
+from neuroarm.analysis.summary import summarize_runs
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import NoLoad
+from neuroarm.runs.records import load_tasks, read_metadata
+from neuroarm.runs.runner import run
+from neuroarm.task.loop import Adapter, ClosedLoop
+from neuroarm.viz.figures import learning_curves
 
 # learning rate 0.1 with 2 x 50 neurons diverges in the third training task
 UNSTABLE = ["learning_rate=0.1", "record.plots=false"]

@@ -6,7 +6,7 @@ import pytest
 from nengo.builder.learning_rules import SimPES
 
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.scaling import InputScaling
+from neuroarm.adaptation.scaling import InputScaling
 
 SCALING = InputScaling(np.zeros(10), np.ones(10))
 
@@ -120,8 +120,8 @@ def test_state_can_be_saved_and_restored(backend):
 
 
 def test_a_closed_loop_run_is_the_same_on_both_backends(tiny_config):
-    from neuroarm.results import load_tasks
-    from neuroarm.runner import run
+    from neuroarm.runs.records import load_tasks
+    from neuroarm.runs.runner import run
 
     reference = load_tasks(run(tiny_config("adaptation.backend=nengo")))
     fused = load_tasks(run(tiny_config("adaptation.backend=fused")))

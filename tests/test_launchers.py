@@ -9,7 +9,7 @@ import pytest
 from conftest import CONF_DIR, ROOT, TINY
 from hydra import compose, initialize_config_dir
 
-from neuroarm.results import find_runs, read_metadata
+from neuroarm.runs.records import find_runs, read_metadata
 
 SHARE_OF_CORES = max(1, len(os.sched_getaffinity(0)) // 2)
 

@@ -4,8 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from neuroarm.arm import Arm
-from neuroarm.loads import ExtraGravity, NoLoad, PointMass, make_load
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass, make_load
 
 
 @pytest.fixture

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from neuroarm.progress import wants_bar
-from neuroarm.render import RenderError, render_frames, render_video
-from neuroarm.runner import run
+from neuroarm.runs.progress import wants_bar
+from neuroarm.runs.runner import run
+from neuroarm.viz.render import RenderError, render_frames, render_video
 
 
 @pytest.fixture(scope="module")

@@ -13,9 +13,8 @@ import pandas as pd
 import pytest
 from conftest import ROOT, TINY
 
-from neuroarm import checkpoint
-from neuroarm.loop import ClosedLoop
-from neuroarm.results import (
+from neuroarm.runs import checkpoint
+from neuroarm.runs.records import (
     TASKS_LOG,
     RunInProgress,
     load_tasks,
@@ -23,7 +22,8 @@ from neuroarm.results import (
     read_task_log,
     run_lock,
 )
-from neuroarm.runner import run
+from neuroarm.runs.runner import run
+from neuroarm.task.loop import ClosedLoop
 
 # Long enough (54 tasks, a few seconds of stepping) to be killed at many points.
 RESUMABLE = [
@@ -92,7 +92,7 @@ def test_resume_false_starts_over(tiny_config, monkeypatch):
 
 def test_checkpoints_restore_arm_and_network_exactly(tiny_config, tmp_path):
     """Save mid-run, run on; restore into a fresh build, run on: the same steps."""
-    from neuroarm.runner import prepare
+    from neuroarm.runs.runner import prepare
 
     first = prepare(tiny_config())
     target = first.targets[0]

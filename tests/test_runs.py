@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 from conftest import ROOT, TINY
 
-from neuroarm.results import TASK_COLUMNS, find_runs, load_tasks, read_metadata
-from neuroarm.runner import run
-from neuroarm.summary import summarize_runs
+from neuroarm.analysis.summary import summarize_runs
+from neuroarm.runs.records import TASK_COLUMNS, find_runs, load_tasks, read_metadata
+from neuroarm.runs.runner import run
 
 
 def test_a_run_writes_a_complete_record(tiny_config):
@@ -138,7 +138,7 @@ def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
 
 
 def test_stored_trajectories_and_run_plots(tiny_config):
-    from neuroarm.trajectories import load as load_trajectories
+    from neuroarm.runs.trajectories import load as load_trajectories
 
     run_dir = run(tiny_config("record.trajectories.first=1", "record.trajectories.last=1"))
     stored = load_trajectories(run_dir)

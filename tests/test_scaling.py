@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from nengo.dists import ScatteredHypersphere
 
-from neuroarm.scaling import InputScaling, fit_scaling
+from neuroarm.adaptation.scaling import InputScaling, fit_scaling
 
 
 def test_scaled_input_lies_on_the_unit_sphere_with_one_more_dimension():

@@ -5,8 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from neuroarm.arm import Arm
-from neuroarm.task import TEST, TRAIN, TargetRegion, sample_targets, schedule
+from neuroarm.plant.arm import Arm
+from neuroarm.task.targets import TEST, TRAIN, TargetRegion, sample_targets, schedule
 
 JACO2_REGION = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4))
 

@@ -7,10 +7,11 @@ import os
 if "MUJOCO_GL" not in os.environ and not os.environ.get("DISPLAY"):
     os.environ["MUJOCO_GL"] = "egl"
 
-from neuroarm import config_hash, schema
+from neuroarm.config import digest as config_hash
+from neuroarm.config import schema
 
 # conf/config.yaml names run directories with ${config_hash:} and starts from the schemas
-# of neuroarm.schema; composing needs both registered.
+# of neuroarm.config.schema; composing needs both registered.
 config_hash.register()
 schema.register()
 

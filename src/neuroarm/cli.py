@@ -17,8 +17,8 @@ from collections.abc import Callable, Iterator
 from hydra.errors import HydraException
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
-from neuroarm.results import RunInProgress
-from neuroarm.validation import ConfigError
+from neuroarm.config.validation import ConfigError
+from neuroarm.runs.records import RunInProgress
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3

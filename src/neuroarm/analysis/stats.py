@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from neuroarm.results import diverged_mask
+from neuroarm.runs.records import diverged_mask
 
 CONFIDENCE = 0.95
 

@@ -21,8 +21,8 @@ import numpy as np
 from omegaconf import OmegaConf
 from PIL import Image, ImageDraw
 
-from neuroarm.arm import Arm
-from neuroarm.trajectories import load as load_trajectories
+from neuroarm.plant.arm import Arm
+from neuroarm.runs.trajectories import load as load_trajectories
 
 RED = (0.95, 0.1, 0.1, 1.0)
 GREEN = (0.1, 0.85, 0.1, 1.0)

@@ -17,7 +17,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from neuroarm.results import FINAL_STATUSES, find_runs, load_tasks
+from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks
 
 PROFILE_PREFERENCE = ("paper", "quick")
 

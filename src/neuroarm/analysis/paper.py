@@ -16,9 +16,9 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
-from neuroarm import figures
-from neuroarm.report import RULES, Comparison, run_choices
-from neuroarm.study import EXPERIMENTS, collect, condition_label, published
+from neuroarm.analysis.report import RULES, Comparison, run_choices
+from neuroarm.analysis.study import EXPERIMENTS, collect, condition_label, published
+from neuroarm.viz import figures
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from neuroarm.arm import Arm
+from neuroarm.plant.arm import Arm
 
 
 class Load(Protocol):

@@ -17,9 +17,9 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from neuroarm.results import diverged_mask
-from neuroarm.stats import Estimate, PhaseComparison, compare_phases
-from neuroarm.study import ConditionRuns, experiment
+from neuroarm.analysis.stats import Estimate, PhaseComparison, compare_phases
+from neuroarm.analysis.study import ConditionRuns, experiment
+from neuroarm.runs.records import diverged_mask
 
 REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
@@ -185,7 +185,7 @@ def _approx_mean_rule(value: float) -> Evaluator:
 
 
 def _mean_below_rule(value: float, n_resamples: int, seed: int) -> Evaluator:
-    from neuroarm.stats import bootstrap_mean
+    from neuroarm.analysis.stats import bootstrap_mean
 
     def evaluate(tasks: pd.DataFrame, comparison: PhaseComparison) -> Evaluation:
         estimate = bootstrap_mean(_all_steps(tasks, None), n_resamples, seed)

@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from neuroarm.arm import Arm
+from neuroarm.plant.arm import Arm
 
 SINGULAR_DET = 1e-3
 PINV_RCOND = 1e-4

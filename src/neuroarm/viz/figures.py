@@ -25,7 +25,7 @@ import pandas as pd
 import seaborn as sns
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-from neuroarm.results import diverged_mask
+from neuroarm.runs.records import diverged_mask
 
 PHASE_COLORS = {"train": "tab:blue", "test": "tab:red"}
 PHASE_NAMES = {"train": "training", "test": "test"}

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from neuroarm.arm import Arm
+from neuroarm.plant.arm import Arm
 
 TRAIN = "train"
 TEST = "test"

@@ -8,7 +8,7 @@ A run directory ``<results_root>/<experiment_name>/<run_name>/`` holds
 - ``tasks.parquet``: the same rows as a table, written when the run completes,
 - ``metadata.json``: seed, package versions, calibration values, wall time, status
   (``running``; ``complete``; or ``diverged``: the run stopped at a diverged task),
-- ``checkpoint.npz`` while the run is unfinished (:mod:`neuroarm.checkpoint`).
+- ``checkpoint.npz`` while the run is unfinished (:mod:`neuroarm.runs.checkpoint`).
 
 Task columns: phase, task, cycle, target, target_xyz [m], steps, reached, diverged,
 final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged at.

@@ -21,17 +21,23 @@ import numba
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from neuroarm import checkpoint
 from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
-from neuroarm.arm import Arm
-from neuroarm.calibration import calibrate_scaling
-from neuroarm.checkpoint import Checkpoint
-from neuroarm.config_hash import run_defining
-from neuroarm.control import OSC
-from neuroarm.loads import NoLoad, make_load
-from neuroarm.loop import Adapter, ClosedLoop
-from neuroarm.progress import RunProgress, wants_bar
-from neuroarm.results import (
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.config.digest import run_defining
+from neuroarm.config.validation import (
+    MAX_THREADS,
+    ConfigError,
+    checked_arm,
+    training_cycles,
+    validate,
+)
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import NoLoad, make_load
+from neuroarm.runs import checkpoint
+from neuroarm.runs.checkpoint import Checkpoint
+from neuroarm.runs.progress import RunProgress, wants_bar
+from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     STATUS_COMPLETE,
@@ -43,18 +49,12 @@ from neuroarm.results import (
     read_metadata,
     run_lock,
 )
-from neuroarm.run_plots import write_run_plots
-from neuroarm.scaling import InputScaling
-from neuroarm.task import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targets, schedule
-from neuroarm.trajectories import TrajectoryRecorder, chosen_tasks
-from neuroarm.trajectories import load as load_trajectories
-from neuroarm.validation import (
-    MAX_THREADS,
-    ConfigError,
-    checked_arm,
-    training_cycles,
-    validate,
-)
+from neuroarm.runs.trajectories import TrajectoryRecorder, chosen_tasks
+from neuroarm.runs.trajectories import load as load_trajectories
+from neuroarm.task.calibration import calibrate_scaling
+from neuroarm.task.loop import Adapter, ClosedLoop
+from neuroarm.task.targets import TEST, TRAIN, ScheduledTask, TargetRegion, sample_targets, schedule
+from neuroarm.viz.run_plots import write_run_plots
 
 log = logging.getLogger(__name__)
 

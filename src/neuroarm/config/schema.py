@@ -5,7 +5,7 @@ names ``neuroarm_schema``, ``conf/arm/jaco2.yaml`` names ``base_arm``, ...), so 
 type-checks every value and rejects unknown keys while it composes, before any code of
 ours runs. The schemas hold types only; every value, with its comment, is in the YAML.
 What a type cannot say (ranges, known names, keys that must agree) is checked by
-:func:`neuroarm.validation.validate`, also before any simulation.
+:func:`neuroarm.config.validation.validate`, also before any simulation.
 
 Units: lengths [m], angles [rad], times [s], torques [N m].
 """

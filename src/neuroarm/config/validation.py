@@ -1,6 +1,6 @@
 """Every rule a config must follow, checked before the first simulation step.
 
-The schemas of :mod:`neuroarm.schema` give each key its type while Hydra composes;
+The schemas of :mod:`neuroarm.config.schema` give each key its type while Hydra composes;
 this module checks what types cannot: ranges, known names, keys that must agree. Each
 broken rule is one :class:`ConfigError` whose message is one line naming the key, the
 value and what is allowed.
@@ -17,9 +17,9 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.adaptation import BACKENDS
-from neuroarm.arm import Arm
-from neuroarm.loads import LOADS
-from neuroarm.progress import PROGRESS_MODES
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import LOADS
+from neuroarm.runs.progress import PROGRESS_MODES
 
 MAX_THREADS = numba.config.NUMBA_NUM_THREADS
 SCALING_MODES = ("calibrate", "fixed")

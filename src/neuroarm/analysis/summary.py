@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.results import find_runs, load_tasks
+from neuroarm.runs.records import find_runs, load_tasks
 
 SUMMARY_KEYS = ("experiment", "run_name", "status", "n_neurons", "learning_rate", "n_targets")
 

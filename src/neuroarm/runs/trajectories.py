@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from neuroarm.arm import Arm
-from neuroarm.results import write_parquet
-from neuroarm.task import ScheduledTask
+from neuroarm.plant.arm import Arm
+from neuroarm.runs.records import write_parquet
+from neuroarm.task.targets import ScheduledTask
 
 DIRECTORY = "trajectories"
 

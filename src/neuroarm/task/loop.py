@@ -22,10 +22,10 @@ import numba
 import numpy as np
 
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.arm import Arm
-from neuroarm.control import OSC
-from neuroarm.loads import Load
-from neuroarm.scaling import InputScaling
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import Load
 
 # MuJoCo's warnings when it finds a non-finite or huge value: it zeroes the controls
 # (BADCTRL) or resets the state (BADQPOS, BADQVEL, BADQACC) and goes on

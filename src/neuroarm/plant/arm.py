@@ -23,12 +23,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-MODELS_PACKAGE = "neuroarm.models"
+MODELS_PACKAGE = "neuroarm.plant.models"
 STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
 def model_path(model: str) -> Path:
-    """Resolve ``model`` to an MJCF file: a name shipped in ``neuroarm/models`` or a path."""
+    """Resolve ``model`` to an MJCF file: a name shipped in ``neuroarm/plant/models`` or a path."""
     candidate = Path(model)
     if candidate.suffix == ".xml" and candidate.is_file():
         return candidate

@@ -13,11 +13,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from neuroarm.arm import Arm
-from neuroarm.control import OSC
-from neuroarm.loads import Load
-from neuroarm.loop import ClosedLoop
-from neuroarm.scaling import InputScaling, fit_scaling
+from neuroarm.adaptation.scaling import InputScaling, fit_scaling
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import Load
+from neuroarm.task.loop import ClosedLoop
 
 
 def calibrate_scaling(

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm import figures
+from neuroarm.viz import figures
 
 
 def write_run_plots(

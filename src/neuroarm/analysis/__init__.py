@@ -1,0 +1,1 @@
+"""The analysis stage: runs per condition, statistics, verdicts, reports."""

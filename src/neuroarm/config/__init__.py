@@ -1,0 +1,1 @@
+"""Configs: typed schemas, the rules beyond types, the run digest, the sweep check."""

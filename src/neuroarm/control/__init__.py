@@ -1,0 +1,1 @@
+"""The PD part: the operational space controller."""

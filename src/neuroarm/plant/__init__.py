@@ -1,0 +1,1 @@
+"""The physics: the arm in MuJoCo and the loads it carries."""

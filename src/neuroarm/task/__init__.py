@@ -1,0 +1,1 @@
+"""The reaching task: targets, schedule, the closed loop, and the input-scaling fit."""

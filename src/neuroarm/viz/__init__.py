@@ -1,0 +1,1 @@
+"""Pictures: the paper's figures, per-run plots, rollout video."""
