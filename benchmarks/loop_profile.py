@@ -20,7 +20,9 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
-from neuroarm.runs.runner import prepare
+import neuroarm.config.digest
+import neuroarm.config.schema  # noqa: F401  (the schemas, for compose)
+from neuroarm.runs.build import build
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 PARTS = ("OSC", "input scaling", "network", "load", "MuJoCo step")
@@ -55,7 +57,7 @@ def main() -> None:
     args = parser.parse_args()
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=args.overrides)
-    run = prepare(cfg)
+    run = build(cfg)
     loop, target = run.loop, run.targets[0]
     arm, osc, adapter = loop.arm, loop.osc, loop.adapter
     loop.reach(target, 300, 0.0)

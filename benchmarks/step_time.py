@@ -8,7 +8,7 @@ Each size builds the same network for the ``nengo`` reference simulator and the
 walk of the joint state, scaled before timing starts), excludes a warm-up, and reports
 the median over repeats of the mean time per 1 ms step, and the ratio nengo / fused.
 The closed loop is the default run's control step (OSC + scaling + network + load +
-MuJoCo) from ``prepare()``.
+MuJoCo) from ``build()``.
 
 ``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
 silent and nengo's filter states decay into subnormals, as inside a real run.
@@ -26,9 +26,11 @@ import numpy as np
 from hydra import compose, initialize_config_dir
 
 import neuroarm
+import neuroarm.config.digest
+import neuroarm.config.schema
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.runs.runner import prepare
+from neuroarm.runs.build import build
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SCALING = InputScaling(np.zeros(10), np.ones(10))
@@ -90,7 +92,7 @@ def closed_loop_times(size: str, args: argparse.Namespace) -> dict[str, float]:
                     f"adaptation.backend={backend}",
                 ],
             )
-        prepared = prepare(cfg)
+        prepared = build(cfg)
         target = prepared.targets[0]
         for _ in range(args.warmup):
             prepared.loop.step(target)

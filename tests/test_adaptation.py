@@ -118,9 +118,9 @@ def test_a_network_built_without_learning_cannot_be_switched_on():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"n_neurons": 0}, "n_neurons must be an integer >= 1"),
-        ({"learning_rate": -1.0}, "learning_rate must be >= 0"),
-        ({"backend": "loihi"}, "unknown backend 'loihi'; allowed: nengo, fused"),
+        ({"n_neurons": 0}, "n_neurons=0 is not allowed: an integer >= 1"),
+        ({"learning_rate": -1.0}, "learning_rate=-1.0 is not allowed: a number >= 0"),
+        ({"backend": "loihi"}, "backend='loihi' is not allowed: one of \\('nengo', 'fused'\\)"),
         ({"intercepts": [np.zeros(3)] * 2}, r"intercepts per ensemble must have shape \(60,\)"),
     ],
 )

@@ -11,7 +11,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import describe
 from neuroarm.config.validation import ConfigError, validate
-from neuroarm.runs.runner import prepare
+from neuroarm.runs.build import build
 
 EXPERIMENTS = {
     "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},
@@ -160,6 +160,16 @@ BAD_INPUTS = [
     (["divergence.max_joint_speed=0"], "divergence.max_joint_speed=0.0 is not allowed: rad/s > 0"),
     (["divergence.on_divergence=explode"], "divergence.on_divergence='explode' is not allowed"),
     (["guards.training_signal_clip=0"], "guards.training_signal_clip=0.0 is not allowed"),
+    # every float key refuses NaN and infinities where they would run silently
+    (["arm.targets.z_min=nan"], "arm.targets.z_min=nan is not allowed"),
+    (["arm.targets.min_separation=nan"], "arm.targets.min_separation=nan is not allowed"),
+    (["arm.targets.perturbation=nan"], "arm.targets.perturbation=nan is not allowed: rad > 0"),
+    (["load.factor=inf"], "load.factor=inf is not allowed: a number >= 0, finite"),
+    (["load.factor=-1"], "load.factor=-1.0 is not allowed: a number >= 0"),
+    (["load=point_mass", "load.mass_kg=inf"], "load.mass_kg=inf is not allowed: kg >= 0"),
+    (["arm.input_scaling.n_std=inf"], "arm.input_scaling.n_std=inf is not allowed"),
+    (["controller.kv=nan"], "controller.kv=nan is not allowed: null (sqrt(2 kp)) or"),
+    (["adaptation.intercepts.mode=0.9"], "adaptation.intercepts: intercepts: need 0 <= left"),
 ]
 
 
@@ -191,6 +201,8 @@ def test_bad_inputs_give_one_line_naming_key_value_and_rule(compose_config, over
         # a sweep is checked point by point before its first run starts
         ["-m", "n_neurons=10,0", "task.train_cycles=1", "task.n_test_tasks=2"],
         ["-m", "+experiment=fig2_ensemble_size", "arm.adapted_joints=[0,9]"],
+        # a load parameter is an object's rule, checked with the others before any run
+        ["-m", "+experiment=smoke", "load.factor=4,-1"],
     ],
     ids=" ".join,
 )
@@ -210,7 +222,7 @@ def test_the_command_line_prints_one_line_and_exits_2(overrides, tmp_path):
 
 def test_guards_that_need_arm_values_are_checked_before_simulating(compose_config):
     with pytest.raises(ConfigError, match=r"arm.torque_limits=None is not allowed: 2 torques"):
-        prepare(compose_config("n_neurons=10", "arm=twolink", "guards.torque_limits=true"))
+        build(compose_config("n_neurons=10", "arm=twolink", "guards.torque_limits=true"))
 
 
 @pytest.mark.parametrize(
@@ -227,12 +239,20 @@ def test_guards_that_need_arm_values_are_checked_before_simulating(compose_confi
             "arm.input_scaling.means=[0.0, 0.0] is not allowed: 10 numbers",
         ),
         (["arm.targets.z_min=5.0", "arm.targets.max_draws=500"], "found only 0 of 3 targets"),
+        (
+            [
+                "arm.input_scaling.mode=fixed",
+                "arm.input_scaling.means=[nan,0,0,0,0,0,0,0,0,0]",
+                "arm.input_scaling.variances=[1,1,1,1,1,1,1,1,1,1]",
+            ],
+            "arm.input_scaling.means=[nan, 0.0, 0.0",
+        ),
     ],
 )
 def test_arm_dependent_errors_are_found_before_simulating(compose_config, overrides, message):
     cfg = compose_config("n_neurons=10", *overrides)
     with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")):
-        prepare(cfg)
+        build(cfg)
 
 
 def test_resolved_config_is_plain_yaml(compose_config):

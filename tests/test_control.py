@@ -50,7 +50,7 @@ def test_osc_matches_the_formulas_on_random_jaco2_states(offset):
             arm.jacobian(),
             arm.inertia(),
             arm.gravity(),
-            arm.dq,
+            arm.data.qvel,
             arm.ee_position,
             target,
             200.0,
@@ -84,7 +84,7 @@ def test_pinv_fallback_on_the_planar_arm():
         assert abs(np.linalg.det(jac @ np.linalg.solve(mass, jac.T))) < 1e-3
         target = arm.ee_position + np.array([0.03, 0.0, -0.02])
         expected_u, expected_train = reference_osc(
-            jac, mass, arm.gravity(), arm.dq, arm.ee_position, target, 50.0, 7.0, 0.3, 2.0
+            jac, mass, arm.gravity(), arm.data.qvel, arm.ee_position, target, 50.0, 7.0, 0.3, 2.0
         )
         np.testing.assert_allclose(osc.generate(target), expected_u, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(osc.training_signal, expected_train, rtol=1e-9, atol=1e-9)
@@ -98,7 +98,12 @@ def test_at_rest_on_target_the_osc_only_compensates_gravity():
 
 @pytest.mark.parametrize(
     ("kwargs", "message"),
-    [({"kp": 0.0}, "kp must be > 0"), ({"vmax": -1.0}, "vmax"), ({"null_kd": -1.0}, "null_kd")],
+    [
+        ({"kp": 0.0}, "OSC: kp=0.0 is not allowed: a number > 0"),
+        ({"vmax": -1.0}, "vmax=-1.0"),
+        ({"null_kd": -1.0}, "null_kd=-1.0"),
+        ({"kp": float("nan")}, "kp=nan is not allowed"),
+    ],
 )
 def test_bad_gains_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):

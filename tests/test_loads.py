@@ -39,5 +39,7 @@ def test_no_load_does_nothing(arm):
 def test_loads_are_made_by_config_name():
     assert make_load("extra_gravity", factor=2.0).factor == 2.0
     assert make_load("point_mass", mass_kg=0.5).mass_kg == 0.5
-    with pytest.raises(ValueError, match="unknown name 'anvil'; allowed: none, extra_gravity"):
+    with pytest.raises(
+        ValueError, match="load='anvil' is not allowed: one of \\('none', 'extra_gravity'"
+    ):
         make_load("anvil")

@@ -14,14 +14,8 @@ import pytest
 from conftest import ROOT, TINY
 
 from neuroarm.runs import checkpoint
-from neuroarm.runs.records import (
-    TASKS_LOG,
-    RunInProgress,
-    load_tasks,
-    read_metadata,
-    read_task_log,
-    run_lock,
-)
+from neuroarm.runs.lock import RunInProgress, run_lock
+from neuroarm.runs.records import TASKS_LOG, load_tasks, read_metadata, read_task_log
 from neuroarm.runs.runner import run
 from neuroarm.task.loop import ClosedLoop
 
@@ -92,9 +86,9 @@ def test_resume_false_starts_over(tiny_config, monkeypatch):
 
 def test_checkpoints_restore_arm_and_network_exactly(tiny_config, tmp_path):
     """Save mid-run, run on; restore into a fresh build, run on: the same steps."""
-    from neuroarm.runs.runner import prepare
+    from neuroarm.runs.build import build
 
-    first = prepare(tiny_config())
+    first = build(tiny_config())
     target = first.targets[0]
     for _ in range(150):
         first.loop.step(target)
@@ -103,7 +97,7 @@ def test_checkpoints_restore_arm_and_network_exactly(tiny_config, tmp_path):
     for _ in range(100):
         first.loop.step(target)
 
-    second = prepare(tiny_config())
+    second = build(tiny_config())
     restored = checkpoint.load(tmp_path)
     second.loop.arm.set_state_from(restored.arm)
     second.network.set_state(restored.network)

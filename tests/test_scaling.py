@@ -73,8 +73,9 @@ def test_fit_scaling_uses_mean_and_n_std_times_std_with_a_floor():
     ("means", "variances", "message"),
     [
         ([0.0, 0.0], [1.0], "equal length"),
-        ([0.0], [0.0], "must all be > 0"),
+        ([0.0], [0.0], "variances=\\[0.0\\] is not allowed: finite numbers, all > 0"),
         ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], "an even number"),
+        ([np.nan, 0.0], [1.0, 1.0], "means=\\[nan, 0.0\\] is not allowed: finite numbers"),
     ],
 )
 def test_bad_scaling_is_refused(means, variances, message):

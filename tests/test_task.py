@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from neuroarm.plant.arm import Arm
-from neuroarm.task.targets import TEST, TRAIN, TargetRegion, sample_targets, schedule
+from neuroarm.task.schedule import TEST, TRAIN, schedule
+from neuroarm.task.targets import TargetRegion, sample_targets
 
 JACO2_REGION = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4))
 
@@ -55,5 +56,5 @@ def test_schedule_without_training_is_test_only():
 
 
 def test_a_test_phase_needs_two_targets():
-    with pytest.raises(ValueError, match="n_targets >= 2"):
+    with pytest.raises(ValueError, match="a test phase needs >= 2 targets"):
         schedule(1, train_cycles=1, n_test_tasks=1, rng=np.random.default_rng(0))

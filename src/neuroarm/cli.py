@@ -18,7 +18,7 @@ from hydra.errors import HydraException
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
 from neuroarm.config.validation import ConfigError
-from neuroarm.runs.records import RunInProgress
+from neuroarm.runs.lock import RunInProgress
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3

@@ -32,8 +32,32 @@ from neuroarm.adaptation.network import (
     draw_intercepts,
 )
 from neuroarm.adaptation.reference import ReferenceSimulator
+from neuroarm.config.rules import (
+    check_all,
+    integer_at_least,
+    number_above,
+    number_at_least,
+    one_of,
+    optional,
+)
 
 BACKENDS = ("nengo", "fused")
+SECONDS = "seconds"
+RULES = {
+    "n_input": integer_at_least(1),
+    "n_output": integer_at_least(1),
+    "n_neurons": integer_at_least(1),
+    "n_ensembles": integer_at_least(1),
+    "learning_rate": number_at_least(0),
+    "radius": optional(number_above(0), "sqrt of the dimensions"),
+    "tau_input": number_above(0, SECONDS),
+    "tau_output": number_above(0, SECONDS),
+    "tau_training": number_above(0, SECONDS),
+    "pes_pre_synapse": number_above(0, SECONDS),
+    "tau_rc": number_above(0, SECONDS),
+    "tau_ref": number_at_least(0, SECONDS),
+    "backend": one_of(BACKENDS),
+}
 
 
 class DynamicsAdaptation:
@@ -92,16 +116,23 @@ class DynamicsAdaptation:
         tau_ref: float = 0.002,
         backend: str = "nengo",
     ) -> None:
-        _check_positive_int("n_input", n_input)
-        _check_positive_int("n_output", n_output)
-        _check_positive_int("n_neurons", n_neurons)
-        _check_positive_int("n_ensembles", n_ensembles)
-        if not learning_rate >= 0:
-            raise ValueError(f"DynamicsAdaptation: learning_rate must be >= 0, got {learning_rate}")
-        if backend not in BACKENDS:
-            raise ValueError(
-                f"DynamicsAdaptation: unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}"
-            )
+        check_all(
+            "DynamicsAdaptation",
+            RULES,
+            n_input=n_input,
+            n_output=n_output,
+            n_neurons=n_neurons,
+            n_ensembles=n_ensembles,
+            learning_rate=learning_rate,
+            radius=radius,
+            tau_input=tau_input,
+            tau_output=tau_output,
+            tau_training=tau_training,
+            pes_pre_synapse=pes_pre_synapse,
+            tau_rc=tau_rc,
+            tau_ref=tau_ref,
+            backend=backend,
+        )
         self.n_input = n_input
         self.n_output = n_output
         self.dimensions = n_input + 1
@@ -166,8 +197,7 @@ class DynamicsAdaptation:
 
         A network built with learning rate 0 cannot learn; any other rate works.
         """
-        if not learning_rate >= 0:
-            raise ValueError(f"DynamicsAdaptation: learning_rate must be >= 0, got {learning_rate}")
+        RULES["learning_rate"].check("learning_rate", learning_rate, "DynamicsAdaptation")
         if self.learning_rate == 0.0:
             if learning_rate != 0.0:
                 raise ValueError(
@@ -202,8 +232,3 @@ class DynamicsAdaptation:
 
     def close(self) -> None:
         self.simulator.close()
-
-
-def _check_positive_int(name: str, value: int) -> None:
-    if int(value) != value or value < 1:
-        raise ValueError(f"DynamicsAdaptation: {name} must be an integer >= 1, got {value}")

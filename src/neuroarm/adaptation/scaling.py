@@ -37,7 +37,14 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from neuroarm.config.rules import Rule, check_all, finite_numbers, number_above
+
 TWO_PI = 2 * np.pi  # nengo's factor of the angles phi_k, k >= 1
+MEANS = finite_numbers()
+VARIANCES = Rule(
+    lambda values: MEANS.holds(values) and all(v > 0 for v in values), "finite numbers, all > 0"
+)
+FIT_RULES = {"n_std": number_above(0), "min_variance": number_above(0)}
 
 
 @dataclass(frozen=True)
@@ -56,8 +63,8 @@ class InputScaling:
                 "InputScaling: means and variances must be 1-D and of equal length, "
                 f"got shapes {means.shape} and {variances.shape}"
             )
-        if not np.all(variances > 0):
-            raise ValueError(f"InputScaling: variances must all be > 0, got {variances}")
+        MEANS.check("means", means.tolist(), "InputScaling")
+        VARIANCES.check("variances", variances.tolist(), "InputScaling")
         if len(means) % 2 or not len(means):
             raise ValueError(
                 "InputScaling: means and variances cover [q, dq] of the adapted joints, "
@@ -105,8 +112,7 @@ def fit_scaling(states: np.ndarray, n_std: float = 2.0, min_variance: float = 1e
     states = np.asarray(states, dtype=float)
     if states.ndim != 2 or len(states) < 2:
         raise ValueError(f"fit_scaling: need a 2-D array of >= 2 states, got shape {states.shape}")
-    if not n_std > 0 or not min_variance > 0:
-        raise ValueError("fit_scaling: n_std and min_variance must be > 0")
+    check_all("fit_scaling", FIT_RULES, n_std=n_std, min_variance=min_variance)
     return InputScaling(
         means=states.mean(axis=0),
         variances=np.maximum(n_std * states.std(axis=0), min_variance),

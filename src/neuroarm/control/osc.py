@@ -25,7 +25,15 @@ import math
 import numba
 import numpy as np
 
+from neuroarm.config.rules import check_all, number_above, number_at_least, optional
 from neuroarm.plant.arm import Arm
+
+RULES = {
+    "kp": number_above(0),
+    "kv": optional(number_above(0), "sqrt(2 kp)"),
+    "vmax": number_above(0, "m/s"),
+    "null_kd": number_at_least(0),
+}
 
 SINGULAR_DET = 1e-3
 PINV_RCOND = 1e-4
@@ -56,16 +64,10 @@ class OSC:
         vmax: float = 0.5,
         null_kd: float = 10.0,
     ) -> None:
-        for name, value in (("kp", kp), ("vmax", vmax)):
-            if not value > 0:
-                raise ValueError(f"OSC: {name} must be > 0, got {value}")
-        if null_kd < 0:
-            raise ValueError(f"OSC: null_kd must be >= 0, got {null_kd}")
+        check_all("OSC", RULES, kp=kp, kv=kv, vmax=vmax, null_kd=null_kd)
         self.arm = arm
         self.kp = float(kp)
         self.kv = math.sqrt(2.0 * kp) if kv is None else float(kv)
-        if not self.kv > 0:
-            raise ValueError(f"OSC: kv must be > 0, got {kv}")
         self.vmax = float(vmax)
         self.null_kd = float(null_kd)
         self.training_signal = np.zeros(arm.n_joints)

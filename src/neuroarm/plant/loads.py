@@ -10,10 +10,11 @@
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import ClassVar, Protocol
 
 import numpy as np
 
+from neuroarm.config.rules import Rule, check_all, number_at_least, one_of
 from neuroarm.plant.arm import Arm
 
 
@@ -29,6 +30,7 @@ class Load(Protocol):
 
 class NoLoad:
     name = "none"
+    RULES: ClassVar[dict[str, Rule]] = {}
 
     def attach(self, arm: Arm) -> None:
         return None
@@ -41,10 +43,10 @@ class ExtraGravity:
     """u += factor * g(q) at the current state."""
 
     name = "extra_gravity"
+    RULES: ClassVar[dict[str, Rule]] = {"factor": number_at_least(0)}
 
     def __init__(self, factor: float = 4.0) -> None:
-        if not factor >= 0:
-            raise ValueError(f"ExtraGravity: factor must be >= 0, got {factor}")
+        check_all("ExtraGravity", self.RULES, factor=factor)
         self.factor = float(factor)
 
     def attach(self, arm: Arm) -> None:
@@ -58,10 +60,10 @@ class PointMass:
     """A mass [kg] hanging at the end-effector point: force mass * gravity there."""
 
     name = "point_mass"
+    RULES: ClassVar[dict[str, Rule]] = {"mass_kg": number_at_least(0, "kg")}
 
     def __init__(self, mass_kg: float = 1.0) -> None:
-        if not mass_kg >= 0:
-            raise ValueError(f"PointMass: mass_kg must be >= 0, got {mass_kg}")
+        check_all("PointMass", self.RULES, mass_kg=mass_kg)
         self.mass_kg = float(mass_kg)
 
     def attach(self, arm: Arm) -> None:
@@ -73,10 +75,10 @@ class PointMass:
 
 
 LOADS = {"none": NoLoad, "extra_gravity": ExtraGravity, "point_mass": PointMass}
+LOAD_NAME = one_of(LOADS)
 
 
 def make_load(name: str, **params: float) -> Load:
     """Build a load by its config name with its parameters."""
-    if name not in LOADS:
-        raise ValueError(f"load: unknown name {name!r}; allowed: {', '.join(LOADS)}")
+    LOAD_NAME.check("load", name)
     return LOADS[name](**params)

@@ -14,12 +14,14 @@ from collections import deque
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
+from neuroarm.config.rules import one_of
+
 PROGRESS_MODES = ("auto", "bar", "off")
+PROGRESS_MODE = one_of(PROGRESS_MODES)
 
 
 def wants_bar(mode: str, multirun: bool) -> bool:
-    if mode not in PROGRESS_MODES:
-        raise ValueError(f"progress={mode!r} is not allowed: one of {PROGRESS_MODES}")
+    PROGRESS_MODE.check("progress", mode)
     if mode == "auto":
         return sys.stdout.isatty() and not multirun
     return mode == "bar"

@@ -16,22 +16,20 @@ final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
 import json
 import os
-import platform
-import subprocess
-from collections.abc import Iterator
 from dataclasses import asdict, dataclass, fields
-from importlib import metadata as importlib_metadata
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import pandas as pd
 
+if TYPE_CHECKING:
+    from neuroarm.task.loop import Reach
+    from neuroarm.task.schedule import ScheduledTask
+
 CONFIG_FILE = "config.yaml"
-LOCK_FILE = ".lock"
 TASKS_LOG = "tasks.jsonl"
 TASKS_TABLE = "tasks.parquet"
 METADATA_FILE = "metadata.json"
@@ -39,11 +37,12 @@ STATUS_RUNNING = "running"
 STATUS_COMPLETE = "complete"
 STATUS_DIVERGED = "diverged"
 FINAL_STATUSES = (STATUS_COMPLETE, STATUS_DIVERGED)
-TRACKED_PACKAGES = ("neuroarm", "nengo", "mujoco", "numpy", "scipy", "hydra-core", "omegaconf")
 
 
 @dataclass(frozen=True)
 class TaskRecord:
+    """One finished task as stored: where it was scheduled, what the reach gave."""
+
     phase: str
     task: int
     cycle: int
@@ -55,62 +54,15 @@ class TaskRecord:
     final_error: float
     wall_s: float
 
+    @classmethod
+    def of(
+        cls, scheduled: ScheduledTask, target: np.ndarray, reach: Reach, wall_s: float
+    ) -> TaskRecord:
+        """The record of ``scheduled`` (to ``target`` [m]) after its ``reach``."""
+        return cls(**asdict(scheduled), target_xyz=target.tolist(), **asdict(reach), wall_s=wall_s)
+
 
 TASK_COLUMNS = tuple(field.name for field in fields(TaskRecord))
-
-
-def package_versions() -> dict[str, str]:
-    versions = {"python": platform.python_version()}
-    for name in TRACKED_PACKAGES:
-        try:
-            versions[name] = importlib_metadata.version(name)
-        except importlib_metadata.PackageNotFoundError:
-            versions[name] = "not installed"
-    return versions
-
-
-def git_commit(path: Path) -> str | None:
-    """The commit of the checkout ``path`` lies in, if it is one."""
-    try:
-        result = subprocess.run(
-            ["git", "-C", str(path), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=False,
-            timeout=10,
-        )
-    except (OSError, subprocess.TimeoutExpired):
-        return None
-    return result.stdout.strip() or None
-
-
-class RunInProgress(RuntimeError):
-    """Another process is running this run (it holds the run directory's lock)."""
-
-
-@contextlib.contextmanager
-def run_lock(run_dir: Path) -> Iterator[None]:
-    """Hold the run directory for this process, so two never write one run at once.
-
-    An advisory ``flock`` on ``<run_dir>/.lock``; the kernel releases it when the holder
-    exits, however it exits, so a killed run never leaves it locked.
-    """
-    run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    with open(run_dir / LOCK_FILE, "a+", encoding="utf-8") as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            lock.seek(0)
-            holder = lock.read().strip() or "unknown"
-            raise RunInProgress(
-                f"{run_dir} is being run by another process (pid {holder}); "
-                "wait for it or stop it, then rerun to continue"
-            ) from None
-        lock.truncate(0)
-        lock.write(str(os.getpid()))
-        lock.flush()
-        yield
 
 
 class RunRecorder:
@@ -172,6 +124,16 @@ class RunRecorder:
         partial = self.run_dir / (METADATA_FILE + ".tmp")
         partial.write_text(json.dumps(self.metadata, indent=2, default=str))
         partial.replace(self.run_dir / METADATA_FILE)
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Write ``text`` so that a reader (or a kill) never sees half a file; return ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(path.name + ".tmp")
+    partial.write_text(text)
+    partial.replace(path)
+    return path
 
 
 def write_parquet(frame: pd.DataFrame, path: Path) -> None:

@@ -16,7 +16,7 @@ import pandas as pd
 
 from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import write_parquet
-from neuroarm.task.targets import ScheduledTask
+from neuroarm.task.schedule import ScheduledTask
 
 DIRECTORY = "trajectories"
 

@@ -21,8 +21,8 @@ import mujoco
 import numba
 import numpy as np
 
-from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.adaptation.adapter import Adapter
+from neuroarm.config.rules import Rule, check_all, number_above, optional
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load
@@ -33,6 +33,10 @@ INSTABILITY_WARNINGS = tuple(
     int(getattr(mujoco.mjtWarning, f"mjWARN_{name}"))
     for name in ("BADCTRL", "BADQPOS", "BADQVEL", "BADQACC")
 )
+RULES = {
+    "max_joint_speed": Rule(lambda v: v > 0 and v == v, "rad/s > 0 (inf: no speed check)"),
+    "training_signal_clip": optional(number_above(0, "N m"), "off"),
+}
 
 
 @dataclass(frozen=True)
@@ -46,24 +50,6 @@ class Reach:
     reached: bool
     final_error: float
     diverged: bool = False
-
-
-@dataclass
-class Adapter:
-    """The adaptive network with the joints it drives and the scaling of its input."""
-
-    network: DynamicsAdaptation
-    joints: np.ndarray
-    scaling: InputScaling
-
-    def __post_init__(self) -> None:
-        self.joints = np.asarray(self.joints, dtype=int)
-        expected = 2 * len(self.joints)
-        if self.scaling.n_input != expected or self.network.n_input != expected:
-            raise ValueError(
-                f"Adapter: {len(self.joints)} adapted joints need {expected} scaled inputs; "
-                f"scaling has {self.scaling.n_input}, network {self.network.n_input}"
-            )
 
 
 class ClosedLoop:
@@ -88,12 +74,12 @@ class ClosedLoop:
         max_joint_speed: float = math.inf,
         training_signal_clip: float | None = None,
     ) -> None:
-        if not max_joint_speed > 0:
-            raise ValueError(f"ClosedLoop: max_joint_speed must be > 0, got {max_joint_speed}")
-        if training_signal_clip is not None and not training_signal_clip > 0:
-            raise ValueError(
-                f"ClosedLoop: training_signal_clip must be None or > 0, got {training_signal_clip}"
-            )
+        check_all(
+            "ClosedLoop",
+            RULES,
+            max_joint_speed=max_joint_speed,
+            training_signal_clip=training_signal_clip,
+        )
         self.arm = arm
         self.osc = osc
         self.load = load

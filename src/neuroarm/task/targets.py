@@ -1,13 +1,10 @@
-"""The reaching task: which targets exist and the order the arm visits them in (spec §6).
+"""Where the targets of the reaching task lie (spec §6).
 
 Targets are reachable points found by forward kinematics: perturb the home pose's
 joints by uniform ±perturbation [rad], keep the end-effector position if every limited
 joint stays ``limit_margin`` [rad] inside its limits, z > z_min [m], horizontal radius
 > radius_min [m], and it is ≥ min_separation [m] from the previously kept target.
 
-The schedule has a training phase of ``train_cycles`` cycles 1→2→…→N (N·cycles tasks)
-and a test phase of ``n_test_tasks`` tasks, each to a training target drawn at random,
-never the one the arm is already at. The arm is never reset between tasks.
 """
 
 from __future__ import annotations
@@ -16,10 +13,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from neuroarm.config.rules import (
+    check_all,
+    finite_number,
+    integer_at_least,
+    number_above,
+    number_at_least,
+    optional,
+)
 from neuroarm.plant.arm import Arm
 
-TRAIN = "train"
-TEST = "test"
+RULES = {
+    "perturbation": number_above(0, "rad"),
+    "limit_margin": number_at_least(0, "rad"),
+    "z_min": optional(finite_number("metres"), "no floor"),
+    "radius_min": optional(finite_number("metres"), "no minimum"),
+    "min_separation": number_at_least(0, "metres"),
+    "max_draws": integer_at_least(1),
+}
 
 
 @dataclass(frozen=True)
@@ -33,6 +44,10 @@ class TargetRegion:
     radius_min: float | None = 0.25
     min_separation: float = 0.15
     max_draws: int = 100_000
+
+    def __post_init__(self) -> None:
+        values = {name: getattr(self, name) for name in RULES}
+        check_all("TargetRegion", RULES, **values)
 
 
 def sample_targets(
@@ -68,32 +83,3 @@ def sample_targets(
         f"sample_targets: found only {len(targets)} of {n_targets} targets in "
         f"{region.max_draws} draws; loosen the arm's target region"
     )
-
-
-@dataclass(frozen=True)
-class ScheduledTask:
-    """One reach: its phase, its index within the phase, its cycle, and its target id."""
-
-    phase: str
-    task: int
-    cycle: int
-    target: int
-
-
-def schedule(
-    n_targets: int, train_cycles: int, n_test_tasks: int, rng: np.random.Generator
-) -> list[ScheduledTask]:
-    """Training cycles over targets 0..N-1, then random test tasks (no repeated target)."""
-    tasks = [
-        ScheduledTask(TRAIN, cycle * n_targets + target, cycle, target)
-        for cycle in range(train_cycles)
-        for target in range(n_targets)
-    ]
-    if n_test_tasks > 0 and n_targets < 2:
-        raise ValueError("schedule: a test phase needs n_targets >= 2 (never the current target)")
-    current = tasks[-1].target if tasks else None
-    for index in range(n_test_tasks):
-        choices = [t for t in range(n_targets) if t != current]
-        current = int(rng.choice(choices))
-        tasks.append(ScheduledTask(TEST, index, -1, current))
-    return tasks

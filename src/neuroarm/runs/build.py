@@ -1,0 +1,216 @@
+"""Build a run from its config: one small factory per config group, then the whole run.
+
+:func:`build` checks the config, then makes, in this order, the arm, the targets and
+schedule (from the run's seed), the load, the controller, the input scaling (fitted by
+a PD-only visit of the targets unless fixed), the network and the closed loop. Any rule
+a value breaks is raised as one :class:`ConfigError` line before the first step.
+Nothing here draws random numbers after it returns, so a rebuilt run is the same run.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numba
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
+from neuroarm.adaptation.adapter import Adapter
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.config.validation import MAX_THREADS, ConfigError, checked_arm, training_cycles
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import Load, NoLoad, make_load
+from neuroarm.runs.provenance import git_commit, package_versions
+from neuroarm.task.calibration import calibrate_scaling
+from neuroarm.task.loop import ClosedLoop
+from neuroarm.task.schedule import TEST, TRAIN, ScheduledTask, schedule
+from neuroarm.task.targets import TargetRegion, sample_targets
+
+
+@dataclass
+class Run:
+    """Everything a run needs, built and checked, before its first simulation step."""
+
+    cfg: DictConfig
+    run_dir: Path
+    loop: ClosedLoop
+    network: DynamicsAdaptation
+    targets: np.ndarray
+    tasks: list[ScheduledTask]
+    phase_learning_rates: dict[str, float]
+    metadata: dict[str, Any]
+
+
+def run_dir_of(cfg: DictConfig) -> Path:
+    return Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+
+
+def numba_threads(threads: int | None) -> int:
+    """Threads of the fused kernel: ``threads``, or every core this process may use.
+
+    "May use" is the CPU affinity (what SLURM allocated the job) capped by numba's
+    thread limit, which joblib's workers set to their share of the cores.
+    """
+    if threads is not None:
+        return threads
+    return min(len(os.sched_getaffinity(0)), MAX_THREADS)
+
+
+def targets_of(cfg: DictConfig, arm: Arm, rng: np.random.Generator) -> np.ndarray:
+    """(n_targets, 3) targets [m] in the arm's target region."""
+    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
+    region["perturbed_joints"] = tuple(region["perturbed_joints"])
+    try:
+        return sample_targets(arm, cfg.n_targets, TargetRegion(**region), rng)
+    except RuntimeError as error:
+        raise ConfigError(str(error)) from error
+
+
+def schedule_of(cfg: DictConfig, rng: np.random.Generator) -> list[ScheduledTask]:
+    return schedule(cfg.n_targets, training_cycles(cfg), cfg.task.n_test_tasks, rng)
+
+
+def load_of(cfg: DictConfig) -> Load:
+    return make_load(cfg.load.name, **{k: v for k, v in cfg.load.items() if k != "name"})
+
+
+def controller_factory(cfg: DictConfig) -> Callable[[Arm], OSC]:
+    gains = OmegaConf.to_container(cfg.controller, resolve=True)
+    return lambda arm: OSC(arm, **gains)
+
+
+def scaling_of(
+    cfg: DictConfig, arm: Arm, load: Load, targets: np.ndarray, joints: np.ndarray
+) -> tuple[InputScaling, dict[str, Any]]:
+    """The network's input scaling and what to record of it (fitted or fixed)."""
+    s = cfg.arm.input_scaling
+    record: dict[str, Any] = {"mode": s.mode}
+    if s.mode == "fixed":
+        scaling = InputScaling(np.array(s.means), np.array(s.variances))
+    else:
+        started = time.perf_counter()
+        scaling, n_states = calibrate_scaling(
+            arm,
+            controller_factory(cfg),
+            load if s.calibration_load == "run" else NoLoad(),
+            targets,
+            joints,
+            cycles=s.calibration_cycles,
+            max_steps=cfg.task.max_steps,
+            threshold=cfg.task.threshold,
+            n_std=s.n_std,
+            min_variance=s.min_variance,
+        )
+        record.update(n_states=n_states, wall_s=time.perf_counter() - started)
+    return scaling, {**record, **scaling.as_dict()}
+
+
+def phase_learning_rates(cfg: DictConfig) -> dict[str, float]:
+    return {TRAIN: float(cfg.task.train_learning_rate), TEST: float(cfg.task.test_learning_rate)}
+
+
+def built_learning_rate(rates: dict[str, float], tasks: list[ScheduledTask]) -> float:
+    """The rate the network is built with: the largest any phase of the run uses."""
+    used = {task.phase for task in tasks}
+    return max(rate for phase, rate in rates.items() if phase in used)
+
+
+def network_of(cfg: DictConfig, n_joints: int, dt: float, learning_rate: float):
+    a = cfg.adaptation
+    numba.set_num_threads(numba_threads(a.threads))
+    return DynamicsAdaptation(
+        n_input=2 * n_joints,
+        n_output=n_joints,
+        n_neurons=cfg.n_neurons,
+        n_ensembles=a.n_ensembles,
+        learning_rate=learning_rate,
+        seed=cfg.seed,
+        dt=dt,
+        radius=a.radius,
+        intercept_triangle=InterceptTriangle(**a.intercepts),
+        tau_input=a.tau_input,
+        tau_output=a.tau_output,
+        tau_training=a.tau_training,
+        pes_pre_synapse=a.pes_pre_synapse,
+        tau_rc=a.tau_rc,
+        tau_ref=a.tau_ref,
+        backend=a.backend,
+    )
+
+
+def build(cfg: DictConfig) -> Run:
+    """Check ``cfg``, then build its run; every broken rule is one ConfigError."""
+    arm, joints = checked_arm(cfg)
+    try:
+        return _build_checked(cfg, arm, joints)
+    except ConfigError:
+        raise
+    except ValueError as error:
+        raise ConfigError(str(error)) from error
+
+
+def _build_checked(cfg: DictConfig, arm: Arm, joints: np.ndarray) -> Run:
+    if cfg.guards.torque_limits:
+        arm.limit_torques(np.array(cfg.arm.torque_limits))
+    target_seed, schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)
+    targets = targets_of(cfg, arm, np.random.default_rng(target_seed))
+    tasks = schedule_of(cfg, np.random.default_rng(schedule_seed))
+    load = load_of(cfg)
+    scaling, calibration = scaling_of(cfg, arm, load, targets, joints)
+    rates = phase_learning_rates(cfg)
+    started = time.perf_counter()
+    network = network_of(cfg, len(joints), arm.dt, built_learning_rate(rates, tasks))
+    build_s = time.perf_counter() - started
+    loop = ClosedLoop(
+        arm,
+        controller_factory(cfg)(arm),
+        load,
+        Adapter(network, joints, scaling),
+        max_joint_speed=cfg.divergence.max_joint_speed,
+        training_signal_clip=cfg.guards.training_signal_clip,
+    )
+    metadata = run_metadata(cfg, rates, built_learning_rate(rates, tasks), targets, network)
+    metadata.update(calibration=calibration, network_build_s=build_s)
+    return Run(cfg, run_dir_of(cfg), loop, network, targets, tasks, rates, metadata)
+
+
+def run_metadata(
+    cfg: DictConfig,
+    rates: dict[str, float],
+    built_rate: float,
+    targets: np.ndarray,
+    network: DynamicsAdaptation,
+) -> dict[str, Any]:
+    """What ``metadata.json`` records of a run at its start (its provenance included)."""
+    return {
+        "experiment_name": cfg.experiment_name,
+        "profile": cfg.profile,
+        "run_name": cfg.run_name,
+        "seed": cfg.seed,
+        "arm": cfg.arm.name,
+        "load": cfg.load.name,
+        "task_name": cfg.task.name,
+        "backend": cfg.adaptation.backend,
+        "threads": numba.get_num_threads(),
+        "host": platform.node(),
+        "pid": os.getpid(),
+        "n_neurons": cfg.n_neurons,
+        "n_ensembles": cfg.adaptation.n_ensembles,
+        "learning_rate": cfg.learning_rate,
+        "train_learning_rate": rates[TRAIN],
+        "test_learning_rate": rates[TEST],
+        "built_learning_rate": built_rate,
+        "n_targets": cfg.n_targets,
+        "targets_xyz": targets.tolist(),
+        "radius": network.radius,
+        "versions": package_versions(),
+        "git_commit": git_commit(Path(__file__).parent),
+    }

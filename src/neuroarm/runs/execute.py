@@ -1,0 +1,211 @@
+"""Execute a built run: every scheduled task in turn, each written to the record as it ends.
+
+The loop body is one call per task (:func:`perform`), which returns the task's record.
+Around it: the learning rate follows the phase, a diverged task stops the run (or puts
+the arm back home, ``divergence.on_divergence=reset``), and the full simulation state
+is checkpointed every ``checkpoint.every_tasks`` tasks and at each phase boundary, so a
+killed run continues from its last checkpoint (:func:`resume_point`).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import OmegaConf
+
+from neuroarm.runs import checkpoint
+from neuroarm.runs.build import Run
+from neuroarm.runs.checkpoint import Checkpoint
+from neuroarm.runs.progress import RunProgress, wants_bar
+from neuroarm.runs.records import (
+    STATUS_COMPLETE,
+    STATUS_DIVERGED,
+    RunRecorder,
+    TaskRecord,
+    read_metadata,
+)
+from neuroarm.runs.trajectories import TrajectoryRecorder, chosen_tasks
+from neuroarm.task.schedule import ScheduledTask
+
+log = logging.getLogger(__name__)
+
+
+def resume_point(run: Run) -> Checkpoint | None:
+    """The checkpoint this run continues from, restored into arm and network; or None."""
+    cfg = run.cfg
+    if not cfg.checkpoint.resume or cfg.force:
+        checkpoint.remove(run.run_dir)
+        return None
+    saved = checkpoint.load(run.run_dir)
+    if saved is None:
+        return None
+    run.loop.arm.set_state_from(saved.arm)
+    run.network.set_state(saved.network)
+    log.info("resuming %s after task %d of %d", run.run_dir, saved.tasks_done, len(run.tasks))
+    return saved
+
+
+def metadata_at_start(run: Run, resumed: Checkpoint | None) -> dict[str, Any]:
+    """The run's metadata, with when it started and every resume so far."""
+    now = datetime.now(UTC).isoformat()
+    if resumed is None:
+        return {**run.metadata, "started_at": now, "resumed": []}
+    previous = read_metadata(run.run_dir)
+    resume = {"at": now, "after_task": resumed.tasks_done, "git_commit": run.metadata["git_commit"]}
+    resumes = [*previous.get("resumed", []), resume]
+    return {**run.metadata, "started_at": previous.get("started_at", now), "resumed": resumes}
+
+
+def wants_checkpoint(run: Run, done: int) -> bool:
+    """After ``done`` tasks: every checkpoint.every_tasks tasks and at phase boundaries."""
+    if done >= len(run.tasks):
+        return False
+    boundary = run.tasks[done].phase != run.tasks[done - 1].phase
+    return boundary or done % run.cfg.checkpoint.every_tasks == 0
+
+
+def perform(
+    run: Run, scheduled: ScheduledTask, trajectories: TrajectoryRecorder | None
+) -> TaskRecord:
+    """One reach to the scheduled target; stores its trajectory if ``trajectories``."""
+    target = run.targets[scheduled.target]
+    started = time.perf_counter()
+    observe = None
+    if trajectories is not None:
+        trajectories.start(target)
+
+        def observe(arm: Any) -> None:
+            trajectories.observe(arm, run.loop.last_adapt)
+
+    reach = run.loop.reach(target, run.cfg.task.max_steps, run.cfg.task.threshold, observe)
+    if trajectories is not None:
+        trajectories.write(scheduled.phase, scheduled.task, reach.reached)
+    return TaskRecord.of(scheduled, target, reach, time.perf_counter() - started)
+
+
+def _log_start(run: Run) -> None:
+    cfg = run.cfg
+    log.info(
+        "run %s: %d tasks, %s x %d neurons, seed %d, backend %s, load %s",
+        run.run_dir,
+        len(run.tasks),
+        run.network.n_ensembles,
+        cfg.n_neurons,
+        cfg.seed,
+        cfg.adaptation.backend,
+        cfg.load.name,
+    )
+    calibration = run.metadata["calibration"]
+    log.info(
+        "input scaling (%s): means %s, variances %s",
+        calibration["mode"],
+        np.round(calibration["means"], 3).tolist(),
+        np.round(calibration["variances"], 3).tolist(),
+    )
+
+
+class _Clock:
+    """Wall time and steps of the whole run, across resumes."""
+
+    def __init__(self, resumed: Checkpoint | None) -> None:
+        self.started = time.perf_counter()
+        self.earlier_s = resumed.wall_s if resumed else 0.0
+        self.steps = resumed.total_steps if resumed else 0
+
+    @property
+    def wall_s(self) -> float:
+        return self.earlier_s + time.perf_counter() - self.started
+
+
+def execute(run: Run, multirun: bool = False) -> Path:
+    """Run every scheduled task from the resume point on; return the run directory."""
+    cfg = run.cfg
+    resumed = resume_point(run)
+    start = resumed.tasks_done if resumed else 0
+    config_yaml = OmegaConf.to_yaml(cfg, resolve=True)
+    recorder = RunRecorder(run.run_dir, config_yaml, metadata_at_start(run, resumed), start)
+    _log_start(run)
+    chosen = chosen_tasks(run.tasks, cfg.record.trajectories.first, cfg.record.trajectories.last)
+    trajectories = TrajectoryRecorder(run.run_dir, run.loop.arm.n_joints) if chosen else None
+    progress = RunProgress(len(run.tasks), wants_bar(cfg.progress, multirun), done=start)
+    clock = _Clock(resumed)
+    status = STATUS_COMPLETE
+    phase = None
+    with progress.logging():
+        for index in range(start, len(run.tasks)):
+            scheduled = run.tasks[index]
+            if scheduled.phase != phase:
+                phase = scheduled.phase
+                run.network.set_learning_rate(run.phase_learning_rates[phase])
+                log.info("phase %s (learning rate %g)", phase, run.phase_learning_rates[phase])
+            stored = trajectories if (scheduled.phase, scheduled.task) in chosen else None
+            record = perform(run, scheduled, stored)
+            progress.update(record.phase, record.steps, record.reached)
+            clock.steps += record.steps
+            recorder.append(record)
+            if record.diverged:
+                log.warning(
+                    "%s task %d diverged at step %d (%s)",
+                    record.phase,
+                    record.task,
+                    record.steps,
+                    cfg.divergence.on_divergence,
+                )
+                if cfg.divergence.on_divergence == "stop":
+                    status = STATUS_DIVERGED
+                    break
+                run.loop.reset_arm()
+            if wants_checkpoint(run, index + 1):
+                checkpoint.save(run.run_dir, _checkpoint(run, index + 1, clock))
+    progress.close()
+    _finish(run, recorder, status, clock)
+    return run.run_dir
+
+
+def _checkpoint(run: Run, tasks_done: int, clock: _Clock) -> Checkpoint:
+    return Checkpoint(
+        tasks_done=tasks_done,
+        total_steps=clock.steps,
+        wall_s=clock.wall_s,
+        arm=run.loop.arm.get_state(),
+        network=run.network.state(),
+    )
+
+
+def _finish(run: Run, recorder: RunRecorder, status: str, clock: _Clock) -> None:
+    """Write the final record, drop the checkpoint, log the outcome, draw the plots."""
+    wall_s = clock.wall_s
+    ms_per_step = 1000.0 * wall_s / max(clock.steps, 1)
+    warnings = run.loop.arm.warnings()
+    tasks = recorder.finish(
+        status=status,
+        wall_s=wall_s,
+        total_steps=clock.steps,
+        ms_per_step=ms_per_step,
+        finished_at=datetime.now(UTC).isoformat(),
+        mujoco_warnings=warnings,
+    )
+    checkpoint.remove(run.run_dir)
+    if warnings:
+        log.warning("MuJoCo warnings during the run: %s", warnings)
+    log.info(
+        "done: %d tasks (%s), %.1f%% reached, %d diverged, mean %.1f steps, %.1f s (%.3f ms/step)",
+        len(tasks),
+        status,
+        100.0 * tasks.reached.mean(),
+        tasks.diverged.sum(),
+        tasks.steps.mean(),
+        wall_s,
+        ms_per_step,
+    )
+    run.network.close()
+    if run.cfg.record.plots:
+        from neuroarm.runs.trajectories import load as load_trajectories
+        from neuroarm.viz.run_plots import write_run_plots
+
+        write_run_plots(run.run_dir, tasks, load_trajectories(run.run_dir), run.targets)

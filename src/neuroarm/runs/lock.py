@@ -1,0 +1,40 @@
+"""One process per run directory: an advisory lock the kernel releases however it ends."""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+LOCK_FILE = ".lock"
+
+
+class RunInProgress(RuntimeError):
+    """Another process is running this run (it holds the run directory's lock)."""
+
+
+@contextlib.contextmanager
+def run_lock(run_dir: Path) -> Iterator[None]:
+    """Hold the run directory for this process, so two never write one run at once.
+
+    An advisory ``flock`` on ``<run_dir>/.lock``; the kernel releases it when the holder
+    exits, however it exits, so a killed run never leaves it locked.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    with open(run_dir / LOCK_FILE, "a+", encoding="utf-8") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            holder = lock.read().strip() or "unknown"
+            raise RunInProgress(
+                f"{run_dir} is being run by another process (pid {holder}); "
+                "wait for it or stop it, then rerun to continue"
+            ) from None
+        lock.truncate(0)
+        lock.write(str(os.getpid()))
+        lock.flush()
+        yield
