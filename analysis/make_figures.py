@@ -1,7 +1,8 @@
-"""Write every figure, Table 1 and the comparison report into paper_figures/.
+"""Write every figure, Table 1, the comparison and the readings report into paper_figures/.
 
 python analysis/make_figures.py                        # from results/
 python analysis/make_figures.py results_root=elsewhere n_resamples=2000
+python analysis/make_figures.py outputs=[readings]           # the readings report alone, from runs/
 """
 
 import logging
@@ -26,6 +27,10 @@ def main(cfg: DictConfig) -> None:
             n_resamples=cfg.n_resamples,
             seed=cfg.seed,
             rolling_window=cfg.rolling_window,
+            margin=cfg.margin,
+            readings_root=Path(cfg.readings.results_root),
+            readings_fit=tuple(cfg.readings.fit),
+            outputs=tuple(cfg.outputs),
         )
     except ValueError as error:
         sys.exit(f"neuroarm: invalid analysis config: {error}")

@@ -8,6 +8,8 @@ out_dir: paper_figures
 n_resamples: 9999         # bootstrap resamples per CI
 seed: 0                   # seeds the bootstrap
 rolling_window: 20        # tasks in the learning curves' rolling mean
+margin: 0.15              # equivalence margin of every verdict on a mean or an interval's centre
+outputs: [paper, readings]   # paper: Figs 1-5, Table 1, comparison; readings: the study's report
 
 hydra:
   run:
@@ -18,7 +20,7 @@ hydra:
 
 # The readings study (issue 13); its rule is src/neuroarm/data/readings_rule.md.
 readings:
-  margin: 0.15            # equivalence margin of a mean or an interval's centre
+  results_root: runs      # the committed run records of the study (small files only)
   fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
         fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]
   holdout: [table1, speedup_5_6_9, fewer_tasks_2500]

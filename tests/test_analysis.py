@@ -8,17 +8,20 @@ import pandas as pd
 import pytest
 from scipy import stats
 
+from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.paper import AnalysisSettings, build
-from neuroarm.analysis.report import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED, Comparison
 from neuroarm.analysis.stats import bootstrap_mean, compare_phases
 from neuroarm.analysis.study import collect, published
+from neuroarm.analysis.verdicts import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED
 from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
 from neuroarm.viz import figures
 
 N_RESAMPLES = 999
 
 
-def write_run(root, experiment, name, *, train, test, seed=0, profile="paper", **meta):
+def write_run(
+    root, experiment, name, *, train, test, seed=0, profile="paper", max_steps=2000, **meta
+):
     """A run record with the given training and test steps (2000 = timeout)."""
     run_dir = root / experiment / name
     run_dir.mkdir(parents=True)
@@ -30,7 +33,7 @@ def write_run(root, experiment, name, *, train, test, seed=0, profile="paper", *
             "target": i % 3,
             "target_xyz": [0.0, 0.0, 0.5],
             "steps": float(s),
-            "reached": bool(s < 2000),
+            "reached": bool(s < max_steps),
             "final_error": 0.01,
             "wall_s": 0.1,
         }
@@ -47,7 +50,8 @@ def write_run(root, experiment, name, *, train, test, seed=0, profile="paper", *
         **meta,
     }
     (run_dir / METADATA_FILE).write_text(json.dumps(metadata))
-    (run_dir / "config.yaml").write_text(CONFIG_YAML)
+    config = CONFIG_YAML.replace("max_steps: 2000", f"max_steps: {max_steps}")
+    (run_dir / "config.yaml").write_text(config)
     return run_dir
 
 
@@ -59,6 +63,7 @@ load: {name: extra_gravity, factor: 4.0}
 task: {threshold: 0.02, max_steps: 2000, train_phase: true, train_cycles: 20, n_test_tasks: 1000}
 arm:
   adapted_joints: [0, 1, 2, 3, 4]
+  targets: {perturbation: 0.6, min_separation: 0.15}
   input_scaling: {mode: calibrate, calibration_load: run, n_std: 2.0}
 adaptation: {radius: null, n_ensembles: 5, backend: fused}
 controller: {kv: null, null_kd: 10.0}
@@ -206,7 +211,8 @@ def test_seeds_give_per_seed_verdicts_and_spread(tmp_path):
         for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()
         if r.id == "table1_4_mean_test"
     )
-    assert row.verdict == REPRODUCED
+    # pooled, the third seed's +400 moves the mean 133 steps (18%) off: outside the margin
+    assert row.verdict == DIRECTION
     assert row.seeds.startswith("2/3 reproduced")
     assert "±" in row.spread
 
@@ -293,3 +299,52 @@ def test_means_are_printed_as_steps_and_p_values_as_p(fig4_root):
     rows = {r.id: r for r in Comparison(collect(fig4_root), published(), N_RESAMPLES, 0).rows()}
     assert rows["table1_5_mean_train"].ours == f"{float(rows['table1_5_mean_train'].ours):.1f}"
     assert "e" in rows["table1_5_p_value"].ours or float(rows["table1_5_p_value"].ours) < 1
+
+
+def test_widening_a_ci_never_makes_a_mean_reproduced(tmp_path):
+    """The same mean 25% off the paper's, once with a tight and once with a wide CI."""
+    published_mean = published()["table1"]["rows"][0]["mean_test"]  # 757.324, 4 targets
+    off = published_mean * 1.25
+    spreads = {"tight": 5.0, "wide": 800.0}
+    verdicts, in_ci = {}, {}
+    for name, spread in spreads.items():
+        test = np.r_[np.full(20, off - spread), np.full(20, off + spread)]
+        write_run(tmp_path / name, "fig4_target_count", "t4", n_targets=4,
+                  train=exact_steps(700, 200), test=test)  # fmt: skip
+        rows = Comparison(collect(tmp_path / name), published(), N_RESAMPLES, 0).table1_rows()
+        row = next(r for r in rows if r.id == "table1_4_mean_test")
+        verdicts[name], in_ci[name] = row.verdict, row.in_ci
+    assert in_ci == {"tight": "no", "wide": "yes"}, "the wide CI does cover the paper's mean"
+    assert verdicts["tight"] != REPRODUCED and verdicts["wide"] != REPRODUCED
+
+
+def test_timeouts_count_at_the_runs_own_max_steps(tmp_path):
+    """A run with task.max_steps=500: 500 is a timeout there, not a fast reach."""
+    write_run(
+        tmp_path,
+        "fig5_training_variants",
+        "A",
+        task_name="no_learning",
+        max_steps=500,
+        train=np.full(15, 500),
+        test=np.full(50, 500),
+    )
+    rows = {r.id: r for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()}
+    assert rows["fig5a_all_timeouts"].verdict == REPRODUCED
+    assert rows["fig5a_all_timeouts"].ours == "100.0"
+
+
+def test_a_partial_run_gets_no_verdict(tmp_path):
+    run_dir = write_run(
+        tmp_path,
+        "fig4_target_count",
+        "t4",
+        n_targets=4,
+        train=exact_steps(714.071, 12),
+        test=[],
+    )
+    meta = json.loads((run_dir / METADATA_FILE).read_text())
+    (run_dir / METADATA_FILE).write_text(json.dumps({**meta, "status": "running"}))
+    rows = {r.id: r for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()}
+    assert rows["table1_4_mean_test"].verdict == "partial: 12 of 1080 tasks (seed 0)"
+    assert rows["table1_4_mean_test"].ours == ""

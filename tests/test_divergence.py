@@ -5,9 +5,10 @@ import pandas as pd
 import pytest
 
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.analysis.report import DIVERGED, _diverged
 from neuroarm.analysis.stats import compare_phases
 from neuroarm.analysis.summary import summarize_runs
+from neuroarm.analysis.verdicts import DIVERGED
+from neuroarm.analysis.verdicts import diverged as _diverged
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import NoLoad

@@ -24,6 +24,7 @@ import pandas as pd
 from scipy import stats
 
 from neuroarm.runs.records import diverged_mask
+from neuroarm.task.schedule import TEST, TRAIN
 
 CONFIDENCE = 0.95
 
@@ -109,8 +110,8 @@ def compare_phases(tasks: pd.DataFrame, n_resamples: int, seed: int) -> PhaseCom
     """Phase statistics of one run's task table (columns phase, steps, reached, diverged)."""
     diverged = diverged_mask(tasks).to_numpy()
     timed = tasks[~diverged]
-    train = timed.loc[timed.phase == "train", "steps"].to_numpy(float)
-    test = timed.loc[timed.phase == "test", "steps"].to_numpy(float)
+    train = timed.loc[timed.phase == TRAIN, "steps"].to_numpy(float)
+    test = timed.loc[timed.phase == TEST, "steps"].to_numpy(float)
 
     def completion(phase: str) -> float:
         reached = tasks.loc[tasks.phase == phase, "reached"]
@@ -121,8 +122,8 @@ def compare_phases(tasks: pd.DataFrame, n_resamples: int, seed: int) -> PhaseCom
         test=bootstrap_mean(test, n_resamples, seed + 1),
         speedup=bootstrap_speedup(train, test, n_resamples, seed + 2),
         p_value=welch_p(train, test),
-        completion_train=completion("train"),
-        completion_test=completion("test"),
+        completion_train=completion(TRAIN),
+        completion_test=completion(TEST),
         n_train=len(train),
         n_test=len(test),
         n_diverged=int(diverged.sum()),

@@ -16,8 +16,10 @@ from typing import Any
 
 import pandas as pd
 import yaml
+from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks
+from neuroarm.config.validation import training_cycles
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, find_runs, load_tasks
 
 PROFILE_PREFERENCE = ("paper", "quick")
 
@@ -93,6 +95,24 @@ class ConditionRuns:
     def tasks(self, seed: int) -> pd.DataFrame:
         return load_tasks(self.runs[seed])
 
+    def config(self, seed: int | None = None) -> DictConfig:
+        """The stored config of one seed's run (the lowest seed's by default)."""
+        return OmegaConf.load(self.runs[self.seeds[0] if seed is None else seed] / CONFIG_FILE)
+
+    @property
+    def max_steps(self) -> int:
+        """The runs' timeout [steps]: a task that took this many did not reach."""
+        return int(self.config().task.max_steps)
+
+    def partial(self) -> str:
+        """'' if every seed's run is finished, else "n of N tasks" of the first unfinished."""
+        for seed, done in self.complete.items():
+            if not done:
+                cfg = self.config(seed)
+                expected = training_cycles(cfg) * cfg.n_targets + cfg.task.n_test_tasks
+                return f"{len(self.tasks(seed))} of {expected} tasks (seed {seed})"
+        return ""
+
     @property
     def seeds(self) -> list[int]:
         return sorted(self.runs)
@@ -139,3 +159,26 @@ def published() -> dict[str, Any]:
     """The paper's numbers (src/neuroarm/data/published.yaml)."""
     text = resources.files("neuroarm.data").joinpath("published.yaml").read_text()
     return yaml.safe_load(text)
+
+
+def run_choices(condition: ConditionRuns) -> dict[str, Any]:
+    """The spec's choices a condition's runs depended on, read from the stored config."""
+    cfg = condition.config()
+    load = cfg.load
+    load_text = load.name + "".join(f", {k}={v}" for k, v in load.items() if k != "name")
+    scaling = cfg.arm.input_scaling
+    calibration = f" ({scaling.calibration_load} load, {scaling.n_std} std)"
+    return {
+        "load": load_text,
+        "threshold [m]": cfg.task.threshold,
+        "max steps": cfg.task.max_steps,
+        "input scaling": scaling.mode + (calibration if scaling.mode == "calibrate" else ""),
+        "radius": cfg.adaptation.radius if cfg.adaptation.radius is not None else "sqrt(d)",
+        "ensembles": cfg.adaptation.n_ensembles,
+        "controller kv": cfg.controller.kv if cfg.controller.kv is not None else "sqrt(2 kp)",
+        "null-space kd": cfg.controller.null_kd,
+        "target region": f"±{cfg.arm.targets.perturbation} rad, "
+        f">= {cfg.arm.targets.min_separation} m apart",
+        "backend": cfg.adaptation.backend,
+        "adapted joints": list(cfg.arm.adapted_joints),
+    }

@@ -1,0 +1,201 @@
+"""The readings study: which reading of the paper's silent choices reproduces its claims.
+
+A *reading* is one set of values for the choices the paper leaves open (load, target
+geometry, controller gains, network details, reach threshold), read from each stored
+run's config. Every reading is run at the fit set's six conditions (``conf/condition/``)
+and judged claim by claim with the report's verdict rules on the seeds' tasks pooled.
+Its score and the ranking follow the rule fixed before the study's data was read
+(``src/neuroarm/data/readings_rule.md``): the number of fit-set claims reproduced, ties
+broken by the mean |log(ours / published)| over the fit-set means.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from neuroarm.analysis import verdicts as v
+from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.study import ConditionRuns
+from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata
+
+STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
+# a fit-set condition (conf/condition/) as (task.name, learning rate), and where its
+# claims look for it: (experiment of published.yaml, condition value)
+CONDITIONS = {
+    "fig5a_no_learning": (("no_learning", None), [("fig5_training_variants", "no_learning")]),
+    "fig5b_frozen_test": (("frozen_test", 5e-5), [("fig5_training_variants", "frozen_test")]),
+    "fig5c_test_only": (("test_only", 5e-5), [("fig5_training_variants", "test_only")]),
+    "fig3d_lr5e-5": (
+        ("paper", 5e-5),
+        [("fig3_learning_rate", 5e-5), ("fig5_training_variants", "paper")],
+    ),
+    "fig3b_lr1e-5": (("paper", 1e-5), [("fig3_learning_rate", 1e-5)]),
+    "fig3a_lr1e-3": (("paper", 1e-3), [("fig3_learning_rate", 1e-3)]),
+}
+FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
+GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
+# the spec's value of each factor beyond load and geometry (conf/ defaults)
+SPEC_LEVELS = {
+    "kv": "sqrt(2 kp)",
+    "vmax": 0.5,
+    "ensembles": 5,
+    "radius": "sqrt(d)",
+    "scaling": "calibrate",
+    "threshold": 0.02,
+}
+
+
+def rule_text() -> str:
+    """The selection rule, as committed before the study ran."""
+    return resources.files("neuroarm.data").joinpath("readings_rule.md").read_text()
+
+
+def load_level(cfg: Any) -> str:
+    if cfg.load.name == "extra_gravity":
+        return f"gravity x{cfg.load.factor:g}"
+    if cfg.load.name == "point_mass":
+        return f"point mass {cfg.load.mass_kg:g} kg"
+    return cfg.load.name
+
+
+def factor_levels(cfg: Any) -> dict[str, Any]:
+    """The reading a run's config is under: one value per factor of the study."""
+    region = (float(cfg.arm.targets.perturbation), float(cfg.arm.targets.min_separation))
+    c, a, s = cfg.controller, cfg.adaptation, cfg.arm.input_scaling
+    return {
+        "load": load_level(cfg),
+        "geometry": GEOMETRIES.get(region, f"±{region[0]:g} rad, >= {region[1]:g} m"),
+        "kv": "sqrt(2 kp)" if c.kv is None else float(c.kv),
+        "vmax": float(c.vmax),
+        "ensembles": int(a.n_ensembles),
+        "radius": "sqrt(d)" if a.radius is None else float(a.radius),
+        "scaling": s.mode,
+        "threshold": float(cfg.task.threshold),
+    }
+
+
+def reading_name(levels: dict[str, Any]) -> str:
+    """``load / geometry`` plus every other factor that differs from the spec."""
+    changed = [f"{k} {levels[k]}" for k, spec in SPEC_LEVELS.items() if levels[k] != spec]
+    return " / ".join([levels["load"], levels["geometry"], *changed])
+
+
+def condition_of(cfg: Any) -> str | None:
+    """The fit-set condition a run's config is, or None."""
+    for name, ((task, rate), _) in CONDITIONS.items():
+        if cfg.task.name == task and (rate is None or math.isclose(cfg.learning_rate, rate)):
+            return name
+    return None
+
+
+def consecutive_distance(targets_xyz: list[list[float]]) -> float:
+    """Mean distance [m] between consecutive targets of the training cycle 1..N, 1."""
+    t = np.asarray(targets_xyz, dtype=float)
+    return float(np.mean(np.linalg.norm(t - np.roll(t, -1, axis=0), axis=1)))
+
+
+@dataclass
+class Reading:
+    """The runs of one reading: condition -> its runs (one per seed), and its levels."""
+
+    name: str
+    levels: dict[str, Any]
+    stage: str
+    profile: str
+    conditions: dict[str, ConditionRuns]
+    distances: list[float]
+
+    def study(self) -> dict[str, dict[Any, ConditionRuns]]:
+        """The reading's runs where the published claims look for them."""
+        found: dict[str, dict[Any, ConditionRuns]] = {}
+        for name, condition in self.conditions.items():
+            for exp, value in CONDITIONS[name][1]:
+                found.setdefault(exp, {})[value] = condition
+        return found
+
+
+def collect_readings(results_root: Path) -> list[Reading]:
+    """Every reading with runs under ``results_root`` (stages of :data:`STAGES`)."""
+    runs = find_runs(results_root)
+    readings: dict[tuple, Reading] = {}
+    if runs.empty:
+        return []
+    for row in runs[runs.experiment.isin(STAGES)].itertuples():
+        cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
+        condition = condition_of(cfg)
+        if condition is None:
+            continue
+        levels = factor_levels(cfg)
+        key = (row.experiment, cfg.profile, *levels.values())
+        reading = readings.setdefault(
+            key, Reading(reading_name(levels), levels, row.experiment, cfg.profile, {}, [])
+        )
+        runs_of = reading.conditions.setdefault(condition, ConditionRuns(condition, cfg.profile))
+        runs_of.runs[int(cfg.seed)] = Path(row.run_dir)
+        runs_of.status[int(cfg.seed)] = str(row.status)
+        if condition == "fig3d_lr5e-5":
+            reading.distances.append(
+                consecutive_distance(read_metadata(row.run_dir)["targets_xyz"])
+            )
+    return list(readings.values())
+
+
+def fit_claims(published: dict, fit_ids: list[str]) -> list[dict]:
+    by_id = {claim["id"]: claim for claim in published["claims"]}
+    return [by_id[i] for i in fit_ids]
+
+
+def judge(reading: Reading, claims: list[dict], comparison_args: dict) -> dict[str, Any]:
+    """One row of the report: each fit claim's number and verdict, the score, the tie-break."""
+    comparison = Comparison(reading.study(), **comparison_args)
+    row: dict[str, Any] = {
+        "reading": reading.name,
+        "stage": reading.stage,
+        "profile": reading.profile,
+        **reading.levels,
+        "target distance [m]": float(np.mean(reading.distances)) if reading.distances else math.nan,
+        "seeds": max((len(c.seeds) for c in reading.conditions.values()), default=0),
+    }
+    logs = []
+    measured = 0
+    for claim in claims:
+        exp = claim["experiment"]
+        (value,) = claim["conditions"].values()
+        result = comparison.claim_row(claim, exp, value)
+        row[f"{claim['id']}: ours"] = result.ours
+        row[f"{claim['id']}: verdict"] = result.verdict
+        row[f"{claim['id']}: seeds"] = result.seeds
+        measured += result.verdict != v.NOT_RUN and not result.verdict.startswith("partial")
+        if claim["id"] in FIT_MEANS and result.verdict not in (v.NOT_RUN, v.DIVERGED):
+            ours = _number(result.ours)
+            if ours and ours > 0:
+                logs.append(abs(math.log(ours / claim["value"])))
+    row["claims measured"] = measured
+    row["score"] = sum(row[f"{c['id']}: verdict"] == v.REPRODUCED for c in claims)
+    row["tie-break"] = float(np.mean(logs)) if logs else math.inf
+    return row
+
+
+def _number(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def ranking(readings: list[Reading], published: dict, fit_ids: list[str], **args) -> pd.DataFrame:
+    """One row per reading, best first: score descending, then tie-break ascending."""
+    claims = fit_claims(published, fit_ids)
+    rows = [judge(r, claims, {"published": published, **args}) for r in readings]
+    if not rows:
+        return pd.DataFrame()
+    frame = pd.DataFrame(rows)
+    return frame.sort_values(["score", "tie-break"], ascending=[False, True], kind="stable")

@@ -1,0 +1,183 @@
+"""The readings study's outputs: readings.md and .csv, readings.png, sensitivity.png.
+
+The report opens with the selection rule as it was committed before the study ran, then
+ranks every reading run (not only the best) stage by stage, gives each fit-set claim's
+pooled number and verdict with each seed's verdict, names each stage's choice by the
+rule, and measures how much each factor moves the two numbers that decide most: the
+timeout rate at learning rate 0 (Fig 5 A) and the test mean at 5e-5 (Fig 5 D).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from neuroarm.analysis.readings import (
+    STAGES,
+    Reading,
+    collect_readings,
+    rule_text,
+)
+from neuroarm.analysis.readings import (
+    ranking as rank_readings,
+)
+from neuroarm.analysis.study import published
+from neuroarm.analysis.tables import markdown
+from neuroarm.analysis.verdicts import rules_text
+from neuroarm.runs.records import write_text
+from neuroarm.task.schedule import TEST
+
+SPEC_READING = "gravity x4 / spec"
+FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
+
+
+def per_seed_metrics(reading: Reading) -> pd.DataFrame:
+    """Per seed: % timeouts at lr 0 and the test mean [steps] at lr 5e-5."""
+    rows: dict[int, dict[str, float]] = {}
+    for metric, name in FIT_CONDITIONS.items():
+        condition = reading.conditions.get(name)
+        if condition is None or condition.partial():
+            continue
+        for seed in condition.seeds:
+            tasks = condition.tasks(seed)
+            if metric == "timeouts_lr0":
+                value = 100.0 * float(np.mean(tasks.steps >= condition.max_steps))
+            else:
+                value = float(tasks[tasks.phase == TEST].steps.mean())
+            rows.setdefault(seed, {})[metric] = value
+    return pd.DataFrame([{"seed": s, **m} for s, m in rows.items()])
+
+
+def sensitivity_frame(readings: list[Reading], ofat_base: str | None) -> pd.DataFrame:
+    """Rows for the sensitivity figure: factor, level, group, and the two metrics."""
+    records: list[dict[str, Any]] = []
+    for reading in readings:
+        metrics = per_seed_metrics(reading)
+        if metrics.empty:
+            continue
+        if reading.stage == "readings_screen":
+            placements = [
+                ("load (lines: geometry)", reading.levels["load"], reading.levels["geometry"]),
+                ("geometry (lines: load)", reading.levels["geometry"], reading.levels["load"]),
+            ]
+        elif reading.stage == "readings_ofat":
+            changed = reading.name.split(" / ")[2:] or ["none (the screen's cell)"]
+            placements = [(f"one at a time around {ofat_base}", changed[0], "ofat")]
+        else:
+            continue
+        for factor, level, group in placements:
+            for row in metrics.to_dict("records"):
+                records.append({"factor": factor, "level": level, "group": group, **row})
+    return pd.DataFrame(records)
+
+
+def effect_sizes(frame: pd.DataFrame) -> pd.DataFrame:
+    """Per factor: the range over its levels of each metric (levels averaged over the
+    rest of the design and the seeds)."""
+    rows = []
+    for factor, mine in frame.groupby("factor", sort=False):
+        means = mine.groupby("level")[list(FIT_CONDITIONS)].mean()
+        rows.append(
+            {
+                "factor": factor,
+                "levels": len(means),
+                "lr 0 timeouts: range [points]": means["timeouts_lr0"].max()
+                - means["timeouts_lr0"].min(),
+                "lr 5e-5 test mean: range [steps]": means["test_mean_lr5e-5"].max()
+                - means["test_mean_lr5e-5"].min(),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def _claim_columns(frame: pd.DataFrame, claim_ids: list[str]) -> pd.DataFrame:
+    shown = frame[["reading", "target distance [m]", "seeds", "score", "tie-break"]].copy()
+    for claim in claim_ids:
+        shown[claim] = frame[f"{claim}: ours"] + " (" + frame[f"{claim}: verdict"] + ")"
+    return shown
+
+
+def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> list[str]:
+    mine = frame[frame.stage == stage]
+    if mine.empty:
+        return [f"\n## {stage}\n", "Not run yet.\n"]
+    best = mine.iloc[0]
+    lines = [
+        f"\n## {stage} ({len(mine)} readings, {mine.profile.iloc[0]} scale)\n",
+        f"Chosen by the rule: **{best.reading}**, score {best.score} of "
+        f"{best['claims measured']} claims measured (tie-break {best['tie-break']:.3f}).",
+    ]
+    spec = mine[mine.reading == SPEC_READING]
+    if not spec.empty:
+        lines.append(
+            f"The spec reading ({SPEC_READING}) scores {spec.score.iloc[0]} "
+            f"(tie-break {spec['tie-break'].iloc[0]:.3f})."
+        )
+    lines += ["", markdown(_claim_columns(mine, claim_ids))]
+    seeds = mine[["reading", *[f"{c}: seeds" for c in claim_ids]]]
+    lines += ["<details><summary>each seed's verdict</summary>\n", markdown(seeds), "</details>"]
+    return lines
+
+
+def report_markdown(
+    frame: pd.DataFrame, effects: pd.DataFrame, claim_ids: list[str], margin: float
+) -> str:
+    parts = [
+        "# Which reading of the paper reproduces it?\n",
+        "Every reading run, one row each, best first within each stage. `ours (verdict)` per "
+        "fit-set claim, seeds pooled. Written by `make figures` from the run records in "
+        "`runs/`.\n",
+        rule_text(),
+        "\n" + rules_text(margin),
+    ]
+    for stage in STAGES:
+        parts += _stage_section(stage, frame, claim_ids)
+    parts.append("\n## How much each factor moves the deciding numbers\n")
+    if effects.empty:
+        parts.append("Not run yet.\n")
+    else:
+        parts.append(
+            "Range over a factor's levels of the Fig 5 A timeout rate (lr 0) and the Fig 5 D "
+            "test mean (lr 5e-5), each level averaged over the other factor and the seeds "
+            "(`sensitivity.png` shows each point with its 95% interval across seeds).\n"
+        )
+        parts.append(markdown(effects.sort_values("lr 5e-5 test mean: range [steps]")[::-1]))
+    return "\n".join(parts) + "\n"
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    """Write the readings report from ``settings.readings_root``; return the files."""
+    from neuroarm.viz import figures, readings_figures
+
+    readings = collect_readings(settings.readings_root)
+    claim_ids = list(settings.readings_fit)
+    frame = rank_readings(
+        readings,
+        published(),
+        claim_ids,
+        n_resamples=settings.n_resamples,
+        seed=settings.seed,
+        margin=settings.margin,
+    )
+    if frame.empty:
+        return []
+    screen = frame[frame.stage == "readings_screen"]
+    ofat_base = screen.reading.iloc[0] if not screen.empty else None
+    sensitivity = sensitivity_frame(readings, ofat_base)
+    effects = effect_sizes(sensitivity) if not sensitivity.empty else pd.DataFrame()
+    written = [
+        write_text(out / "readings.csv", frame.to_csv(index=False)),
+        write_text(
+            out / "readings.md", report_markdown(frame, effects, claim_ids, settings.margin)
+        ),
+    ]
+    written += figures.save(
+        readings_figures.verdict_heatmap(frame, claim_ids), out, "readings", formats=("png",)
+    )
+    if not sensitivity.empty:
+        figure = readings_figures.sensitivity(sensitivity)
+        written += figures.save(figure, out, "sensitivity", formats=("png",))
+    return written

@@ -1,0 +1,78 @@
+"""Table 1 of the paper (time to target by target count), ours beside the published."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from neuroarm.analysis.comparison import POOLED, Comparison
+from neuroarm.analysis.study import experiment
+
+EXPERIMENT = "fig4_target_count"
+FLAG_NOTE = "\\* printed in the paper as 854.61-853.07: the upper bound is below the mean.\n"
+
+
+def our_values(comparison: Comparison) -> pd.DataFrame:
+    """Our Table 1 (all seeds pooled): one row per target count, NaN where not run."""
+    records = []
+    for n in experiment(EXPERIMENT).values:
+        condition = comparison.study[EXPERIMENT].get(n)
+        if condition is None or condition.partial():
+            records.append({"targets": n})
+            continue
+        c = comparison.stats(EXPERIMENT, n, POOLED)
+        records.append(
+            {
+                "targets": n,
+                "mean_test": c.test.value,
+                "mean_train": c.train.value,
+                "test_ci_low": c.test.low,
+                "test_ci_high": c.test.high,
+                "train_ci_low": c.train.low,
+                "train_ci_high": c.train.high,
+                "p_value": c.p_value,
+                "completion_test": c.completion_test,
+                "completion_train": c.completion_train,
+                "speedup_percent": c.speedup.value,
+            }
+        )
+    return pd.DataFrame(records)
+
+
+def interval(low: float, high: float) -> str:
+    return "" if math.isnan(low) else f"{low:.1f}-{high:.1f}"
+
+
+def table1_frame(comparison: Comparison) -> pd.DataFrame:
+    """Table 1 in the paper's columns: published beside ours."""
+    ours = our_values(comparison).set_index("targets")
+    rows = []
+    for entry in comparison.published["table1"]["rows"]:
+        n = entry["targets"]
+        mine = ours.loc[n] if n in ours.index else pd.Series(dtype=float)
+
+        def get(key: str, mine: pd.Series = mine) -> float:
+            value = mine.get(key, float("nan"))
+            return float(value) if value is not None else float("nan")
+
+        rows.append(
+            {
+                "targets": n,
+                "mean test (paper)": entry["mean_test"],
+                "mean test (ours)": get("mean_test"),
+                "mean training (paper)": entry["mean_train"],
+                "mean training (ours)": get("mean_train"),
+                "test 95% CI (paper)": "{}-{}".format(*entry["test_ci"]),
+                "test 95% CI (ours)": interval(get("test_ci_low"), get("test_ci_high")),
+                "training 95% CI (paper)": "{}-{}".format(*entry["train_ci"])
+                + (" *" if "flag" in entry else ""),
+                "training 95% CI (ours)": interval(get("train_ci_low"), get("train_ci_high")),
+                "t-test p (paper)": entry["p_value"],
+                "t-test p (ours)": get("p_value"),
+                "completed test (ours)": get("completion_test"),
+                "completed training (ours)": get("completion_train"),
+                "speed-up % (ours)": get("speedup_percent"),
+            }
+        )
+    return pd.DataFrame(rows)

@@ -1,0 +1,92 @@
+"""Pictures of the readings study: verdict heatmap and factor sensitivity."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.colors import ListedColormap
+from matplotlib.patches import Patch
+from scipy import stats
+
+from neuroarm.analysis import verdicts as v
+
+VERDICT_CODES = {
+    v.REPRODUCED: (0, "tab:green"),
+    v.DIRECTION: (1, "gold"),
+    v.NOT_REPRODUCED: (2, "tab:red"),
+    v.DIVERGED: (3, "tab:purple"),
+    v.NOT_RUN: (4, "lightgrey"),
+}
+
+
+def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
+    """Reading x fit-set claim, coloured by the pooled verdict; best reading on top."""
+    codes = np.array(
+        [
+            [VERDICT_CODES.get(verdict, VERDICT_CODES[v.NOT_RUN])[0] for verdict in verdicts]
+            for verdicts in ranking[[f"{c}: verdict" for c in claim_ids]].to_numpy()
+        ]
+    ).reshape(len(ranking), len(claim_ids))
+    colours = ListedColormap([colour for _, colour in VERDICT_CODES.values()])
+    height = 1.2 + 0.22 * len(ranking)
+    fig, ax = plt.subplots(figsize=(9, height), layout="constrained")
+    ax.imshow(codes, cmap=colours, vmin=-0.5, vmax=len(VERDICT_CODES) - 0.5, aspect="auto")
+    ax.set_xticks(range(len(claim_ids)), claim_ids, rotation=40, ha="right", fontsize=8)
+    labels = [
+        f"{name} [{score}]" for name, score in zip(ranking.reading, ranking.score, strict=True)
+    ]
+    ax.set_yticks(range(len(ranking)), labels, fontsize=7)
+    ax.set_title("Fit-set verdicts per reading (seeds pooled) [score]")
+    handles = [Patch(color=c, label=name) for name, (_, c) in VERDICT_CODES.items()]
+    fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8)
+    return fig
+
+
+def mean_and_halfwidth(values: np.ndarray) -> tuple[float, float]:
+    """Mean over seeds and the half-width of its 95% t interval (0 for one seed)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if len(values) < 2:
+        return (float(values.mean()) if len(values) else float("nan")), 0.0
+    sem = values.std(ddof=1) / np.sqrt(len(values))
+    return float(values.mean()), float(stats.t.ppf(0.975, len(values) - 1) * sem)
+
+
+def sensitivity(per_seed: pd.DataFrame) -> plt.Figure:
+    """Each factor's effect on the lr-0 timeout rate and the lr-5e-5 test mean.
+
+    ``per_seed``: one row per reading and seed with columns ``factor``, ``level``,
+    ``group`` (the line a point belongs to), ``timeouts_lr0`` [%] and
+    ``test_mean_lr5e-5`` [steps]. Points are means over seeds with 95% t intervals.
+    """
+    factors = list(dict.fromkeys(per_seed.factor))
+    metrics = [("timeouts_lr0", "lr 0: timeouts [%]"), ("test_mean_lr5e-5", "lr 5e-5: test mean")]
+    fig, axes = plt.subplots(
+        len(metrics), max(len(factors), 1), figsize=(4.5 * max(len(factors), 1), 6.5),
+        squeeze=False, layout="constrained",
+    )  # fmt: skip
+    for col, factor in enumerate(factors):
+        mine = per_seed[per_seed.factor == factor]
+        levels = list(dict.fromkeys(mine.level))
+        for row, (metric, label) in enumerate(metrics):
+            ax = axes[row, col]
+            for group, points in mine.groupby("group", sort=False):
+                xs, ys, errs = [], [], []
+                for i, level in enumerate(levels):
+                    values = points[points.level == level][metric].to_numpy()
+                    if len(values):
+                        mean, half = mean_and_halfwidth(values)
+                        xs.append(i)
+                        ys.append(mean)
+                        errs.append(half)
+                ax.errorbar(xs, ys, yerr=errs, marker="o", capsize=3, label=str(group))
+            ax.set_xticks(range(len(levels)), levels, rotation=30, ha="right", fontsize=8)
+            ax.set_ylabel(label)
+            if row == 0:
+                ax.set_title(factor)
+            if metric == "test_mean_lr5e-5":
+                ax.axhline(650.85, color="k", ls=":", lw=1)
+            ax.legend(fontsize=7)
+    fig.suptitle("Sensitivity of the readings (mean over seeds, 95% t interval)")
+    return fig
