@@ -3,12 +3,16 @@ PYTHON ?= python
 SEEDS ?= 0
 # extra overrides for every run, e.g. ARGS="hydra/launcher=joblib hydra.launcher.n_jobs=2"
 ARGS ?=
+# which reading of the paper's silent choices (conf/reading/), e.g. READING=kv10
+READING ?= spec
+# the readings study's stages (issue 13), each one sweep; records go to runs/ (committed)
+READINGS_STAGES = readings_screen
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run
 QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 
 .PHONY: help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
-	reproduce-quick load-sensitivity load-sensitivity-quick
+	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/'
@@ -42,13 +46,13 @@ figures: ## every figure, Table 1 and the comparison report from the stored runs
 
 reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 reproduce-quick: ## the same grid at reduced scale (minutes), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) $(QUICK) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) $(QUICK) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
@@ -58,4 +62,10 @@ load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside ex
 
 load-sensitivity-quick: ## the load sensitivity at reduced scale
 	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(QUICK) $(ARGS)
+	$(MAKE) figures
+
+readings: ## the readings study: every stage (resumable, finished runs skipped), then figures
+	for stage in $(READINGS_STAGES); do \
+		$(PYTHON) reproduce/run.py -m +experiment=$$stage results_root=runs record.plots=false $(ARGS) || exit 1; \
+	done
 	$(MAKE) figures

@@ -3,15 +3,26 @@
 python analysis/summarize.py [results_root] [experiment]
 """
 
+import argparse
 import sys
 from pathlib import Path
 
 from neuroarm.analysis.summary import summarize_runs
 
-if __name__ == "__main__":
-    root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results")
-    experiment = sys.argv[2] if len(sys.argv) > 2 else None
-    table = summarize_runs(root, experiment)
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("results_root", nargs="?", type=Path, default=Path("results"))
+    parser.add_argument("experiment", nargs="?", default=None, help="only this experiment")
+    args = parser.parse_args()
+    table = summarize_runs(args.results_root, args.experiment)
     if table.empty:
-        sys.exit(f"no runs under {root}" + (f" for experiment {experiment}" if experiment else ""))
+        where = f" for experiment {args.experiment}" if args.experiment else ""
+        print(f"neuroarm: no runs under {args.results_root}{where}", file=sys.stderr)
+        return 1
     print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

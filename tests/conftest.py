@@ -7,7 +7,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
-import neuroarm  # noqa: F401  (registers the ${config_hash:} resolver)
+import neuroarm.config.digest
+import neuroarm.config.schema  # noqa: F401  (registers the schemas with Hydra)
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF_DIR = ROOT / "conf"

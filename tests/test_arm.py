@@ -75,8 +75,8 @@ def jaco2():
 
 def test_masses_inertials_and_joints_match_the_spec_table(jaco2):
     model = jaco2.model
-    assert jaco2.body_mass("base_link") == pytest.approx(1.226)
-    assert jaco2.body_mass("EE") == 0.0
+    assert model.body("base_link").mass[0] == pytest.approx(1.226)
+    assert model.body("EE").mass[0] == 0.0
     for index, (name, (offset, ipos, mass, inertia, axis, ref, limits)) in enumerate(
         JACO2_TABLE.items()
     ):
@@ -99,8 +99,8 @@ def test_masses_inertials_and_joints_match_the_spec_table(jaco2):
 
 
 def test_start_pose_and_end_effector_follow_the_table(jaco2):
-    np.testing.assert_allclose(jaco2.q, START)
-    np.testing.assert_array_equal(jaco2.dq, np.zeros(6))
+    np.testing.assert_allclose(jaco2.data.qpos, START)
+    np.testing.assert_array_equal(jaco2.data.qvel, np.zeros(6))
     np.testing.assert_allclose(jaco2.ee_position, table_forward_kinematics(START), atol=1e-12)
     rng = np.random.default_rng(1)
     for _ in range(20):
@@ -151,7 +151,7 @@ def test_twolink_is_a_second_arm_with_two_joints():
     arm = Arm.load("twolink")
     assert arm.n_joints == 2
     assert arm.jacobian().shape == (3, 2)
-    np.testing.assert_allclose(arm.q, [0.4, 0.8])
+    np.testing.assert_allclose(arm.data.qpos, [0.4, 0.8])
     # planar in x-z: no motion along y
     np.testing.assert_allclose(arm.jacobian()[1], 0.0, atol=1e-15)
 

@@ -56,3 +56,7 @@ def register() -> None:
     """Make ``${config_hash:}`` available to OmegaConf (idempotent)."""
     if not OmegaConf.has_resolver(RESOLVER):
         OmegaConf.register_new_resolver(RESOLVER, _resolve, use_cache=False)
+
+
+# conf/config.yaml's run_name uses ${config_hash:}: importing this module registers it.
+register()

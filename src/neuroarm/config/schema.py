@@ -200,3 +200,8 @@ def register() -> None:
     store = ConfigStore.instance()
     for (group, name), node in SCHEMAS.items():
         store.store(group=group, name=name, node=node)
+
+
+# conf/config.yaml and every group file start from these schemas: importing this module
+# (the runner, the sweep check and the tests do) makes them available to Hydra.
+register()

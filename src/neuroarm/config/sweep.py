@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterator
 from typing import Any
 
 from hydra import compose
-from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
 from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig
@@ -41,6 +43,19 @@ class CheckSweep(Callback):
         arguments = [*params, *config.hydra.overrides.task]
         parsed = OverridesParser.create().parse_overrides(arguments)
         with exit_on_config_error():
-            for batch in BasicSweeper.split_arguments(parsed, None):
-                for overrides in batch:
-                    checked_arm(compose(config.hydra.job.config_name, overrides=list(overrides)))
+            for overrides in sweep_points(parsed):
+                checked_arm(compose(config.hydra.job.config_name, overrides=overrides))
+
+
+def sweep_points(overrides: list[Override]) -> Iterator[list[str]]:
+    """Every point of a sweep, as the basic sweeper expands it: the Cartesian product of
+    each override's values, in order (public override API only)."""
+    choices = []
+    for override in overrides:
+        key = override.get_key_element()
+        if override.is_sweep_override():
+            choices.append([f"{key}={value}" for value in override.sweep_string_iterator()])
+        else:
+            choices.append([f"{key}={override.get_value_element_as_str()}"])
+    for point in itertools.product(*choices):
+        yield list(point)

@@ -172,14 +172,6 @@ class Arm:
         mujoco.mj_step1(self.model, self.data)
 
     @property
-    def q(self) -> np.ndarray:
-        return self.data.qpos.copy()
-
-    @property
-    def dq(self) -> np.ndarray:
-        return self.data.qvel.copy()
-
-    @property
     def ee_position(self) -> np.ndarray:
         """End-effector point in world coordinates [m]."""
         return self.data.xpos[self.ee_body_id].copy()
@@ -220,9 +212,6 @@ class Arm:
             for name, index in counts.items()
             if self.data.warning[int(index)].number > 0
         }
-
-    def body_mass(self, name: str) -> float:
-        return float(self.model.body_mass[_named_id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
 
 
 def _named_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str = "") -> int:

@@ -22,6 +22,7 @@ from omegaconf import OmegaConf
 from PIL import Image, ImageDraw
 
 from neuroarm.plant.arm import Arm
+from neuroarm.runs.records import CONFIG_FILE
 from neuroarm.runs.trajectories import load as load_trajectories
 
 RED = (0.95, 0.1, 0.1, 1.0)
@@ -64,7 +65,7 @@ def render_frames(
 ) -> list[np.ndarray]:
     """RGB frames of the chosen stored tasks (all stored ones if ``tasks`` is None)."""
     run_dir = Path(run_dir)
-    cfg = OmegaConf.load(run_dir / "config.yaml")
+    cfg = OmegaConf.load(run_dir / CONFIG_FILE)
     stored = load_trajectories(run_dir)
     if not stored:
         raise RenderError(f"{run_dir} has no stored trajectories (record.trajectories)")
