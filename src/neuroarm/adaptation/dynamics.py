@@ -116,23 +116,8 @@ class DynamicsAdaptation:
         tau_ref: float = 0.002,
         backend: str = "nengo",
     ) -> None:
-        check_all(
-            "DynamicsAdaptation",
-            RULES,
-            n_input=n_input,
-            n_output=n_output,
-            n_neurons=n_neurons,
-            n_ensembles=n_ensembles,
-            learning_rate=learning_rate,
-            radius=radius,
-            tau_input=tau_input,
-            tau_output=tau_output,
-            tau_training=tau_training,
-            pes_pre_synapse=pes_pre_synapse,
-            tau_rc=tau_rc,
-            tau_ref=tau_ref,
-            backend=backend,
-        )
+        arguments = locals()
+        check_all("DynamicsAdaptation", RULES, **{name: arguments[name] for name in RULES})
         self.n_input = n_input
         self.n_output = n_output
         self.dimensions = n_input + 1
@@ -144,19 +129,7 @@ class DynamicsAdaptation:
         self.backend = backend
         self.radius = math.sqrt(self.dimensions) if radius is None else float(radius)
 
-        rng = np.random.RandomState(self.seed)
-        triangle = intercept_triangle or InterceptTriangle()
-        if intercepts is None:
-            intercepts = [
-                draw_intercepts(n_neurons, self.dimensions, triangle, rng)
-                for _ in range(n_ensembles)
-            ]
-        if encoders is None:
-            encoders = [draw_encoders(n_neurons, self.dimensions, rng) for _ in range(n_ensembles)]
-        self.intercepts = [self._checked(i, (n_neurons,), "intercepts") for i in intercepts]
-        self.encoders = [
-            self._checked(e, (n_neurons, self.dimensions), "encoders") for e in encoders
-        ]
+        self._draw(intercepts, encoders, intercept_triangle or InterceptTriangle())
 
         self.io = NodeIO.zeros(self.dimensions, n_output)
         self.net: AdaptationNetwork = build_network(
@@ -182,6 +155,18 @@ class DynamicsAdaptation:
             )
         else:
             self.simulator = ReferenceSimulator(self.net, self.dt, self.seed)
+
+    def _draw(self, intercepts, encoders, triangle: InterceptTriangle) -> None:
+        """Intercepts and encoders per ensemble: the given ones, or drawn from the seed
+        (intercepts of every ensemble first, then encoders, as always)."""
+        rng = np.random.RandomState(self.seed)
+        n, d = self.n_neurons, self.dimensions
+        if intercepts is None:
+            intercepts = [draw_intercepts(n, d, triangle, rng) for _ in range(self.n_ensembles)]
+        if encoders is None:
+            encoders = [draw_encoders(n, d, rng) for _ in range(self.n_ensembles)]
+        self.intercepts = [self._checked(i, (n,), "intercepts") for i in intercepts]
+        self.encoders = [self._checked(e, (n, d), "encoders") for e in encoders]
 
     def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
         array = np.asarray(array, dtype=float)
