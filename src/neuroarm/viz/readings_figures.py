@@ -32,6 +32,7 @@ def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
     height = 1.2 + 0.22 * len(ranking)
     fig, ax = plt.subplots(figsize=(9, height), layout="constrained")
     ax.imshow(codes, cmap=colours, vmin=-0.5, vmax=len(VERDICT_CODES) - 0.5, aspect="auto")
+    ax.grid(False)
     ax.set_xticks(range(len(claim_ids)), claim_ids, rotation=40, ha="right", fontsize=8)
     labels = [
         f"{name} [{score}]" for name, score in zip(ranking.reading, ranking.score, strict=True)
@@ -41,6 +42,15 @@ def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
     handles = [Patch(color=c, label=name) for name, (_, c) in VERDICT_CODES.items()]
     fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8)
     return fig
+
+
+LEVEL_ORDER = ("gravity x1", "gravity x2", "gravity x3", "gravity x4", "point mass 1 kg",
+               "spec", "mid", "tight")  # fmt: skip
+
+
+def level_order(level: str) -> tuple[int, str]:
+    """Known levels in the design's order (weakest load first, widest region first)."""
+    return (LEVEL_ORDER.index(level), "") if level in LEVEL_ORDER else (len(LEVEL_ORDER), level)
 
 
 def mean_and_halfwidth(values: np.ndarray) -> tuple[float, float]:
@@ -68,10 +78,11 @@ def sensitivity(per_seed: pd.DataFrame) -> plt.Figure:
     )  # fmt: skip
     for col, factor in enumerate(factors):
         mine = per_seed[per_seed.factor == factor]
-        levels = list(dict.fromkeys(mine.level))
+        levels = sorted(dict.fromkeys(mine.level), key=level_order)
         for row, (metric, label) in enumerate(metrics):
             ax = axes[row, col]
-            for group, points in mine.groupby("group", sort=False):
+            for group in sorted(dict.fromkeys(mine.group), key=level_order):
+                points = mine[mine.group == group]
                 xs, ys, errs = [], [], []
                 for i, level in enumerate(levels):
                     values = points[points.level == level][metric].to_numpy()
