@@ -54,18 +54,22 @@ def per_seed_metrics(reading: Reading) -> pd.DataFrame:
 def sensitivity_frame(readings: list[Reading], ofat_base: str | None) -> pd.DataFrame:
     """Rows for the sensitivity figure: factor, level, group, and the two metrics."""
     records: list[dict[str, Any]] = []
+    has_ofat = any(r.stage == "readings_ofat" for r in readings)
     for reading in readings:
         metrics = per_seed_metrics(reading)
         if metrics.empty:
             continue
+        ofat = f"one at a time around {ofat_base}"
         if reading.stage == "readings_screen":
             placements = [
                 ("load (lines: geometry)", reading.levels["load"], reading.levels["geometry"]),
                 ("geometry (lines: load)", reading.levels["geometry"], reading.levels["load"]),
             ]
+            if has_ofat and reading.name == ofat_base:  # where each one-at-a-time change starts
+                placements.append((ofat, "none (the screen's cell)", "one at a time"))
         elif reading.stage == "readings_ofat":
-            changed = reading.name.split(" / ")[2:] or ["none (the screen's cell)"]
-            placements = [(f"one at a time around {ofat_base}", changed[0], "ofat")]
+            changed = reading.name.split(" / ")[2:] or ["none"]
+            placements = [(ofat, changed[0], "one at a time")]
         else:
             continue
         for factor, level, group in placements:

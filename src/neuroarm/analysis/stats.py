@@ -17,6 +17,7 @@ means and counted on its own; it counts as not completed.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,7 +89,11 @@ def welch_p(train: np.ndarray, test: np.ndarray) -> float:
     train, test = np.asarray(train, float), np.asarray(test, float)
     if len(train) < 2 or len(test) < 2 or (np.ptp(train) == 0 and np.ptp(test) == 0):
         return float("nan")
-    return float(stats.ttest_ind(train, test, equal_var=False).pvalue)
+    with warnings.catch_warnings():
+        # one phase with no spread (e.g. every task a timeout) is a valid Welch test, but
+        # scipy warns about the zero variance of that phase
+        warnings.filterwarnings("ignore", "Precision loss occurred", RuntimeWarning)
+        return float(stats.ttest_ind(train, test, equal_var=False).pvalue)
 
 
 @dataclass(frozen=True)
