@@ -12,7 +12,7 @@ from pathlib import Path
 import hydra
 from omegaconf import DictConfig
 
-from neuroarm.analysis.paper import AnalysisSettings, build
+from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
 from neuroarm.cli import run_app
 
 log = logging.getLogger(__name__)
@@ -31,10 +31,14 @@ def main(cfg: DictConfig) -> None:
             readings_root=Path(cfg.readings.results_root),
             readings_fit=tuple(cfg.readings.fit),
             outputs=tuple(cfg.outputs),
+            replace_with_empty=cfg.replace_with_empty,
         )
     except ValueError as error:
         sys.exit(f"neuroarm: invalid analysis config: {error}")
-    written = build(settings)
+    try:
+        written = build(settings)
+    except NoRuns as error:
+        sys.exit(f"neuroarm: {error}")
     log.info("wrote %d files to %s", len(written), settings.out_dir)
 
 

@@ -10,6 +10,7 @@ seed: 0                   # seeds the bootstrap
 rolling_window: 20        # tasks in the learning curves' rolling mean
 margin: 0.15              # equivalence margin of every verdict on a mean or an interval's centre
 outputs: [paper, readings]   # paper: Figs 1-5, Table 1, comparison; readings: the study's report
+replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
 
 hydra:
   run:

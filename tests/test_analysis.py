@@ -9,7 +9,7 @@ import pytest
 from scipy import stats
 
 from neuroarm.analysis.comparison import Comparison
-from neuroarm.analysis.paper import AnalysisSettings, build
+from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
 from neuroarm.analysis.stats import bootstrap_mean, compare_phases
 from neuroarm.analysis.study import collect, published
 from neuroarm.analysis.verdicts import DIRECTION, NOT_REPRODUCED, NOT_RUN, REPRODUCED
@@ -348,3 +348,16 @@ def test_a_partial_run_gets_no_verdict(tmp_path):
     rows = {r.id: r for r in Comparison(collect(tmp_path), published(), N_RESAMPLES, 0).rows()}
     assert rows["table1_4_mean_test"].verdict == "partial: 12 of 1080 tasks (seed 0)"
     assert rows["table1_4_mean_test"].ours == ""
+
+
+def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
+    out = tmp_path / "figures"
+    build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
+    before = (out / "comparison.md").read_text()
+    empty = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, outputs=("paper",))
+    with pytest.raises(NoRuns, match=r"no runs under .*typo: not replacing"):
+        build(empty)
+    assert (out / "comparison.md").read_text() == before
+    forced = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, replace_with_empty=True)
+    build(forced)
+    assert (out / "comparison.md").read_text() != before

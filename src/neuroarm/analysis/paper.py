@@ -10,6 +10,7 @@ readings.md, readings.csv, readings.png, sensitivity.png   (the readings study)
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,7 +31,7 @@ from neuroarm.analysis.table1 import FLAG_NOTE, interval, table1_frame
 from neuroarm.analysis.tables import booktabs, markdown
 from neuroarm.analysis.verdicts import DEFAULT_MARGIN, NOT_RUN, rules_text
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.records import write_text
+from neuroarm.runs.records import find_runs, write_text
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,7 @@ class AnalysisSettings:
     readings_root: Path | None = None
     readings_fit: tuple[str, ...] = ()
     outputs: tuple[str, ...] = ("paper", "readings")
+    replace_with_empty: bool = False
 
     def __post_init__(self) -> None:
         if self.n_resamples < 100:
@@ -57,6 +59,11 @@ class AnalysisSettings:
 
 
 OUTPUTS = ("paper", "readings")
+log = logging.getLogger(__name__)
+
+
+class NoRuns(RuntimeError):
+    """There are no runs to report on, and a report is already stored."""
 
 
 def build(settings: AnalysisSettings) -> list[Path]:
@@ -67,6 +74,15 @@ def build(settings: AnalysisSettings) -> list[Path]:
     figures.set_style()
     written = []
     if "paper" in settings.outputs:
+        n_runs = len(find_runs(settings.results_root))
+        log.info("found %d runs under %s", n_runs, settings.results_root)
+        stored = settings.out_dir / "comparison.md"
+        if n_runs == 0 and stored.exists() and not settings.replace_with_empty:
+            raise NoRuns(
+                f"no runs under {settings.results_root}: not replacing the stored report "
+                f"{stored} and its figures with empty ones (replace_with_empty=true does; "
+                "outputs=[readings] writes the readings report alone)"
+            )
         written += _paper_outputs(settings)
     if "readings" in settings.outputs and settings.readings_root is not None:
         written += readings_report.write(settings, settings.out_dir)
