@@ -15,7 +15,13 @@ from conftest import ROOT, TINY
 
 from neuroarm.runs import checkpoint
 from neuroarm.runs.lock import RunInProgress, run_lock
-from neuroarm.runs.records import TASKS_LOG, load_tasks, read_metadata, read_task_log
+from neuroarm.runs.records import (
+    TASKS_LOG,
+    DamagedRecord,
+    load_tasks,
+    read_metadata,
+    read_task_log,
+)
 from neuroarm.runs.runner import run
 from neuroarm.task.loop import ClosedLoop
 
@@ -64,6 +70,47 @@ def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypa
     assert meta["status"] == "complete"
     assert [r["after_task"] for r in meta["resumed"]] == [3]
     assert checkpoint.load(run_dir) is None, "a finished run keeps no checkpoint"
+
+
+def crashed_run(tiny_config, results_root, monkeypatch):
+    """A run killed in its fifth task (checkpoint after 3, 4 tasks in the log)."""
+    cfg = tiny_config("checkpoint.every_tasks=10", f"results_root={results_root}")
+    reach = ClosedLoop.reach
+    calls = {"n": 0}
+
+    def crash_in_task_five(self, *args, **kwargs):
+        calls["n"] += self.adapter is not None
+        if calls["n"] == 5:
+            raise RuntimeError("simulated crash")
+        return reach(self, *args, **kwargs)
+
+    monkeypatch.setattr(ClosedLoop, "reach", crash_in_task_five)
+    with pytest.raises(RuntimeError, match="simulated crash"):
+        run(cfg)
+    monkeypatch.setattr(ClosedLoop, "reach", reach)
+    return cfg, Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+
+
+def insert_line(log: Path, index: int, line: str) -> None:
+    lines = log.read_text().splitlines(keepends=True)
+    log.write_text("".join([*lines[:index], line, *lines[index:]]))
+
+
+def test_a_blank_line_in_the_task_log_loses_no_task(tiny_config, tmp_path, monkeypatch):
+    reference = load_tasks(
+        run(tiny_config("checkpoint.every_tasks=10", f"results_root={tmp_path / 'a'}"))
+    )
+    cfg, run_dir = crashed_run(tiny_config, tmp_path / "b", monkeypatch)
+    insert_line(run_dir / TASKS_LOG, 1, "\n")
+    same_tasks(load_tasks(run(cfg)), reference)
+
+
+def test_a_damaged_task_log_is_refused_naming_its_line(tiny_config, tmp_path, monkeypatch):
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    insert_line(run_dir / TASKS_LOG, 1, "not json\n")
+    with pytest.raises(DamagedRecord, match=r"tasks.jsonl:2: not a task record"):
+        run(cfg)
+    assert len((run_dir / TASKS_LOG).read_text().splitlines()) == 5, "the log is left as it was"
 
 
 def test_resume_false_starts_over(tiny_config, monkeypatch):

@@ -157,3 +157,11 @@ def test_no_progress_bar_when_stdout_is_not_a_terminal(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "task/s" not in result.stderr and "%|" not in result.stderr
     assert "done: 5 tasks" in result.stderr + result.stdout
+
+
+def test_an_unreadable_metadata_file_skips_that_run_only(tmp_path):
+    for name in ("good", "bad"):
+        (tmp_path / "exp" / name).mkdir(parents=True)
+    (tmp_path / "exp" / "good" / "metadata.json").write_text(json.dumps({"seed": 0}))
+    (tmp_path / "exp" / "bad" / "metadata.json").write_text("{ truncated")
+    assert list(find_runs(tmp_path).run_name) == ["good"]

@@ -19,9 +19,11 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs.lock import RunInProgress
+from neuroarm.runs.records import DamagedRecord
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
+EXIT_DAMAGED_RECORD = 4
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 PREFIX = "neuroarm: invalid config: "
 
@@ -55,7 +57,8 @@ def describe(error: BaseException) -> str | None:
 @contextlib.contextmanager
 def exit_on_config_error() -> Iterator[None]:
     """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2; a
-    run another process is running (:class:`RunInProgress`), one line and status 3."""
+    run another process is running (:class:`RunInProgress`), one line and status 3; a
+    damaged run record (:class:`DamagedRecord`), one line and status 4."""
     try:
         yield
     except ConfigError as error:
@@ -64,6 +67,9 @@ def exit_on_config_error() -> Iterator[None]:
     except RunInProgress as error:
         print(f"neuroarm: {error}", file=sys.stderr)
         sys.exit(EXIT_RUN_IN_PROGRESS)
+    except DamagedRecord as error:
+        print(f"neuroarm: damaged run record: {error}", file=sys.stderr)
+        sys.exit(EXIT_DAMAGED_RECORD)
 
 
 def run_app(app: Callable[[], None]) -> int:

@@ -17,6 +17,7 @@ final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged
 from __future__ import annotations
 
 import json
+import logging
 import os
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -24,6 +25,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
+
+logger = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
     from neuroarm.task.loop import Reach
@@ -106,8 +109,7 @@ class RunRecorder:
 
     def _truncate_log(self, keep: int) -> None:
         log = self.run_dir / TASKS_LOG
-        lines = log.read_text(encoding="utf-8").splitlines(keepends=True) if log.exists() else []
-        whole = [line for line in lines[:keep] if line.endswith("\n")]
+        whole = [line + "\n" for line in task_lines(log)[:keep]]
         if len(whole) < keep:
             raise RuntimeError(
                 f"{log} holds {len(whole)} finished tasks but the checkpoint {keep}; "
@@ -143,16 +145,42 @@ def write_parquet(frame: pd.DataFrame, path: Path) -> None:
     partial.replace(path)
 
 
+class DamagedRecord(RuntimeError):
+    """A run record that cannot be read as written (edited, or damaged on disk)."""
+
+
+def task_lines(log: Path) -> list[str]:
+    """The task log's records, one JSON text each, in order.
+
+    Blank lines are skipped and so is a torn last line (a kill mid-write leaves one). Any
+    other line that is not a task record raises :class:`DamagedRecord` naming the file
+    and line: a damaged log never silently shrinks a run.
+    """
+    if not log.exists():
+        return []
+    text = log.read_text(encoding="utf-8")
+    lines = text.split("\n")
+    torn = len(lines) - 1 if lines[-1] else None  # the last line lacks its newline
+    records = []
+    for number, line in enumerate(lines, start=1):
+        if not line.strip() or number - 1 == torn:
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            record = None
+        if not isinstance(record, dict) or not set(TASK_COLUMNS) <= set(record):
+            raise DamagedRecord(
+                f"{log}:{number}: not a task record; repair or delete that line and rerun, "
+                "or rerun with force=true to start the run over"
+            )
+        records.append(line)
+    return records
+
+
 def read_task_log(run_dir: Path) -> pd.DataFrame:
-    """The finished tasks of a run, complete or not (a torn last line is skipped)."""
-    rows = []
-    log = Path(run_dir) / TASKS_LOG
-    if log.exists():
-        for line in log.read_text(encoding="utf-8").splitlines():
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                break
+    """The finished tasks of a run, complete or not (see :func:`task_lines`)."""
+    rows = [json.loads(line) for line in task_lines(Path(run_dir) / TASKS_LOG)]
     return pd.DataFrame(rows, columns=list(TASK_COLUMNS))
 
 
@@ -186,7 +214,11 @@ def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame
     pattern = f"{experiment}/*/{METADATA_FILE}" if experiment else f"*/*/{METADATA_FILE}"
     rows = []
     for path in sorted(root.glob(pattern)):
-        meta = read_metadata(path.parent)
+        try:
+            meta = read_metadata(path.parent)
+        except (OSError, ValueError) as error:  # JSONDecodeError is a ValueError
+            logger.warning("skipping %s: its metadata.json cannot be read (%s)", path.parent, error)
+            continue
         rows.append(
             {
                 "experiment": path.parent.parent.name,
