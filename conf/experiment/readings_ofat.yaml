@@ -1,0 +1,24 @@
+# @package _global_
+# Readings study, stage 2 (issue 13): one factor at a time around the screen's best cell.
+# The cell is the one src/neuroarm/data/readings_rule.md selects from the screen's records
+# (runs/readings_screen, paper_figures/readings.md): extra gravity x4, the mid target
+# region (score 5 of 9, tie-break 0.646; gravity x3 / tight also scored 5, tie-break
+# 0.813). Each reading changes one choice from the spec (conf/reading/); the cell itself
+# is the screen's runs, not run again. 6 x 6 x 3 = 108 runs.
+# python reproduce/run.py -m +experiment=readings_ofat
+defaults:
+  - override /load: extra_gravity
+  - override /geometry: mid
+experiment_name: readings_ofat
+profile: quick
+n_targets: 3
+n_neurons: 5000
+task:
+  train_cycles: 5
+  n_test_tasks: 50
+hydra:
+  sweeper:
+    params:
+      seed: 0,1,2
+      reading: kv10,vmax1,one_ensemble,radius1,fixed_scaling,threshold5cm
+      +condition: fig5a_no_learning,fig5b_frozen_test,fig5c_test_only,fig3d_lr5e-5,fig3b_lr1e-5,fig3a_lr1e-3
