@@ -205,3 +205,21 @@ def test_two_processes_never_write_one_run(tiny_config):
     with run_lock(run_dir), pytest.raises(RunInProgress, match=f"pid {os.getpid()}"):
         run(cfg)
     assert (run(cfg) / "tasks.parquet").exists(), "free again once the holder is done"
+
+
+def test_a_kill_between_config_and_metadata_is_a_fresh_start(tiny_config):
+    cfg = tiny_config()
+    reference = load_tasks(run(cfg))
+    run_dir = Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+    for name in ("metadata.json", "tasks.parquet", TASKS_LOG):
+        (run_dir / name).unlink()
+    same_tasks(load_tasks(run(cfg)), reference)
+    assert read_metadata(run_dir)["status"] == "complete"
+
+
+def test_a_finished_run_drops_a_left_over_checkpoint(tiny_config, tmp_path):
+    cfg = tiny_config()
+    run_dir = run(cfg)
+    (run_dir / checkpoint.CHECKPOINT_FILE).write_bytes(b"left by a kill after the final write")
+    assert run(cfg) == run_dir
+    assert not (run_dir / checkpoint.CHECKPOINT_FILE).exists()

@@ -16,10 +16,11 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.config import schema  # noqa: F401  (registers the schemas with Hydra)
 from neuroarm.config.digest import run_defining
 from neuroarm.config.validation import ConfigError, validate
+from neuroarm.runs import checkpoint
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import execute
 from neuroarm.runs.lock import run_lock
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, read_metadata
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +41,12 @@ def completed_record(cfg: DictConfig) -> Path | None:
             f"run_name: {run_dir} holds a run of a different config; "
             "choose another run_name or results_root, or set force=true to replace it"
         )
+    if not (run_dir / METADATA_FILE).exists():
+        # killed between writing config.yaml and metadata.json: no task was finished
+        return None
     finished = read_metadata(run_dir).get("status") in FINAL_STATUSES
+    if finished:
+        checkpoint.remove(run_dir)  # a kill after the final write can leave one behind
     return run_dir if finished and not cfg.force else None
 
 
