@@ -6,7 +6,7 @@ ARGS ?=
 # which reading of the paper's silent choices (conf/reading/), e.g. READING=kv10
 READING ?= spec
 # the readings study's stages (issue 13), each one sweep; records go to runs/ (committed)
-READINGS_STAGES = readings_screen readings_ofat
+READINGS_STAGES = readings_screen readings_ofat readings_confirm
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run
 QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50

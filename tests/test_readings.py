@@ -172,7 +172,10 @@ def test_consecutive_distance_closes_the_cycle():
     assert consecutive_distance(square) == pytest.approx(1.0)
 
 
-READINGS = ["spec", "kv10", "vmax1", "one_ensemble", "radius1", "fixed_scaling", "threshold5cm"]
+READINGS = [
+    "spec", "kv10", "vmax1", "one_ensemble", "radius1", "fixed_scaling", "threshold5cm",
+    "gravity4_mid", "gravity3_tight", "gravity4_mid_radius1",
+]  # fmt: skip
 
 
 @pytest.mark.parametrize("reading", READINGS)
