@@ -170,6 +170,9 @@ BAD_INPUTS = [
     (["arm.input_scaling.n_std=inf"], "arm.input_scaling.n_std=inf is not allowed"),
     (["controller.kv=nan"], "controller.kv=nan is not allowed: null (sqrt(2 kp)) or"),
     (["adaptation.intercepts.mode=0.9"], "adaptation.intercepts: intercepts: need 0 <= left"),
+    (["experiment_name=a/b"], "experiment_name='a/b' is not allowed: one directory name"),
+    (["experiment_name=" + "x" * 256], "is not allowed: one directory name"),
+    (["n_neurons=1000000000"], "n_neurons=1000000000 is not allowed: 5 ensembles of it need"),
 ]
 
 

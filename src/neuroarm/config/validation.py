@@ -14,6 +14,7 @@ simulated); the sweep check runs it for every point of a sweep.
 from __future__ import annotations
 
 import dataclasses
+import os
 from typing import Any
 
 import numba
@@ -83,6 +84,23 @@ KEYED_RULES: dict[str, Rule] = {
     **{f"arm.input_scaling.{k}": rule for k, rule in FIT_RULES.items()},
 }
 KEY_OF_VALUE = {"load": "load.name"}  # where a rule's value lives, if not at its key
+# a name that becomes one directory of a run's path
+DIRECTORY_NAME = Rule(
+    lambda v: (
+        isinstance(v, str)
+        and v not in ("", ".", "..")
+        and "/" not in v
+        and "\0" not in v
+        and len(v.encode()) <= 255
+    ),
+    "one directory name: not empty, no '/', at most 255 bytes",
+)
+# bytes per neuron of a built network (nengo's signals and build-time copies: encoders,
+# scaled encoders, decoders, LIF and filter state). Measured here: the peak resident
+# memory of building and stepping a fused network grows by 0.79 kB per neuron from
+# 5 x 2000 to 5 x 10000 neurons; rounded up, so only networks that surely do not fit
+# are refused.
+BYTES_PER_NEURON = 1024
 
 
 class ConfigError(ValueError):
@@ -140,6 +158,9 @@ def validate(cfg: DictConfig) -> None:
         InterceptTriangle(**cfg.adaptation.intercepts)
     except (TypeError, ValueError) as error:
         raise ConfigError(f"adaptation.intercepts: {error}") from error
+    for key in ("experiment_name", "run_name"):
+        check_key(key, cfg[key], DIRECTORY_NAME)
+    _check_memory(cfg)
     t = cfg.task
     _require(
         training_cycles(cfg) + t.n_test_tasks > 0,
@@ -149,6 +170,19 @@ def validate(cfg: DictConfig) -> None:
     )
     if t.n_test_tasks > 0:
         check_key("n_targets", cfg.n_targets, TEST_PHASE_TARGETS)
+
+
+def _check_memory(cfg: DictConfig) -> None:
+    """Refuse a network that cannot fit in this machine's memory, before building it."""
+    needed = cfg.n_neurons * cfg.adaptation.n_ensembles * BYTES_PER_NEURON
+    total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    _require(
+        needed < total,
+        "n_neurons",
+        cfg.n_neurons,
+        f"{cfg.adaptation.n_ensembles} ensembles of it need about {needed / 2**30:.0f} GiB, "
+        f"more than this machine's {total / 2**30:.0f} GiB",
+    )
 
 
 def validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
