@@ -163,7 +163,7 @@ def test_the_report_and_its_figures_are_written(tmp_path):
     assert names == {"readings.md", "readings.csv", "readings.png", "sensitivity.png"}
     report = (tmp_path / "out" / "readings.md").read_text()
     assert "fixed before any run of the study was read" in report
-    assert "Chosen by the rule: **gravity x2 / spec**, score 9 of 9" in report
+    assert "Chosen by the rule: **gravity x2 / spec**, score 9 of 9 claims" in report
     assert "| load (lines: geometry) |" in report
 
 
@@ -200,3 +200,16 @@ def test_every_screen_point_composes_and_validates(compose_config, condition):
     assert (cfg.task.name, cfg.task.train_cycles, cfg.task.n_test_tasks) == (task, 5, 50)
     assert cfg.learning_rate == lr and cfg.load.factor == 2.0
     assert cfg.arm.targets.perturbation == 0.25
+
+
+def test_a_stage_with_unmeasured_claims_chooses_nothing(tmp_path):
+    partial = {k: PAPER_LIKE[k] for k in ("fig5a_no_learning", "fig3d_lr5e-5")}
+    write_reading(tmp_path / "runs", "partial", partial, factor=2.0)
+    settings = AnalysisSettings(
+        tmp_path / "results", tmp_path / "out", n_resamples=N_RESAMPLES,
+        readings_root=tmp_path / "runs", readings_fit=tuple(FIT),
+    )  # fmt: skip
+    write(settings, tmp_path / "out")
+    report = (tmp_path / "out" / "readings.md").read_text()
+    assert "Not complete: the rule chooses once every reading has all 9" in report
+    assert "Chosen by the rule" not in report

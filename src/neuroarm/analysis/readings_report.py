@@ -26,7 +26,7 @@ from neuroarm.analysis.readings import (
 )
 from neuroarm.analysis.study import published
 from neuroarm.analysis.tables import markdown
-from neuroarm.analysis.verdicts import rules_text
+from neuroarm.analysis.verdicts import REPRODUCED, rules_text
 from neuroarm.runs.records import write_text
 from neuroarm.task.schedule import TEST
 
@@ -109,11 +109,19 @@ def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> lis
     if mine.empty:
         return [f"\n## {stage}\n", "Not run yet.\n"]
     best = mine.iloc[0]
-    lines = [
-        f"\n## {stage} ({len(mine)} readings, {mine.profile.iloc[0]} scale)\n",
-        f"Chosen by the rule: **{best.reading}**, score {best.score} of "
-        f"{best['claims measured']} claims measured (tie-break {best['tie-break']:.3f}).",
-    ]
+    lines = [f"\n## {stage} ({len(mine)} readings, {mine.profile.iloc[0]} scale)\n"]
+    if (mine["claims measured"] < len(claim_ids)).any():
+        lines.append(
+            "Not complete: the rule chooses once every reading has all "
+            f"{len(claim_ids)} claims measured (now: "
+            + ", ".join(f"{r.reading} {r['claims measured']}" for _, r in mine.iterrows())
+            + ")."
+        )
+    else:
+        lines.append(
+            f"Chosen by the rule: **{best.reading}**, score {best.score} of "
+            f"{best['claims measured']} claims (tie-break {best['tie-break']:.3f})."
+        )
     spec = mine[mine.reading == SPEC_READING]
     if not spec.empty:
         lines.append(
@@ -149,7 +157,40 @@ def report_markdown(
             "(`sensitivity.png` shows each point with its 95% interval across seeds).\n"
         )
         parts.append(markdown(effects.sort_values("lr 5e-5 test mean: range [steps]")[::-1]))
+    quick = frame[frame.stage != "readings_confirm"]
+    parts.append("\n## Claim by claim (stages 1-2, quick scale)\n")
+    parts += claim_summary(quick, claim_ids) if not quick.empty else ["Not run yet."]
     return "\n".join(parts) + "\n"
+
+
+def claim_summary(frame: pd.DataFrame, claim_ids: list[str]) -> list[str]:
+    """One line per fit-set claim: which readings reproduce it, or which comes closest."""
+    claims = {c["id"]: c for c in published()["claims"]}
+    lines = []
+    for claim_id in claim_ids:
+        verdicts = frame[f"{claim_id}: verdict"]
+        reproducing = frame.reading[verdicts == REPRODUCED].tolist()
+        text = claims[claim_id]["text"]
+        if reproducing:
+            shown = ", ".join(reproducing[:4]) + (" ..." if len(reproducing) > 4 else "")
+            lines.append(
+                f"- {claim_id} ({text}): reproduced by {len(reproducing)} of {len(frame)} "
+                f"readings ({shown})."
+            )
+            continue
+        closest = _closest(frame, claim_id, claims[claim_id].get("value"))
+        lines.append(f"- {claim_id} ({text}): reproduced by no reading; closest: {closest}.")
+    return lines
+
+
+def _closest(frame: pd.DataFrame, claim_id: str, published_value: float | None) -> str:
+    """The reading whose value is nearest the published one (or the most timeouts)."""
+    values = pd.to_numeric(frame[f"{claim_id}: ours"], errors="coerce")
+    if values.isna().all():
+        return "none measured"
+    target = published_value if published_value is not None else 100.0  # timeout claims: %
+    best = (values - target).abs().idxmin()
+    return f"{frame.reading[best]} with {frame[f'{claim_id}: ours'][best]}"
 
 
 def write(settings: Any, out: Path) -> list[Path]:
