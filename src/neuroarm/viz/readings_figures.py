@@ -29,7 +29,7 @@ def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
         ]
     ).reshape(len(ranking), len(claim_ids))
     colours = ListedColormap([colour for _, colour in VERDICT_CODES.values()])
-    height = 1.2 + 0.22 * len(ranking)
+    height = max(3.0, 1.2 + 0.22 * len(ranking))
     fig, ax = plt.subplots(figsize=(9, height), layout="constrained")
     ax.imshow(codes, cmap=colours, vmin=-0.5, vmax=len(VERDICT_CODES) - 0.5, aspect="auto")
     ax.grid(False)
