@@ -47,21 +47,7 @@ def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypa
     overrides = [f"adaptation.backend={backend}", "checkpoint.every_tasks=10"]
     reference = load_tasks(run(tiny_config(*overrides, f"results_root={tmp_path / 'a'}")))
 
-    cfg = tiny_config(*overrides, f"results_root={tmp_path / 'b'}")
-    reach = ClosedLoop.reach
-    calls = {"n": 0}
-
-    def crash_in_task_five(self, *args, **kwargs):
-        calls["n"] += self.adapter is not None  # not the PD-only calibration reaches
-        if calls["n"] == 5:
-            raise RuntimeError("simulated crash")
-        return reach(self, *args, **kwargs)
-
-    monkeypatch.setattr(ClosedLoop, "reach", crash_in_task_five)
-    with pytest.raises(RuntimeError, match="simulated crash"):
-        run(cfg)
-    monkeypatch.setattr(ClosedLoop, "reach", reach)
-    run_dir = Path(cfg.results_root) / cfg.experiment_name / cfg.run_name
+    cfg, run_dir = crashed_run(tiny_config, tmp_path / "b", monkeypatch, overrides)
     assert len(read_task_log(run_dir)) == 4 and checkpoint.load(run_dir).tasks_done == 3
 
     resumed = load_tasks(run(cfg))
@@ -72,14 +58,14 @@ def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypa
     assert checkpoint.load(run_dir) is None, "a finished run keeps no checkpoint"
 
 
-def crashed_run(tiny_config, results_root, monkeypatch):
+def crashed_run(tiny_config, results_root, monkeypatch, overrides=("checkpoint.every_tasks=10",)):
     """A run killed in its fifth task (checkpoint after 3, 4 tasks in the log)."""
-    cfg = tiny_config("checkpoint.every_tasks=10", f"results_root={results_root}")
+    cfg = tiny_config(*overrides, f"results_root={results_root}")
     reach = ClosedLoop.reach
     calls = {"n": 0}
 
     def crash_in_task_five(self, *args, **kwargs):
-        calls["n"] += self.adapter is not None
+        calls["n"] += self.adapter is not None  # not the PD-only calibration reaches
         if calls["n"] == 5:
             raise RuntimeError("simulated crash")
         return reach(self, *args, **kwargs)
