@@ -355,7 +355,10 @@ def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
     build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
     before = (out / "comparison.md").read_text()
     empty = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, outputs=("paper",))
-    with pytest.raises(NoRuns, match=r"no runs under .*typo: not replacing"):
+    with pytest.raises(NoRuns, match=r"no runs of the paper's experiments under .*typo"):
+        build(empty)
+    write_run(tmp_path / "typo", "smoke", "tiny", train=[100], test=[100])  # not an experiment
+    with pytest.raises(NoRuns):
         build(empty)
     assert (out / "comparison.md").read_text() == before
     forced = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, replace_with_empty=True)

@@ -74,13 +74,16 @@ def build(settings: AnalysisSettings) -> list[Path]:
     figures.set_style()
     written = []
     if "paper" in settings.outputs:
-        n_runs = len(find_runs(settings.results_root))
-        log.info("found %d runs under %s", n_runs, settings.results_root)
+        runs = find_runs(settings.results_root)
+        names = {exp.name for exp in EXPERIMENTS}
+        n_runs = int(runs.experiment.isin(names).sum()) if not runs.empty else 0
+        log.info("found %d runs of the paper's experiments under %s", n_runs, settings.results_root)
         stored = settings.out_dir / "comparison.md"
         if n_runs == 0 and stored.exists() and not settings.replace_with_empty:
             raise NoRuns(
-                f"no runs under {settings.results_root}: not replacing the stored report "
-                f"{stored} and its figures with empty ones (replace_with_empty=true does; "
+                f"no runs of the paper's experiments under {settings.results_root}: not "
+                f"replacing the stored report {stored} and its figures with empty ones "
+                "(replace_with_empty=true does; "
                 "outputs=[readings] writes the readings report alone)"
             )
         written += _paper_outputs(settings)
