@@ -364,3 +364,13 @@ def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
     forced = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, replace_with_empty=True)
     build(forced)
     assert (out / "comparison.md").read_text() != before
+
+
+def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, tmp_path, caplog):
+    table = fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE
+    table.write_bytes(table.read_bytes()[:100])
+    study = collect(fig4_root)
+    assert 5 not in study["fig4_target_count"] and 4 in study["fig4_target_count"]
+    assert "skipping" in caplog.text and "t5" in caplog.text
+    written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
+    assert len(written) == 27

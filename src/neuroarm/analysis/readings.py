@@ -24,7 +24,7 @@ from omegaconf import OmegaConf
 from neuroarm.analysis import verdicts as v
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.study import ConditionRuns
-from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata
+from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
 # a fit-set condition (conf/condition/) as (task.name, learning rate), and where its
@@ -131,7 +131,7 @@ def collect_readings(results_root: Path) -> list[Reading]:
     for row in runs[runs.experiment.isin(STAGES)].itertuples():
         cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
         condition = condition_of(cfg)
-        if condition is None:
+        if condition is None or not readable(row.run_dir):
             continue
         levels = factor_levels(cfg)
         key = (row.experiment, cfg.profile, *levels.values())

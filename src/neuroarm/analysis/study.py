@@ -19,7 +19,7 @@ import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, find_runs, load_tasks
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, find_runs, load_tasks, readable
 
 PROFILE_PREFERENCE = ("paper", "quick")
 
@@ -146,10 +146,14 @@ def collect(results_root: Path) -> dict[str, dict[Any, ConditionRuns]]:
                     continue
                 condition = ConditionRuns(value, profile)
                 for _, row in chosen.sort_values("run_dir").iterrows():
+                    if not readable(row.run_dir):
+                        continue
                     seed = int(row.seed)
                     if seed not in condition.runs or row.status in FINAL_STATUSES:
                         condition.runs[seed] = Path(row.run_dir)
                         condition.status[seed] = str(row.status)
+                if not condition.runs:
+                    continue  # every run of this profile was unreadable
                 study[exp.name][value] = condition
                 break
     return study

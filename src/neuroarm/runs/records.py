@@ -205,6 +205,17 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     return tasks
 
 
+def readable(run_dir: Path) -> bool:
+    """Can the run's task table be read? If not, say so in one line and return False."""
+    try:
+        load_tasks(run_dir)
+    except (OSError, ValueError, DamagedRecord) as error:  # ArrowInvalid is a ValueError
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        logger.warning("skipping %s: its task table cannot be read (%s)", run_dir, first)
+        return False
+    return True
+
+
 def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:
     """One row per run under ``results_root`` (optionally one experiment's), newest last.
 
