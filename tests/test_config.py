@@ -206,6 +206,9 @@ def test_bad_inputs_give_one_line_naming_key_value_and_rule(compose_config, over
         ["-m", "+experiment=fig2_ensemble_size", "arm.adapted_joints=[0,9]"],
         # a load parameter is an object's rule, checked with the others before any run
         ["-m", "+experiment=smoke", "load.factor=4,-1"],
+        # composition errors of a later point: one line too, no warning about the callback
+        ["-m", "+experiment=smoke", "load=none,heavy"],
+        ["-m", "+experiment=smoke", "n_neurons=100,lots"],
     ],
     ids=" ".join,
 )

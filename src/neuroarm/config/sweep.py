@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import sys
 from collections.abc import Iterator
 from typing import Any
 
@@ -10,11 +11,13 @@ from hydra import compose
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override
+from hydra.errors import HydraException
 from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig
+from omegaconf.errors import OmegaConfBaseException
 
-from neuroarm.cli import exit_on_config_error
+from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error
 from neuroarm.config.validation import checked_arm
 
 
@@ -44,7 +47,20 @@ class CheckSweep(Callback):
         parsed = OverridesParser.create().parse_overrides(arguments)
         with exit_on_config_error():
             for overrides in sweep_points(parsed):
-                checked_arm(compose(config.hydra.job.config_name, overrides=overrides))
+                checked_arm(_composed(config.hydra.job.config_name, overrides))
+
+
+def _composed(config_name: str, overrides: list[str]) -> DictConfig:
+    """One point of the sweep; a composition error is one line and exit status 2 (Hydra
+    would turn it into a many-line warning about the callback)."""
+    try:
+        return compose(config_name, overrides=overrides)
+    except (HydraException, OmegaConfBaseException) as error:
+        line = describe(error)
+        if line is None:
+            raise
+        print(PREFIX + line, file=sys.stderr)
+        sys.exit(EXIT_INVALID_CONFIG)
 
 
 def sweep_points(overrides: list[Override]) -> Iterator[list[str]]:
