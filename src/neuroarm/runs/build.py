@@ -166,8 +166,9 @@ def _build_checked(cfg: DictConfig, arm: Arm, joints: np.ndarray) -> Run:
     load = load_of(cfg)
     scaling, calibration = scaling_of(cfg, arm, load, targets, joints)
     rates = phase_learning_rates(cfg)
+    built_rate = built_learning_rate(rates, tasks)
     started = time.perf_counter()
-    network = network_of(cfg, len(joints), arm.dt, built_learning_rate(rates, tasks))
+    network = network_of(cfg, len(joints), arm.dt, built_rate)
     build_s = time.perf_counter() - started
     loop = ClosedLoop(
         arm,
@@ -177,7 +178,7 @@ def _build_checked(cfg: DictConfig, arm: Arm, joints: np.ndarray) -> Run:
         max_joint_speed=cfg.divergence.max_joint_speed,
         training_signal_clip=cfg.guards.training_signal_clip,
     )
-    metadata = run_metadata(cfg, rates, built_learning_rate(rates, tasks), targets, network)
+    metadata = run_metadata(cfg, rates, built_rate, targets, network)
     metadata.update(calibration=calibration, network_build_s=build_s)
     return Run(cfg, run_dir_of(cfg), loop, network, targets, tasks, rates, metadata)
 
