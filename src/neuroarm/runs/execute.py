@@ -30,6 +30,7 @@ from neuroarm.runs.records import (
     read_metadata,
 )
 from neuroarm.runs.trajectories import TrajectoryRecorder, chosen_tasks
+from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.task.schedule import ScheduledTask
 
 log = logging.getLogger(__name__)
@@ -205,7 +206,6 @@ def _finish(run: Run, recorder: RunRecorder, status: str, clock: _Clock) -> None
     )
     run.network.close()
     if run.cfg.record.plots:
-        from neuroarm.runs.trajectories import load as load_trajectories
         from neuroarm.viz.run_plots import write_run_plots
 
         write_run_plots(run.run_dir, tasks, load_trajectories(run.run_dir), run.targets)
