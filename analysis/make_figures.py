@@ -30,6 +30,7 @@ def main(cfg: DictConfig) -> None:
             margin=cfg.margin,
             readings_root=Path(cfg.readings.results_root),
             readings_fit=tuple(cfg.readings.fit),
+            readings_holdout_targets=tuple(cfg.readings.holdout_targets),
             outputs=tuple(cfg.outputs),
             replace_with_empty=cfg.replace_with_empty,
         )

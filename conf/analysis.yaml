@@ -24,4 +24,6 @@ readings:
   results_root: runs      # the committed run records of the study (small files only)
   fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
         fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]
-  holdout: [table1, speedup_5_6_9, fewer_tasks_2500]
+  # the hold-out (src/neuroarm/data/readings_holdout_rule.md): Table 1 and the speed-up at
+  # these target counts, and Fig 2's 2500 against 5000 neurons; it never chooses
+  holdout_targets: [5, 9]

@@ -36,14 +36,19 @@ CONDITIONS = {
     "fig3b_lr1e-5": ("paper", 1e-5),
     "fig3a_lr1e-3": ("paper", 1e-3),
 }
+# the hold-out's conditions -> (n_neurons, n_targets), all training then test at 5e-5
+HOLDOUT = {"fig2_n2500": (2500, 3), "table1_t5": (5000, 5), "table1_t9": (5000, 9)}
 
 
-def config(task: str, lr: float, seed: int, factor: float, perturbation: float) -> dict:
+def config(
+    task: str, lr: float, seed: int, factor: float, perturbation: float, size=(5000, 3)
+) -> dict:
     return {
         "learning_rate": lr,
         "seed": seed,
         "profile": "quick",
-        "n_targets": 3,
+        "n_neurons": size[0],
+        "n_targets": size[1],
         "load": {"name": "extra_gravity", "factor": factor},
         "arm": {
             "targets": {"perturbation": perturbation, "min_separation": 0.15},
@@ -62,12 +67,15 @@ def config(task: str, lr: float, seed: int, factor: float, perturbation: float) 
     }
 
 
-def write_reading(root, name, outcomes, *, factor=4.0, perturbation=0.6, seeds=(0, 1)):
+def write_reading(
+    root, name, outcomes, *, factor=4.0, perturbation=0.6, seeds=(0, 1), stage="readings_screen"
+):
     """Runs of one reading: ``outcomes[condition] = (train steps, test steps)``."""
     for condition, (train, test) in outcomes.items():
-        task, lr = CONDITIONS[condition]
+        task, lr = CONDITIONS.get(condition, ("paper", 5e-5))
+        size = HOLDOUT.get(condition, (5000, 3))
         for seed in seeds:
-            run_dir = root / "readings_screen" / f"{name}_{condition}_s{seed}"
+            run_dir = root / stage / f"{name}_{condition}_s{seed}"
             run_dir.mkdir(parents=True)
             rows = [
                 {"phase": phase, "task": i, "cycle": 0, "target": i % 3,
@@ -77,10 +85,10 @@ def write_reading(root, name, outcomes, *, factor=4.0, perturbation=0.6, seeds=(
                 for i, s in enumerate(steps)
             ]  # fmt: skip
             pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
-            cfg = config(task, lr, seed, factor, perturbation)
+            cfg = config(task, lr, seed, factor, perturbation, size)
             (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.create(cfg)))
             metadata = {
-                "experiment_name": "readings_screen",
+                "experiment_name": stage,
                 "seed": seed,
                 "profile": "quick",
                 "status": "complete",
@@ -213,3 +221,77 @@ def test_a_stage_with_unmeasured_claims_chooses_nothing(tmp_path):
     report = (tmp_path / "out" / "readings.md").read_text()
     assert "Not complete: the rule chooses once every reading has all 9" in report
     assert "Chosen by the rule" not in report
+
+
+def holdout_outcomes(train5, test5, train9, test9, test2500) -> dict:
+    return {
+        "table1_t5": (train5, test5),
+        "table1_t9": (train9, test9),
+        "fig2_n2500": (spread(560.63, 16), test2500),
+    }
+
+
+# Table 1 at 5 and 9 targets as published, and 2500 neurons reaching 6 of 66 fewer tasks
+PAPER_HOLDOUT = holdout_outcomes(
+    spread(1390.44, 30), spread(1207.44, 50), spread(870.433, 54), spread(749.965, 50),
+    np.r_[spread(650.85, 44), np.full(6, 2000.0)],
+)  # fmt: skip
+# every hold-out number missed: no speed-up, no deficit
+FLAT_HOLDOUT = holdout_outcomes(
+    spread(700, 30), spread(700, 50), spread(700, 54), spread(700, 50), spread(700, 50)
+)
+
+
+def holdout_report(tmp_path, spec_holdout: dict) -> str:
+    runs = tmp_path / "runs"
+    confirm = {"seeds": (0,), "stage": "readings_confirm"}
+    write_reading(runs, "better", PAPER_LIKE, factor=2.0, **confirm)
+    write_reading(runs, "spec", NO_TIMEOUTS, factor=4.0, **confirm)
+    holdout = {"seeds": (0,), "stage": "readings_holdout"}
+    write_reading(runs, "better", PAPER_HOLDOUT, factor=2.0, **holdout)
+    write_reading(runs, "spec", spec_holdout, factor=4.0, **holdout)
+    settings = AnalysisSettings(
+        tmp_path / "results", tmp_path / "out", n_resamples=N_RESAMPLES,
+        readings_root=runs, readings_fit=tuple(FIT),
+    )  # fmt: skip
+    names = {p.name for p in write(settings, tmp_path / "out")}
+    assert "readings_holdout.csv" in names
+    return (tmp_path / "out" / "readings.md").read_text()
+
+
+def test_hold_out_runs_join_their_reading_and_never_change_the_ranking(tmp_path):
+    confirm = {"seeds": (0,), "stage": "readings_confirm"}
+    write_reading(tmp_path, "better", PAPER_LIKE, factor=2.0, **confirm)
+    write_reading(tmp_path, "spec", NO_TIMEOUTS, factor=4.0, **confirm)
+    before = ranking(collect_readings(tmp_path), published(), FIT, n_resamples=N_RESAMPLES, seed=0)
+    write_reading(
+        tmp_path, "better", FLAT_HOLDOUT, factor=2.0, seeds=(0,), stage="readings_holdout"
+    )
+    readings = collect_readings(tmp_path)
+    assert len(readings) == 2, "hold-out runs join the stage 3 reading of the same levels"
+    joined = next(r for r in readings if r.name == "gravity x2 / spec")
+    assert {"table1_t5", "table1_t9", "fig2_n2500", "fig3d_lr5e-5"} <= set(joined.conditions)
+    after = ranking(readings, published(), FIT, n_resamples=N_RESAMPLES, seed=0)
+    pd.testing.assert_frame_equal(before, after)
+
+
+def test_the_hold_out_decides_the_default_by_its_rule(tmp_path):
+    report = holdout_report(tmp_path / "a", FLAT_HOLDOUT)
+    assert "fixed before any hold-out run was made" in report
+    assert "Hold-out score: gravity x2 / spec 13 of 13, gravity x4 / spec 2 of 13." in report
+    assert "Default: gravity x2 / spec replaces the spec reading: fit set 9 against 6" in report
+    assert "| Table 1, 9 targets: mean test [steps] | 749.965 | 750.0 [CI " in report
+
+
+def test_a_hold_out_tie_is_not_worse(tmp_path):
+    report = holdout_report(tmp_path, PAPER_HOLDOUT)
+    # as good as the spec reading on the hold-out is "not worse": it replaces it
+    assert "gravity x2 / spec 13 of 13, gravity x4 / spec 13 of 13" in report
+    assert "replaces the spec reading" in report
+
+
+def test_an_incomplete_hold_out_decides_nothing(tmp_path):
+    missing = {k: FLAT_HOLDOUT[k] for k in ("table1_t5", "fig2_n2500")}
+    report = holdout_report(tmp_path, missing)
+    assert "(not complete: gravity x4 / spec)" in report
+    assert "Default: not decided yet (the hold-out of" in report

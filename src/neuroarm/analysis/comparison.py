@@ -148,13 +148,10 @@ class Comparison:
             values = values if isinstance(values, list) else [values]
             kind = claim["kind"]
             if kind == "approx_speedup":
-                for n in values:
-                    row = Row(f"{claim['id']}_{n}", claim["where"],
-                              f"speed-up test vs training [%], {n} targets", "~15")  # fmt: skip
-                    rows.append(self.evaluate(row, exp, n, v.speedup_rule(claim["value"])))
+                rows += [self.speedup_row(claim, n) for n in values]
                 continue
             if kind == "completion_deficit":
-                rows.append(self._completion_deficit(claim, exp, values))
+                rows.append(self.completion_deficit_row(claim))
                 continue
             rows.append(self.claim_row(claim, exp, values[0]))
         return rows
@@ -184,7 +181,16 @@ class Comparison:
             return "t-test p", f"{value}", v.p_below_rule()
         raise ValueError(f"published.yaml: unknown claim kind {kind!r}")
 
-    def _completion_deficit(self, claim: dict, exp: str, values: list) -> Row:
+    def speedup_row(self, claim: dict, n_targets: int) -> Row:
+        """The "~15% faster in test" claim at one target count."""
+        row = Row(f"{claim['id']}_{n_targets}", claim["where"],
+                  f"speed-up test vs training [%], {n_targets} targets", "~15")  # fmt: skip
+        return self.evaluate(row, claim["experiment"], n_targets, v.speedup_rule(claim["value"]))
+
+    def completion_deficit_row(self, claim: dict) -> Row:
+        """Fig 2: how many fewer tasks the smaller ensembles complete [%]."""
+        exp = claim["experiment"]
+        (values,) = claim["conditions"].values()
         small, large = values
         row = Row(claim["id"], claim["where"],
                   f"fewer tasks completed, {small} vs {large} neurons [%]", "10-15")  # fmt: skip

@@ -44,6 +44,7 @@ class AnalysisSettings:
     margin: float = DEFAULT_MARGIN
     readings_root: Path | None = None
     readings_fit: tuple[str, ...] = ()
+    readings_holdout_targets: tuple[int, ...] = (5, 9)
     outputs: tuple[str, ...] = ("paper", "readings")
     replace_with_empty: bool = False
 

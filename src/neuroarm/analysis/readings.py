@@ -22,24 +22,54 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.comparison import Comparison, Row
 from neuroarm.analysis.study import ConditionRuns
 from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
-# a fit-set condition (conf/condition/) as (task.name, learning rate), and where its
-# claims look for it: (experiment of published.yaml, condition value)
+# the hold-out's runs (src/neuroarm/data/readings_holdout_rule.md) join the stage 3
+# reading with the same factor levels; they never enter its fit-set score
+HOLDOUT_STAGE = "readings_holdout"
+JOINS = {HOLDOUT_STAGE: "readings_confirm"}
+
+
+@dataclass(frozen=True)
+class Condition:
+    """A condition of the study (``conf/condition/``) as its stored config shows it, and
+    where the published claims look for it: (experiment of published.yaml, value)."""
+
+    task: str
+    rate: float | None  # None: any learning rate (lr 0 throughout)
+    places: tuple[tuple[str, Any], ...]
+    n_neurons: int = 5000
+    n_targets: int = 3
+
+    def matches(self, cfg: Any) -> bool:
+        return (
+            cfg.task.name == self.task
+            and (self.rate is None or math.isclose(cfg.learning_rate, self.rate))
+            and int(cfg.n_neurons) == self.n_neurons
+            and int(cfg.n_targets) == self.n_targets
+        )
+
+
+FIG5 = "fig5_training_variants"
 CONDITIONS = {
-    "fig5a_no_learning": (("no_learning", None), [("fig5_training_variants", "no_learning")]),
-    "fig5b_frozen_test": (("frozen_test", 5e-5), [("fig5_training_variants", "frozen_test")]),
-    "fig5c_test_only": (("test_only", 5e-5), [("fig5_training_variants", "test_only")]),
-    "fig3d_lr5e-5": (
-        ("paper", 5e-5),
-        [("fig3_learning_rate", 5e-5), ("fig5_training_variants", "paper")],
+    "fig5a_no_learning": Condition("no_learning", None, ((FIG5, "no_learning"),)),
+    "fig5b_frozen_test": Condition("frozen_test", 5e-5, ((FIG5, "frozen_test"),)),
+    "fig5c_test_only": Condition("test_only", 5e-5, ((FIG5, "test_only"),)),
+    "fig3d_lr5e-5": Condition(
+        "paper", 5e-5,
+        (("fig3_learning_rate", 5e-5), (FIG5, "paper"),
+         ("fig2_ensemble_size", 5000)),
     ),
-    "fig3b_lr1e-5": (("paper", 1e-5), [("fig3_learning_rate", 1e-5)]),
-    "fig3a_lr1e-3": (("paper", 1e-3), [("fig3_learning_rate", 1e-3)]),
-}
+    "fig3b_lr1e-5": Condition("paper", 1e-5, (("fig3_learning_rate", 1e-5),)),
+    "fig3a_lr1e-3": Condition("paper", 1e-3, (("fig3_learning_rate", 1e-3),)),
+    # the hold-out's conditions
+    "fig2_n2500": Condition("paper", 5e-5, (("fig2_ensemble_size", 2500),), n_neurons=2500),
+    "table1_t5": Condition("paper", 5e-5, (("fig4_target_count", 5),), n_targets=5),
+    "table1_t9": Condition("paper", 5e-5, (("fig4_target_count", 9),), n_targets=9),
+}  # fmt: skip
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
 GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
 # the spec's value of each factor beyond load and geometry (conf/ defaults)
@@ -53,9 +83,15 @@ SPEC_LEVELS = {
 }
 
 
-def rule_text() -> str:
-    """The selection rule, as committed before the study ran."""
-    return resources.files("neuroarm.data").joinpath("readings_rule.md").read_text()
+def rule_text(name: str = "readings_rule.md") -> str:
+    """The selection rule (or the hold-out's: ``readings_holdout_rule.md``), as committed
+    before the runs it judges."""
+    return resources.files("neuroarm.data").joinpath(name).read_text()
+
+
+def is_measured(verdict: str) -> bool:
+    """A verdict on data (not ``not run yet`` nor ``partial: ...``)."""
+    return verdict != v.NOT_RUN and not verdict.startswith("partial")
 
 
 def load_level(cfg: Any) -> str:
@@ -90,8 +126,8 @@ def reading_name(levels: dict[str, Any]) -> str:
 
 def condition_of(cfg: Any) -> str | None:
     """The fit-set condition a run's config is, or None."""
-    for name, ((task, rate), _) in CONDITIONS.items():
-        if cfg.task.name == task and (rate is None or math.isclose(cfg.learning_rate, rate)):
+    for name, condition in CONDITIONS.items():
+        if condition.matches(cfg):
             return name
     return None
 
@@ -117,26 +153,28 @@ class Reading:
         """The reading's runs where the published claims look for them."""
         found: dict[str, dict[Any, ConditionRuns]] = {}
         for name, condition in self.conditions.items():
-            for exp, value in CONDITIONS[name][1]:
+            for exp, value in CONDITIONS[name].places:
                 found.setdefault(exp, {})[value] = condition
         return found
 
 
 def collect_readings(results_root: Path) -> list[Reading]:
-    """Every reading with runs under ``results_root`` (stages of :data:`STAGES`)."""
+    """Every reading with runs under ``results_root`` (stages of :data:`STAGES`; the
+    hold-out's runs join their stage 3 reading)."""
     runs = find_runs(results_root)
     readings: dict[tuple, Reading] = {}
     if runs.empty:
         return []
-    for row in runs[runs.experiment.isin(STAGES)].itertuples():
+    for row in runs[runs.experiment.isin([*STAGES, *JOINS])].itertuples():
         cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
         condition = condition_of(cfg)
         if condition is None or not readable(row.run_dir):
             continue
         levels = factor_levels(cfg)
-        key = (row.experiment, cfg.profile, *levels.values())
+        stage = JOINS.get(row.experiment, row.experiment)
+        key = (stage, cfg.profile, *levels.values())
         reading = readings.setdefault(
-            key, Reading(reading_name(levels), levels, row.experiment, cfg.profile, {}, [])
+            key, Reading(reading_name(levels), levels, stage, cfg.profile, {}, [])
         )
         runs_of = reading.conditions.setdefault(condition, ConditionRuns(condition, cfg.profile))
         runs_of.runs[int(cfg.seed)] = Path(row.run_dir)
@@ -173,7 +211,7 @@ def judge(reading: Reading, claims: list[dict], comparison_args: dict) -> dict[s
         row[f"{claim['id']}: ours"] = result.ours
         row[f"{claim['id']}: verdict"] = result.verdict
         row[f"{claim['id']}: seeds"] = result.seeds
-        measured += result.verdict != v.NOT_RUN and not result.verdict.startswith("partial")
+        measured += is_measured(result.verdict)
         if claim["id"] in FIT_MEANS and result.verdict not in (v.NOT_RUN, v.DIVERGED):
             ours = _number(result.ours)
             if ours and ours > 0:
@@ -199,3 +237,16 @@ def ranking(readings: list[Reading], published: dict, fit_ids: list[str], **args
         return pd.DataFrame()
     frame = pd.DataFrame(rows)
     return frame.sort_values(["score", "tie-break"], ascending=[False, True], kind="stable")
+
+
+def holdout_rows(
+    reading: Reading, published: dict, target_counts: tuple[int, ...], **args: Any
+) -> list[Row]:
+    """The hold-out's numbers of one reading (readings_holdout_rule.md): Table 1's five
+    numbers and the test speed-up at each of ``target_counts``, and Fig 2's deficit."""
+    comparison = Comparison(reading.study(), published, **args)
+    rows = [row for row in comparison.table1_rows() if int(row.id.split("_")[1]) in target_counts]
+    claims = {claim["id"]: claim for claim in published["claims"]}
+    rows += [comparison.speedup_row(claims["speedup_5_6_9"], n) for n in target_counts]
+    rows.append(comparison.completion_deficit_row(claims["fewer_tasks_2500"]))
+    return rows

@@ -16,9 +16,12 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.analysis.readings import (
+    HOLDOUT_STAGE,
     STAGES,
     Reading,
     collect_readings,
+    holdout_rows,
+    is_measured,
     rule_text,
 )
 from neuroarm.analysis.readings import (
@@ -31,6 +34,8 @@ from neuroarm.runs.records import write_text
 from neuroarm.task.schedule import TEST
 
 SPEC_READING = "gravity x4 / spec"
+CONFIRM = "readings_confirm"
+HOLDOUT_CONDITIONS = ("fig2_n2500", "table1_t5", "table1_t9")
 FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
 
 
@@ -129,13 +134,19 @@ def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> lis
             f"(tie-break {spec['tie-break'].iloc[0]:.3f})."
         )
     lines += ["", markdown(_claim_columns(mine, claim_ids))]
-    seeds = mine[["reading", *[f"{c}: seeds" for c in claim_ids]]]
-    lines += ["<details><summary>each seed's verdict</summary>\n", markdown(seeds), "</details>"]
+    if mine.seeds.max() > 1:  # with one seed the pooled verdict is that seed's
+        seeds = mine[["reading", *[f"{c}: seeds" for c in claim_ids]]]
+        lines += ["<details><summary>each seed's verdict</summary>\n", markdown(seeds)]
+        lines.append("</details>")
     return lines
 
 
 def report_markdown(
-    frame: pd.DataFrame, effects: pd.DataFrame, claim_ids: list[str], margin: float
+    frame: pd.DataFrame,
+    effects: pd.DataFrame,
+    claim_ids: list[str],
+    margin: float,
+    holdout: list[str],
 ) -> str:
     parts = [
         "# Which reading of the paper reproduces it?\n",
@@ -147,6 +158,7 @@ def report_markdown(
     ]
     for stage in STAGES:
         parts += _stage_section(stage, frame, claim_ids)
+    parts += holdout
     parts.append("\n## How much each factor moves the deciding numbers\n")
     if effects.empty:
         parts.append("Not run yet.\n")
@@ -193,6 +205,77 @@ def _closest(frame: pd.DataFrame, claim_id: str, published_value: float | None) 
     return f"{frame.reading[best]} with {frame[f'{claim_id}: ours'][best]}"
 
 
+def holdout_frame(readings: list[Reading], settings: Any) -> pd.DataFrame:
+    """One row per hold-out number, one ``<reading>`` / ``<reading>: verdict`` column pair
+    per stage 3 reading with hold-out runs."""
+    table: pd.DataFrame | None = None
+    for reading in readings:
+        if reading.stage != CONFIRM or not (
+            {"fig2_n2500", "table1_t5", "table1_t9"} & set(reading.conditions)
+        ):
+            continue
+        rows = holdout_rows(
+            reading, published(), tuple(settings.readings_holdout_targets),
+            n_resamples=settings.n_resamples, seed=settings.seed, margin=settings.margin,
+        )  # fmt: skip
+        mine = pd.DataFrame(
+            {
+                "number": [f"{r.where}: {r.quantity}" for r in rows],
+                "published": [r.published for r in rows],
+                reading.name: [r.ours + (f" [CI {r.ci}]" if r.ci else "") for r in rows],
+                f"{reading.name}: verdict": [r.verdict for r in rows],
+            }
+        )
+        table = mine if table is None else table.merge(mine, on=["number", "published"])
+    return pd.DataFrame() if table is None else table
+
+
+def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
+    """The hold-out's numbers per reading, its scores, and the default's decision."""
+    lines = [f"\n## {HOLDOUT_STAGE} (paper scale)\n", rule_text("readings_holdout_rule.md")]
+    if table.empty:
+        return [*lines, "Not run yet.\n"]
+    names = [c for c in table.columns if c not in ("number", "published") and ": " not in c]
+    shown = table[["number", "published"]].copy()
+    for name in names:
+        shown[name] = table[name] + " (" + table[f"{name}: verdict"] + ")"
+    lines += [markdown(shown), ""]
+    scores = {name: int((table[f"{name}: verdict"] == REPRODUCED).sum()) for name in names}
+    unmeasured = {n for n in names if not table[f"{n}: verdict"].map(is_measured).all()}
+    lines.append(
+        "Hold-out score: "
+        + ", ".join(f"{n} {scores[n]} of {len(table)}" for n in names)
+        + (f" (not complete: {', '.join(sorted(unmeasured))})" if unmeasured else "")
+        + "."
+    )
+    confirm = frame[frame.stage == CONFIRM]
+    lines.append(default_decision(confirm, scores, unmeasured))
+    return lines
+
+
+def default_decision(confirm: pd.DataFrame, holdout: dict[str, int], unmeasured: set) -> str:
+    """Whether stage 3's choice replaces the spec reading as the default (the hold-out rule)."""
+    spec = confirm[confirm.reading == SPEC_READING]
+    if spec.empty or (confirm["claims measured"] < confirm["claims measured"].max()).any():
+        return "Default: not decided yet (stage 3 is not complete)."
+    chosen = confirm.iloc[0]
+    if chosen.reading == SPEC_READING:
+        return "Default: the spec reading stays (stage 3 chooses it)."
+    pair = {chosen.reading, SPEC_READING}
+    if pair - set(holdout) or pair & unmeasured:
+        both = " and ".join(sorted(pair))
+        return f"Default: not decided yet (the hold-out of {both} is not complete)."
+    beats = chosen.score > spec.score.iloc[0]
+    not_worse = holdout[chosen.reading] >= holdout[SPEC_READING]
+    outcome = "replaces" if beats and not_worse else "does not replace"
+    return (
+        f"Default: {chosen.reading} {outcome} the spec reading: fit set {chosen.score} against "
+        f"{spec.score.iloc[0]} ({'beats' if beats else 'does not beat'} it), hold-out "
+        f"{holdout[chosen.reading]} against {holdout[SPEC_READING]} "
+        f"({'not worse' if not_worse else 'worse'})."
+    )
+
+
 def write(settings: Any, out: Path) -> list[Path]:
     """Write the readings report from ``settings.readings_root``; return the files."""
     from neuroarm.viz import figures, readings_figures
@@ -209,6 +292,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     )
     if frame.empty:
         return []
+    holdout = holdout_frame(readings, settings)
     screen = frame[frame.stage == "readings_screen"]
     ofat_base = screen.reading.iloc[0] if not screen.empty else None
     sensitivity = sensitivity_frame(readings, ofat_base)
@@ -216,9 +300,14 @@ def write(settings: Any, out: Path) -> list[Path]:
     written = [
         write_text(out / "readings.csv", frame.to_csv(index=False)),
         write_text(
-            out / "readings.md", report_markdown(frame, effects, claim_ids, settings.margin)
+            out / "readings.md",
+            report_markdown(
+                frame, effects, claim_ids, settings.margin, holdout_section(frame, holdout)
+            ),
         ),
     ]
+    if not holdout.empty:
+        written.append(write_text(out / "readings_holdout.csv", holdout.to_csv(index=False)))
     written += figures.save(
         readings_figures.verdict_heatmap(frame, claim_ids), out, "readings", formats=("png",)
     )
