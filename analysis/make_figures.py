@@ -9,11 +9,15 @@ import logging
 import sys
 from pathlib import Path
 
-import hydra
-from omegaconf import DictConfig
+try:  # Ctrl-C while the libraries load: one line, as during a run
+    import hydra
+    from omegaconf import DictConfig
 
-from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.cli import run_app
+    from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
+    from neuroarm.cli import run_app
+except KeyboardInterrupt:
+    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
+    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
 
 log = logging.getLogger(__name__)
 

@@ -7,7 +7,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from neuroarm.analysis.summary import summarize_runs
+try:  # Ctrl-C while the libraries load: one line, as during a run
+    from neuroarm.analysis.summary import summarize_runs
+except KeyboardInterrupt:
+    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
+    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
 
 
 def main() -> int:

@@ -10,6 +10,9 @@ defaults:
   - geometry: null    # optional target region (conf/geometry/), over arm.targets
   - reading: spec     # which reading of the paper's silent choices (conf/reading/)
   - _self_
+  # the run writes its own run.log, config.yaml and metadata.json, only once it starts,
+  # so a refused or no-op run rewrites nothing: Hydra logs to the terminal alone
+  - override hydra/job_logging: stdout
 
 # The keys the paper varies (spec §7).
 n_neurons: 5000         # neurons per ensemble: the paper's "ensemble size"
@@ -54,5 +57,6 @@ hydra:
   sweep:
     dir: ${results_root}/${experiment_name}
     subdir: ${run_name}
+  output_subdir: null    # no .hydra/: config.yaml and metadata.json (with the overrides) record the run
   job:
     chdir: false

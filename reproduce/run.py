@@ -12,18 +12,22 @@ finished ones. A bad config exits with status 2 and one line on stderr.
 
 import sys
 
-import hydra
-from omegaconf import DictConfig
+try:  # Ctrl-C while the libraries load: one line, as during a run
+    import hydra
+    from omegaconf import DictConfig
 
-from neuroarm.cli import exit_on_config_error, run_app
-from neuroarm.config.sweep import multirun
-from neuroarm.runs.runner import run
+    from neuroarm.cli import exit_on_config_error, run_app
+    from neuroarm.config.sweep import multirun, task_overrides
+    from neuroarm.runs.runner import run
+except KeyboardInterrupt:
+    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
+    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
     with exit_on_config_error():
-        run(cfg, multirun=multirun())
+        run(cfg, multirun=multirun(), overrides=task_overrides())
 
 
 if __name__ == "__main__":

@@ -1,8 +1,11 @@
 """Whole runs, as a user starts them: records on disk, determinism, learning, the CLI."""
 
 import json
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -127,6 +130,31 @@ def test_cli_refuses_bad_input_with_one_line(tmp_path):
     assert not list(tmp_path.rglob("metadata.json")), "no run started"
 
 
+def test_refused_and_no_op_runs_write_nothing(tmp_path):
+    """A refused run (another seed under a taken run_name, a bad value, a build-time
+    rule) and a no-op rerun leave the stored run's files as they were."""
+    first = run_cli(*TINY, "run_name=myrun", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    run_dir = tmp_path / "results" / "default" / "myrun"
+    assert not (run_dir / ".hydra").exists(), "config.yaml and metadata.json are the record"
+    assert "run.log" in {p.name for p in run_dir.iterdir()}
+
+    def files() -> dict:  # the record; the lock only names its last holder
+        return {p: p.read_bytes() for p in run_dir.rglob("*") if p.is_file() and p.name != ".lock"}
+
+    stored = files()
+    assert json.loads((run_dir / "metadata.json").read_text())["overrides"][-1] == "run_name=myrun"
+    refused = run_cli(*TINY, "run_name=myrun", "seed=1", cwd=tmp_path)
+    assert refused.returncode == 2 and "holds a run of a different config" in refused.stderr
+    again = run_cli(*TINY, "run_name=myrun", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert files() == stored
+    for bad in (["n_neurons=-5", *TINY[1:]], [*TINY, "load.factor=-1"]):
+        result = run_cli(*bad, "experiment_name=refused", cwd=tmp_path)
+        assert result.returncode == 2, result.stderr
+        assert not (tmp_path / "results" / "refused").exists(), f"{bad} left files behind"
+
+
 def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
     run_dir = run(tiny_config())
     table = summarize_runs(tmp_path / "results")
@@ -165,3 +193,29 @@ def test_an_unreadable_metadata_file_skips_that_run_only(tmp_path):
     (tmp_path / "exp" / "good" / "metadata.json").write_text(json.dumps({"seed": 0}))
     (tmp_path / "exp" / "bad" / "metadata.json").write_text("{ truncated")
     assert list(find_runs(tmp_path).run_name) == ["good"]
+
+
+def _wait_until_loaded(pid: int, library: str, timeout_s: float = 60.0) -> None:
+    """Until the process has mapped ``library`` (so it is past Python's own start)."""
+    deadline = time.monotonic() + timeout_s
+    while library not in Path(f"/proc/{pid}/maps").read_text():
+        assert time.monotonic() < deadline, f"{library} never loaded"
+        time.sleep(0.002)
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 0.2, 0.6])
+def test_ctrl_c_while_starting_is_one_line(tmp_path, delay_s):
+    """SIGINT at several moments after numpy loads (in the imports, or just after): one
+    line on stderr, exit status 130, no traceback."""
+    process = subprocess.Popen(
+        [sys.executable, str(ROOT / "reproduce" / "run.py"), *TINY],
+        cwd=tmp_path, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+    )  # fmt: skip
+    _wait_until_loaded(process.pid, "_multiarray_umath")
+    time.sleep(delay_s)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert "Traceback" not in stderr, stderr
+    assert process.returncode == 130, stderr
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and "interrupted" in lines[0], stderr

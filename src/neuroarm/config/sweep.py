@@ -26,6 +26,11 @@ def multirun() -> bool:
     return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
 
 
+def task_overrides() -> list[str]:
+    """The command line's overrides of this job (empty outside Hydra)."""
+    return list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else []
+
+
 class CheckSweep(Callback):
     """Before a sweep launches anything, check every run of it (Hydra callback).
 

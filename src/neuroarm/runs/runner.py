@@ -8,7 +8,9 @@ continues from its last checkpoint (:mod:`neuroarm.runs.execute`).
 
 from __future__ import annotations
 
+import contextlib
 import logging
+from collections.abc import Iterator
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
@@ -19,10 +21,12 @@ from neuroarm.config.validation import ConfigError, validate
 from neuroarm.runs import checkpoint
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import execute
-from neuroarm.runs.lock import run_lock
+from neuroarm.runs.lock import LOCK_FILE, run_lock
 from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
 
 log = logging.getLogger(__name__)
+RUN_LOG = "run.log"
+LOG_FORMAT = "[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"
 
 
 def completed_record(cfg: DictConfig) -> Path | None:
@@ -50,17 +54,61 @@ def completed_record(cfg: DictConfig) -> Path | None:
     return run_dir if finished and not cfg.force else None
 
 
-def run(cfg: DictConfig, multirun: bool = False) -> Path:
+def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = None) -> Path:
     """Run ``cfg`` unless a finished record of it exists; return its run directory.
 
     An unfinished record (a killed run) is continued from its last checkpoint. Raises
-    :class:`RunInProgress` if another process is running the same run.
+    :class:`RunInProgress` if another process is running the same run. A refused run
+    (bad config, a run in progress, another config's record) writes nothing, and a
+    finished one is left as it is.
     ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
+    ``overrides``: the command line's overrides, recorded in ``metadata.json``.
     """
-    validate(cfg)
-    with run_lock(run_dir_of(cfg)):
-        done = completed_record(cfg)
-        if done is not None:
-            log.info("%s already holds a finished run of this config (force=true reruns it)", done)
-            return done
-        return execute(build(cfg), multirun)
+    made_empty = _empty_run_dir(cfg)  # Hydra makes it before the job starts
+    try:
+        validate(cfg)
+        with run_lock(run_dir_of(cfg)):
+            done = completed_record(cfg)
+            if done is not None:
+                log.info("%s already holds a finished run (force=true reruns it)", done)
+                return done
+            built = build(cfg)
+            built.metadata["overrides"] = list(overrides or [])
+            with run_log(built.run_dir):
+                return execute(built, multirun)
+    except ConfigError:
+        if made_empty is not None:
+            _remove_empty(made_empty)
+        raise
+
+
+def _empty_run_dir(cfg: DictConfig) -> Path | None:
+    """The run directory if it holds nothing yet (so a refusal may remove it)."""
+    try:
+        run_dir = run_dir_of(cfg)
+    except Exception:  # a config too broken to name its directory made none
+        return None
+    return run_dir if run_dir.is_dir() and not any(run_dir.iterdir()) else None
+
+
+def _remove_empty(run_dir: Path) -> None:
+    """Remove the lock file, then the run directory and its experiment's if empty."""
+    (run_dir / LOCK_FILE).unlink(missing_ok=True)
+    for directory in (run_dir, run_dir.parent):
+        with contextlib.suppress(OSError):  # not empty
+            directory.rmdir()
+
+
+@contextlib.contextmanager
+def run_log(run_dir: Path) -> Iterator[None]:
+    """Copy this process's log lines into ``<run_dir>/run.log`` while the run executes
+    (appended to by every resume)."""
+    handler = logging.FileHandler(run_dir / RUN_LOG, encoding="utf-8")
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    root = logging.getLogger()
+    root.addHandler(handler)
+    try:
+        yield
+    finally:
+        root.removeHandler(handler)
+        handler.close()
