@@ -14,7 +14,7 @@ import pytest
 from conftest import ROOT, TINY
 
 from neuroarm.runs import checkpoint
-from neuroarm.runs.lock import RunInProgress, run_lock
+from neuroarm.runs.lock import NotWritable, RunInProgress, run_lock
 from neuroarm.runs.records import (
     TASKS_LOG,
     DamagedRecord,
@@ -209,3 +209,67 @@ def test_a_finished_run_drops_a_left_over_checkpoint(tiny_config, tmp_path):
     (run_dir / checkpoint.CHECKPOINT_FILE).write_bytes(b"left by a kill after the final write")
     assert run(cfg) == run_dir
     assert not (run_dir / checkpoint.CHECKPOINT_FILE).exists()
+
+
+@pytest.mark.parametrize("damage", ["empty", "half", "not a zip"])
+def test_a_damaged_checkpoint_is_one_line_with_its_remedy(
+    tiny_config, tmp_path, monkeypatch, damage
+):
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    saved = run_dir / checkpoint.CHECKPOINT_FILE
+    whole = saved.read_bytes()
+    saved.write_bytes(
+        {"empty": b"", "half": whole[: len(whole) // 2], "not a zip": b"x" * 99}[damage]
+    )
+    with pytest.raises(DamagedRecord, match=r"checkpoint.npz: not a readable checkpoint .* "
+                       r"rerun with checkpoint.resume=false"):  # fmt: skip
+        run(cfg)
+    overrides = ("checkpoint.every_tasks=10", "checkpoint.resume=false")
+    assert len(load_tasks(run(tiny_config(*overrides, f"results_root={tmp_path}")))) == 5
+
+
+def test_a_deleted_task_log_is_refused_with_its_remedy(tiny_config, tmp_path, monkeypatch):
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    (run_dir / TASKS_LOG).unlink()
+    with pytest.raises(DamagedRecord, match=r"holds 0 finished tasks but the checkpoint 3; "
+                       r"rerun with checkpoint.resume=false"):  # fmt: skip
+        run(cfg)
+
+
+def test_invalid_metadata_is_refused_unless_no_task_is_lost(tiny_config, tmp_path, monkeypatch):
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    (run_dir / "metadata.json").write_text('{"status": "runn')
+    with pytest.raises(
+        DamagedRecord, match=r"metadata.json: not valid JSON; rerun with force=true"
+    ):
+        run(cfg)
+    (run_dir / TASKS_LOG).unlink()  # no finished task: nothing to lose, a fresh start
+    assert len(load_tasks(run(cfg))) == 5
+
+
+def test_an_unwritable_results_root_refuses_a_run_and_leaves_a_finished_one(
+    tiny_config, tmp_path, monkeypatch
+):
+    """As on a read-only filesystem (simulated: this suite may run as root, whom chmod
+    does not stop): a finished run's rerun is a no-op, a new run one line."""
+    finished = tiny_config(f"results_root={tmp_path}")
+    run_dir = run(finished)
+    real_open, real_mkdir = open, Path.mkdir
+
+    def read_only(path, *args, **kwargs):
+        mode = args[0] if args else kwargs.get("mode", "r")
+        if str(path).startswith(str(tmp_path)) and set(mode) & set("wax+"):
+            raise PermissionError(30, "Read-only file system", str(path))
+        return real_open(path, *args, **kwargs)
+
+    def no_mkdir(self, *args, **kwargs):
+        if str(self).startswith(str(tmp_path)) and not self.exists():
+            raise PermissionError(30, "Read-only file system", str(self))
+        return real_mkdir(self, *args, **kwargs)
+
+    monkeypatch.setattr("builtins.open", read_only)
+    monkeypatch.setattr(Path, "mkdir", no_mkdir)
+    assert run(finished) == run_dir
+    with pytest.raises(NotWritable, match=r"cannot be written \(Read-only file system\); "
+                       r"choose a results_root you can write to"):  # fmt: skip
+        run(tiny_config(f"results_root={tmp_path}", "seed=1"))

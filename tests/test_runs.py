@@ -155,6 +155,15 @@ def test_refused_and_no_op_runs_write_nothing(tmp_path):
         assert not (tmp_path / "results" / "refused").exists(), f"{bad} left files behind"
 
 
+def test_an_unwritable_results_root_is_one_line(tmp_path):
+    result = run_cli(*TINY, "results_root=/sys/neuroarm", cwd=tmp_path)  # EPERM, even for root
+    assert result.returncode == 5
+    assert result.stderr.strip().splitlines() == [
+        "neuroarm: /sys/neuroarm cannot be written (Operation not permitted); choose a "
+        "results_root you can write to"
+    ]
+
+
 def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
     run_dir = run(tiny_config())
     table = summarize_runs(tmp_path / "results")

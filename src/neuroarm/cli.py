@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import errno
 import os
 import sys
 from collections.abc import Callable, Iterator
@@ -18,14 +19,18 @@ from hydra.errors import HydraException
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
 from neuroarm.config.validation import ConfigError
-from neuroarm.runs.lock import RunInProgress
+from neuroarm.runs.lock import NotWritable, RunInProgress
 from neuroarm.runs.records import DamagedRecord
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
 EXIT_DAMAGED_RECORD = 4
+EXIT_NOT_WRITABLE = 5
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 PREFIX = "neuroarm: invalid config: "
+# what writing into a read-only, foreign or full place fails with (Hydra makes the run
+# directory before a run starts)
+UNWRITABLE = (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC)
 
 
 def _one_line(text: str) -> str:
@@ -58,7 +63,8 @@ def describe(error: BaseException) -> str | None:
 def exit_on_config_error() -> Iterator[None]:
     """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2; a
     run another process is running (:class:`RunInProgress`), one line and status 3; a
-    damaged run record (:class:`DamagedRecord`), one line and status 4."""
+    damaged run record (:class:`DamagedRecord`), one line and status 4; a run directory
+    that cannot be written (:class:`NotWritable`), one line and status 5."""
     try:
         yield
     except ConfigError as error:
@@ -70,6 +76,9 @@ def exit_on_config_error() -> Iterator[None]:
     except DamagedRecord as error:
         print(f"neuroarm: damaged run record: {error}", file=sys.stderr)
         sys.exit(EXIT_DAMAGED_RECORD)
+    except NotWritable as error:
+        print(f"neuroarm: {error}", file=sys.stderr)
+        sys.exit(EXIT_NOT_WRITABLE)
 
 
 def run_app(app: Callable[[], None]) -> int:
@@ -85,6 +94,11 @@ def run_app(app: Callable[[], None]) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED
+    except OSError as error:
+        if error.errno not in UNWRITABLE:
+            raise
+        print(f"neuroarm: {NotWritable.line(error)}", file=sys.stderr)
+        return EXIT_NOT_WRITABLE
     except (ConfigError, HydraException, OmegaConfBaseException) as error:
         line = describe(error)
         if line is None:

@@ -21,10 +21,13 @@ one, so a kill at any instant leaves either the old or the new checkpoint, whole
 from __future__ import annotations
 
 import os
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from neuroarm.runs.records import DamagedRecord
 
 CHECKPOINT_FILE = "checkpoint.npz"
 _ARM = "arm/"
@@ -59,18 +62,27 @@ def save(run_dir: Path, checkpoint: Checkpoint) -> None:
 
 
 def load(run_dir: Path) -> Checkpoint | None:
-    """The run's last checkpoint, or None if it has none."""
+    """The run's last checkpoint, or None if it has none.
+
+    Raises :class:`DamagedRecord` (with the remedy) if the file cannot be read as written.
+    """
     path = Path(run_dir) / CHECKPOINT_FILE
     if not path.exists():
         return None
-    with np.load(path) as arrays:
-        return Checkpoint(
-            tasks_done=int(arrays["tasks_done"]),
-            total_steps=int(arrays["total_steps"]),
-            wall_s=float(arrays["wall_s"]),
-            arm=_with_prefix(arrays, _ARM),
-            network=_with_prefix(arrays, _NETWORK),
-        )
+    try:
+        with np.load(path) as arrays:
+            return Checkpoint(
+                tasks_done=int(arrays["tasks_done"]),
+                total_steps=int(arrays["total_steps"]),
+                wall_s=float(arrays["wall_s"]),
+                arm=_with_prefix(arrays, _ARM),
+                network=_with_prefix(arrays, _NETWORK),
+            )
+    except (zipfile.BadZipFile, EOFError, KeyError, ValueError, OSError) as error:
+        raise DamagedRecord(
+            f"{path}: not a readable checkpoint ({type(error).__name__}); rerun with "
+            "checkpoint.resume=false to start this run over"
+        ) from None
 
 
 def remove(run_dir: Path) -> None:

@@ -15,6 +15,17 @@ class RunInProgress(RuntimeError):
     """Another process is running this run (it holds the run directory's lock)."""
 
 
+class NotWritable(RuntimeError):
+    """The run directory cannot be written (a read-only results_root, a full disk)."""
+
+    @staticmethod
+    def line(error: OSError) -> str:
+        return (
+            f"{error.filename} cannot be written ({error.strerror}); choose a results_root "
+            "you can write to"
+        )
+
+
 @contextlib.contextmanager
 def run_lock(run_dir: Path) -> Iterator[None]:
     """Hold the run directory for this process, so two never write one run at once.
@@ -23,8 +34,12 @@ def run_lock(run_dir: Path) -> Iterator[None]:
     exits, however it exits, so a killed run never leaves it locked.
     """
     run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    with open(run_dir / LOCK_FILE, "a+", encoding="utf-8") as lock:
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        lock = open(run_dir / LOCK_FILE, "a+", encoding="utf-8")  # closed by the with below
+    except OSError as error:
+        raise NotWritable(NotWritable.line(error)) from None
+    with lock:
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

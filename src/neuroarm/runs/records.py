@@ -111,9 +111,9 @@ class RunRecorder:
         log = self.run_dir / TASKS_LOG
         whole = [line + "\n" for line in task_lines(log)[:keep]]
         if len(whole) < keep:
-            raise RuntimeError(
+            raise DamagedRecord(
                 f"{log} holds {len(whole)} finished tasks but the checkpoint {keep}; "
-                "rerun with force=true to start this run over"
+                "rerun with checkpoint.resume=false (or force=true) to start this run over"
             )
         partial = log.with_name(log.name + ".tmp")
         with open(partial, "w", encoding="utf-8") as file:

@@ -22,7 +22,15 @@ from neuroarm.runs import checkpoint
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import execute
 from neuroarm.runs.lock import LOCK_FILE, run_lock
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    FINAL_STATUSES,
+    METADATA_FILE,
+    TASKS_LOG,
+    DamagedRecord,
+    read_metadata,
+    task_lines,
+)
 
 log = logging.getLogger(__name__)
 RUN_LOG = "run.log"
@@ -48,9 +56,19 @@ def completed_record(cfg: DictConfig) -> Path | None:
     if not (run_dir / METADATA_FILE).exists():
         # killed between writing config.yaml and metadata.json: no task was finished
         return None
-    finished = read_metadata(run_dir).get("status") in FINAL_STATUSES
+    try:
+        finished = read_metadata(run_dir).get("status") in FINAL_STATUSES
+    except ValueError:  # not JSON
+        if not task_lines(run_dir / TASKS_LOG):  # no finished task to lose: start afresh
+            checkpoint.remove(run_dir)
+            return None
+        raise DamagedRecord(
+            f"{run_dir / METADATA_FILE}: not valid JSON; rerun with force=true to start "
+            "this run over"
+        ) from None
     if finished:
-        checkpoint.remove(run_dir)  # a kill after the final write can leave one behind
+        with contextlib.suppress(OSError):  # a read-only record stays as it is
+            checkpoint.remove(run_dir)  # a kill after the final write can leave one behind
     return run_dir if finished and not cfg.force else None
 
 
@@ -67,8 +85,12 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
     made_empty = _empty_run_dir(cfg)  # Hydra makes it before the job starts
     try:
         validate(cfg)
+        done = completed_record(cfg)  # reads only: a finished run needs no lock to be left
+        if done is not None:
+            log.info("%s already holds a finished run (force=true reruns it)", done)
+            return done
         with run_lock(run_dir_of(cfg)):
-            done = completed_record(cfg)
+            done = completed_record(cfg)  # another process may have finished it meanwhile
             if done is not None:
                 log.info("%s already holds a finished run (force=true reruns it)", done)
                 return done
