@@ -182,7 +182,7 @@ def test_consecutive_distance_closes_the_cycle():
 
 READINGS = [
     "spec", "kv10", "vmax1", "one_ensemble", "radius1", "fixed_scaling", "threshold5cm",
-    "gravity4_mid", "gravity3_tight", "gravity4_mid_radius1",
+    "gravity4_mid", "gravity3_tight", "gravity4_mid_radius1", "best_fit",
 ]  # fmt: skip
 
 
@@ -195,6 +195,12 @@ def test_every_reading_composes_and_validates(compose_config, reading):
         assert cfg.run_name == default.run_name, "the spec reading keeps every digest"
     else:
         assert cfg.run_name != default.run_name
+
+
+def test_best_fit_is_the_chosen_reading_with_its_digests(compose_config):
+    for condition in ("fig3d_lr5e-5", "fig5a_no_learning"):
+        chosen = compose_config("reading=gravity4_mid", f"+condition={condition}")
+        assert compose_config("reading=best_fit", f"+condition={condition}") == chosen
 
 
 @pytest.mark.parametrize("condition", list(CONDITIONS))
