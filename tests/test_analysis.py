@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
+from neuroarm.analysis import paper
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
 from neuroarm.analysis.stats import bootstrap_mean, compare_phases
@@ -374,3 +375,17 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, 
     assert "skipping" in caplog.text and "t5" in caplog.text
     written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
     assert len(written) == 27
+
+
+def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
+    stored = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("simulated failure after the figures")
+
+    monkeypatch.setattr(paper, "comparison_markdown", broken)
+    with pytest.raises(RuntimeError, match="simulated failure"):
+        build(AnalysisSettings(fig4_root, out, n_resamples=200, seed=1, outputs=("paper",)))
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == stored, "no file replaced"

@@ -11,6 +11,8 @@ readings.md, readings.csv, readings.png, sensitivity.png   (the readings study)
 from __future__ import annotations
 
 import logging
+import shutil
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -69,34 +71,48 @@ class NoRuns(RuntimeError):
 
 def build(settings: AnalysisSettings) -> list[Path]:
     """Write the outputs asked for: ``paper`` (every figure, Table 1, the comparison),
-    ``readings`` (the readings report, from ``settings.readings_root``)."""
+    ``readings`` (the readings report, from ``settings.readings_root``).
+
+    All or nothing: every file is written into a staging folder inside ``out_dir`` first
+    and moved into place (each move atomic) only once all of them are written, so an
+    error leaves the stored outputs as they were, never old and new mixed.
+    """
     from neuroarm.viz import figures
 
     figures.set_style()
-    written = []
     if "paper" in settings.outputs:
-        runs = find_runs(settings.results_root)
-        names = {exp.name for exp in EXPERIMENTS}
-        n_runs = int(runs.experiment.isin(names).sum()) if not runs.empty else 0
-        log.info("found %d runs of the paper's experiments under %s", n_runs, settings.results_root)
-        stored = settings.out_dir / "comparison.md"
-        if n_runs == 0 and stored.exists() and not settings.replace_with_empty:
-            raise NoRuns(
-                f"no runs of the paper's experiments under {settings.results_root}: not "
-                f"replacing the stored report {stored} and its figures with empty ones "
-                "(replace_with_empty=true does; "
-                "outputs=[readings] writes the readings report alone)"
-            )
-        written += _paper_outputs(settings)
-    if "readings" in settings.outputs and settings.readings_root is not None:
-        written += readings_report.write(settings, settings.out_dir)
-    return written
+        _refuse_an_empty_report(settings)
+    settings.out_dir.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".staging-", dir=settings.out_dir))
+    try:
+        staged = []
+        if "paper" in settings.outputs:
+            staged += _paper_outputs(settings, staging)
+        if "readings" in settings.outputs and settings.readings_root is not None:
+            staged += readings_report.write(settings, staging)
+        return [path.replace(settings.out_dir / path.relative_to(staging)) for path in staged]
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
 
 
-def _paper_outputs(settings: AnalysisSettings) -> list[Path]:
+def _refuse_an_empty_report(settings: AnalysisSettings) -> None:
+    runs = find_runs(settings.results_root)
+    names = {exp.name for exp in EXPERIMENTS}
+    n_runs = int(runs.experiment.isin(names).sum()) if not runs.empty else 0
+    log.info("found %d runs of the paper's experiments under %s", n_runs, settings.results_root)
+    stored = settings.out_dir / "comparison.md"
+    if n_runs == 0 and stored.exists() and not settings.replace_with_empty:
+        raise NoRuns(
+            f"no runs of the paper's experiments under {settings.results_root}: not "
+            f"replacing the stored report {stored} and its figures with empty ones "
+            "(replace_with_empty=true does; "
+            "outputs=[readings] writes the readings report alone)"
+        )
+
+
+def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     from neuroarm.viz import block_diagram, figures
 
-    out = settings.out_dir
     study = collect(settings.results_root)
     comparison = Comparison(
         study, published(), settings.n_resamples, settings.seed, settings.margin
