@@ -9,15 +9,17 @@ import logging
 import sys
 from pathlib import Path
 
+from neuroarm.startup import exit_if_interrupted
+
 try:  # Ctrl-C while the libraries load: one line, as during a run
     import hydra
     from omegaconf import DictConfig
 
     from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
     from neuroarm.cli import run_app
-except KeyboardInterrupt:
-    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
-    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
+except (KeyboardInterrupt, ImportError) as error:
+    exit_if_interrupted(error)
+    raise
 
 log = logging.getLogger(__name__)
 

@@ -7,11 +7,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from neuroarm.startup import exit_if_interrupted
+
 try:  # Ctrl-C while the libraries load: one line, as during a run
     from neuroarm.analysis.summary import summarize_runs
-except KeyboardInterrupt:
-    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
-    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
+except (KeyboardInterrupt, ImportError) as error:
+    exit_if_interrupted(error)
+    raise
 
 
 def main() -> int:

@@ -12,6 +12,8 @@ finished ones. A bad config exits with status 2 and one line on stderr.
 
 import sys
 
+from neuroarm.startup import exit_if_interrupted
+
 try:  # Ctrl-C while the libraries load: one line, as during a run
     import hydra
     from omegaconf import DictConfig
@@ -19,9 +21,9 @@ try:  # Ctrl-C while the libraries load: one line, as during a run
     from neuroarm.cli import exit_on_config_error, run_app
     from neuroarm.config.sweep import multirun, task_overrides
     from neuroarm.runs.runner import run
-except KeyboardInterrupt:
-    print("neuroarm: interrupted while starting; nothing was run", file=sys.stderr)
-    sys.exit(130)  # 128 + SIGINT, as after a Ctrl-C during a run
+except (KeyboardInterrupt, ImportError) as error:
+    exit_if_interrupted(error)
+    raise
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")

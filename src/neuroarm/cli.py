@@ -21,12 +21,12 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs.lock import NotWritable, RunInProgress
 from neuroarm.runs.records import DamagedRecord
+from neuroarm.startup import EXIT_INTERRUPTED, was_interrupted
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
 EXIT_DAMAGED_RECORD = 4
 EXIT_NOT_WRITABLE = 5
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 PREFIX = "neuroarm: invalid config: "
 # what writing into a read-only, foreign or full place fails with (Hydra makes the run
 # directory before a run starts)
@@ -82,27 +82,30 @@ def exit_on_config_error() -> Iterator[None]:
 
 
 def run_app(app: Callable[[], None]) -> int:
-    """Run a ``@hydra.main`` function; a config error becomes one line and status 2, an
-    interrupt (Ctrl-C) one line and status 130."""
+    """Run a ``@hydra.main`` function; a config error becomes one line and status 2, a
+    place that cannot be written one line and status 5, an interrupt (Ctrl-C) one line
+    and status 130."""
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
     try:
         app()
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ImportError) as error:
+        if not was_interrupted(error):  # a lazy import's ImportError may stand for Ctrl-C
+            raise
         print(
             "neuroarm: interrupted; finished tasks are kept, the same command continues "
             "from the last checkpoint",
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED
-    except OSError as error:
-        if error.errno not in UNWRITABLE:
-            raise
-        print(f"neuroarm: {NotWritable.line(error)}", file=sys.stderr)
-        return EXIT_NOT_WRITABLE
     except (ConfigError, HydraException, OmegaConfBaseException) as error:
         line = describe(error)
         if line is None:
             raise
         print(PREFIX + line, file=sys.stderr)
         return EXIT_INVALID_CONFIG
+    except OSError as error:  # after: Hydra's MissingConfigException is an OSError
+        if error.errno not in UNWRITABLE:
+            raise
+        print(f"neuroarm: {NotWritable.line(error)}", file=sys.stderr)
+        return EXIT_NOT_WRITABLE
     return 0
