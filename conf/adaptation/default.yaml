@@ -3,7 +3,8 @@ defaults:
   - base_adaptation
   - _self_
 backend: fused          # fused (compiled kernel, tested equal) | nengo (reference simulator)
-threads: null           # numba threads of the fused kernel; null = all cores (1 per job in parallel sweeps)
+threads: null           # numba threads of the fused kernel; null = all cores or 1, whichever steps faster
+                        # (measured as it runs, adaptation/threads.py; 1 per job in parallel sweeps)
 n_ensembles: 5          # choice (reference example); 1 is the "one SNN of 5000" reading
 radius: null            # null -> sqrt(n_input + 1) = sqrt(11) for the Jaco2
 intercepts:             # u ~ triangular; intercept = CosineSimilarity(d + 2).ppf(1 - u)

@@ -92,6 +92,8 @@ class DynamicsAdaptation:
         LIF membrane and refractory time constants [s].
     backend
         Which simulator steps the network; see :data:`BACKENDS`.
+    adaptive_threads
+        ``fused`` only: choose its thread count from its step times (1 or numba's).
     """
 
     def __init__(
@@ -115,6 +117,7 @@ class DynamicsAdaptation:
         tau_rc: float = 0.02,
         tau_ref: float = 0.002,
         backend: str = "nengo",
+        adaptive_threads: bool = False,
     ) -> None:
         arguments = locals()
         check_all("DynamicsAdaptation", RULES, **{name: arguments[name] for name in RULES})
@@ -151,7 +154,7 @@ class DynamicsAdaptation:
         )
         if backend == "fused":
             self.simulator: ReferenceSimulator | FusedSimulator = FusedSimulator(
-                self.net, self.io, self.dt
+                self.net, self.io, self.dt, adaptive_threads
             )
         else:
             self.simulator = ReferenceSimulator(self.net, self.dt, self.seed)

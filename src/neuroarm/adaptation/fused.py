@@ -39,12 +39,14 @@ Where this differs from nengo's reference simulator, and why (bounded by the tes
 from __future__ import annotations
 
 import math
+import time
 
 import nengo
 import numba
 import numpy as np
 
 from neuroarm.adaptation.network import AdaptationNetwork, NodeIO
+from neuroarm.adaptation.threads import ThreadChooser
 
 
 def lowpass_coefficients(synapse: nengo.synapses.LinearFilter, size: int, dt: float):
@@ -181,12 +183,19 @@ class FusedSimulator:
         The node buffers the control loop writes and reads (as for the reference).
     dt
         Step [s].
+    adaptive_threads
+        Choose the thread count, all of numba's or 1, from the step times
+        (:class:`ThreadChooser`); otherwise numba's count as set.
     """
 
-    def __init__(self, net: AdaptationNetwork, io: NodeIO, dt: float) -> None:
+    def __init__(
+        self, net: AdaptationNetwork, io: NodeIO, dt: float, adaptive_threads: bool = False
+    ) -> None:
         self.net = net
         self.io = io
         self.dt = float(dt)
+        threads = numba.get_num_threads()
+        self.chooser = ThreadChooser((threads, 1)) if adaptive_threads and threads > 1 else None
         model = nengo.builder.Model(dt=self.dt, decoder_cache=nengo.cache.NoDecoderCache())
         model.build(net.network)
         self._read_built_model(model)
@@ -265,6 +274,7 @@ class FusedSimulator:
 
     def step(self) -> None:
         io = self.io
+        started = time.perf_counter()
         _fused_step(
             self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
             self.alpha_error, self.input_state, self.spiked,
@@ -272,6 +282,8 @@ class FusedSimulator:
             self.output_state, io.x, io.minus_training, io.learning_gain, self.alpha,
             io.output,
         )  # fmt: skip
+        if self.chooser is not None:
+            self.chooser.record(time.perf_counter() - started)
 
     STATE_KEYS = (
         "voltage", "refractory", "pre", "decoders", "alpha_error", "input_state",

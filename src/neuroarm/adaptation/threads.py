@@ -1,0 +1,78 @@
+"""How many threads the fused kernel uses, chosen from its own step times.
+
+The kernel splits each step over its threads and waits for all of them at the step's
+end. On an idle machine two threads halve the step; beside one busy process on two
+cores, one of the two threads is often descheduled, and every step waits a scheduler
+time slice for it: measured here, 1.14 ms per step instead of 0.18 (idle, 2 threads)
+or 0.32 (1 thread, idle or busy). No fixed count is right on both machines, so
+:class:`ThreadChooser` measures: it runs blocks of steps, keeps each count's mean time
+per step of its latest block, uses the faster count, and probes the other one block at
+a time at intervals that double while the current choice keeps winning (up to
+``max_interval`` blocks), so a steady machine pays little for the probing and a
+machine that gets busy (or idle) is noticed within a few blocks.
+
+The thread count never changes a number: the kernel's blocks and their summation order
+are fixed, whatever thread runs them (tested), so the choice is free to follow the
+machine.
+"""
+
+from __future__ import annotations
+
+import numba
+
+
+class ThreadChooser:
+    """Picks the thread count of each block of ``block_steps`` steps among ``counts``.
+
+    Call :meth:`record` with each step's wall time [s]; it sets numba's thread count
+    (``numba.set_num_threads``) for the steps that follow.
+    """
+
+    def __init__(
+        self, counts: tuple[int, ...], block_steps: int = 500, max_interval: int = 64
+    ) -> None:
+        if not counts or min(counts) < 1:
+            raise ValueError(f"ThreadChooser: counts must be >= 1, got {counts}")
+        self.counts = tuple(sorted(set(counts), reverse=True))
+        self.block_steps = block_steps
+        self.max_interval = max_interval
+        self.step_s: dict[int, float] = {}  # each count's mean step time, latest block
+        self.current = self.counts[0]
+        self.best = self.current
+        self.interval = 1  # blocks between probes
+        self._blocks_since_probe = 0
+        self._block_s = 0.0
+        self._block_n = 0
+        numba.set_num_threads(self.current)
+
+    def record(self, seconds: float) -> None:
+        """One step took ``seconds``; at a block's end, choose the next block's count."""
+        self._block_s += seconds
+        self._block_n += 1
+        if self._block_n < self.block_steps:
+            return
+        self.step_s[self.current] = self._block_s / self._block_n
+        self._block_s, self._block_n = 0.0, 0
+        self._choose()
+
+    def _choose(self) -> None:
+        unmeasured = [c for c in self.counts if c not in self.step_s]
+        if unmeasured:  # the first blocks: measure every count once
+            self._switch(unmeasured[0])
+            return
+        fastest = min(self.counts, key=self.step_s.__getitem__)
+        if self.current != self.best:  # a probe just ended
+            self.interval = 1 if fastest != self.best else min(2 * self.interval, self.max_interval)
+        self.best = fastest
+        self._blocks_since_probe += 1
+        if self._blocks_since_probe >= self.interval and len(self.counts) > 1:
+            self._blocks_since_probe = 0
+            others = [c for c in self.counts if c != self.best]
+            self._switch(min(others, key=self.step_s.__getitem__))
+        else:
+            self._switch(self.best)
+
+    def _switch(self, count: int) -> None:
+        if count != self.current:
+            numba.set_num_threads(count)
+            self.current = count
