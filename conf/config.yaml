@@ -28,6 +28,7 @@ experiment_name: default
 results_root: results
 run_name: ${arm.name}_${load.name}_${task.name}_n${n_neurons}x${adaptation.n_ensembles}_lr${learning_rate}_t${n_targets}_s${seed}_${config_hash:}
 force: false            # rerun even if a complete record of this config exists
+reuse: true             # a finished run of the same config under another experiment is reused, not rerun
 progress: auto          # auto: a bar in a terminal, one line per run otherwise | bar | off
 record:
   trajectories:         # per-step trajectories (trajectories/) of these tasks per phase

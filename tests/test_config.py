@@ -209,6 +209,10 @@ def test_bad_inputs_give_one_line_naming_key_value_and_rule(compose_config, over
         # composition errors of a later point: one line too, no warning about the callback
         ["-m", "+experiment=smoke", "load=none,heavy"],
         ["-m", "+experiment=smoke", "n_neurons=100,lots"],
+        # the targets are drawn in the pre-check: a region that cannot hold them, or more
+        # targets than draws, is refused before any run
+        ["-m", "+experiment=smoke", "n_targets=3,1000000"],
+        ["-m", "+experiment=smoke", "seed=0,1", "arm.targets.min_separation=3"],
     ],
     ids=" ".join,
 )

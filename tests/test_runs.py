@@ -13,7 +13,9 @@ from conftest import ROOT, TINY
 
 from neuroarm.analysis.summary import summarize_runs
 from neuroarm.runs.records import TASK_COLUMNS, find_runs, load_tasks, read_metadata
-from neuroarm.runs.runner import run
+from neuroarm.runs.reuse import outcome_of
+from neuroarm.runs.runner import FINISHED, REUSED, planned, run
+from neuroarm.startup import was_interrupted
 
 
 def test_a_run_writes_a_complete_record(tiny_config):
@@ -212,7 +214,7 @@ def _wait_until_loaded(pid: int, library: str, timeout_s: float = 60.0) -> None:
         time.sleep(0.002)
 
 
-@pytest.mark.parametrize("delay_s", [0.0, 0.2, 0.6])
+@pytest.mark.parametrize("delay_s", [0.0, 0.05, 0.1, 0.2, 0.4, 0.8])
 def test_ctrl_c_while_starting_is_one_line(tmp_path, delay_s):
     """SIGINT at several moments after numpy loads (in the imports, or just after): one
     line on stderr, exit status 130, no traceback."""
@@ -228,3 +230,48 @@ def test_ctrl_c_while_starting_is_one_line(tmp_path, delay_s):
     assert process.returncode == 130, stderr
     lines = stderr.strip().splitlines()
     assert len(lines) == 1 and "interrupted" in lines[0], stderr
+
+
+def test_an_import_error_raised_while_handling_ctrl_c_counts_as_ctrl_c():
+    """numba's extension modules turn a KeyboardInterrupt mid-import into ImportError."""
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise ImportError("numba._devicearray failed to import") from None
+    except ImportError as error:
+        assert was_interrupted(error)
+    assert not was_interrupted(ImportError("no module named foo"))
+
+
+def test_the_paper_runs_its_default_config_once(compose_config):
+    """Fig 2's 5000 neurons, Fig 3's 5e-5 and Fig 5 D are one config."""
+    points = [
+        compose_config("+experiment=fig2_ensemble_size", "n_neurons=5000"),
+        compose_config("+experiment=fig3_learning_rate", "learning_rate=5e-5"),
+        compose_config("+experiment=fig5_training_variants", "task=paper"),
+    ]
+    assert len({p.experiment_name for p in points}) == 3
+    assert len({outcome_of(p) for p in points}) == 1
+    other = compose_config("+experiment=fig2_ensemble_size", "n_neurons=2500")
+    assert outcome_of(other) != outcome_of(points[0])
+
+
+def test_a_finished_config_is_reused_by_another_experiment(tiny_config, tmp_path):
+    first = run(tiny_config("experiment_name=fig3_learning_rate"))
+    second_cfg = tiny_config("experiment_name=fig5_training_variants")
+    assert planned(second_cfg) == REUSED
+    second = run(second_cfg)
+    assert second.parent.name == "fig5_training_variants"
+    assert not (second / "tasks.jsonl").exists(), "nothing was simulated"
+    pd.testing.assert_frame_equal(load_tasks(second), load_tasks(first))
+    metadata = read_metadata(second)
+    assert metadata["reused_from"] == f"fig3_learning_rate/{first.name}"
+    assert metadata["experiment_name"] == "fig5_training_variants"
+    assert set(find_runs(tmp_path / "results").experiment) == {
+        "fig3_learning_rate", "fig5_training_variants",
+    }  # fmt: skip
+    assert planned(second_cfg) == FINISHED
+    fresh = run(tiny_config("experiment_name=fig2_ensemble_size", "reuse=false"))
+    assert (fresh / "tasks.jsonl").exists(), "reuse=false simulates"
+    assert "reused_from" not in read_metadata(fresh)

@@ -22,6 +22,7 @@ NOT_HASHED = (
     "run_name",
     "results_root",
     "force",
+    "reuse",
     "hydra",
     "progress",
     "record",
@@ -46,6 +47,14 @@ def config_digest(root: DictConfig) -> str:
     """8 hex digits identifying the run-defining part of ``root``."""
     text = json.dumps(run_defining(root), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:8]
+
+
+def outcome_digest(content: dict[str, Any]) -> str:
+    """What decides a run's numbers (``run_defining`` without the experiment's name):
+    equal for the same config run under two experiments (Fig 2's 5000 neurons, Fig 3's
+    5e-5 and Fig 5 D are one config)."""
+    kept = {key: value for key, value in content.items() if key != "experiment_name"}
+    return hashlib.sha256(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()
 
 
 def _resolve(*, _root_: DictConfig) -> str:

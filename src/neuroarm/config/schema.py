@@ -176,6 +176,7 @@ class RunConfig:
     results_root: str = MISSING
     run_name: str = MISSING
     force: bool = MISSING
+    reuse: bool = MISSING
     progress: str = MISSING
     record: RecordConfig = MISSING
     checkpoint: CheckpointConfig = MISSING

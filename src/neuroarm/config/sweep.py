@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import itertools
 import sys
 from collections.abc import Iterator
@@ -19,6 +20,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error
 from neuroarm.config.validation import checked_arm
+from neuroarm.runs.runner import FINISHED, REUSED, TO_RUN, planned
 
 
 def multirun() -> bool:
@@ -50,9 +52,18 @@ class CheckSweep(Callback):
         params = [f"{key}={value}" for key, value in (config.hydra.sweeper.params or {}).items()]
         arguments = [*params, *config.hydra.overrides.task]
         parsed = OverridesParser.create().parse_overrides(arguments)
+        plans: collections.Counter[str] = collections.Counter()
         with exit_on_config_error():
             for overrides in sweep_points(parsed):
-                checked_arm(_composed(config.hydra.job.config_name, overrides))
+                cfg = _composed(config.hydra.job.config_name, overrides)
+                checked_arm(cfg)
+                plans[planned(cfg)] += 1
+        print(
+            f"neuroarm: {plans.total()} runs in this sweep: {plans[FINISHED]} finished "
+            f"(skipped), {plans[REUSED]} reuse another experiment's finished run of the same "
+            f"config, {plans[TO_RUN]} to run",
+            flush=True,
+        )
 
 
 def _composed(config_name: str, overrides: list[str]) -> DictConfig:

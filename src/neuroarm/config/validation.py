@@ -170,6 +170,13 @@ def validate(cfg: DictConfig) -> None:
     )
     if t.n_test_tasks > 0:
         check_key("n_targets", cfg.n_targets, TEST_PHASE_TARGETS)
+    _require(
+        cfg.n_targets <= cfg.arm.targets.max_draws,
+        "n_targets",
+        cfg.n_targets,
+        f"at most arm.targets.max_draws ({cfg.arm.targets.max_draws}): every target is one "
+        "accepted draw",
+    )
 
 
 def _check_memory(cfg: DictConfig) -> None:
@@ -227,13 +234,37 @@ def validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
     return np.array(joints, dtype=int)
 
 
-def checked_arm(cfg: DictConfig) -> tuple[Arm, np.ndarray]:
+@dataclasses.dataclass(frozen=True)
+class CheckedRun:
+    """What the pre-check loaded or drew to check a config: the arm, its adapted
+    joints, and the run's targets [m] (drawn from the run's seed, so the run uses them)."""
+
+    arm: Arm
+    joints: np.ndarray
+    targets: np.ndarray
+
+
+def checked_arm(cfg: DictConfig) -> CheckedRun:
     """Every rule a run can be held to without simulating: :func:`validate`, then the
-    rules that need the arm model (loaded, not simulated). Returns the arm and the
-    indices of its adapted joints."""
+    rules that need the arm model (loaded, not simulated), then whether the target region
+    holds ``n_targets`` targets (drawn as the run draws them)."""
     validate(cfg)
     try:
         arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
     except ValueError as error:
         raise ConfigError(f"arm.model={cfg.arm.model!r} is not allowed: {error}") from error
-    return arm, validate_against_arm(cfg, arm)
+    joints = validate_against_arm(cfg, arm)
+    return CheckedRun(arm, joints, targets_of(cfg, arm))
+
+
+def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
+    """(n_targets, 3) targets [m] in the arm's target region, from the run's seed."""
+    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
+    region["perturbed_joints"] = tuple(region["perturbed_joints"])
+    target_seed = np.random.SeedSequence(cfg.seed).spawn(2)[0]
+    try:
+        return targets.sample_targets(
+            arm, cfg.n_targets, targets.TargetRegion(**region), np.random.default_rng(target_seed)
+        )
+    except RuntimeError as error:
+        raise ConfigError(f"n_targets={cfg.n_targets} is not allowed: {error}") from error

@@ -24,7 +24,14 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.config.validation import MAX_THREADS, ConfigError, checked_arm, training_cycles
+from neuroarm.config.digest import outcome_digest, run_defining
+from neuroarm.config.validation import (
+    MAX_THREADS,
+    CheckedRun,
+    ConfigError,
+    checked_arm,
+    training_cycles,
+)
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load, NoLoad, make_load
@@ -32,7 +39,6 @@ from neuroarm.runs.provenance import git_commit, package_versions
 from neuroarm.task.calibration import calibrate_scaling
 from neuroarm.task.loop import ClosedLoop
 from neuroarm.task.schedule import TEST, TRAIN, ScheduledTask, schedule
-from neuroarm.task.targets import TargetRegion, sample_targets
 
 
 @dataclass
@@ -62,16 +68,6 @@ def numba_threads(threads: int | None) -> int:
     if threads is not None:
         return threads
     return min(len(os.sched_getaffinity(0)), MAX_THREADS)
-
-
-def targets_of(cfg: DictConfig, arm: Arm, rng: np.random.Generator) -> np.ndarray:
-    """(n_targets, 3) targets [m] in the arm's target region."""
-    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
-    region["perturbed_joints"] = tuple(region["perturbed_joints"])
-    try:
-        return sample_targets(arm, cfg.n_targets, TargetRegion(**region), rng)
-    except RuntimeError as error:
-        raise ConfigError(str(error)) from error
 
 
 def schedule_of(cfg: DictConfig, rng: np.random.Generator) -> list[ScheduledTask]:
@@ -143,25 +139,26 @@ def network_of(cfg: DictConfig, n_joints: int, dt: float, learning_rate: float):
         tau_rc=a.tau_rc,
         tau_ref=a.tau_ref,
         backend=a.backend,
+        adaptive_threads=a.threads is None,
     )
 
 
 def build(cfg: DictConfig) -> Run:
     """Check ``cfg``, then build its run; every broken rule is one ConfigError."""
-    arm, joints = checked_arm(cfg)
+    checked = checked_arm(cfg)
     try:
-        return _build_checked(cfg, arm, joints)
+        return _build_checked(cfg, checked)
     except ConfigError:
         raise
     except ValueError as error:
         raise ConfigError(str(error)) from error
 
 
-def _build_checked(cfg: DictConfig, arm: Arm, joints: np.ndarray) -> Run:
+def _build_checked(cfg: DictConfig, checked: CheckedRun) -> Run:
+    arm, joints, targets = checked.arm, checked.joints, checked.targets
     if cfg.guards.torque_limits:
         arm.limit_torques(np.array(cfg.arm.torque_limits))
-    target_seed, schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)
-    targets = targets_of(cfg, arm, np.random.default_rng(target_seed))
+    schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)[1]  # [0]: the targets'
     tasks = schedule_of(cfg, np.random.default_rng(schedule_seed))
     load = load_of(cfg)
     scaling, calibration = scaling_of(cfg, arm, load, targets, joints)
@@ -193,6 +190,7 @@ def run_metadata(
     """What ``metadata.json`` records of a run at its start (its provenance included)."""
     return {
         "experiment_name": cfg.experiment_name,
+        "outcome_digest": outcome_digest(run_defining(cfg)),
         "profile": cfg.profile,
         "run_name": cfg.run_name,
         "seed": cfg.seed,
@@ -200,7 +198,8 @@ def run_metadata(
         "load": cfg.load.name,
         "task_name": cfg.task.name,
         "backend": cfg.adaptation.backend,
-        "threads": numba.get_num_threads(),
+        "threads": numba.get_num_threads(),  # at most, with adaptive_threads
+        "adaptive_threads": cfg.adaptation.threads is None,
         "host": platform.node(),
         "pid": os.getpid(),
         "n_neurons": cfg.n_neurons,

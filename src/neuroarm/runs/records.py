@@ -123,9 +123,12 @@ class RunRecorder:
         partial.replace(log)
 
     def _write_metadata(self) -> None:
-        partial = self.run_dir / (METADATA_FILE + ".tmp")
-        partial.write_text(json.dumps(self.metadata, indent=2, default=str))
-        partial.replace(self.run_dir / METADATA_FILE)
+        write_metadata(self.run_dir, self.metadata)
+
+
+def write_metadata(run_dir: Path, metadata: dict[str, Any]) -> None:
+    """Write ``metadata.json`` atomically."""
+    write_text(Path(run_dir) / METADATA_FILE, json.dumps(metadata, indent=2, default=str))
 
 
 def write_text(path: Path, text: str) -> Path:

@@ -31,6 +31,7 @@ from neuroarm.runs.records import (
     read_metadata,
     task_lines,
 )
+from neuroarm.runs.reuse import finished_twin, reuse
 
 log = logging.getLogger(__name__)
 RUN_LOG = "run.log"
@@ -94,6 +95,10 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
             if done is not None:
                 log.info("%s already holds a finished run (force=true reruns it)", done)
                 return done
+            twin = reusable_twin(cfg)
+            if twin is not None:
+                log.info("reusing %s: the same config, finished (reuse=false reruns it)", twin)
+                return reuse(twin, run_dir_of(cfg), cfg)
             built = build(cfg)
             built.metadata["overrides"] = list(overrides or [])
             with run_log(built.run_dir):
@@ -102,6 +107,30 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
         if made_empty is not None:
             _remove_empty(made_empty)
         raise
+
+
+FINISHED, REUSED, TO_RUN = "finished", "reused", "to run"
+
+
+def planned(cfg: DictConfig) -> str:
+    """What running ``cfg`` would do, read only: :data:`FINISHED` (skipped),
+    :data:`REUSED` (another experiment's finished run of it), or :data:`TO_RUN`."""
+    run_dir = run_dir_of(cfg)
+    try:
+        same = run_defining(OmegaConf.load(run_dir / CONFIG_FILE)) == run_defining(cfg)
+        if same and not cfg.force and read_metadata(run_dir).get("status") in FINAL_STATUSES:
+            return FINISHED
+    except (OSError, ValueError):  # nothing stored yet, or damaged: the run will say
+        pass
+    return REUSED if reusable_twin(cfg) is not None else TO_RUN
+
+
+def reusable_twin(cfg: DictConfig) -> Path | None:
+    """A finished run of ``cfg`` under another experiment, if reuse is on and this run
+    has not started."""
+    if not cfg.reuse or cfg.force or (run_dir_of(cfg) / CONFIG_FILE).exists():
+        return None
+    return finished_twin(cfg)
 
 
 def _empty_run_dir(cfg: DictConfig) -> Path | None:

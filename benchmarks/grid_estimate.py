@@ -1,0 +1,171 @@
+"""How long ``make reproduce`` takes here: predicted from the step time, measured after.
+
+    python benchmarks/grid_estimate.py                        # spec reading, seed 0
+    python benchmarks/grid_estimate.py --reading best_fit --seeds 0 1 2
+    python benchmarks/grid_estimate.py --ms-per-step 0.18     # skip the measurement
+
+The grid is the runs of ``make reproduce`` (the four experiments of the Makefile's
+EXPERIMENTS with their sweeps), each config counted once (a config that two
+experiments share is run once and reused, ``neuroarm.runs.reuse``). For each run:
+
+    predicted [s] = tasks x steps per task x time per step + start-up
+
+- *tasks*: training cycles x targets + test tasks, from the composed config;
+- *steps per task*: the mean of a stored run of the same config (any experiment, under
+  ``--roots``), else the mean over all stored paper-scale runs (said so in its row);
+- *time per step* [ms]: the closed loop's median step at each network size, measured
+  here with ``benchmarks/step_time.py``'s method (``--ms-per-step`` instead skips it);
+- *start-up*: the network build and the calibration of the stored runs (their mean).
+
+Precision: the float32 path (issue 12) is not built yet, so this gives 64 bits only.
+Where a grid run is stored and finished, its measured wall time stands beside the
+prediction. Run it on an otherwise idle machine.
+"""
+
+import argparse
+import statistics
+import sys
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from omegaconf import OmegaConf
+
+import neuroarm.config.digest
+import neuroarm.config.schema  # noqa: F401  (registers the schemas)
+from neuroarm.config.sweep import sweep_points
+from neuroarm.config.validation import training_cycles
+from neuroarm.runs.build import build, run_dir_of
+from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks, read_metadata
+from neuroarm.runs.reuse import outcome_of
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF_DIR = str(ROOT / "conf")
+EXPERIMENTS = (
+    "fig2_ensemble_size",
+    "fig3_learning_rate",
+    "fig4_target_count",
+    "fig5_training_variants",
+)
+
+
+def grid(reading: str, seeds: list[int], results_root: str) -> list:
+    """Every config of the grid once, in the order make reproduce runs them."""
+    configs, seen = [], set()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        for experiment in EXPERIMENTS:
+            base = [
+                f"+experiment={experiment}",
+                f"reading={reading}",
+                f"results_root={results_root}",
+            ]
+            params = compose(
+                "config", overrides=base, return_hydra_config=True
+            ).hydra.sweeper.params
+            sweep = [f"{k}={v}" for k, v in params.items()] + ["seed=" + ",".join(map(str, seeds))]
+            for point in sweep_points(OverridesParser.create().parse_overrides(sweep)):
+                cfg = compose("config", overrides=[*base, *point])
+                if outcome_of(cfg) not in seen:
+                    seen.add(outcome_of(cfg))
+                    configs.append(cfg)
+    return configs
+
+
+def stored_runs(roots: list[Path]) -> dict[str, dict]:
+    """outcome digest -> mean steps per task, wall and start-up of stored finished runs."""
+    stored = {}
+    for root in roots:
+        runs = find_runs(root)
+        for run_dir in [] if runs.empty else runs.run_dir:
+            metadata = read_metadata(run_dir)
+            if metadata.get("status") not in FINAL_STATUSES or metadata.get("reused_from"):
+                continue
+            try:
+                digest = metadata.get("outcome_digest") or outcome_of(
+                    OmegaConf.load(run_dir / "config.yaml")
+                )
+                steps = float(load_tasks(run_dir).steps.mean())
+            except (OSError, ValueError):
+                continue
+            startup = metadata.get("network_build_s", 0.0) + (
+                metadata.get("calibration") or {}
+            ).get("wall_s", 0.0)
+            stored[digest] = {
+                "steps": steps,
+                "wall_s": metadata.get("wall_s"),
+                "startup_s": startup,
+                "profile": metadata.get("profile"),
+            }
+    return stored
+
+
+def ms_per_step(sizes: set[tuple[int, int]], args) -> dict[tuple[int, int], float]:
+    """The closed loop's median step [ms] per (ensembles, neurons), measured here."""
+    if args.ms_per_step is not None:
+        return dict.fromkeys(sizes, args.ms_per_step)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from step_time import median_ms
+
+    measured = {}
+    for n_ensembles, n_neurons in sorted(sizes):
+        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+            cfg = compose(
+                "config",
+                overrides=[f"n_neurons={n_neurons}", f"adaptation.n_ensembles={n_ensembles}"],
+            )
+        prepared = build(cfg)
+        target = prepared.targets[0]
+        for _ in range(300):
+            prepared.loop.step(target)
+        step_ms = median_ms(lambda loop=prepared.loop, t=target: loop.step(t), 2000, 5)
+        measured[(n_ensembles, n_neurons)] = step_ms
+        print(f"closed loop {n_ensembles}x{n_neurons}: {step_ms:.3f} ms/step", flush=True)
+    return measured
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--reading", default="spec")
+    parser.add_argument("--seeds", nargs="+", type=int, default=[0])
+    parser.add_argument("--results-root", default="results", help="where make reproduce writes")
+    parser.add_argument("--roots", nargs="+", default=["results", "runs"], help="stored runs")
+    parser.add_argument("--ms-per-step", type=float, default=None)
+    args = parser.parse_args()
+    configs = grid(args.reading, args.seeds, args.results_root)
+    stored = stored_runs([Path(r) for r in args.roots])
+    paper = [s for s in stored.values() if s["profile"] == "paper"]
+    fallback = statistics.mean(s["steps"] for s in paper) if paper else 2000.0
+    startup = statistics.mean(s["startup_s"] for s in paper) if paper else 10.0
+    speed = ms_per_step({(c.adaptation.n_ensembles, c.n_neurons) for c in configs}, args)
+    print("\n| run | tasks | steps per task | predicted [min] | measured [min] |")
+    print("|---|---|---|---|---|")
+    total_predicted, total_measured, n_measured = 0.0, 0.0, 0
+    for cfg in configs:
+        tasks = training_cycles(cfg) * cfg.n_targets + cfg.task.n_test_tasks
+        known = stored.get(outcome_of(cfg))
+        steps = known["steps"] if known else fallback
+        source = f"{steps:.0f}" if known else f"{steps:.0f} (assumed: mean of stored runs)"
+        ms = speed[(cfg.adaptation.n_ensembles, cfg.n_neurons)]
+        predicted = tasks * steps * ms / 1000 + startup
+        total_predicted += predicted
+        run_dir = run_dir_of(cfg)
+        measured = ""
+        if (run_dir / "metadata.json").exists():
+            metadata = read_metadata(run_dir)
+            if metadata.get("status") in FINAL_STATUSES and metadata.get("wall_s"):
+                measured = f"{metadata['wall_s'] / 60:.1f}"
+                total_measured += metadata["wall_s"]
+                n_measured += 1
+        name = f"{cfg.experiment_name} {cfg.run_name.rsplit('_', 1)[0]}"
+        print(f"| {name} | {tasks} | {source} | {predicted / 60:.1f} | {measured} |")
+    summary = (
+        f"\n{len(configs)} runs (each config once), reading {args.reading}, seeds "
+        f"{args.seeds}, 64 bits: predicted {total_predicted / 3600:.2f} h serially here"
+    )
+    if n_measured:
+        summary += f"; measured {total_measured / 3600:.2f} h for the {n_measured} stored runs"
+    print(summary)
+
+
+if __name__ == "__main__":
+    main()

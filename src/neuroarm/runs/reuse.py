@@ -1,0 +1,84 @@
+"""A config is run once: a finished run of it under another experiment is reused.
+
+Fig 2's 5000 neurons, Fig 3's learning rate 5e-5 and Fig 5 D are the same config under
+three experiment names. The first of them to finish is run; the others find it by
+:func:`neuroarm.config.digest.outcome_digest` (the config without the experiment's
+name) and get a record of their own that :func:`neuroarm.runs.records.find_runs` sees
+like any other: their own ``config.yaml``, the twin's ``tasks.parquet`` (a hard link
+where the filesystem allows, else a copy) and the twin's ``metadata.json`` with this
+run's names and ``reused_from`` (the twin's directory, relative to the results root).
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import shutil
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from neuroarm.config.digest import outcome_digest, run_defining
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    FINAL_STATUSES,
+    METADATA_FILE,
+    TASKS_TABLE,
+    read_metadata,
+    write_metadata,
+    write_text,
+)
+
+OUTCOME_KEY = "outcome_digest"  # in metadata.json since runs record it
+
+
+def outcome_of(cfg: DictConfig) -> str:
+    return outcome_digest(run_defining(cfg))
+
+
+@functools.lru_cache(maxsize=4096)
+def _stored_outcome(config_path: Path, mtime_ns: int) -> str:
+    """The outcome digest of a stored config (of a run from before runs recorded it)."""
+    return outcome_of(OmegaConf.load(config_path))
+
+
+def finished_twin(cfg: DictConfig) -> Path | None:
+    """A finished run of the same config under another experiment of ``results_root``."""
+    wanted = outcome_of(cfg)
+    root = Path(cfg.results_root)
+    for metadata_path in sorted(root.glob(f"*/*/{METADATA_FILE}")):
+        run_dir = metadata_path.parent
+        if run_dir.parent.name == cfg.experiment_name:
+            continue
+        try:
+            metadata = read_metadata(run_dir)
+            if metadata.get("status") not in FINAL_STATUSES or metadata.get("reused_from"):
+                continue
+            stored = run_dir / CONFIG_FILE
+            digest = metadata.get(OUTCOME_KEY) or _stored_outcome(stored, stored.stat().st_mtime_ns)
+        except (OSError, ValueError):  # damaged records are find_runs' to report
+            continue
+        if digest == wanted and (run_dir / TASKS_TABLE).exists():
+            return run_dir
+    return None
+
+
+def reuse(twin: Path, run_dir: Path, cfg: DictConfig) -> Path:
+    """Give ``run_dir`` a record of ``cfg`` made of ``twin``'s results; return it."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_text(run_dir / CONFIG_FILE, OmegaConf.to_yaml(cfg, resolve=True))
+    table = run_dir / TASKS_TABLE
+    table.unlink(missing_ok=True)
+    try:
+        os.link(twin / TASKS_TABLE, table)
+    except OSError:  # another filesystem, or none with hard links
+        shutil.copyfile(twin / TASKS_TABLE, table)
+    metadata: dict[str, Any] = {
+        **read_metadata(twin),
+        "experiment_name": cfg.experiment_name,
+        "run_name": cfg.run_name,
+        "reused_from": str(twin.relative_to(Path(cfg.results_root))),
+    }
+    write_metadata(run_dir, metadata)
+    return run_dir
