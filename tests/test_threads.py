@@ -11,13 +11,15 @@ BLOCK = 10
 
 
 def run_blocks(chooser: ThreadChooser, step_ms, n_blocks: int) -> list[int]:
-    """Feed ``step_ms(block, threads)`` per step; return each block's thread count."""
+    """Feed ``step_ms(block, threads)`` per step for ``n_blocks`` x ``block_steps`` steps;
+    return the thread count of each ``block_steps`` steps."""
     used = []
     for block in range(n_blocks):
-        threads = chooser.current
-        used.append(threads)
+        counts = []
         for _ in range(chooser.block_steps):
-            chooser.record(step_ms(block, threads) / 1000)
+            counts.append(chooser.current)
+            chooser.record(step_ms(block, chooser.current) / 1000)
+        used.append(max(set(counts), key=counts.count))
     return used
 
 
@@ -35,22 +37,24 @@ BUSY = {2: 1.138, 1: 0.32}
 
 @pytest.mark.parametrize(("machine", "best"), [(IDLE, 2), (BUSY, 1)], ids=["idle", "busy"])
 def test_it_settles_on_the_faster_count_and_probes_rarely(restore_threads, machine, best):
-    chooser = ThreadChooser((2, 1), block_steps=BLOCK)
-    used = run_blocks(chooser, lambda block, threads: machine[threads], 400)
-    settled = used[20:]
-    assert settled.count(best) / len(settled) > 0.97, "probes take under 3% of the blocks"
-    mean_ms = np.mean([machine[t] for t in settled])
-    assert mean_ms < 1.05 * machine[best], "within 5% of always using the faster count"
+    chooser = ThreadChooser((2, 1), block_steps=BLOCK, probe_steps=BLOCK // 5)
+    run_blocks(chooser, lambda block, threads: machine[threads], 2600)  # a default run
+    total = sum(chooser.steps_at.values())
+    assert chooser.steps_at[best] / total > 0.99, "probes take under 1% of the steps"
+    mean_ms = sum(machine[t] * n for t, n in chooser.steps_at.items()) / total
+    assert mean_ms < 1.02 * machine[best], "within 2% of always using the faster count"
 
 
 def test_it_follows_a_machine_that_gets_busy_and_idle_again(restore_threads):
     def machine(block, threads):
         return (BUSY if 100 <= block < 200 else IDLE)[threads]
 
-    used = run_blocks(ThreadChooser((2, 1), block_steps=BLOCK), machine, 300)
+    chooser = ThreadChooser((2, 1), block_steps=BLOCK, probe_steps=BLOCK // 5)
+    used = run_blocks(chooser, machine, 500)
     assert used[105:200].count(1) > 0.9 * 95, "busy: one thread within 5 blocks"
     # idle again: found at the next probe, at most max_interval blocks later
-    assert used[200 + 64 + 5 :].count(2) > 0.9 * len(used[200 + 64 + 5 :])
+    settled = used[200 + chooser.max_interval + 5 :]
+    assert settled.count(2) > 0.9 * len(settled)
 
 
 def test_switching_threads_every_block_changes_no_number(restore_threads):

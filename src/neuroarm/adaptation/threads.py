@@ -7,9 +7,11 @@ time slice for it: measured here, 1.14 ms per step instead of 0.18 (idle, 2 thre
 or 0.32 (1 thread, idle or busy). No fixed count is right on both machines, so
 :class:`ThreadChooser` measures: it runs blocks of steps, keeps each count's mean time
 per step of its latest block, uses the faster count, and probes the other one block at
-a time at intervals that double while the current choice keeps winning (up to
-``max_interval`` blocks), so a steady machine pays little for the probing and a
-machine that gets busy (or idle) is noticed within a few blocks.
+a time at intervals that double (from ``first_interval`` blocks) while the current
+choice keeps winning, up to ``max_interval`` blocks, so a steady machine pays little
+for the probing (a default run of 1.3 M steps probes ~25 of its 2600 blocks); a
+machine that gets busy is noticed within a block (the current count's own time rises),
+one that gets idle again at the next probe.
 
 The thread count never changes a number: the kernel's blocks and their summation order
 are fixed, whatever thread runs them (tested), so the choice is free to follow the
@@ -22,24 +24,35 @@ import numba
 
 
 class ThreadChooser:
-    """Picks the thread count of each block of ``block_steps`` steps among ``counts``.
+    """Picks the thread count of each block of steps among ``counts``: blocks of
+    ``block_steps`` at the current choice, probes of ``probe_steps`` at another count
+    (short, so a probe of a much slower count costs little).
 
     Call :meth:`record` with each step's wall time [s]; it sets numba's thread count
-    (``numba.set_num_threads``) for the steps that follow.
+    (``numba.set_num_threads``) for the steps that follow. ``steps_at`` counts the steps
+    run at each count.
     """
 
     def __init__(
-        self, counts: tuple[int, ...], block_steps: int = 500, max_interval: int = 64
+        self,
+        counts: tuple[int, ...],
+        block_steps: int = 500,
+        probe_steps: int = 100,
+        first_interval: int = 4,
+        max_interval: int = 128,
     ) -> None:
         if not counts or min(counts) < 1:
             raise ValueError(f"ThreadChooser: counts must be >= 1, got {counts}")
         self.counts = tuple(sorted(set(counts), reverse=True))
         self.block_steps = block_steps
+        self.probe_steps = probe_steps
+        self.steps_at = dict.fromkeys(self.counts, 0)
         self.max_interval = max_interval
         self.step_s: dict[int, float] = {}  # each count's mean step time, latest block
         self.current = self.counts[0]
         self.best = self.current
-        self.interval = 1  # blocks between probes
+        self.first_interval = first_interval
+        self.interval = first_interval  # blocks between probes
         self._blocks_since_probe = 0
         self._block_s = 0.0
         self._block_n = 0
@@ -49,7 +62,8 @@ class ThreadChooser:
         """One step took ``seconds``; at a block's end, choose the next block's count."""
         self._block_s += seconds
         self._block_n += 1
-        if self._block_n < self.block_steps:
+        self.steps_at[self.current] += 1
+        if self._block_n < (self.block_steps if self.current == self.best else self.probe_steps):
             return
         self.step_s[self.current] = self._block_s / self._block_n
         self._block_s, self._block_n = 0.0, 0
@@ -62,7 +76,10 @@ class ThreadChooser:
             return
         fastest = min(self.counts, key=self.step_s.__getitem__)
         if self.current != self.best:  # a probe just ended
-            self.interval = 1 if fastest != self.best else min(2 * self.interval, self.max_interval)
+            won = fastest != self.best
+            self.interval = (
+                self.first_interval if won else min(2 * self.interval, self.max_interval)
+            )
         self.best = fastest
         self._blocks_since_probe += 1
         if self._blocks_since_probe >= self.interval and len(self.counts) > 1:

@@ -183,7 +183,9 @@ def _finish(run: Run, recorder: RunRecorder, status: str, clock: _Clock) -> None
     wall_s = clock.wall_s
     ms_per_step = 1000.0 * wall_s / max(clock.steps, 1)
     warnings = run.loop.arm.warnings()
+    chooser = getattr(run.network.simulator, "chooser", None)  # adaptive threads (fused)
     tasks = recorder.finish(
+        network_steps_at_threads=None if chooser is None else dict(chooser.steps_at),
         status=status,
         wall_s=wall_s,
         total_steps=clock.steps,
