@@ -4,7 +4,7 @@ SEEDS ?= 0
 # extra overrides for every run, e.g. ARGS="hydra/launcher=joblib hydra.launcher.n_jobs=2"
 ARGS ?=
 # which reading of the paper's silent choices (conf/reading/), e.g. READING=kv10
-READING ?= spec
+READING ?= best_fit
 # the readings study's stages (issue 13), each one sweep; records go to runs/ (committed)
 READINGS_STAGES = readings_screen readings_ofat readings_confirm
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants

@@ -8,7 +8,7 @@ defaults:
   - adaptation: default
   - task: paper
   - geometry: null    # optional target region (conf/geometry/), over arm.targets
-  - reading: spec     # which reading of the paper's silent choices (conf/reading/)
+  - reading: best_fit # which reading of the paper's silent choices (conf/reading/); spec: the spec's own
   - _self_
   # the run writes its own run.log, config.yaml and metadata.json, only once it starts,
   # so a refused or no-op run rewrites nothing: Hydra logs to the terminal alone

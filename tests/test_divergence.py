@@ -18,7 +18,7 @@ from neuroarm.task.loop import Adapter, ClosedLoop
 from neuroarm.viz.figures import learning_curves
 
 # learning rate 0.1 with 2 x 50 neurons diverges in the third training task
-UNSTABLE = ["learning_rate=0.1", "record.plots=false"]
+UNSTABLE = ["reading=spec", "learning_rate=0.1", "record.plots=false"]  # spec targets
 
 
 class Torque:

@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import ROOT
 from omegaconf import OmegaConf
 
 from neuroarm.analysis.paper import AnalysisSettings
@@ -13,6 +14,7 @@ from neuroarm.analysis.readings_report import write
 from neuroarm.analysis.study import published
 from neuroarm.analysis.verdicts import REPRODUCED
 from neuroarm.config.validation import validate
+from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 
 N_RESAMPLES = 999
@@ -190,11 +192,24 @@ READINGS = [
 def test_every_reading_composes_and_validates(compose_config, reading):
     cfg = compose_config(f"reading={reading}")
     validate(cfg)
-    default = compose_config()
-    if reading == "spec":
-        assert cfg.run_name == default.run_name, "the spec reading keeps every digest"
-    else:
-        assert cfg.run_name != default.run_name
+    spec = compose_config("reading=spec")
+    assert (cfg.run_name == spec.run_name) == (reading == "spec")
+    if reading in ("best_fit", "gravity4_mid"):
+        assert cfg == compose_config(), "best_fit (gravity x4 / mid) is the default"
+
+
+@pytest.mark.parametrize(
+    ("stage", "condition"),
+    [("readings_confirm", "fig3d_lr5e-5"), ("readings_holdout", "table1_t9")],
+)
+@pytest.mark.parametrize("reading", ["spec", "best_fit"])
+def test_the_committed_records_stay_reachable(compose_config, stage, condition, reading):
+    """Changing the default reading keeps every committed run's digest."""
+    cfg = compose_config(
+        f"+experiment={stage}", f"reading={reading}", f"+condition={condition}",
+        f"results_root={ROOT / 'runs'}",
+    )  # fmt: skip
+    assert (run_dir_of(cfg) / TASKS_TABLE).exists(), run_dir_of(cfg)
 
 
 def test_best_fit_is_the_chosen_reading_with_its_digests(compose_config):

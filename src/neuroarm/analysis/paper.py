@@ -17,9 +17,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
+from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.analysis import readings_report
 from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.readings import factor_levels, reading_name
 from neuroarm.analysis.study import (
     EXPERIMENTS,
     ConditionRuns,
@@ -196,10 +198,33 @@ def _runs_used(study) -> list[str]:
                 state = condition.status[seed] if condition.complete[seed] else "partial"
                 lines.append(
                     f"- {exp.name} / {condition_label(exp, value)} / seed {seed} "
-                    f"[{condition.profile}, {state}, {_run_summary(condition, seed)}]: "
-                    f"`{condition.runs[seed]}`"
+                    f"[{condition.profile}, {state}, {_run_summary(condition, seed)}, "
+                    f"reading {_reading_of(condition, seed)}]: `{condition.runs[seed]}`"
                 )
     return lines
+
+
+def _reading_of(condition: ConditionRuns, seed: int) -> str:
+    """The reading of the paper's silent choices a run was made under (readings study),
+    or "not recorded" for a stored config that lacks one of its keys."""
+    try:
+        return reading_name(factor_levels(condition.config(seed)))
+    except OmegaConfBaseException:
+        return "not recorded"
+
+
+def _readings_line(study) -> str:
+    """Which readings produced the numbers, with how many runs each."""
+    counts: dict[str, int] = {}
+    for exp in EXPERIMENTS:
+        for condition in study[exp.name].values():
+            for seed in condition.seeds:
+                name = _reading_of(condition, seed)
+                counts[name] = counts.get(name, 0) + 1
+    if not counts:
+        return ""
+    listed = ", ".join(f"**{name}** ({n} runs)" for name, n in sorted(counts.items()))
+    return f"Runs under the reading(s): {listed} (see `readings.md`).\n"
 
 
 def comparison_markdown(rows: pd.DataFrame, study, comparison: Comparison) -> str:
@@ -209,6 +234,7 @@ def comparison_markdown(rows: pd.DataFrame, study, comparison: Comparison) -> st
     parts = [
         "# Does the paper hold? Published numbers beside ours\n",
         f"{len(rows)} published numbers and claims; {summary}.\n",
+        _readings_line(study),
         rules_text(comparison.margin),
         "\n## Numbers\n",
         markdown(rows),
