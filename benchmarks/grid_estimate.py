@@ -1,7 +1,7 @@
 """How long ``make reproduce`` takes here: predicted from the step time, measured after.
 
-    python benchmarks/grid_estimate.py                        # spec reading, seed 0
-    python benchmarks/grid_estimate.py --reading best_fit --seeds 0 1 2
+    python benchmarks/grid_estimate.py                        # best-fit reading, seed 0
+    python benchmarks/grid_estimate.py --reading spec --seeds 0 1 2
     python benchmarks/grid_estimate.py --ms-per-step 0.18     # skip the measurement
 
 The grid is the runs of ``make reproduce`` (the four experiments of the Makefile's
@@ -125,7 +125,7 @@ def ms_per_step(sizes: set[tuple[int, int]], args) -> dict[tuple[int, int], floa
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--reading", default="spec")
+    parser.add_argument("--reading", default="best_fit", help="as make reproduce READING=")
     parser.add_argument("--seeds", nargs="+", type=int, default=[0])
     parser.add_argument("--results-root", default="results", help="where make reproduce writes")
     parser.add_argument("--roots", nargs="+", default=["results", "runs"], help="stored runs")
