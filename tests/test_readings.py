@@ -8,7 +8,7 @@ import pytest
 from conftest import ROOT
 from omegaconf import OmegaConf
 
-from neuroarm.analysis.paper import AnalysisSettings
+from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import collect_readings, consecutive_distance, ranking
 from neuroarm.analysis.readings_report import write
 from neuroarm.analysis.study import published
@@ -54,7 +54,7 @@ def config(
         "load": {"name": "extra_gravity", "factor": factor},
         "arm": {
             "targets": {"perturbation": perturbation, "min_separation": 0.15},
-            "input_scaling": {"mode": "calibrate"},
+            "input_scaling": {"mode": "calibrate", "calibration_load": "run"},
         },
         "controller": {"kv": None, "vmax": 0.5},
         "adaptation": {"n_ensembles": 5, "radius": None},
@@ -94,6 +94,10 @@ def write_reading(
                 "seed": seed,
                 "profile": "quick",
                 "status": "complete",
+                "learning_rate": lr,
+                "n_neurons": size[0],
+                "n_targets": size[1],
+                "task_name": task,
                 "targets_xyz": [[0.3, 0.0, 0.5], [0.0, 0.3, 0.5], [0.3, 0.3, 0.5]],
             }
             (run_dir / METADATA_FILE).write_text(json.dumps(metadata))
@@ -316,3 +320,27 @@ def test_an_incomplete_hold_out_decides_nothing(tmp_path):
     report = holdout_report(tmp_path, missing)
     assert "(not complete: gravity x4 / spec)" in report
     assert "Default: not decided yet (the hold-out of" in report
+
+
+def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
+    cfg = compose_config("+experiment=fig3_learning_rate", "learning_rate=5e-5", "reading=spec")
+    run_dir = tmp_path / "runs" / "fig3_learning_rate" / "one"
+    run_dir.mkdir(parents=True)
+    train, test = PAPER_LIKE["fig3d_lr5e-5"]
+    rows = [
+        {"phase": phase, "task": i, "cycle": 0, "target": i % 3, "target_xyz": [0.0, 0.0, 0.5],
+         "steps": float(s), "reached": True, "diverged": False, "final_error": 0.01,
+         "wall_s": 0.1}
+        for phase, steps in (("train", train), ("test", test)) for i, s in enumerate(steps)
+    ]  # fmt: skip
+    pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
+    (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    metadata = {"seed": 0, "profile": "paper", "status": "complete", "learning_rate": 5e-5,
+                "n_neurons": 5000, "n_targets": 3, "task_name": "paper"}  # fmt: skip
+    (run_dir / METADATA_FILE).write_text(json.dumps(metadata))
+    build(
+        AnalysisSettings(tmp_path / "runs", tmp_path / "out", n_resamples=200, outputs=("paper",))
+    )
+    report = (tmp_path / "out" / "comparison.md").read_text()
+    assert "Runs under the reading(s): **gravity x4 / spec** (1 runs)" in report
+    assert "reading gravity x4 / spec]" in report
