@@ -5,6 +5,9 @@ SEEDS ?= 0
 ARGS ?=
 # which reading of the paper's silent choices (conf/reading/), e.g. READING=kv10
 READING ?= best_fit
+# where runs are written and read: runs/ is committed (tasks.parquet, config.yaml and
+# metadata.json of each run; .gitignore keeps the rest out), so finished runs are reused
+RESULTS ?= runs
 # the readings study's stages (issue 13), each one sweep; records go to runs/ (committed)
 READINGS_STAGES = readings_screen readings_ofat readings_confirm
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
@@ -39,29 +42,29 @@ smoke-sweep: ## a two-point sweep at tiny scale
 	$(PYTHON) reproduce/run.py -m +experiment=smoke n_neurons=100,200
 
 summary: ## per-run, per-phase summary of every stored run
-	$(PYTHON) analysis/summarize.py
+	$(PYTHON) analysis/summarize.py $(RESULTS)
 
 figures: ## every figure, Table 1 and the comparison report from the stored runs
-	$(PYTHON) analysis/make_figures.py
+	$(PYTHON) analysis/make_figures.py results_root=$(RESULTS)
 
 reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) results_root=$(RESULTS) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 reproduce-quick: ## the same grid at reduced scale (minutes), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) $(QUICK) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) results_root=$(RESULTS) $(QUICK) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside extra_gravity
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(ARGS)
 	$(MAKE) figures
 
 load-sensitivity-quick: ## the load sensitivity at reduced scale
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) $(QUICK) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(QUICK) $(ARGS)
 	$(MAKE) figures
 
 readings: ## the readings study: every stage (resumable, finished runs skipped), then figures
