@@ -1,6 +1,7 @@
 """The analysis stage on synthetic run records whose distributions we know."""
 
 import json
+import time
 
 import matplotlib.image
 import numpy as np
@@ -389,3 +390,13 @@ def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_p
     with pytest.raises(RuntimeError, match="simulated failure"):
         build(AnalysisSettings(fig4_root, out, n_resamples=200, seed=1, outputs=("paper",)))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == stored, "no file replaced"
+
+
+def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
+    written = []
+    for folder in ("a", "b"):
+        time.sleep(1.1)  # a creation date (seconds) would differ
+        figure = figures.learning_curves("same", [("run", None)], window=5)
+        (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
+        written.append(pdf.read_bytes())
+    assert written[0] == written[1]

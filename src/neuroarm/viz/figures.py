@@ -38,12 +38,16 @@ def set_style() -> None:
 def save(
     figure: plt.Figure, out_dir: Path, name: str, formats: tuple[str, ...] = ("png", "pdf")
 ) -> list[Path]:
-    """Write ``figure`` as ``name.<format>`` for each format (atomically); close it."""
+    """Write ``figure`` as ``name.<format>`` for each format (atomically); close it.
+
+    A PDF gets no creation date, so the same runs give the same bytes (no git churn).
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / f"{name}.{fmt}" for fmt in formats]
     for path in paths:
         partial = path.with_name(f".{path.stem}.tmp{path.suffix}")
-        figure.savefig(partial, dpi=150, bbox_inches="tight")
+        metadata = {"CreationDate": None} if path.suffix == ".pdf" else None
+        figure.savefig(partial, dpi=150, bbox_inches="tight", metadata=metadata)
         partial.replace(path)
     plt.close(figure)
     return paths
