@@ -29,15 +29,14 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
-from omegaconf import OmegaConf
 
-import neuroarm.config.digest
 import neuroarm.config.schema  # noqa: F401  (registers the schemas)
+from neuroarm.config.digest import outcome_digest
 from neuroarm.config.sweep import sweep_points
 from neuroarm.config.validation import training_cycles
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks, read_metadata
-from neuroarm.runs.reuse import outcome_of
+from neuroarm.runs.reuse import stored_outcome
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF_DIR = str(ROOT / "conf")
@@ -65,8 +64,9 @@ def grid(reading: str, seeds: list[int], results_root: str) -> list:
             sweep = [f"{k}={v}" for k, v in params.items()] + ["seed=" + ",".join(map(str, seeds))]
             for point in sweep_points(OverridesParser.create().parse_overrides(sweep)):
                 cfg = compose("config", overrides=[*base, *point])
-                if outcome_of(cfg) not in seen:
-                    seen.add(outcome_of(cfg))
+                digest = outcome_digest(cfg)
+                if digest not in seen:
+                    seen.add(digest)
                     configs.append(cfg)
     return configs
 
@@ -81,9 +81,7 @@ def stored_runs(roots: list[Path]) -> dict[str, dict]:
             if metadata.get("status") not in FINAL_STATUSES or metadata.get("reused_from"):
                 continue
             try:
-                digest = metadata.get("outcome_digest") or outcome_of(
-                    OmegaConf.load(run_dir / "config.yaml")
-                )
+                digest = stored_outcome(run_dir, metadata)
                 steps = float(load_tasks(run_dir).steps.mean())
             except (OSError, ValueError):
                 continue
@@ -142,7 +140,7 @@ def main() -> None:
     total_predicted, total_measured, n_measured = 0.0, 0.0, 0
     for cfg in configs:
         tasks = training_cycles(cfg) * cfg.n_targets + cfg.task.n_test_tasks
-        known = stored.get(outcome_of(cfg))
+        known = stored.get(outcome_digest(cfg))
         steps = known["steps"] if known else fallback
         source = f"{steps:.0f}" if known else f"{steps:.0f} (assumed: mean of stored runs)"
         ms = speed[(cfg.adaptation.n_ensembles, cfg.n_neurons)]

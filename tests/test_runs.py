@@ -12,8 +12,8 @@ import pytest
 from conftest import ROOT, TINY
 
 from neuroarm.analysis.summary import summarize_runs
+from neuroarm.config.digest import outcome_digest
 from neuroarm.runs.records import TASK_COLUMNS, find_runs, load_tasks, read_metadata
-from neuroarm.runs.reuse import outcome_of
 from neuroarm.runs.runner import FINISHED, REUSED, planned, run
 from neuroarm.startup import was_interrupted
 
@@ -252,9 +252,9 @@ def test_the_paper_runs_its_default_config_once(compose_config):
         compose_config("+experiment=fig5_training_variants", "task=paper"),
     ]
     assert len({p.experiment_name for p in points}) == 3
-    assert len({outcome_of(p) for p in points}) == 1
+    assert len({outcome_digest(p) for p in points}) == 1
     other = compose_config("+experiment=fig2_ensemble_size", "n_neurons=2500")
-    assert outcome_of(other) != outcome_of(points[0])
+    assert outcome_digest(other) != outcome_digest(points[0])
 
 
 def test_a_finished_config_is_reused_by_another_experiment(tiny_config, tmp_path):

@@ -49,11 +49,11 @@ def config_digest(root: DictConfig) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 
-def outcome_digest(content: dict[str, Any]) -> str:
+def outcome_digest(root: DictConfig) -> str:
     """What decides a run's numbers (``run_defining`` without the experiment's name):
     equal for the same config run under two experiments (Fig 2's 5000 neurons, Fig 3's
     5e-5 and Fig 5 D are one config)."""
-    kept = {key: value for key, value in content.items() if key != "experiment_name"}
+    kept = {k: v for k, v in run_defining(root).items() if k != "experiment_name"}
     return hashlib.sha256(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()
 
 

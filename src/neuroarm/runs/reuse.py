@@ -19,7 +19,7 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.config.digest import outcome_digest, run_defining
+from neuroarm.config.digest import outcome_digest
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
@@ -31,21 +31,33 @@ from neuroarm.runs.records import (
 )
 
 OUTCOME_KEY = "outcome_digest"  # in metadata.json since runs record it
+# metadata fields that equal runs share: compared first, so a run start loads the stored
+# config only of runs that may be its twin
+QUICK_KEYS = ("seed", "n_neurons", "n_targets", "learning_rate", "task_name", "n_ensembles")
 
 
-def outcome_of(cfg: DictConfig) -> str:
-    return outcome_digest(run_defining(cfg))
+def stored_outcome(run_dir: Path, metadata: dict[str, Any]) -> str:
+    """The outcome digest of a stored run (computed from its config for runs from before
+    runs recorded it)."""
+    if OUTCOME_KEY in metadata:
+        return metadata[OUTCOME_KEY]
+    stored = run_dir / CONFIG_FILE
+    return _config_outcome(stored, stored.stat().st_mtime_ns)
 
 
 @functools.lru_cache(maxsize=4096)
-def _stored_outcome(config_path: Path, mtime_ns: int) -> str:
-    """The outcome digest of a stored config (of a run from before runs recorded it)."""
-    return outcome_of(OmegaConf.load(config_path))
+def _config_outcome(config_path: Path, mtime_ns: int) -> str:
+    return outcome_digest(OmegaConf.load(config_path))
 
 
 def finished_twin(cfg: DictConfig) -> Path | None:
     """A finished run of the same config under another experiment of ``results_root``."""
-    wanted = outcome_of(cfg)
+    wanted = outcome_digest(cfg)
+    quick = {
+        "seed": cfg.seed, "n_neurons": cfg.n_neurons, "n_targets": cfg.n_targets,
+        "learning_rate": cfg.learning_rate, "task_name": cfg.task.name,
+        "n_ensembles": cfg.adaptation.n_ensembles,
+    }  # fmt: skip
     root = Path(cfg.results_root)
     for metadata_path in sorted(root.glob(f"*/*/{METADATA_FILE}")):
         run_dir = metadata_path.parent
@@ -55,8 +67,9 @@ def finished_twin(cfg: DictConfig) -> Path | None:
             metadata = read_metadata(run_dir)
             if metadata.get("status") not in FINAL_STATUSES or metadata.get("reused_from"):
                 continue
-            stored = run_dir / CONFIG_FILE
-            digest = metadata.get(OUTCOME_KEY) or _stored_outcome(stored, stored.stat().st_mtime_ns)
+            if any(metadata.get(key) != quick[key] for key in QUICK_KEYS):
+                continue
+            digest = stored_outcome(run_dir, metadata)
         except (OSError, ValueError):  # damaged records are find_runs' to report
             continue
         if digest == wanted and (run_dir / TASKS_TABLE).exists():
