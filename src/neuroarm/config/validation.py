@@ -257,11 +257,17 @@ def checked_arm(cfg: DictConfig) -> CheckedRun:
     return CheckedRun(arm, joints, targets_of(cfg, arm))
 
 
+def seed_streams(seed: int) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:
+    """A run's two independent random streams from its seed: (targets, schedule)."""
+    targets_stream, schedule_stream = np.random.SeedSequence(seed).spawn(2)
+    return targets_stream, schedule_stream
+
+
 def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
     """(n_targets, 3) targets [m] in the arm's target region, from the run's seed."""
     region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
     region["perturbed_joints"] = tuple(region["perturbed_joints"])
-    target_seed = np.random.SeedSequence(cfg.seed).spawn(2)[0]
+    target_seed = seed_streams(cfg.seed)[0]
     try:
         return targets.sample_targets(
             arm, cfg.n_targets, targets.TargetRegion(**region), np.random.default_rng(target_seed)

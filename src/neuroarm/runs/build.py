@@ -24,12 +24,13 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.config.digest import outcome_digest, run_defining
+from neuroarm.config.digest import outcome_digest
 from neuroarm.config.validation import (
     MAX_THREADS,
     CheckedRun,
     ConfigError,
     checked_arm,
+    seed_streams,
     training_cycles,
 )
 from neuroarm.control.osc import OSC
@@ -158,7 +159,7 @@ def _build_checked(cfg: DictConfig, checked: CheckedRun) -> Run:
     arm, joints, targets = checked.arm, checked.joints, checked.targets
     if cfg.guards.torque_limits:
         arm.limit_torques(np.array(cfg.arm.torque_limits))
-    schedule_seed = np.random.SeedSequence(cfg.seed).spawn(2)[1]  # [0]: the targets'
+    schedule_seed = seed_streams(cfg.seed)[1]  # [0]: the targets', drawn in the pre-check
     tasks = schedule_of(cfg, np.random.default_rng(schedule_seed))
     load = load_of(cfg)
     scaling, calibration = scaling_of(cfg, arm, load, targets, joints)
@@ -190,7 +191,7 @@ def run_metadata(
     """What ``metadata.json`` records of a run at its start (its provenance included)."""
     return {
         "experiment_name": cfg.experiment_name,
-        "outcome_digest": outcome_digest(run_defining(cfg)),
+        "outcome_digest": outcome_digest(cfg),
         "profile": cfg.profile,
         "run_name": cfg.run_name,
         "seed": cfg.seed,

@@ -113,15 +113,11 @@ FINISHED, REUSED, TO_RUN = "finished", "reused", "to run"
 
 
 def planned(cfg: DictConfig) -> str:
-    """What running ``cfg`` would do, read only: :data:`FINISHED` (skipped),
-    :data:`REUSED` (another experiment's finished run of it), or :data:`TO_RUN`."""
-    run_dir = run_dir_of(cfg)
-    try:
-        same = run_defining(OmegaConf.load(run_dir / CONFIG_FILE)) == run_defining(cfg)
-        if same and not cfg.force and read_metadata(run_dir).get("status") in FINAL_STATUSES:
-            return FINISHED
-    except (OSError, ValueError):  # nothing stored yet, or damaged: the run will say
-        pass
+    """What running ``cfg`` would do: :data:`FINISHED` (skipped), :data:`REUSED` (another
+    experiment's finished run of it), or :data:`TO_RUN`. Raises what the run would raise
+    on its stored record (another config's, or damaged), so a sweep refuses it up front."""
+    if completed_record(cfg) is not None:
+        return FINISHED
     return REUSED if reusable_twin(cfg) is not None else TO_RUN
 
 
