@@ -70,6 +70,7 @@ CONDITIONS = {
     "table1_t5": Condition("paper", 5e-5, (("fig4_target_count", 5),), n_targets=5),
     "table1_t9": Condition("paper", 5e-5, (("fig4_target_count", 9),), n_targets=9),
 }  # fmt: skip
+HOLDOUT_CONDITIONS = ("fig2_n2500", "table1_t5", "table1_t9")
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
 GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
 # the spec's value of each factor beyond load and geometry (conf/ defaults)

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.analysis.readings import (
+    HOLDOUT_CONDITIONS,
     HOLDOUT_STAGE,
     STAGES,
     Reading,
@@ -35,7 +36,6 @@ from neuroarm.task.schedule import TEST
 
 SPEC_READING = "gravity x4 / spec"
 CONFIRM = "readings_confirm"
-HOLDOUT_CONDITIONS = ("fig2_n2500", "table1_t5", "table1_t9")
 FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
 
 
@@ -210,9 +210,7 @@ def holdout_frame(readings: list[Reading], settings: Any) -> pd.DataFrame:
     per stage 3 reading with hold-out runs."""
     table: pd.DataFrame | None = None
     for reading in readings:
-        if reading.stage != CONFIRM or not (
-            {"fig2_n2500", "table1_t5", "table1_t9"} & set(reading.conditions)
-        ):
+        if reading.stage != CONFIRM or not set(HOLDOUT_CONDITIONS) & set(reading.conditions):
             continue
         rows = holdout_rows(
             reading, published(), tuple(settings.readings_holdout_targets),
