@@ -18,19 +18,28 @@ experiments share is run once and reused, ``neuroarm.runs.reuse``). For each run
   here with ``benchmarks/step_time.py``'s method (``--ms-per-step`` instead skips it);
 - *start-up*: the network build and the calibration of the stored runs (their mean).
 
-Precision: ``--precision 32`` times the step at 32 bits; steps per task stay those of
-the 64-bit records (the two precisions reach alike: ``paper_figures/precision.md``).
-Where a grid run is stored and finished, its measured wall time stands beside the
-prediction. Run it on an otherwise idle machine.
+Precision: ``--precision 32`` composes the grid at 32 bits (``adaptation.precision=32``,
+its own run directories) and times the step at 32 bits; steps per task come from a
+stored 32-bit run of the config, else from its 64-bit twin (the two precisions reach
+alike: ``paper_figures/precision.md``).
+
+Where a grid run is stored and finished under ``--results-root``, its measured wall time
+stands beside the prediction (``reused`` where make reproduce linked a twin instead of
+running it), and the last line gives the grid's measured span: the first run's start to
+the last run's finish (``started_at`` / ``finished_at`` of metadata.json), which with
+``hydra/launcher=joblib`` is less than the runs' summed wall time. Run it on an otherwise
+idle machine.
 """
 
 import argparse
 import statistics
 import sys
+from datetime import datetime
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from omegaconf import DictConfig, OmegaConf
 
 import neuroarm.config.schema  # noqa: F401  (registers the schemas)
 from neuroarm.config.digest import outcome_digest
@@ -50,7 +59,7 @@ EXPERIMENTS = (
 )
 
 
-def grid(reading: str, seeds: list[int], results_root: str) -> list:
+def grid(reading: str, seeds: list[int], results_root: str, precision: int) -> list:
     """Every config of the grid once, in the order make reproduce runs them."""
     configs, seen = [], set()
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
@@ -59,6 +68,7 @@ def grid(reading: str, seeds: list[int], results_root: str) -> list:
                 f"+experiment={experiment}",
                 f"reading={reading}",
                 f"results_root={results_root}",
+                f"adaptation.precision={precision}",
             ]
             params = compose(
                 "config", overrides=base, return_hydra_config=True
@@ -99,6 +109,13 @@ def stored_runs(roots: list[Path]) -> dict[str, dict]:
     return stored
 
 
+def at_64_bits(cfg: DictConfig) -> DictConfig:
+    """``cfg`` with ``adaptation.precision=64``: its 64-bit twin."""
+    twin = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
+    twin.adaptation.precision = 64
+    return twin
+
+
 def ms_per_step(sizes: set[tuple[int, int]], args) -> dict[tuple[int, int], float]:
     """The closed loop's median step [ms] per (ensembles, neurons), measured here."""
     if args.ms_per_step is not None:
@@ -136,7 +153,7 @@ def main() -> None:
     parser.add_argument("--ms-per-step", type=float, default=None)
     parser.add_argument("--precision", type=int, default=64, choices=[64, 32])
     args = parser.parse_args()
-    configs = grid(args.reading, args.seeds, args.results_root)
+    configs = grid(args.reading, args.seeds, args.results_root, args.precision)
     stored = stored_runs([Path(r) for r in args.roots])
     paper = [s for s in stored.values() if s["profile"] == "paper"]
     fallback = statistics.mean(s["steps"] for s in paper) if paper else 2000.0
@@ -144,10 +161,11 @@ def main() -> None:
     speed = ms_per_step({(c.adaptation.n_ensembles, c.n_neurons) for c in configs}, args)
     print("\n| run | tasks | steps per task | predicted [min] | measured [min] |")
     print("|---|---|---|---|---|")
-    total_predicted, total_measured, n_measured = 0.0, 0.0, 0
+    total_predicted, total_measured, n_measured, n_reused = 0.0, 0.0, 0, 0
+    started, finished = [], []
     for cfg in configs:
         tasks = training_cycles(cfg) * cfg.n_targets + cfg.task.n_test_tasks
-        known = stored.get(outcome_digest(cfg))
+        known = stored.get(outcome_digest(cfg)) or stored.get(outcome_digest(at_64_bits(cfg)))
         steps = known["steps"] if known else fallback
         source = f"{steps:.0f}" if known else f"{steps:.0f} (assumed: mean of stored runs)"
         ms = speed[(cfg.adaptation.n_ensembles, cfg.n_neurons)]
@@ -157,10 +175,15 @@ def main() -> None:
         measured = ""
         if (run_dir / "metadata.json").exists():
             metadata = read_metadata(run_dir)
-            if metadata.get("status") in FINAL_STATUSES and metadata.get("wall_s"):
+            if metadata.get("status") in FINAL_STATUSES and metadata.get("reused_from"):
+                measured = "reused"
+                n_reused += 1
+            elif metadata.get("status") in FINAL_STATUSES and metadata.get("wall_s"):
                 measured = f"{metadata['wall_s'] / 60:.1f}"
                 total_measured += metadata["wall_s"]
                 n_measured += 1
+                started.append(datetime.fromisoformat(metadata["started_at"]))
+                finished.append(datetime.fromisoformat(metadata["finished_at"]))
         name = f"{cfg.experiment_name} {cfg.run_name.rsplit('_', 1)[0]}"
         print(f"| {name} | {tasks} | {source} | {predicted / 60:.1f} | {measured} |")
     summary = (
@@ -169,7 +192,12 @@ def main() -> None:
         f"predicted {total_predicted / 3600:.2f} h serially here"
     )
     if n_measured:
-        summary += f"; measured {total_measured / 3600:.2f} h for the {n_measured} stored runs"
+        span = (max(finished) - min(started)).total_seconds()
+        summary += (
+            f"; measured for the {n_measured} runs made: {total_measured / 3600:.2f} h summed, "
+            f"{span / 3600:.2f} h from the first start to the last finish"
+            f" ({n_reused} reused)"
+        )
     print(summary)
 
 
