@@ -161,7 +161,7 @@ def main() -> None:
     speed = ms_per_step({(c.adaptation.n_ensembles, c.n_neurons) for c in configs}, args)
     print("\n| run | tasks | steps per task | predicted [min] | measured [min] |")
     print("|---|---|---|---|---|")
-    total_predicted, total_measured, n_measured, n_reused = 0.0, 0.0, 0, 0
+    total_predicted, total_measured, n_reused = 0.0, 0.0, 0
     started, finished = [], []
     for cfg in configs:
         tasks = training_cycles(cfg) * cfg.n_targets + cfg.task.n_test_tasks
@@ -173,15 +173,14 @@ def main() -> None:
         total_predicted += predicted
         run_dir = run_dir_of(cfg)
         measured = ""
-        if (run_dir / "metadata.json").exists():
-            metadata = read_metadata(run_dir)
-            if metadata.get("status") in FINAL_STATUSES and metadata.get("reused_from"):
+        metadata = read_metadata(run_dir) if (run_dir / "metadata.json").exists() else {}
+        if metadata.get("status") in FINAL_STATUSES:
+            if metadata.get("reused_from"):
                 measured = "reused"
                 n_reused += 1
-            elif metadata.get("status") in FINAL_STATUSES and metadata.get("wall_s"):
+            elif metadata.get("wall_s"):
                 measured = f"{metadata['wall_s'] / 60:.1f}"
                 total_measured += metadata["wall_s"]
-                n_measured += 1
                 started.append(datetime.fromisoformat(metadata["started_at"]))
                 finished.append(datetime.fromisoformat(metadata["finished_at"]))
         name = f"{cfg.experiment_name} {cfg.run_name.rsplit('_', 1)[0]}"
@@ -191,13 +190,14 @@ def main() -> None:
         f"{args.seeds}, {args.precision} bits: "
         f"predicted {total_predicted / 3600:.2f} h serially here"
     )
-    if n_measured:
+    if started:
         span = (max(finished) - min(started)).total_seconds()
         summary += (
-            f"; measured for the {n_measured} runs made: {total_measured / 3600:.2f} h summed, "
+            f"; measured for the {len(started)} runs made: {total_measured / 3600:.2f} h summed, "
             f"{span / 3600:.2f} h from the first start to the last finish"
-            f" ({n_reused} reused)"
         )
+    if n_reused:  # each config is listed once, so these twins lie outside the grid
+        summary += f"; {n_reused} reused a finished run of another experiment"
     print(summary)
 
 
