@@ -38,6 +38,8 @@ record:
 checkpoint:             # full simulation state in checkpoint.npz, so a killed run resumes
   every_tasks: 10       # and at every phase boundary
   resume: true          # false: a rerun of an unfinished run starts over
+  allow_code_change: false  # true: resume under other code or package versions (each
+                            # segment's code is recorded); false: such a resume is refused
 
 # A task diverges when a joint speed exceeds max_joint_speed or a value turns
 # non-finite (spec §10: lr 1e-3). It is recorded with the step it happened at.

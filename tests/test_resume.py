@@ -54,7 +54,7 @@ def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypa
     same_tasks(resumed, reference)
     meta = read_metadata(run_dir)
     assert meta["status"] == "complete"
-    assert [r["after_task"] for r in meta["resumed"]] == [3]
+    assert [s["first_task"] for s in meta["segments"]] == [0, 3]
     assert checkpoint.load(run_dir) is None, "a finished run keeps no checkpoint"
 
 
@@ -113,7 +113,7 @@ def test_resume_false_starts_over(tiny_config, monkeypatch):
         run(cfg)
     monkeypatch.setattr(ClosedLoop, "reach", reach)
     run_dir = run(tiny_config("checkpoint.every_tasks=1", "checkpoint.resume=false"))
-    assert read_metadata(run_dir)["resumed"] == []
+    assert len(read_metadata(run_dir)["segments"]) == 1
     assert len(load_tasks(run_dir)) == 5
 
 
@@ -182,7 +182,7 @@ def test_killed_twice_at_random_points_gives_the_uninterrupted_tasks(tiny_config
     assert finisher.wait(timeout=300) == 0, finisher.stderr.read().decode()
     same_tasks(load_tasks(log.parent), reference)
     meta = read_metadata(log.parent)
-    assert meta["status"] == "complete" and len(meta["resumed"]) >= 2, (seed, first, second)
+    assert meta["status"] == "complete" and len(meta["segments"]) >= 3, (seed, first, second)
 
 
 def test_two_processes_never_write_one_run(tiny_config):

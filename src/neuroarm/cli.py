@@ -22,6 +22,7 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs.lock import NotWritable, RunInProgress
+from neuroarm.runs.provenance import CodeChanged
 from neuroarm.runs.records import DamagedRecord
 from neuroarm.startup import EXIT_INTERRUPTED, interrupt_at_ctrl_c, was_interrupted
 
@@ -29,6 +30,7 @@ EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
 EXIT_DAMAGED_RECORD = 4
 EXIT_NOT_WRITABLE = 5
+EXIT_CODE_CHANGED = 6
 PREFIX = "neuroarm: invalid config: "
 # what writing into a read-only, foreign or full place fails with (Hydra makes the run
 # directory before a run starts)
@@ -66,7 +68,8 @@ def exit_on_config_error() -> Iterator[None]:
     """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2; a
     run another process is running (:class:`RunInProgress`), one line and status 3; a
     damaged run record (:class:`DamagedRecord`), one line and status 4; a run directory
-    that cannot be written (:class:`NotWritable`), one line and status 5."""
+    that cannot be written (:class:`NotWritable`), one line and status 5; a resume under
+    other code or package versions (:class:`CodeChanged`), one line and status 6."""
     try:
         yield
     except ConfigError as error:
@@ -81,6 +84,9 @@ def exit_on_config_error() -> Iterator[None]:
     except NotWritable as error:
         print(f"neuroarm: {error}", file=sys.stderr)
         sys.exit(EXIT_NOT_WRITABLE)
+    except CodeChanged as error:
+        print(f"neuroarm: {error}", file=sys.stderr)
+        sys.exit(EXIT_CODE_CHANGED)
 
 
 class CtrlCStopsRuns(Callback):

@@ -152,6 +152,7 @@ class CheckpointConfig:
 
     every_tasks: int = MISSING
     resume: bool = MISSING
+    allow_code_change: bool = MISSING
 
 
 @dataclass

@@ -38,7 +38,6 @@ from neuroarm.config.validation import (
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load, NoLoad, make_load
-from neuroarm.runs.provenance import git_commit, package_versions
 from neuroarm.task.calibration import calibrate_scaling
 from neuroarm.task.loop import ClosedLoop
 from neuroarm.task.schedule import TEST, TRAIN, ScheduledTask, schedule
@@ -212,7 +211,8 @@ def run_metadata(
     targets: np.ndarray,
     network: DynamicsAdaptation | IntegralTerm | NoAdaptiveTerm,
 ) -> dict[str, Any]:
-    """What ``metadata.json`` records of a run at its start (its provenance included)."""
+    """What ``metadata.json`` records of a run's config and build; the code that ran it
+    (its provenance) is added per segment when it starts (:mod:`neuroarm.runs.execute`)."""
     return {
         "experiment_name": cfg.experiment_name,
         "outcome_digest": outcome_digest(cfg),
@@ -238,6 +238,4 @@ def run_metadata(
         "n_targets": cfg.n_targets,
         "targets_xyz": targets.tolist(),
         "radius": getattr(network, "radius", None),
-        "versions": package_versions(),
-        "git_commit": git_commit(Path(__file__).parent),
     }

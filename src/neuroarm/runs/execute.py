@@ -19,7 +19,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from neuroarm.adaptation.activity import NO_NETWORK
-from neuroarm.runs import checkpoint
+from neuroarm.runs import checkpoint, provenance
 from neuroarm.runs.build import Run
 from neuroarm.runs.checkpoint import Checkpoint
 from neuroarm.runs.progress import RunProgress, wants_bar
@@ -35,6 +35,7 @@ from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.task.schedule import ScheduledTask
 
 log = logging.getLogger(__name__)
+PROVENANCE_KEYS = ("git_commit", "git_dirty", "source_digest", "versions")
 
 
 def resume_point(run: Run) -> Checkpoint | None:
@@ -53,14 +54,27 @@ def resume_point(run: Run) -> Checkpoint | None:
 
 
 def metadata_at_start(run: Run, resumed: Checkpoint | None) -> dict[str, Any]:
-    """The run's metadata, with when it started and every resume so far."""
+    """The run's metadata, with when it started and the code of every segment so far.
+
+    ``segments`` lists, per start or resume, the first task it computes and the commit,
+    dirty flag, source digest and package versions it ran with; the top-level
+    ``git_commit``, ``git_dirty``, ``source_digest`` and ``versions`` are the first
+    segment's (the code that started the run)."""
     now = datetime.now(UTC).isoformat()
+    started = resumed.tasks_done if resumed else 0
+    current = provenance.segment(started, now)
     if resumed is None:
-        return {**run.metadata, "started_at": now, "resumed": []}
-    previous = read_metadata(run.run_dir)
-    resume = {"at": now, "after_task": resumed.tasks_done, "git_commit": run.metadata["git_commit"]}
-    resumes = [*previous.get("resumed", []), resume]
-    return {**run.metadata, "started_at": previous.get("started_at", now), "resumed": resumes}
+        segments = [current]
+        first_started = now
+    else:
+        previous = read_metadata(run.run_dir)
+        earlier = previous.get("segments") or [
+            {"at": previous.get("started_at"), "first_task": 0, **provenance.last_segment(previous)}
+        ]
+        segments = [*earlier, current]
+        first_started = previous.get("started_at", now)
+    identity = {key: segments[0][key] for key in PROVENANCE_KEYS}
+    return {**run.metadata, **identity, "started_at": first_started, "segments": segments}
 
 
 def wants_checkpoint(run: Run, done: int) -> bool:

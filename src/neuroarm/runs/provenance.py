@@ -1,13 +1,44 @@
-"""Where a run's numbers came from: package versions and the git commit of the code."""
+"""Where a run's numbers came from: the code that computed them and the package versions.
+
+A run's code is named by :func:`code_identity`:
+
+- ``git_commit``: the commit of the checkout the ``neuroarm`` package lies in (None
+  outside a git checkout, e.g. an installed wheel);
+- ``git_dirty``: whether the package's files differ from that commit (an edit, a new
+  file), as ``git status`` sees them; None outside a checkout;
+- ``source_digest``: SHA-256 of the package's own files (every ``.py``, ``.xml``,
+  ``.yaml`` and ``.md`` below ``src/neuroarm``, by relative path and content). It names
+  the code exactly, committed or not, inside a checkout or not.
+
+The config is not part of it: ``config.yaml`` records that, and a different config never
+shares a run directory (:mod:`neuroarm.config.digest`).
+
+A resumed run continues only under the same source digest and the same package versions
+(:func:`differences`), so that every task of one record was made by one program; each
+resume is recorded as a segment with its own identity (``metadata.json``'s ``segments``).
+"""
 
 from __future__ import annotations
 
+import hashlib
 import platform
 import subprocess
 from importlib import metadata as importlib_metadata
 from pathlib import Path
+from typing import Any
 
-TRACKED_PACKAGES = ("neuroarm", "nengo", "mujoco", "numpy", "scipy", "hydra-core", "omegaconf")
+TRACKED_PACKAGES = (
+    "neuroarm",
+    "nengo",
+    "mujoco",
+    "numpy",
+    "scipy",
+    "numba",
+    "hydra-core",
+    "omegaconf",
+)
+PACKAGE_DIR = Path(__file__).resolve().parents[1]  # src/neuroarm
+SOURCE_SUFFIXES = (".py", ".xml", ".yaml", ".md")
 
 
 def package_versions() -> dict[str, str]:
@@ -20,11 +51,11 @@ def package_versions() -> dict[str, str]:
     return versions
 
 
-def git_commit(path: Path) -> str | None:
-    """The commit of the checkout ``path`` lies in, if it is one."""
+def _git(path: Path, *arguments: str) -> str | None:
+    """``git -C path arguments``'s output, or None where git or the checkout is missing."""
     try:
         result = subprocess.run(
-            ["git", "-C", str(path), "rev-parse", "HEAD"],
+            ["git", "-C", str(path), *arguments],
             capture_output=True,
             text=True,
             check=False,
@@ -32,4 +63,101 @@ def git_commit(path: Path) -> str | None:
         )
     except (OSError, subprocess.TimeoutExpired):
         return None
-    return result.stdout.strip() or None
+    return result.stdout if result.returncode == 0 else None
+
+
+def git_commit(path: Path) -> str | None:
+    """The commit of the checkout ``path`` lies in, if it is one."""
+    out = _git(path, "rev-parse", "HEAD")
+    return out.strip() or None if out is not None else None
+
+
+def git_dirty(path: Path) -> bool | None:
+    """Whether the files below ``path`` differ from the checkout's commit (None: no
+    checkout). Untracked files count, ignored ones (``__pycache__``) do not."""
+    out = _git(path, "status", "--porcelain", "--untracked-files=all", "--", ".")
+    return None if out is None else bool(out.strip())
+
+
+def source_digest(package_dir: Path) -> str:
+    """SHA-256 over the package's source files: each relative path, then its bytes."""
+    digest = hashlib.sha256()
+    files = sorted(
+        p
+        for p in package_dir.rglob("*")
+        if p.suffix in SOURCE_SUFFIXES and p.is_file() and "__pycache__" not in p.parts
+    )
+    for path in files:
+        digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def code_identity(package_dir: Path | None = None) -> dict[str, Any]:
+    """The commit, dirty flag and source digest of the package at ``package_dir``
+    (default: the code running now)."""
+    package_dir = PACKAGE_DIR if package_dir is None else package_dir
+    return {
+        "git_commit": git_commit(package_dir),
+        "git_dirty": git_dirty(package_dir),
+        "source_digest": source_digest(package_dir),
+    }
+
+
+def segment(first_task: int, at: str) -> dict[str, Any]:
+    """One segment of a run's record: from ``first_task`` on, made by this code."""
+    return {"at": at, "first_task": first_task, **code_identity(), "versions": package_versions()}
+
+
+def last_segment(metadata: dict[str, Any]) -> dict[str, Any]:
+    """The code and versions that made the latest tasks of a stored record. A record
+    written before segments were recorded names only its commit and versions."""
+    segments = metadata.get("segments")
+    if segments:
+        return segments[-1]
+    return {
+        "git_commit": metadata.get("git_commit"),
+        "git_dirty": None,
+        "source_digest": None,
+        "versions": metadata.get("versions"),
+    }
+
+
+def differences(stored: dict[str, Any], now: dict[str, Any]) -> list[str]:
+    """What differs between a stored segment's code and versions and ``now``'s, one
+    phrase each; empty when the same source and versions would continue the run."""
+    found = []
+    if stored.get("source_digest") != now["source_digest"]:
+        found.append(f"source {_described(stored)} -> {_described(now)}")
+    before, after = stored.get("versions") or {}, now["versions"]
+    for name in sorted(set(before) | set(after)):
+        if before.get(name) != after.get(name):
+            found.append(f"{name} {before.get(name)} -> {after.get(name)}")
+    return found
+
+
+class CodeChanged(RuntimeError):
+    """A run would resume under other code or package versions than its record's."""
+
+
+def refuse_other_code(run_dir: Path, stored: dict[str, Any]) -> None:
+    """Raise :class:`CodeChanged` (one line naming both) unless the code and versions
+    running now are those of ``stored``, the record's last segment."""
+    now = {**code_identity(), "versions": package_versions()}
+    changed = differences(stored, now)
+    if changed:
+        raise CodeChanged(
+            f"{run_dir} was computed up to its checkpoint by other code: {'; '.join(changed)}. "
+            "Rerun with checkpoint.resume=false (or force=true) to start it over, or with "
+            "checkpoint.allow_code_change=true to continue it with both recorded"
+        )
+
+
+def _described(code: dict[str, Any]) -> str:
+    """``<digest> (commit <commit>[, dirty])``, shortened to 12 hex digits each."""
+    dirty = ", dirty" if code.get("git_dirty") else ""
+    return f"{_short(code.get('source_digest'))} (commit {_short(code.get('git_commit'))}{dirty})"
+
+
+def _short(value: str | None) -> str:
+    return "unknown" if value is None else value[:12]

@@ -18,7 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.config import schema  # noqa: F401  (registers the schemas with Hydra)
 from neuroarm.config.digest import run_defining
 from neuroarm.config.validation import ConfigError, validate
-from neuroarm.runs import checkpoint
+from neuroarm.runs import checkpoint, provenance
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import execute
 from neuroarm.runs.lock import LOCK_FILE, run_lock
@@ -95,6 +95,7 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
             if done is not None:
                 log.info("%s already holds a finished run (force=true reruns it)", done)
                 return done
+            refuse_resume_under_other_code(cfg)
             twin = reusable_twin(cfg)
             if twin is not None:
                 log.info("reusing %s: the same config, finished (reuse=false reruns it)", twin)
@@ -118,7 +119,25 @@ def planned(cfg: DictConfig) -> str:
     on its stored record (another config's, or damaged), so a sweep refuses it up front."""
     if completed_record(cfg) is not None:
         return FINISHED
+    refuse_resume_under_other_code(cfg)
     return REUSED if reusable_twin(cfg) is not None else TO_RUN
+
+
+def refuse_resume_under_other_code(cfg: DictConfig) -> None:
+    """Before a run resumes from its checkpoint: the code and package versions must be
+    those of the record's last segment, or ``checkpoint.allow_code_change=true``; raises
+    :class:`~neuroarm.runs.provenance.CodeChanged` otherwise (before anything is built)."""
+    run_dir = run_dir_of(cfg)
+    resumes = cfg.checkpoint.resume and not cfg.force
+    if not resumes or cfg.checkpoint.allow_code_change:
+        return
+    if not (run_dir / checkpoint.CHECKPOINT_FILE).exists():
+        return
+    try:
+        metadata = read_metadata(run_dir)
+    except (OSError, ValueError):  # no or damaged metadata: completed_record judged it
+        return
+    provenance.refuse_other_code(run_dir, provenance.last_segment(metadata))
 
 
 def reusable_twin(cfg: DictConfig) -> Path | None:
