@@ -14,7 +14,11 @@ EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_train
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run
 QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 
-.PHONY: help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+# the input-map rule's runs (src/neuroarm/data/input_map_rule.md): sct at the default
+# condition and Table 1's 5 and 9 targets, seeds 0-2, both readings, seed by seed
+MAP_SEEDS ?= 0 1 2
+
+.PHONY: input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -71,4 +75,11 @@ readings: ## the readings study: every stage (resumable, finished runs skipped),
 	for stage in $(READINGS_STAGES); do \
 		$(PYTHON) reproduce/run.py -m +experiment=$$stage results_root=runs record.plots=false $(ARGS) || exit 1; \
 	done
+	$(MAKE) figures
+
+input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skipped), then figures
+	for seed in $(MAP_SEEDS); do for reading in best_fit spec; do \
+		$(PYTHON) reproduce/run.py -m +experiment=fig2_ensemble_size n_neurons=5000 seed=$$seed reading=$$reading results_root=$(RESULTS) record.plots=false $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=fig4_target_count n_targets=5,9 seed=$$seed reading=$$reading results_root=$(RESULTS) record.plots=false $(ARGS) || exit 1; \
+	done; done
 	$(MAKE) figures

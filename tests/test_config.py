@@ -268,3 +268,27 @@ def test_arm_dependent_errors_are_found_before_simulating(compose_config, overri
 def test_resolved_config_is_plain_yaml(compose_config):
     text = OmegaConf.to_yaml(compose_config(), resolve=True)
     assert "${" not in text
+
+
+@pytest.mark.parametrize("reading", ["best_fit", "spec"])
+def test_the_tfww_map_keeps_the_committed_digests_and_sct_gets_new_ones(compose_config, reading):
+    """The default condition's committed records (Fig 2's 5000 neurons, seeds 0-2) were
+    made with tfww: composed with it, each names its stored run directory; the default
+    (sct) names another directory."""
+    runs = ROOT / "runs" / "fig2_ensemble_size"
+    for seed in (0, 1, 2):
+        point = ["+experiment=fig2_ensemble_size", "n_neurons=5000", f"seed={seed}"]
+        tfww = compose_config(*point, f"reading={reading}", "adaptation.input_map=tfww")
+        sct = compose_config(*point, f"reading={reading}")
+        assert sct.adaptation.input_map == "sct", "the reference's map is the default"
+        assert (runs / tfww.run_name / "tasks.parquet").exists()
+        assert sct.run_name != tfww.run_name
+
+
+def test_the_map_does_not_enter_the_digest_of_other_adaptive_terms(compose_config):
+    for term in ("integral", "none"):
+        default = compose_config(f"adaptation={term}")
+        assert (
+            default.run_name
+            == compose_config(f"adaptation={term}", "adaptation.input_map=tfww").run_name
+        )

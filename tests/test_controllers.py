@@ -42,8 +42,11 @@ def test_the_terms_have_their_own_digests_and_the_network_keeps_its_old_one(comp
         compose_config(f"adaptation={term}") for term in ("default", "integral", "none")
     )
     assert len({config_digest(c) for c in (network, integral, none)}) == 3
-    # Fig 3's default run's directory, as committed before adaptation.name existed
-    fig3 = compose_config("+experiment=fig3_learning_rate", "learning_rate=5e-5")
+    # Fig 3's default run's directory, as committed before adaptation.name existed (with
+    # the tfww input map, which every record of that time used)
+    fig3 = compose_config(
+        "+experiment=fig3_learning_rate", "learning_rate=5e-5", "adaptation.input_map=tfww"
+    )
     assert fig3.run_name == "jaco2_extra_gravity_paper_n5000x5_lr5e-05_t3_s0_7060bf8e"
     other_ki = compose_config("adaptation=integral", "adaptation.integral.ki=7.0")
     assert config_digest(other_ki) != config_digest(integral)

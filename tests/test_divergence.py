@@ -17,7 +17,8 @@ from neuroarm.runs.runner import run
 from neuroarm.task.loop import Adapter, ClosedLoop
 from neuroarm.viz.figures import learning_curves
 
-# learning rate 0.1 with 2 x 50 neurons diverges in the third training task
+# learning rate 0.1 with 2 x 50 neurons diverges in the second training task (with the
+# sct input map; the third with tfww)
 UNSTABLE = ["reading=spec", "learning_rate=0.1", "record.plots=false"]  # spec targets
 
 
@@ -74,7 +75,7 @@ def test_the_reach_error_is_numpys_norm_bit_for_bit():
 def test_a_diverged_run_stops_and_keeps_every_task(tiny_config):
     run_dir = run(tiny_config(*UNSTABLE))
     tasks = load_tasks(run_dir)
-    assert list(tasks.diverged) == [False, False, True]
+    assert list(tasks.diverged) == [False, True]
     assert tasks.steps.iloc[-1] < 300, "the step it diverged at, not a timeout"
     meta = read_metadata(run_dir)
     assert meta["status"] == "diverged" and meta["n_diverged"] == 1
@@ -83,7 +84,7 @@ def test_a_diverged_run_stops_and_keeps_every_task(tiny_config):
 
 def test_reset_on_divergence_runs_every_task(tiny_config):
     tasks = load_tasks(run(tiny_config(*UNSTABLE, "divergence.on_divergence=reset")))
-    assert len(tasks) == 5 and tasks.diverged.iloc[2]
+    assert len(tasks) == 5 and tasks.diverged.iloc[1]
     assert read_metadata(run(tiny_config(*UNSTABLE, "divergence.on_divergence=reset")))[
         "status"
     ] == ("complete")
@@ -96,7 +97,7 @@ def test_analysis_shows_diverged_tasks_apart_from_timeouts(tiny_config):
     assert comparison.n_diverged == tasks.diverged.sum() >= 1
     assert comparison.n_train + comparison.n_test == len(tasks) - comparison.n_diverged
     verdict = _diverged(tasks)
-    assert verdict.verdict == DIVERGED and "train task 2, step" in verdict.ci
+    assert verdict.verdict == DIVERGED and "train task 1, step" in verdict.ci
     summary = summarize_runs(run_dir.parents[1])
     assert summary.diverged.sum() == tasks.diverged.sum()
     figure = learning_curves("t", [("run", tasks)])

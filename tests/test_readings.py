@@ -213,10 +213,11 @@ def test_every_reading_composes_and_validates(compose_config, reading):
 )
 @pytest.mark.parametrize("reading", ["spec", "best_fit"])
 def test_the_committed_records_stay_reachable(compose_config, stage, condition, reading):
-    """Changing the default reading keeps every committed run's digest."""
+    """Changing the default reading keeps every committed run's digest (made, as every
+    record of the readings study, with the tfww input map)."""
     cfg = compose_config(
         f"+experiment={stage}", f"reading={reading}", f"+condition={condition}",
-        f"results_root={ROOT / 'runs'}",
+        f"results_root={ROOT / 'runs'}", "adaptation.input_map=tfww",
     )  # fmt: skip
     assert (run_dir_of(cfg) / TASKS_TABLE).exists(), run_dir_of(cfg)
 

@@ -7,6 +7,9 @@ integral: null          # the integral term's gains (adaptation=integral only)
 backend: fused          # fused (compiled kernel, tested equal) | nengo (reference simulator)
 precision: 64           # bits of the network's floats: 64 | 32 (nengo's precision setting; both
                         # backends; 32 is tested against nengo at 32 bits, README "Speed")
+input_map: sct          # the map of the scaled joint state onto the sphere: sct (the reference
+                        # library's, nengo's spherical_transform_sct) | tfww (the records made
+                        # before it was corrected; adaptation/scaling.py)
 threads: null           # numba threads of the fused kernel; null = all cores or 1, whichever steps faster
                         # (measured as it runs, adaptation/threads.py; 1 per job in parallel sweeps)
 n_ensembles: 5          # choice (reference example); 1 is the "one SNN of 5000" reading

@@ -1,43 +1,63 @@
 """Mapping of the arm's joint state onto the unit hypersphere the ensembles represent.
 
 DeWolf et al. (2016) feed the network (q, dq) of the adapted joints, scaled to the unit
-cube and then spread over the surface of the (n + 1)-sphere (REPRODUCTION.md §4):
+cube and then spread over the surface of the (n + 1)-sphere:
 
     s = (x - means) / variances          x = [q, dq] of the adapted joints
     c = clip(s / 2 + 1/2, 0, 1)          in the unit cube [0, 1]^n
-    y = spherical_transform_tfww(c)      on the unit sphere in R^(n+1)
+    y = T(c)                             on the unit sphere in R^(n+1)
 
 ``variances`` is a scale (same units as x: rad or rad/s), not a squared quantity; the
-name follows the reference example. Unclipped values would make the transform NaN.
+name follows the reference example. Unclipped values would leave the cube, where T is
+undefined (NaN).
 
 The means and scales are a **choice**: fitted by :func:`fit_scaling` to joint states a
 PD-only calibration visit recorded, or fixed values from the config.
 
-nengo's ``spherical_transform_tfww`` costs ~30 numpy calls for one sample (~25 us a
-control step, more than the physics). :meth:`InputScaling.__call__` evaluates the same
-expressions in the same order, for the odd sphere dimension n + 1 that [q, dq] gives:
-the powers with one ``np.power`` call (numpy's SIMD power differs from the C library's
-in the last bit for ~6% of arguments, so it must be numpy's), the unit cube before and
-the rest of the transform after it compiled (IEEE arithmetic, ``sqrt``, and
-``sin``/``cos`` of the C library, as numpy's). ``tests/test_scaling.py`` checks it
-bit for bit against nengo's function. With m = n / 2 (TFWW, Fang and Wang 1994,
-section 4.3 and eq. 1.5.28):
+The map T (``input_map``) is one of two maps of the cube onto the sphere:
 
-    g_m = 1,  g_j = g_(j+1) c_(j-1)^(2 / (2j + 1))  (j = m-1 ... 1),  g_0 = 0
-    d_k = sqrt(g_(k+1) - g_k),  phi = c_(m-1 ...),  phi_k <- 2 pi phi_k (k >= 1)
-    y_0 = d_0 (1 - 2 phi_0),  (y_1, y_2) = 2 d_0 sqrt(phi_0 (1 - phi_0)) (cos, sin)(phi_1)
-    (y_(2k+1), y_(2k+2)) = d_k (cos, sin)(phi_(k+1))   (k = 1 ... m-1)
+- ``sct`` (the default): the reference library's. abr_control's ``scale_inputs`` uses
+  the spherical transform of the nengolib copy it vendors, the inverse-transform method
+  (Fang and Wang 1994, sections 1.5.2-1.5.3), which equals nengo's
+  ``ScatteredHypersphere.spherical_transform_sct``. With d = n cube coordinates, for
+  j = 0 ... d-1, k = d - j (the sphere's remaining dimensions):
+
+      r_j = c_j if c_j < 1/2 else 1 - c_j
+      z_j = I^-1(k / 2, 1/2; 2 r_j)            (inverse regularized incomplete beta)
+      t_j = arcsin(sqrt(z_j)) / pi,  t_j <- 1 - t_j where c_j >= 1/2
+      a_j = pi t_j (j < d-1),  a_(d-1) = 2 pi t_(d-1)
+      y_0 = cos a_0,  y_i = sin a_0 ... sin a_(i-1) cos a_i,  y_d = sin a_0 ... sin a_(d-1)
+
+  :func:`_sct` evaluates it in compiled code; I^-1 is scipy's own ``betaincinv``
+  (called through ``scipy.special.cython_special``, so the values are scipy's to the
+  bit), sin, cos, arcsin and sqrt the C library's. ``tests/test_scaling.py`` checks it
+  against nengo's function and against the reference's outputs
+  (``tests/data/abr_control/scaling.npz``).
+- ``tfww``: nengo's ``spherical_transform_tfww`` (Fang and Wang, section 4.3), which
+  the project used before it was found not to be the reference's; the two differ by
+  up to 1.9 per coordinate on the same cube point. It stays for the records made with
+  it. :meth:`InputScaling.__call__` evaluates it bit for bit as nengo does for the odd
+  sphere dimension n + 1 that [q, dq] gives: the powers with one ``np.power`` call
+  (numpy's SIMD power differs from the C library's in the last bit for ~6% of
+  arguments), the rest compiled. With m = n / 2:
+
+      g_m = 1,  g_j = g_(j+1) c_(j-1)^(2 / (2j + 1))  (j = m-1 ... 1),  g_0 = 0
+      d_k = sqrt(g_(k+1) - g_k),  phi = c_(m-1 ...),  phi_k <- 2 pi phi_k (k >= 1)
+      y_0 = d_0 (1 - 2 phi_0),  (y_1, y_2) = 2 d_0 sqrt(phi_0 (1 - phi_0)) (cos, sin)(phi_1)
+      (y_(2k+1), y_(2k+2)) = d_k (cos, sin)(phi_(k+1))   (k = 1 ... m-1)
 """
 
 from __future__ import annotations
 
+import ctypes
 import math
 from dataclasses import dataclass, field
 
 import numba
 import numpy as np
+from numba.extending import get_cython_function_address
 
-from neuroarm.config.rules import Rule, check_all, finite_numbers, number_above
+from neuroarm.config.rules import Rule, check_all, finite_numbers, number_above, one_of
 
 TWO_PI = 2 * np.pi  # nengo's factor of the angles phi_k, k >= 1
 MEANS = finite_numbers()
@@ -45,14 +65,24 @@ VARIANCES = Rule(
     lambda values: MEANS.holds(values) and all(v > 0 for v in values), "finite numbers, all > 0"
 )
 FIT_RULES = {"n_std": number_above(0), "min_variance": number_above(0)}
+SCT, TFWW = "sct", "tfww"
+INPUT_MAPS = (SCT, TFWW)
+INPUT_MAP = one_of(INPUT_MAPS)
+# scipy's betaincinv(a, b, y) for doubles, as compiled code can call it; the last argument
+# is Cython's skip-dispatch flag
+_BETAINCINV = ctypes.CFUNCTYPE(
+    ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int
+)(get_cython_function_address("scipy.special.cython_special", "__pyx_fuse_0betaincinv"))
 
 
 @dataclass(frozen=True)
 class InputScaling:
-    """Per-input offset and scale of the joint state, in the order [q..., dq...]."""
+    """Per-input offset and scale of the joint state, in the order [q..., dq...], and the
+    map of the unit cube onto the sphere (``input_map``, :data:`INPUT_MAPS`)."""
 
     means: np.ndarray
     variances: np.ndarray
+    input_map: str = SCT
     _exponents: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -65,6 +95,7 @@ class InputScaling:
             )
         MEANS.check("means", means.tolist(), "InputScaling")
         VARIANCES.check("variances", variances.tolist(), "InputScaling")
+        INPUT_MAP.check("input_map", self.input_map, "InputScaling")
         if len(means) % 2 or not len(means):
             raise ValueError(
                 "InputScaling: means and variances cover [q, dq] of the adapted joints, "
@@ -92,18 +123,27 @@ class InputScaling:
 
     def __call__(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         """The network input for joint angles ``q`` and velocities ``dq``: n + 1 values,
-        equal bit for bit to ``spherical_transform_tfww`` of the unit-cube point."""
+        the ``input_map`` of the unit-cube point (see the module docstring)."""
         cube = self.to_unit_cube(q, dq)
-        powers = np.power(cube[: len(self._exponents)], self._exponents)
         sphere = np.empty(self.n_input + 1)
+        if self.input_map == SCT:
+            _sct(cube, sphere)
+            return sphere
+        powers = np.power(cube[: len(self._exponents)], self._exponents)
         _tfww_odd(cube, powers, sphere)
         return sphere
 
-    def as_dict(self) -> dict[str, list[float]]:
-        return {"means": self.means.tolist(), "variances": self.variances.tolist()}
+    def as_dict(self) -> dict[str, list[float] | str]:
+        return {
+            "means": self.means.tolist(),
+            "variances": self.variances.tolist(),
+            "input_map": self.input_map,
+        }
 
 
-def fit_scaling(states: np.ndarray, n_std: float = 2.0, min_variance: float = 1e-3) -> InputScaling:
+def fit_scaling(
+    states: np.ndarray, n_std: float = 2.0, min_variance: float = 1e-3, input_map: str = SCT
+) -> InputScaling:
     """Fit means and scales to recorded joint states (rows: time, columns: [q, dq]).
 
     means = mean over time; variances = max(n_std * std, min_variance), so that
@@ -116,6 +156,7 @@ def fit_scaling(states: np.ndarray, n_std: float = 2.0, min_variance: float = 1e
     return InputScaling(
         means=states.mean(axis=0),
         variances=np.maximum(n_std * states.std(axis=0), min_variance),
+        input_map=input_map,
     )
 
 
@@ -129,6 +170,26 @@ def _unit_cube(q, dq, means, variances, cube):
         # np.clip's result for every value, NaN included
         value = 1.0 if value > 1.0 else value
         cube[i] = 0.0 if value < 0.0 else value
+
+
+@numba.njit
+def _sct(cube, sphere):
+    """nengo's ``spherical_transform_sct`` of one point (see the module docstring): the
+    inverse-transform coordinates, then the spherical coordinate transform. Not cached
+    on disk: it calls scipy's betaincinv at an address fixed per process."""
+    d = len(cube)
+    sines = 1.0
+    for j in range(d):
+        c = cube[j]
+        reflected = c if c < 0.5 else 1.0 - c
+        z = _BETAINCINV((d - j) / 2.0, 0.5, 2.0 * reflected, 0)
+        t = math.asin(math.sqrt(z)) / math.pi
+        if c >= 0.5:
+            t = 1.0 - t
+        angle = (2.0 if j == d - 1 else 1.0) * math.pi * t
+        sphere[j] = sines * math.cos(angle)
+        sines *= math.sin(angle)
+    sphere[d] = sines
 
 
 @numba.njit(cache=True)

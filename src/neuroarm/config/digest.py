@@ -11,7 +11,10 @@ same one.
 
 Keys added after run records were committed (:data:`ADDED_AT_DEFAULT`) are left out of
 the digest while they hold the value every earlier run had, so a new key never moves
-an existing record to a new directory; any other value is hashed as usual.
+an existing record to a new directory; any other value is hashed as usual. So
+``adaptation.input_map=tfww`` (the map every run before the key had) hashes as the
+records made with it, and the default ``sct`` gets new digests. A key that changes
+nothing for the adaptive term a run uses (:data:`NETWORK_ONLY`) is left out of it too.
 """
 
 from __future__ import annotations
@@ -38,7 +41,11 @@ ADDED_AT_DEFAULT = {
     "adaptation.name": "network",
     "adaptation.integral": None,
     "adaptation.precision": 64,
+    "adaptation.input_map": "tfww",
 }
+# keys that change nothing unless the network adds the integral branch: left out of the
+# digest of the other adaptive terms (their records predate the keys)
+NETWORK_ONLY = ("adaptation.input_map",)
 RESOLVER = "config_hash"
 LABEL_RESOLVER = "adapter_label"
 
@@ -49,8 +56,12 @@ def run_defining(root: DictConfig) -> dict[str, Any]:
     content = OmegaConf.to_container(OmegaConf.masked_copy(root, kept), resolve=True)
     for dotted in NOT_HASHED:  # top-level keys are masked above; group.key ones here
         _drop(content, dotted)
+    network = content.get("adaptation", {}).get("name", "network") == "network"
     for dotted, earlier in ADDED_AT_DEFAULT.items():
         _drop(content, dotted, only_if=earlier)
+    if not network:
+        for dotted in NETWORK_ONLY:
+            _drop(content, dotted)
     return content
 
 

@@ -108,6 +108,7 @@ class AdaptationConfig:
     integral: IntegralConfig | None = MISSING
     backend: str = MISSING
     precision: int = MISSING
+    input_map: str = MISSING
     threads: int | None = MISSING
     n_ensembles: int = MISSING
     radius: float | None = MISSING

@@ -23,7 +23,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from neuroarm.adaptation import dynamics, integral
 from neuroarm.adaptation.network import InterceptTriangle
-from neuroarm.adaptation.scaling import FIT_RULES, MEANS, VARIANCES
+from neuroarm.adaptation.scaling import FIT_RULES, INPUT_MAP, MEANS, VARIANCES
 from neuroarm.config.rules import (
     Rule,
     boolean,
@@ -60,6 +60,7 @@ KEYED_RULES: dict[str, Rule] = {
     "adaptation.n_ensembles": _NET["n_ensembles"],
     "adaptation.backend": _NET["backend"],
     "adaptation.precision": _NET["precision"],
+    "adaptation.input_map": INPUT_MAP,
     "adaptation.threads": optional(integer_in(1, MAX_THREADS), "all cores"),
     "adaptation.radius": _NET["radius"],
     **{f"adaptation.{k}": _NET[k] for k in ("tau_input", "tau_output", "tau_training")},

@@ -90,9 +90,10 @@ def scaling_of(
 ) -> tuple[InputScaling, dict[str, Any]]:
     """The network's input scaling and what to record of it (fitted or fixed)."""
     s = cfg.arm.input_scaling
+    input_map = cfg.adaptation.input_map
     record: dict[str, Any] = {"mode": s.mode}
     if s.mode == "fixed":
-        scaling = InputScaling(np.array(s.means), np.array(s.variances))
+        scaling = InputScaling(np.array(s.means), np.array(s.variances), input_map)
     else:
         started = time.perf_counter()
         scaling, n_states = calibrate_scaling(
@@ -106,6 +107,7 @@ def scaling_of(
             threshold=cfg.task.threshold,
             n_std=s.n_std,
             min_variance=s.min_variance,
+            input_map=input_map,
         )
         record.update(n_states=n_states, wall_s=time.perf_counter() - started)
     return scaling, {**record, **scaling.as_dict()}
@@ -225,6 +227,7 @@ def run_metadata(
         "adaptation": cfg.adaptation.name,
         "backend": cfg.adaptation.backend,
         "precision": cfg.adaptation.precision,
+        "input_map": cfg.adaptation.input_map if cfg.adaptation.name == "network" else None,
         "threads": numba.get_num_threads(),  # at most, with adaptive_threads
         "adaptive_threads": cfg.adaptation.threads is None,
         "host": platform.node(),

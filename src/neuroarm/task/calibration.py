@@ -32,8 +32,10 @@ def calibrate_scaling(
     threshold: float,
     n_std: float,
     min_variance: float,
+    input_map: str,
 ) -> tuple[InputScaling, int]:
-    """Fitted scaling of [q, dq] of ``joints``, and the number of states it was fitted to."""
+    """Fitted scaling of [q, dq] of ``joints`` onto the sphere by ``input_map``, and the
+    number of states it was fitted to."""
     if cycles < 1:
         raise ValueError(f"calibrate_scaling: cycles must be >= 1, got {cycles}")
     visit = arm.copy()
@@ -46,4 +48,5 @@ def calibrate_scaling(
     for _ in range(cycles):
         for target in targets:
             loop.reach(target, max_steps, threshold, observe=record)
-    return fit_scaling(np.array(states), n_std=n_std, min_variance=min_variance), len(states)
+    fitted = fit_scaling(np.array(states), n_std, min_variance, input_map)
+    return fitted, len(states)
