@@ -87,6 +87,17 @@ class DynamicsAdaptation:
         Ensemble radius; ``None`` gives sqrt(n_input + 1).
     intercepts, encoders
         Per-ensemble arrays to use instead of drawing them from ``seed``.
+    max_rates
+        Per ensemble, each neuron's firing rate [Hz] at the radius along its encoder,
+        from which nengo builds gains and biases; ``None``: nengo's default,
+        Uniform(200, 400) drawn from the seed.
+    initial_voltage, initial_refractory_time
+        Per ensemble, each neuron's LIF voltage (threshold 1) and remaining refractory
+        time [s] at t = 0; ``None``: nengo's defaults (voltages Uniform(0, 1) from the
+        simulator's seed, refractory times 0).
+    initial_weights
+        Per ensemble, the learned connection's (n_output, n_neurons) weights at t = 0
+        [N m s per spike]; ``None``: zeros.
     intercept_triangle
         The triangular distribution intercepts are drawn from.
     tau_input, tau_output, tau_training, pes_pre_synapse
@@ -116,6 +127,10 @@ class DynamicsAdaptation:
         radius: float | None = None,
         intercepts: Sequence[np.ndarray] | None = None,
         encoders: Sequence[np.ndarray] | None = None,
+        max_rates: Sequence[np.ndarray] | None = None,
+        initial_voltage: Sequence[np.ndarray] | None = None,
+        initial_refractory_time: Sequence[np.ndarray] | None = None,
+        initial_weights: Sequence[np.ndarray] | None = None,
         intercept_triangle: InterceptTriangle | None = None,
         tau_input: float = 0.012,
         tau_output: float = 0.2,
@@ -143,6 +158,19 @@ class DynamicsAdaptation:
         self.radius = math.sqrt(self.dimensions) if radius is None else float(radius)
 
         self._draw(intercepts, encoders, intercept_triangle or InterceptTriangle())
+        n = (n_neurons,)
+        self.max_rates = self._per_ensemble(max_rates, n, "max_rates")
+        self.initial_state = {
+            key: self._per_ensemble(values, n, name)
+            for key, name, values in (
+                ("voltage", "initial_voltage", initial_voltage),
+                ("refractory_time", "initial_refractory_time", initial_refractory_time),
+            )
+            if values is not None
+        }
+        self.initial_weights = self._per_ensemble(
+            initial_weights, (n_output, n_neurons), "initial_weights"
+        )
 
         self.io = NodeIO.zeros(self.dimensions, n_output)
         with nengo_precision(precision):
@@ -163,7 +191,16 @@ class DynamicsAdaptation:
             radius=self.radius,
             encoders=self.encoders,
             intercepts=self.intercepts,
-            neuron_type=nengo.LIF(tau_rc=tau_rc, tau_ref=tau_ref),
+            neuron_types=[
+                nengo.LIF(
+                    tau_rc=tau_rc,
+                    tau_ref=tau_ref,
+                    initial_state={k: v[e] for k, v in self.initial_state.items()} or None,
+                )
+                for e in range(n_ensembles)
+            ],
+            max_rates=self.max_rates,
+            initial_weights=self.initial_weights,
             tau_input=tau_input,
             tau_output=tau_output,
             tau_training=tau_training,
@@ -186,8 +223,21 @@ class DynamicsAdaptation:
             intercepts = [draw_intercepts(n, d, triangle, rng) for _ in range(self.n_ensembles)]
         if encoders is None:
             encoders = [draw_encoders(n, d, rng) for _ in range(self.n_ensembles)]
-        self.intercepts = [self._checked(i, (n,), "intercepts") for i in intercepts]
-        self.encoders = [self._checked(e, (n, d), "encoders") for e in encoders]
+        self.intercepts = self._per_ensemble(intercepts, (n,), "intercepts")
+        self.encoders = self._per_ensemble(encoders, (n, d), "encoders")
+
+    def _per_ensemble(
+        self, arrays: Sequence[np.ndarray] | None, shape: tuple[int, ...], name: str
+    ) -> list[np.ndarray] | None:
+        """One array of ``shape`` per ensemble, checked; None stays None."""
+        if arrays is None:
+            return None
+        if len(arrays) != self.n_ensembles:
+            raise ValueError(
+                f"DynamicsAdaptation: {name} needs one array per ensemble "
+                f"({self.n_ensembles}), got {len(arrays)}"
+            )
+        return [self._checked(array, shape, name) for array in arrays]
 
     def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
         array = np.asarray(array, dtype=float)

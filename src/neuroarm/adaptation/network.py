@@ -104,14 +104,18 @@ def build_network(
     radius: float,
     encoders: list[np.ndarray],
     intercepts: list[np.ndarray],
-    neuron_type: nengo.neurons.NeuronType,
+    neuron_types: list[nengo.neurons.NeuronType],
+    max_rates: list[np.ndarray] | None = None,
+    initial_weights: list[np.ndarray] | None = None,
     tau_input: float,
     tau_output: float,
     tau_training: float,
     pes_pre_synapse: float,
     io: NodeIO,
 ) -> AdaptationNetwork:
-    """Assemble the network; its nodes read and write ``io``."""
+    """Assemble the network; its nodes read and write ``io``. ``max_rates`` and
+    ``initial_weights`` (one array per ensemble) default to nengo's max-rate
+    distribution and zeros."""
 
     def write_output(t: float, per_ensemble: np.ndarray) -> None:
         # summed in a fixed order (ensemble 0, 1, ...) for bit-reproducible outputs
@@ -130,20 +134,26 @@ def build_network(
 
         ensembles, learned = [], []
         for index in range(n_ensembles):
+            rates = {} if max_rates is None else {"max_rates": max_rates[index]}
             ensemble = nengo.Ensemble(
                 n_neurons,
                 dimensions,
                 radius=radius,
                 encoders=encoders[index],
                 intercepts=intercepts[index],
-                neuron_type=neuron_type,
+                neuron_type=neuron_types[index],
                 label=f"adapt[{index}]",
+                **rates,
             )
             nengo.Connection(input_node, ensemble, synapse=nengo.Lowpass(tau_input))
             connection = nengo.Connection(
                 ensemble.neurons,
                 output_node[index * n_output : (index + 1) * n_output],
-                transform=np.zeros((n_output, n_neurons)),
+                transform=(
+                    np.zeros((n_output, n_neurons))
+                    if initial_weights is None
+                    else initial_weights[index]
+                ),
                 synapse=nengo.Lowpass(tau_output),
                 learning_rule_type=nengo.PES(
                     learning_rate=learning_rate, pre_synapse=nengo.Lowpass(pes_pre_synapse)
