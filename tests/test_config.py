@@ -292,3 +292,19 @@ def test_the_map_does_not_enter_the_digest_of_other_adaptive_terms(compose_confi
             default.run_name
             == compose_config(f"adaptation={term}", "adaptation.input_map=tfww").run_name
         )
+
+
+def test_a_key_of_the_command_line_replaces_the_sweeps_own_values():
+    """As Hydra's basic sweeper: ``n_neurons=5000`` beside a sweep over 2500,5000,10000 is
+    one point, not three copies of it; a new key adds a dimension in its place."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    from neuroarm.config.sweep import sweep_points
+
+    parsed = OverridesParser.create().parse_overrides(
+        ["n_neurons=2500,5000,10000", "seed=0,1", "n_neurons=5000", "n_targets=4"]
+    )
+    assert list(sweep_points(parsed)) == [
+        ["n_neurons=5000", "seed=0", "n_targets=4"],
+        ["n_neurons=5000", "seed=1", "n_targets=4"],
+    ]

@@ -81,13 +81,14 @@ def _composed(config_name: str, overrides: list[str]) -> DictConfig:
 
 def sweep_points(overrides: list[Override]) -> Iterator[list[str]]:
     """Every point of a sweep, as the basic sweeper expands it: the Cartesian product of
-    each override's values, in order (public override API only)."""
-    choices = []
+    each key's values, in order; a key given twice (a sweep param, then the command line)
+    keeps its first place and its last values (public override API only)."""
+    choices: dict[str, list[str]] = {}
     for override in overrides:
         key = override.get_key_element()
         if override.is_sweep_override():
-            choices.append([f"{key}={value}" for value in override.sweep_string_iterator()])
+            choices[key] = [f"{key}={value}" for value in override.sweep_string_iterator()]
         else:
-            choices.append([f"{key}={override.get_value_element_as_str()}"])
-    for point in itertools.product(*choices):
+            choices[key] = [f"{key}={override.get_value_element_as_str()}"]
+    for point in itertools.product(*choices.values()):
         yield list(point)
