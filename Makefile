@@ -18,7 +18,7 @@ QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 # condition and Table 1's 5 and 9 targets, seeds 0-2, both readings, seed by seed
 MAP_SEEDS ?= 0 1 2
 
-.PHONY: input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+.PHONY: mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -83,3 +83,8 @@ input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skip
 		$(PYTHON) reproduce/run.py -m +experiment=fig4_target_count n_targets=5,9 seed=$$seed reading=$$reading results_root=$(RESULTS) record.plots=false $(ARGS) || exit 1; \
 	done; done
 	$(MAKE) figures
+
+mutation: ## mutation testing of the verdict, statistics and readings rules (minutes; not in CI)
+	$(PYTHON) -m pip install --quiet -e ".[mutation]"
+	mutmut run --max-children 2 || true
+	mutmut results | grep -c survived || true

@@ -9,17 +9,22 @@ n_resamples: 9999         # bootstrap resamples per CI
 seed: 0                   # seeds the bootstrap
 rolling_window: 20        # tasks in the learning curves' rolling mean
 margin: 0.15              # equivalence margin of every verdict on a mean or an interval's centre
-outputs: [paper, readings, controllers, precision]   # paper: Figs 1-5, Table 1,
-                          # comparison; readings: the study's report; controllers: PD /
-                          # integral / SNN; precision: 32 bits against 64
+outputs: [paper, readings, controllers, precision, learning]   # paper: Figs 1-5,
+                          # Table 1, comparison; readings: the study's report; controllers:
+                          # PD / integral / SNN; precision: 32 bits against 64; learning:
+                          # transient, geometry and the rest (learning.md)
 replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
 
 # the readings the paper's outputs are made for (issue 15), each by its name in the
 # readings study; a run counts for the reading its stored config is under. The first
 # writes paper_figures/ itself, each other paper_figures/reading_<key>/.
+# A reading's name carries its input map when it is not the reference's (sct): the
+# records made before the map was corrected are the readings "... / map tfww".
 paper_readings:
   best_fit: gravity x4 / mid
   spec: gravity x4 / spec
+  best_fit_tfww: gravity x4 / mid / map tfww
+  spec_tfww: gravity x4 / spec / map tfww
 
 hydra:
   callbacks:

@@ -66,9 +66,9 @@ def test_given_intercepts_and_encoders_are_used():
     encoders = [np.tile(np.eye(5)[0], (60, 1))] * 2
     intercepts = [np.full(60, 0.1)] * 2
     adaptation = small(encoders=encoders, intercepts=intercepts)
-    np.testing.assert_allclose(
-        adaptation.simulator.simulator.data[adaptation.net.ensembles[1]].encoders, encoders[1]
-    )
+    built = adaptation.simulator.simulator.data[adaptation.net.ensembles[1]]
+    np.testing.assert_allclose(built.encoders, encoders[1])
+    np.testing.assert_array_equal(built.intercepts, intercepts[1])
 
 
 def test_without_learning_the_output_stays_zero():

@@ -108,29 +108,37 @@ def fig4_root(tmp_path):
     return tmp_path
 
 
-def test_bootstrap_and_t_test_are_scipys(fig4_root):
+def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_root):
+    """Means by numpy, the speed-up by hand, Welch's p from its formula (t and the
+    Welch-Satterthwaite degrees of freedom); the CIs' levels and coverage are pinned by
+    tests/test_verdict_rules.py on data where a narrower or wider interval fails."""
     tasks = pd.read_parquet(fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE)
     result = compare_phases(tasks, N_RESAMPLES, seed=3)
     test = tasks[tasks.phase == "test"].steps.to_numpy(float)
     train = tasks[tasks.phase == "train"].steps.to_numpy(float)
-    expected = stats.bootstrap(
-        (test,), np.mean, n_resamples=N_RESAMPLES, rng=np.random.default_rng(4)
-    ).confidence_interval
-    assert result.test.value == pytest.approx(test.mean())
-    assert (result.test.low, result.test.high) == pytest.approx((expected.low, expected.high))
-    assert result.p_value == pytest.approx(stats.ttest_ind(train, test, equal_var=False).pvalue)
-    assert result.speedup.value == pytest.approx(100 * (train.mean() - test.mean()) / train.mean())
+    assert result.test.value == pytest.approx(test.mean(), rel=1e-12)
+    assert result.train.value == pytest.approx(train.mean(), rel=1e-12)
+    va, vb = train.var(ddof=1) / len(train), test.var(ddof=1) / len(test)
+    t = (train.mean() - test.mean()) / np.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va**2 / (len(train) - 1) + vb**2 / (len(test) - 1))
+    expected_p = 2 * stats.t.sf(abs(t), df)
+    assert expected_p > 0 and result.p_value == pytest.approx(expected_p, rel=1e-6, abs=0)
+    assert result.speedup.value == pytest.approx(
+        100 * (train.mean() - test.mean()) / train.mean(), rel=1e-12
+    )
     assert result.speedup.low < result.speedup.value < result.speedup.high
     assert result.completion_test == 1.0
 
 
 def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
+    """120 samples: a 95% interval covers the true mean ~114 times (sd 2.4); the bounds
+    107-119 reject an 80% interval (~96) and an interval that is never wrong (120)."""
     rng = np.random.default_rng(0)
     hits = sum(
         bootstrap_mean(rng.normal(800, 100, 200), N_RESAMPLES, seed).contains(800)
-        for seed in range(40)
+        for seed in range(120)
     )
-    assert 32 <= hits <= 40, "a 95% interval covers the true mean about 38 times in 40"
+    assert 107 <= hits <= 119
 
 
 def test_table1_rows_follow_the_verdict_rule(fig4_root):
@@ -306,7 +314,10 @@ def test_build_with_no_runs_at_all(tmp_path):
 def test_means_are_printed_as_steps_and_p_values_as_p(fig4_root):
     rows = {r.id: r for r in Comparison(collect(fig4_root), published(), N_RESAMPLES, 0).rows()}
     assert rows["table1_5_mean_train"].ours == f"{float(rows['table1_5_mean_train'].ours):.1f}"
-    assert "e" in rows["table1_5_p_value"].ours or float(rows["table1_5_p_value"].ours) < 1
+    p_text = rows["table1_5_p_value"].ours
+    p = float(p_text)
+    assert 0 < p < 1 and p_text == f"{p:.3g}", "three significant digits, never 0.0"
+    assert float(f"{p:.3g}") == pytest.approx(p, rel=5e-3)
 
 
 def test_widening_a_ci_never_makes_a_mean_reproduced(tmp_path):

@@ -131,7 +131,14 @@ def test_inertia_and_gravity_are_mujocos(jaco2):
     mass = jaco2.inertia()
     np.testing.assert_allclose(mass, mass.T, atol=1e-14)
     assert np.all(np.linalg.eigvalsh(mass) > 0)
-    np.testing.assert_array_equal(jaco2.gravity(), -jaco2.data.qfrc_bias)
+    # at rest, g(q) = sum over bodies of J_com^T m g_world (independently of qfrc_bias)
+    jaco2.set_state(jaco2.data.qpos.copy(), np.zeros(6))
+    expected = np.zeros(6)
+    jacp = np.zeros((3, jaco2.model.nv))
+    for body in range(1, jaco2.model.nbody):
+        mujoco.mj_jacBodyCom(jaco2.model, jaco2.data, jacp, None, body)
+        expected += jaco2.model.body_mass[body] * jacp.T @ jaco2.model.opt.gravity
+    np.testing.assert_allclose(jaco2.gravity(), expected, rtol=1e-12, atol=1e-12)
 
 
 def test_split_step_equals_mj_step(jaco2):

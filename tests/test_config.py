@@ -308,3 +308,23 @@ def test_a_key_of_the_command_line_replaces_the_sweeps_own_values():
         ["n_neurons=5000", "seed=0", "n_targets=4"],
         ["n_neurons=5000", "seed=1", "n_targets=4"],
     ]
+
+
+@pytest.mark.parametrize(
+    "key", ["tau_input", "tau_output", "tau_training", "pes_pre_synapse", "tau_rc"]
+)
+@pytest.mark.parametrize("value", [0.0, -0.01])
+def test_every_time_constant_must_be_positive(tiny_config, key, value):
+    with pytest.raises(ConfigError, match=rf"adaptation\.{key}={value} is not allowed"):
+        validate(tiny_config(f"adaptation.{key}={value}"))
+
+
+def test_a_time_constant_just_above_zero_is_accepted(tiny_config):
+    validate(tiny_config("adaptation.tau_input=1e-6"))
+
+
+def test_integral_gains_without_the_integral_term_are_refused(tiny_config):
+    cfg = tiny_config("adaptation=integral")
+    cfg.adaptation.name = "network"  # the network, with the integral term's gains left set
+    with pytest.raises(ConfigError, match=r"adaptation\.integral=.*only with adaptation=integral"):
+        validate(cfg)

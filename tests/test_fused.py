@@ -99,6 +99,19 @@ def test_silent_neurons_subnormals_are_the_only_difference():
     assert np.abs(ours - ref_pre).max() < 1e-300
 
 
+def test_deep_but_normal_pre_synapse_states_are_kept_exactly():
+    """After 2.5 s of silence the pre-synapse states are ~1e-217: normal numbers, which the
+    flush must leave as nengo has them (only subnormals go to zero)."""
+    reference, fused = twins(learning_rate=1e-3, n_neurons=100, n_ensembles=2)
+    assert_equivalent_over(reference, fused, 3000, jump_at=500)
+    sim = reference.simulator.simulator
+    pes_ops = [op for op in sim.model.operators if isinstance(op, SimPES)]
+    ref_pre = np.concatenate([sim.signals[op.pre_filtered] for op in pes_ops])
+    deep = (np.abs(ref_pre) >= np.finfo(float).tiny) & (np.abs(ref_pre) < 1e-200)
+    assert deep.sum() > 10, "the scenario must produce deep normal states"
+    np.testing.assert_array_equal(fused.simulator.pre.ravel(), ref_pre)
+
+
 def test_result_does_not_depend_on_the_thread_count():
     outputs = []
     before = numba.get_num_threads()

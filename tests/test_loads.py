@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from neuroarm.plant.arm import Arm
+from neuroarm.plant.arm import Arm, model_path
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass, make_load
 
 
@@ -16,8 +16,18 @@ def arm():
     return arm
 
 
-def test_extra_gravity_adds_factor_times_g(arm):
-    np.testing.assert_array_equal(ExtraGravity(4.0).torque(arm), 4.0 * -arm.data.qfrc_bias)
+def test_extra_gravity_is_the_arm_under_five_times_gravity(arm):
+    """At rest, adding 4 g(q) is MuJoCo's arm under gravity x5: M qacc + 5 b = u equals
+    M qacc + b = u - 4 b, so the load's torque is -(b under 5 g - b under g)."""
+    arm.set_state(arm.data.qpos.copy(), np.zeros(6))
+    heavier = mujoco.MjModel.from_xml_path(str(model_path("jaco2")))
+    heavier.opt.gravity[:] = 5 * arm.model.opt.gravity
+    data = mujoco.MjData(heavier)
+    data.qpos[:] = arm.data.qpos
+    mujoco.mj_forward(heavier, data)
+    expected = -(data.qfrc_bias - arm.data.qfrc_bias)
+    np.testing.assert_allclose(ExtraGravity(4.0).torque(arm), expected, rtol=1e-12, atol=1e-12)
+    assert np.abs(expected).max() > 1.0, "the state carries a real gravity torque"
 
 
 def test_point_mass_is_the_weight_at_the_end_effector_and_not_in_g(arm):

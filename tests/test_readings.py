@@ -62,7 +62,7 @@ def config(
             "input_scaling": {"mode": "calibrate", "calibration_load": "run"},
         },
         "controller": {"kv": None, "vmax": 0.5},
-        "adaptation": {"n_ensembles": 5, "radius": None},
+        "adaptation": {"n_ensembles": 5, "radius": None, "input_map": "sct"},
         "task": {
             "name": task,
             "threshold": 0.02,
@@ -151,9 +151,11 @@ def test_ties_are_broken_by_the_distance_of_the_means(tmp_path):
     farther = {**PAPER_LIKE, "fig3a_lr1e-3": (spread(1550, 16), spread(1550, 50))}
     write_reading(tmp_path, "farther", farther, factor=3.0)
     write_reading(tmp_path, "closer", closer, factor=2.0)
-    frame = ranking(collect_readings(tmp_path), published(), FIT, n_resamples=N_RESAMPLES, seed=0)
-    assert list(frame.score) == [9, 9]
-    assert frame.reading.iloc[0] == "gravity x2 / spec"
+    readings = collect_readings(tmp_path)
+    for order in (readings, readings[::-1]):  # dropping the tie-break fails one of them
+        frame = ranking(order, published(), FIT, n_resamples=N_RESAMPLES, seed=0)
+        assert list(frame.score) == [9, 9]
+        assert frame.reading.iloc[0] == "gravity x2 / spec"
 
 
 def test_a_hold_out_claim_never_changes_the_choice(tmp_path):

@@ -273,3 +273,13 @@ def test_an_unwritable_results_root_refuses_a_run_and_leaves_a_finished_one(
     with pytest.raises(NotWritable, match=r"cannot be written \(Read-only file system\); "
                        r"choose a results_root you can write to"):  # fmt: skip
         run(tiny_config(f"results_root={tmp_path}", "seed=1"))
+
+
+def test_a_resumed_run_counts_every_step_of_both_segments(tiny_config, tmp_path, monkeypatch):
+    """total_steps and ms_per_step cover the tasks before the checkpoint too: the steps
+    of every task in the record, summed independently here."""
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    tasks = load_tasks(run(cfg))
+    meta = read_metadata(run_dir)
+    assert meta["total_steps"] == int(tasks.steps.sum())
+    assert meta["ms_per_step"] == pytest.approx(1000 * meta["wall_s"] / meta["total_steps"])

@@ -8,6 +8,7 @@ comparison.md, comparison.csv                   (every published number, verdict
 readings.md, readings.csv, readings.png, sensitivity.png   (the readings study)
 controllers.md, controllers.csv, controllers.png            (PD / integral / SNN)
 precision.md, precision.csv                                 (32 bits against 64)
+learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometry, rest)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """
@@ -22,7 +23,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.analysis import controllers_report, precision, readings_report
+from neuroarm.analysis import controllers_report, learning_report, precision, readings_report
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.energy import EnergyConstants
 from neuroarm.analysis.geometry import distance_frame, explained
@@ -73,7 +74,7 @@ class AnalysisSettings:
             raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
 
 
-OUTPUTS = ("paper", "readings", "controllers", "precision")
+OUTPUTS = ("paper", "readings", "controllers", "precision", "learning")
 log = logging.getLogger(__name__)
 
 
@@ -107,6 +108,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += controllers_report.write(settings, staging)
         if "precision" in settings.outputs:
             staged += precision.write(settings, staging)
+        if "learning" in settings.outputs:
+            staged += learning_report.write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)

@@ -83,7 +83,10 @@ SPEC_LEVELS = {
     "radius": "sqrt(d)",
     "scaling": "calibrate",
     "threshold": 0.02,
+    "map": "sct",
 }
+# the input map of the records made before adaptation.input_map existed
+EARLIER_MAP = "tfww"
 
 
 def rule_text(name: str = "readings_rule.md") -> str:
@@ -118,7 +121,29 @@ def factor_levels(cfg: Any) -> dict[str, Any]:
         "radius": "sqrt(d)" if a.radius is None else float(a.radius),
         "scaling": s.mode,
         "threshold": float(cfg.task.threshold),
+        "map": input_map_of(cfg),
     }
+
+
+def input_map_of(cfg: Any) -> str:
+    """The network's input map of a stored config (``tfww`` for the records made before
+    the key existed); the spec's level for the other adaptive terms, which have none."""
+    if cfg.adaptation.get("name", "network") != "network":
+        return SPEC_LEVELS["map"]
+    return str(cfg.adaptation.get("input_map", EARLIER_MAP))
+
+
+def map_of_reading(name: str) -> str:
+    """The input map a reading's name says (``... / map tfww``), else the spec's."""
+    for part in name.split(" / "):
+        if part.startswith("map "):
+            return part.removeprefix("map ")
+    return SPEC_LEVELS["map"]
+
+
+def spec_reading(input_map: str = SPEC_LEVELS["map"]) -> str:
+    """The spec reading's name with the input map ``input_map``."""
+    return reading_name({**SPEC_LEVELS, "load": "gravity x4", "geometry": "spec", "map": input_map})
 
 
 def reading_name(levels: dict[str, Any]) -> str:
@@ -229,7 +254,7 @@ def judge(reading: Reading, claims: list[dict], comparison_args: dict) -> dict[s
         "target distance [m]": float(np.mean(reading.distances)) if reading.distances else math.nan,
         "seeds": max((len(c.seeds) for c in reading.conditions.values()), default=0),
     }
-    logs = []
+    logged: list[tuple[float, float]] = []
     measured = 0
     for claim in claims:
         exp = claim["experiment"]
@@ -242,11 +267,28 @@ def judge(reading: Reading, claims: list[dict], comparison_args: dict) -> dict[s
         if claim["id"] in FIT_MEANS and result.verdict not in (v.NOT_RUN, v.DIVERGED):
             ours = _number(result.ours)
             if ours and ours > 0:
-                logs.append(abs(math.log(ours / claim["value"])))
+                logged.append((ours, claim["value"]))
     row["claims measured"] = measured
-    row["score"] = sum(row[f"{c['id']}: verdict"] == v.REPRODUCED for c in claims)
-    row["tie-break"] = float(np.mean(logs)) if logs else math.inf
+    row["score"] = score([row[f"{c['id']}: verdict"] for c in claims])
+    row["tie-break"] = tie_break(logged)
     return row
+
+
+def score(verdicts: list[str]) -> int:
+    """The rule's score: how many of the fit-set verdicts are ``reproduced`` (``direction
+    only``, ``seeds disagree`` and the rest count nothing)."""
+    return sum(verdict == v.REPRODUCED for verdict in verdicts)
+
+
+def tie_break(pairs: list[tuple[float, float]]) -> float:
+    """The rule's tie-break: mean |log(ours / published)| over (ours, published) means
+    (inf when there is none), lower is better."""
+    return float(np.mean([abs(math.log(ours / pub)) for ours, pub in pairs])) if pairs else math.inf
+
+
+def best_first(rows: pd.DataFrame) -> pd.DataFrame:
+    """The ranking: score descending, then tie-break ascending (stable otherwise)."""
+    return rows.sort_values(["score", "tie-break"], ascending=[False, True], kind="stable")
 
 
 def _number(text: str) -> float | None:
@@ -262,8 +304,7 @@ def ranking(readings: list[Reading], published: dict, fit_ids: list[str], **args
     rows = [judge(r, claims, {"published": published, **args}) for r in readings]
     if not rows:
         return pd.DataFrame()
-    frame = pd.DataFrame(rows)
-    return frame.sort_values(["score", "tie-break"], ascending=[False, True], kind="stable")
+    return best_first(pd.DataFrame(rows))
 
 
 def holdout_ids(target_counts: tuple[int, ...]) -> set[str]:

@@ -24,6 +24,7 @@ from neuroarm.analysis.readings import (
     holdout_rows,
     is_measured,
     rule_text,
+    spec_reading,
 )
 from neuroarm.analysis.readings import (
     ranking as rank_readings,
@@ -34,7 +35,6 @@ from neuroarm.analysis.verdicts import REPRODUCED, rules_text
 from neuroarm.runs.records import write_text
 from neuroarm.task.schedule import TEST
 
-SPEC_READING = "gravity x4 / spec"
 CONFIRM = "readings_confirm"
 FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
 
@@ -113,8 +113,16 @@ def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> lis
     mine = frame[frame.stage == stage]
     if mine.empty:
         return [f"\n## {stage}\n", "Not run yet.\n"]
+    lines: list[str] = []
+    for input_map, runs in mine.groupby("map", sort=True):  # each map is ranked apart
+        lines += _map_section(stage, str(input_map), runs, claim_ids)
+    return lines
+
+
+def _map_section(stage: str, input_map: str, mine: pd.DataFrame, claim_ids: list[str]) -> list[str]:
     best = mine.iloc[0]
-    lines = [f"\n## {stage} ({len(mine)} readings, {mine.profile.iloc[0]} scale)\n"]
+    scale = mine.profile.iloc[0]
+    lines = [f"\n## {stage}, input map {input_map} ({len(mine)} readings, {scale} scale)\n"]
     if (mine["claims measured"] < len(claim_ids)).any():
         lines.append(
             "Not complete: the rule chooses once every reading has all "
@@ -127,10 +135,11 @@ def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> lis
             f"Chosen by the rule: **{best.reading}**, score {best.score} of "
             f"{best['claims measured']} claims (tie-break {best['tie-break']:.3f})."
         )
-    spec = mine[mine.reading == SPEC_READING]
+    spec_name = spec_reading(input_map)
+    spec = mine[mine.reading == spec_name]
     if not spec.empty:
         lines.append(
-            f"The spec reading ({SPEC_READING}) scores {spec.score.iloc[0]} "
+            f"The spec reading ({spec_name}) scores {spec.score.iloc[0]} "
             f"(tie-break {spec['tie-break'].iloc[0]:.3f})."
         )
     lines += ["", markdown(_claim_columns(mine, claim_ids))]
@@ -253,23 +262,28 @@ def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
 
 def default_decision(confirm: pd.DataFrame, holdout: dict[str, int], unmeasured: set) -> str:
     """Whether stage 3's choice replaces the spec reading as the default (the hold-out rule)."""
-    spec = confirm[confirm.reading == SPEC_READING]
+    # stage 3 under the input map the hold-out's readings ran with
+    confirm = confirm[confirm["map"].isin(confirm[confirm.reading.isin(holdout)]["map"])]
+    if confirm.empty:
+        return "Default: not decided yet (stage 3 is not complete)."
+    spec_name = spec_reading(str(confirm["map"].iloc[0]))
+    spec = confirm[confirm.reading == spec_name]
     if spec.empty or (confirm["claims measured"] < confirm["claims measured"].max()).any():
         return "Default: not decided yet (stage 3 is not complete)."
     chosen = confirm.iloc[0]
-    if chosen.reading == SPEC_READING:
+    if chosen.reading == spec_name:
         return "Default: the spec reading stays (stage 3 chooses it)."
-    pair = {chosen.reading, SPEC_READING}
+    pair = {chosen.reading, spec_name}
     if pair - set(holdout) or pair & unmeasured:
         both = " and ".join(sorted(pair))
         return f"Default: not decided yet (the hold-out of {both} is not complete)."
     beats = chosen.score > spec.score.iloc[0]
-    not_worse = holdout[chosen.reading] >= holdout[SPEC_READING]
+    not_worse = holdout[chosen.reading] >= holdout[spec_name]
     outcome = "replaces" if beats and not_worse else "does not replace"
     return (
         f"Default: {chosen.reading} {outcome} the spec reading: fit set {chosen.score} against "
         f"{spec.score.iloc[0]} ({'beats' if beats else 'does not beat'} it), hold-out "
-        f"{holdout[chosen.reading]} against {holdout[SPEC_READING]} "
+        f"{holdout[chosen.reading]} against {holdout[spec_name]} "
         f"({'not worse' if not_worse else 'worse'})."
     )
 

@@ -1,0 +1,340 @@
+"""Known answers for every verdict rule, the seeds rule, the statistics and the readings
+score: each threshold is tried just inside, exactly at and just outside, and every
+expected value is worked by hand or computed independently of the code under test."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from neuroarm.analysis import verdicts as v
+from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.readings import best_first, is_measured, score, tie_break
+from neuroarm.analysis.stats import (
+    Estimate,
+    PhaseComparison,
+    bootstrap_mean,
+    bootstrap_speedup,
+    welch_p,
+)
+from neuroarm.task.schedule import TEST, TRAIN
+
+MAX_STEPS = 2000
+
+
+def measured(
+    train: float = 1000.0,
+    test: float = 900.0,
+    *,
+    test_ci: tuple[float, float] = (880.0, 920.0),
+    speedup: float = 10.0,
+    p: float = 0.01,
+    steps: list[float] | None = None,
+) -> v.Measured:
+    """A condition whose phase statistics are given directly (no bootstrap)."""
+    comparison = PhaseComparison(
+        train=Estimate(train, train - 20, train + 20),
+        test=Estimate(test, *test_ci),
+        speedup=Estimate(speedup, speedup - 1, speedup + 1),
+        p_value=p,
+        completion_train=1.0,
+        completion_test=1.0,
+        n_train=10,
+        n_test=10,
+    )
+    steps = [500.0] * 10 if steps is None else steps
+    tasks = pd.DataFrame({"phase": [TEST] * len(steps), "steps": steps, "reached": True})
+    return v.Measured(tasks, comparison, MAX_STEPS)
+
+
+# --- means: within ±15% of the published value -------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("ours", "verdict"),
+    [
+        (1149.0, v.REPRODUCED),  # inside: 14.9% above
+        (1150.0, v.REPRODUCED),  # exactly 15% above: |d| <= margin
+        (1151.0, v.NOT_REPRODUCED),  # just outside
+        (851.0, v.REPRODUCED),
+        (850.0, v.REPRODUCED),
+        (849.0, v.NOT_REPRODUCED),
+        (1120.0, v.REPRODUCED),  # inside 15%, outside a 10% margin
+    ],
+)
+def test_a_mean_is_reproduced_within_the_default_margin(ours, verdict):
+    rule = v.mean_rule(TEST, 1000.0, None, v.DEFAULT_MARGIN)
+    assert rule(measured(test=ours, test_ci=(ours - 5, ours + 5))).verdict == verdict
+
+
+def test_a_mean_outside_the_margin_keeps_the_direction_of_the_difference():
+    # published test - training = -100 (test faster); ours 700 - 1000 < 0: same sign
+    same = v.mean_rule(TEST, 1000.0, -100.0, 0.15)(measured(train=1000, test=700))
+    assert same.verdict == v.DIRECTION
+    other = v.mean_rule(TEST, 1000.0, -100.0, 0.15)(measured(train=600, test=700))
+    assert other.verdict == v.NOT_REPRODUCED
+
+
+def test_in_ci_is_shown_but_decides_nothing():
+    # published 1000 inside our CI (600-1100) but our mean 700 is 30% off
+    result = v.mean_rule(TEST, 1000.0, None, 0.15)(measured(test=700, test_ci=(600, 1100)))
+    assert result.inside_ci is True and result.verdict == v.NOT_REPRODUCED
+
+
+# --- intervals: our CI's centre within ±15% of the published centre ----------------------
+
+
+@pytest.mark.parametrize(
+    ("ci", "verdict", "overlap"),
+    [
+        ((1100.0, 1200.0), v.REPRODUCED, False),  # centre 1150 = 1000 + 15%
+        ((1101.0, 1201.0), v.NOT_REPRODUCED, False),  # centre 1151
+        ((950.0, 1050.0), v.REPRODUCED, True),
+    ],
+)
+def test_an_interval_is_judged_by_its_centre(ci, verdict, overlap):
+    rule = v.interval_rule(TEST, (990.0, 1010.0), 0.15)  # published centre 1000
+    result = rule(measured(test=sum(ci) / 2, test_ci=ci))
+    assert (result.verdict, result.inside_ci) == (verdict, overlap)
+
+
+def test_the_flagged_interval_is_used_as_printed_with_its_bounds_sorted():
+    # Table 1's 6-target training interval is printed as 854.61-853.07
+    rule = v.interval_rule(TEST, (854.61, 853.07), 0.15)
+    centre = (854.61 + 853.07) / 2
+    assert rule(measured(test=centre, test_ci=(centre - 1, centre + 1))).inside_ci is True
+
+
+# --- p values: the same side of 0.05 ------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("published", "p", "verdict"),
+    [
+        ("<0.05", 0.0499, v.REPRODUCED),
+        ("<0.05", 0.05, v.NOT_REPRODUCED),  # 0.05 is not below 0.05
+        ("<0.05", 0.0501, v.NOT_REPRODUCED),
+        (">0.05", 0.05, v.REPRODUCED),
+        (">0.05", 0.0499, v.NOT_REPRODUCED),
+        (">0.05", math.nan, v.NOT_REPRODUCED),
+    ],
+)
+def test_a_p_class_is_the_same_side_of_005(published, p, verdict):
+    assert v.p_class_rule(published)(measured(p=p)).verdict == verdict
+
+
+@pytest.mark.parametrize(
+    ("p", "verdict"),
+    [(0.0499, v.REPRODUCED), (0.05, v.NOT_REPRODUCED), (math.nan, v.NOT_REPRODUCED)],
+)
+def test_a_published_p_below_005(p, verdict):
+    assert v.p_below_rule()(measured(p=p)).verdict == verdict
+
+
+@pytest.mark.parametrize(
+    ("p", "text"),
+    [
+        (0.0123456, "0.0123"),
+        (6.7e-250, "6.7e-250"),
+        (0.5, "0.5"),
+        (0.04999, "0.05"),
+        (math.nan, "nan"),
+    ],
+)
+def test_p_is_printed_with_three_significant_digits(p, text):
+    assert v.fmt_p(p) == text
+
+
+# --- "~15% faster in test": within 5 percentage points --------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("speedup", "verdict"),
+    [
+        (15.0, v.REPRODUCED),
+        (20.0, v.REPRODUCED),  # exactly 5 points above
+        (20.01, v.DIRECTION),
+        (10.0, v.REPRODUCED),
+        (9.99, v.DIRECTION),
+        (21.0, v.DIRECTION),  # inside a 10-point window, outside the rule's 5
+        (0.01, v.DIRECTION),
+        (0.0, v.NOT_REPRODUCED),
+        (-3.0, v.NOT_REPRODUCED),
+    ],
+)
+def test_the_speedup_rule(speedup, verdict):
+    assert v.speedup_rule(15.0)(measured(speedup=speedup)).verdict == verdict
+
+
+# --- "under N steps": the CI below N ---------------------------------------------------------
+
+
+def test_under_n_steps_is_judged_on_the_ci_not_the_mean():
+    rule = v.mean_below_rule(1000.0, n_resamples=999, seed=0)
+    assert rule(measured(steps=[999.0] * 20)).verdict == v.REPRODUCED  # CI = 999-999
+    assert rule(measured(steps=[1000.0] * 20)).verdict == v.NOT_REPRODUCED  # at N
+    # mean 990 below N, but the spread puts the CI's top above it
+    straddling = [490.0, 1490.0] * 10
+    assert np.mean(straddling) == 990.0
+    assert rule(measured(steps=straddling)).verdict == v.DIRECTION
+    assert rule(measured(steps=[1200.0, 1300.0] * 10)).verdict == v.NOT_REPRODUCED
+
+
+# --- "every task at 2000": >= 99% time out ----------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("timeouts", "verdict"),
+    [
+        (100, v.REPRODUCED),
+        (99, v.REPRODUCED),  # exactly 99%
+        (98, v.DIRECTION),  # inside a 90% threshold, outside the rule's 99%
+        (50, v.DIRECTION),  # exactly 50%
+        (49, v.NOT_REPRODUCED),
+    ],
+)
+def test_every_task_at_2000(timeouts, verdict):
+    steps = [float(MAX_STEPS)] * timeouts + [300.0] * (100 - timeouts)
+    result = v.timeouts_rule(TEST, mode_only=False)(measured(steps=steps))
+    assert result.value == pytest.approx(timeouts)
+    assert result.verdict == verdict
+
+
+def test_peak_at_2000_needs_the_timeout_bin_as_mode_and_half_timing_out():
+    rule = v.timeouts_rule(TEST, mode_only=True)
+    assert rule(measured(steps=[2000.0] * 50 + [300.0] * 50)).verdict == v.NOT_REPRODUCED, (
+        "a tie with the 300 bin: argmax takes the first, not the timeout bin"
+    )
+    assert rule(measured(steps=[2000.0] * 51 + [300.0] * 49)).verdict == v.REPRODUCED
+    spread = [2000.0] * 49 + list(np.linspace(100, 1900, 51))
+    assert rule(measured(steps=spread)).verdict == v.NOT_REPRODUCED, "49% time out"
+
+
+# --- the seeds rule: a pooled reproduced needs more than half of the seeds -----------------
+
+
+@pytest.mark.parametrize(
+    ("n_reproduced", "n_seeds", "disagree"),
+    [(2, 3, False), (1, 3, True), (1, 2, True), (2, 2, False), (2, 4, True), (3, 4, False)],
+)
+def test_seeds_disagree_unless_more_than_half_reproduce(n_reproduced, n_seeds, disagree):
+    comparison = Comparison({}, {}, n_resamples=9, seed=0)
+    assert comparison._disagree(v.REPRODUCED, n_reproduced, n_seeds) is disagree
+    assert comparison._disagree(v.DIRECTION, n_reproduced, n_seeds) is False
+    off = Comparison({}, {}, n_resamples=9, seed=0, seeds_must_agree=False)
+    assert off._disagree(v.REPRODUCED, n_reproduced, n_seeds) is False
+
+
+# --- the statistics ---------------------------------------------------------------------------
+
+
+def welch_by_hand(a: np.ndarray, b: np.ndarray) -> float:
+    """Welch's t and the Welch-Satterthwaite degrees of freedom, two-sided p."""
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    t = (a.mean() - b.mean()) / math.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
+    return 2 * stats.t.sf(abs(t), df)
+
+
+def test_the_p_value_is_welchs_not_students():
+    """Unequal sizes and spreads, where the two tests disagree by a factor ~6."""
+    rng = np.random.default_rng(3)
+    train = rng.normal(1000, 400, 30)
+    test = rng.normal(850, 60, 300)
+    expected = welch_by_hand(train, test)
+    pooled = stats.ttest_ind(train, test, equal_var=True).pvalue
+    assert abs(math.log(expected / pooled)) > 1.0, "the data separate the two tests"
+    assert welch_p(train, test) == pytest.approx(expected, rel=1e-9, abs=0)
+
+
+def test_the_mean_ci_is_a_95_percent_interval():
+    """On 400 normal values the BCa interval is within 5% of the t interval's half-width
+    (1.966 s / sqrt(n)); an 80% or 99% interval is 35% narrower or 31% wider."""
+    rng = np.random.default_rng(5)
+    values = rng.normal(800, 300, 400)
+    half_t = stats.t.ppf(0.975, 399) * values.std(ddof=1) / math.sqrt(400)
+    estimate = bootstrap_mean(values, n_resamples=9999, seed=0)
+    assert (estimate.high - estimate.low) / 2 == pytest.approx(half_t, rel=0.05)
+    assert estimate.low < values.mean() < estimate.high
+
+
+def test_the_mean_ci_covers_the_true_mean_about_95_times_in_100():
+    """200 samples of 40 from N(0, 1): a 95% interval covers 0 in 190 (sd 3.1) of them;
+    the bounds 180-198 reject an 80% interval (160) and a 99.9% one (~200)."""
+    rng = np.random.default_rng(11)
+    hits = sum(
+        bootstrap_mean(rng.normal(0, 1, 40), n_resamples=999, seed=i).contains(0.0)
+        for i in range(200)
+    )
+    assert 180 <= hits <= 198
+
+
+def test_the_speedup_ci_is_a_95_percent_interval():
+    """Against the delta method: s = 100 (1 - m_te / m_tr), var(s) ~ 100^2 (v_te / m_tr^2
+    + m_te^2 v_tr / m_tr^4) with v the variances of the means."""
+    rng = np.random.default_rng(7)
+    train, test = rng.normal(1000, 300, 500), rng.normal(850, 250, 800)
+    m_tr, m_te = train.mean(), test.mean()
+    v_tr, v_te = train.var(ddof=1) / 500, test.var(ddof=1) / 800
+    half = 1.96 * 100 * math.sqrt(v_te / m_tr**2 + m_te**2 * v_tr / m_tr**4)
+    estimate = bootstrap_speedup(train, test, n_resamples=9999, seed=0)
+    assert estimate.value == pytest.approx(100 * (1 - m_te / m_tr), rel=1e-12)
+    assert (estimate.high - estimate.low) / 2 == pytest.approx(half, rel=0.07)
+
+
+# --- the readings score ----------------------------------------------------------------------
+
+
+def test_the_score_counts_reproduced_only():
+    verdicts = [v.REPRODUCED, v.DIRECTION, v.SEEDS_DISAGREE, v.NOT_REPRODUCED, v.REPRODUCED]
+    assert score(verdicts) == 2
+
+
+@pytest.mark.parametrize(
+    ("verdict", "counts"),
+    [
+        (v.REPRODUCED, True),
+        (v.NOT_REPRODUCED, True),
+        (v.NOT_RUN, False),
+        ("partial: 3 of 9 tasks", False),
+    ],
+)
+def test_a_partial_or_missing_number_is_not_measured(verdict, counts):
+    assert is_measured(verdict) is counts
+
+
+def test_the_tie_break_is_the_mean_absolute_log_ratio():
+    # |log 2| and |log 1/2| are both log 2: an undershoot is as far as an overshoot
+    assert tie_break([(200.0, 100.0), (50.0, 100.0)]) == pytest.approx(math.log(2))
+    assert tie_break([(100.0, 100.0)]) == 0.0
+    assert tie_break([]) == math.inf
+
+
+def test_the_ranking_breaks_ties_by_the_tie_break_whatever_the_input_order():
+    rows = pd.DataFrame(
+        {
+            "reading": ["a", "b", "c", "d"],
+            "score": [5, 6, 6, 4],
+            "tie-break": [0.01, 0.30, 0.10, 0.0],
+        }
+    )
+    assert list(best_first(rows).reading) == ["c", "b", "a", "d"]
+    assert list(best_first(rows.iloc[::-1]).reading) == ["c", "b", "a", "d"]
+
+
+def test_an_undershooting_reading_does_not_win_the_tie_break():
+    """Without the absolute value, log(50 / 100) < 0 would rank the reading that is off by
+    a factor 2 before the one off by 10%."""
+    far = tie_break([(50.0, 100.0)])
+    near = tie_break([(110.0, 100.0)])
+    rows = pd.DataFrame({"reading": ["far", "near"], "score": [3, 3], "tie-break": [far, near]})
+    assert list(best_first(rows).reading) == ["near", "far"]
+
+
+@pytest.mark.parametrize("phase", [TRAIN, TEST])
+def test_the_phase_estimate_is_the_phases_own(phase):
+    m = measured(train=1000.0, test=700.0, test_ci=(690, 710))
+    result = v.mean_rule(phase, 1000.0, None, 0.15)(m)
+    assert result.value == (1000.0 if phase == TRAIN else 700.0)
