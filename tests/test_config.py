@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from conftest import ROOT
 from hydra.errors import HydraException
@@ -328,3 +329,32 @@ def test_integral_gains_without_the_integral_term_are_refused(tiny_config):
     cfg.adaptation.name = "network"  # the network, with the integral term's gains left set
     with pytest.raises(ConfigError, match=r"adaptation\.integral=.*only with adaptation=integral"):
         validate(cfg)
+
+
+def test_the_targets_can_have_their_own_seed(tiny_config):
+    """task.target_seed draws the targets alone: a run with seed 1 and target_seed 0 has
+    seed 0's targets; null (the default) and target_seed == seed are one run."""
+    from neuroarm.config.validation import checked_arm
+
+    seed0 = checked_arm(tiny_config("seed=0")).targets
+    seed1 = checked_arm(tiny_config("seed=1")).targets
+    moved = checked_arm(tiny_config("seed=1", "task.target_seed=0")).targets
+    np.testing.assert_array_equal(moved, seed0)
+    assert not np.array_equal(seed1, seed0)
+    same = tiny_config("seed=1", "task.target_seed=1")
+    assert same.run_name == tiny_config("seed=1").run_name
+    assert tiny_config("seed=1", "task.target_seed=0").run_name != same.run_name
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "allowed"),
+    [("seed", 2**32 - 1, True), ("seed", 2**32, False), ("seed", -1, False),
+     ("task.target_seed", 2**32, False), ("task.target_seed", 2**32 - 1, True)],
+)  # fmt: skip
+def test_seeds_are_bounded_as_numpy_bounds_them(tiny_config, key, value, allowed):
+    cfg = tiny_config(f"{key}={value}")
+    if allowed:
+        validate(cfg)
+    else:
+        with pytest.raises(ConfigError, match=rf"{key}={value} is not allowed"):
+            validate(cfg)

@@ -10,3 +10,5 @@ max_steps: 2000            # timeout, steps of dt = 1 ms
 threshold: 0.02            # m, reach criterion
 train_learning_rate: ${learning_rate}
 test_learning_rate: ${learning_rate}
+target_seed: null          # seeds the targets alone; null: the run's seed (which seeds the
+                           # network, the test schedule and every other draw)

@@ -42,6 +42,7 @@ ADDED_AT_DEFAULT = {
     "adaptation.integral": None,
     "adaptation.precision": 64,
     "adaptation.input_map": "tfww",
+    "task.target_seed": None,
 }
 # keys that change nothing unless the network adds the integral branch: left out of the
 # digest of the other adaptive terms (their records predate the keys)
@@ -62,6 +63,7 @@ def run_defining(root: DictConfig) -> dict[str, Any]:
     if not network:
         for dotted in NETWORK_ONLY:
             _drop(content, dotted)
+    _drop(content, "task.target_seed", only_if=content.get("seed"))  # the same as null
     return content
 
 

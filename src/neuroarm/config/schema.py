@@ -133,6 +133,7 @@ class TaskConfig:
     threshold: float = MISSING
     train_learning_rate: float = MISSING
     test_learning_rate: float = MISSING
+    target_seed: int | None = MISSING
 
 
 @dataclass

@@ -194,7 +194,7 @@ def _check_integral(cfg: DictConfig) -> None:
             "adaptation.integral",
             gains,
             "only with adaptation=integral (null otherwise)",
-        ) if False else None
+        )
         return
     _require(gains is not None, "adaptation.integral", gains, "ki and limit (adaptation=integral)")
     for key in ("ki", "limit"):
