@@ -9,6 +9,7 @@ readings.md, readings.csv, readings.png, sensitivity.png   (the readings study)
 controllers.md, controllers.csv, controllers.png            (PD / integral / SNN)
 precision.md, precision.csv                                 (32 bits against 64)
 learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometry, rest)
+input_map.md, input_map.csv                                 (sct against tfww, paired)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """
@@ -23,7 +24,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.analysis import controllers_report, learning_report, precision, readings_report
+from neuroarm.analysis import (
+    controllers_report,
+    input_map_report,
+    learning_report,
+    precision,
+    readings_report,
+)
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.energy import EnergyConstants
 from neuroarm.analysis.geometry import distance_frame, explained
@@ -74,7 +81,7 @@ class AnalysisSettings:
             raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
 
 
-OUTPUTS = ("paper", "readings", "controllers", "precision", "learning")
+OUTPUTS = ("paper", "readings", "controllers", "precision", "learning", "input_map")
 log = logging.getLogger(__name__)
 
 
@@ -110,6 +117,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += precision.write(settings, staging)
         if "learning" in settings.outputs:
             staged += learning_report.write(settings, staging)
+        if "input_map" in settings.outputs:
+            staged += input_map_report.write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)
