@@ -53,4 +53,4 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(run_app(main))
+    sys.exit(run_app(main, writes="out_dir"))

@@ -29,6 +29,7 @@ results_root: results
 run_name: ${arm.name}_${load.name}_${task.name}_${adapter_label:}_t${n_targets}_s${seed}_${config_hash:}
 force: false            # rerun even if a complete record of this config exists
 reuse: true             # a finished run of the same config under another experiment is reused, not rerun
+allow_huge: false       # true: start a run of more than runs.size.MAX_TASKS tasks (refused otherwise)
 progress: auto          # auto: a bar in a terminal, one line per run otherwise | bar | off
 record:
   trajectories:         # per-step trajectories (trajectories/) of these tasks per phase
@@ -57,6 +58,8 @@ hydra:
       _target_: neuroarm.config.sweep.CheckSweep
     ctrl_c_stops_runs:    # from here on Ctrl-C stops a run between tasks (before: exits at once)
       _target_: neuroarm.cli.CtrlCStopsRuns
+    sweep_summary:        # the points a sweep skipped because another process held them
+      _target_: neuroarm.cli.SweepSummary
   run:
     dir: ${results_root}/${experiment_name}/${run_name}
   sweep:

@@ -19,15 +19,23 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import hydra
 from omegaconf import DictConfig
 
-from neuroarm.cli import exit_on_config_error, run_app
+from neuroarm.cli import SKIPPED, exit_on_config_error, run_app
 from neuroarm.config.sweep import multirun, task_overrides
+from neuroarm.runs.lock import RunInProgress
 from neuroarm.runs.runner import run
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
-def main(cfg: DictConfig) -> None:
+def main(cfg: DictConfig) -> str | None:
     with exit_on_config_error():
-        run(cfg, multirun=multirun(), overrides=task_overrides())
+        try:
+            run(cfg, multirun=multirun(), overrides=task_overrides())
+        except RunInProgress as error:
+            if not multirun():
+                raise  # one run: one line and status 3
+            print(f"neuroarm: skipped: {error}", file=sys.stderr, flush=True)
+            return SKIPPED  # a sweep goes on with its other points
+    return None
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ EXIT_CODE_CHANGED = 6
 PREFIX = "neuroarm: invalid config: "
 # what writing into a read-only, foreign or full place fails with (Hydra makes the run
 # directory before a run starts)
-UNWRITABLE = (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC)
+UNWRITABLE = (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.ENOTDIR, errno.EEXIST)
 
 
 def _one_line(text: str) -> str:
@@ -89,6 +89,31 @@ def exit_on_config_error() -> Iterator[None]:
         sys.exit(EXIT_CODE_CHANGED)
 
 
+SKIPPED = "skipped"  # what a sweep's job returns for a point another process holds
+
+
+class SweepSummary(Callback):
+    """At a sweep's end, one line naming the points it skipped because another process
+    held them (Hydra callback; with the basic launcher, whose jobs run in this process;
+    other launchers' jobs print their own line as they skip)."""
+
+    def __init__(self) -> None:
+        self.skipped: list[str] = []
+
+    def on_job_end(self, config: Any, job_return: Any, **kwargs: Any) -> None:
+        if getattr(job_return, "_return_value", None) == SKIPPED:
+            self.skipped.append(" ".join(job_return.overrides))
+
+    def on_multirun_end(self, config: Any, **kwargs: Any) -> None:
+        if self.skipped:
+            print(
+                f"neuroarm: the sweep skipped {len(self.skipped)} point(s) another process "
+                "holds (rerun the same command once it is done): " + "; ".join(self.skipped),
+                file=sys.stderr,
+                flush=True,
+            )
+
+
 class CtrlCStopsRuns(Callback):
     """Once Hydra has composed the config, Ctrl-C raises ``KeyboardInterrupt`` again
     (Hydra callback; see :mod:`neuroarm.startup`): a run then stops between tasks and
@@ -102,10 +127,10 @@ class CtrlCStopsRuns(Callback):
         interrupt_at_ctrl_c()
 
 
-def run_app(app: Callable[[], None]) -> int:
+def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
     """Run a ``@hydra.main`` function; a config error becomes one line and status 2, a
-    place that cannot be written one line and status 5, an interrupt (Ctrl-C) one line
-    and status 130."""
+    place that cannot be written one line and status 5 (naming ``writes``, the key that
+    chooses it), an interrupt (Ctrl-C) one line and status 130."""
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
     try:
         app()
@@ -127,6 +152,6 @@ def run_app(app: Callable[[], None]) -> int:
     except OSError as error:  # after: Hydra's MissingConfigException is an OSError
         if error.errno not in UNWRITABLE:
             raise
-        print(f"neuroarm: {NotWritable.line(error)}", file=sys.stderr)
+        print(f"neuroarm: {NotWritable.line(error, writes)}", file=sys.stderr)
         return EXIT_NOT_WRITABLE
     return 0

@@ -17,6 +17,7 @@ reading_<key>/                  (the paper's outputs under each further reading)
 from __future__ import annotations
 
 import logging
+import os
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -104,7 +105,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
     if "paper" in settings.outputs:
         _refuse_an_empty_report(settings)
     settings.out_dir.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=".staging-", dir=settings.out_dir))
+    remove_dead_staging(settings.out_dir)
+    staging = Path(tempfile.mkdtemp(prefix=f"{STAGING}{os.getpid()}-", dir=settings.out_dir))
     try:
         staged = []
         if "paper" in settings.outputs:
@@ -122,6 +124,28 @@ def build(settings: AnalysisSettings) -> list[Path]:
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+STAGING = ".staging-"  # <out_dir>/.staging-<pid>-<random>/: a build's files before the move
+
+
+def remove_dead_staging(out_dir: Path) -> None:
+    """Remove the staging folders of builds whose process is gone (killed mid-build); a
+    live build's folder is left alone."""
+    for folder in out_dir.glob(f"{STAGING}*"):
+        pid = folder.name.removeprefix(STAGING).split("-", 1)[0]
+        if not pid.isdigit() or not _alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
 
 
 def _move(staged: Path, target: Path) -> Path:

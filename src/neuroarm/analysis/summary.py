@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.runs.records import find_runs, load_tasks
+from neuroarm.runs.records import find_runs, load_tasks, readable
 
 SUMMARY_KEYS = ("experiment", "run_name", "status", "n_neurons", "learning_rate", "n_targets")
 
@@ -20,6 +20,8 @@ def summarize_runs(results_root: Path, experiment: str | None = None) -> pd.Data
     runs = find_runs(results_root, experiment)
     rows = []
     for run in runs.itertuples(index=False):
+        if not readable(run.run_dir):  # named in one line (a warning), then left out
+            continue
         tasks = load_tasks(run.run_dir)
         for phase, group in tasks.groupby("phase", sort=False):
             timed = group[~group.diverged]

@@ -30,6 +30,7 @@ NOT_HASHED = (
     "results_root",
     "force",
     "reuse",
+    "allow_huge",
     "hydra",
     "progress",
     "record",

@@ -192,6 +192,7 @@ class RunConfig:
     run_name: str = MISSING
     force: bool = MISSING
     reuse: bool = MISSING
+    allow_huge: bool = MISSING
     progress: str = MISSING
     record: RecordConfig = MISSING
     checkpoint: CheckpointConfig = MISSING

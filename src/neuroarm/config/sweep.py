@@ -21,6 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error
 from neuroarm.config.validation import checked_arm
 from neuroarm.runs.runner import FINISHED, REUSED, TO_RUN, planned
+from neuroarm.runs.size import refuse_huge
 
 
 def multirun() -> bool:
@@ -57,6 +58,7 @@ class CheckSweep(Callback):
             for overrides in sweep_points(parsed):
                 cfg = _composed(config.hydra.job.config_name, overrides)
                 checked_arm(cfg)
+                refuse_huge(cfg)
                 plans[planned(cfg)] += 1
         print(
             f"neuroarm: {plans.total()} runs in this sweep: {plans[FINISHED]} finished "

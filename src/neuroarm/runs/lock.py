@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import fcntl
 import os
 from collections.abc import Iterator
@@ -19,11 +20,12 @@ class NotWritable(RuntimeError):
     """The run directory cannot be written (a read-only results_root, a full disk)."""
 
     @staticmethod
-    def line(error: OSError) -> str:
-        return (
-            f"{error.filename} cannot be written ({error.strerror}); choose a results_root "
-            "you can write to"
-        )
+    def line(error: OSError, key: str = "results_root") -> str:
+        """One line naming what cannot be written, why, and the key that chooses it."""
+        where = error.filename or f"a file under {key}"
+        if error.errno in (errno.ENOTDIR, errno.EEXIST):
+            return f"{where} is a file, not a directory; choose a {key} that is a directory"
+        return f"{where} cannot be written ({error.strerror}); choose a {key} you can write to"
 
 
 @contextlib.contextmanager

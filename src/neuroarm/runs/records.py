@@ -105,7 +105,7 @@ class RunRecorder:
     ) -> None:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        (self.run_dir / CONFIG_FILE).write_text(config_yaml)
+        write_text(self.run_dir / CONFIG_FILE, config_yaml)
         (self.run_dir / TASKS_TABLE).unlink(missing_ok=True)
         if keep_tasks:
             self._truncate_log(keep_tasks)
@@ -224,9 +224,28 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
 
 
 def load_tasks(run_dir: Path) -> pd.DataFrame:
-    """The task table of a run: the parquet file if complete, else the live log."""
-    table = Path(run_dir) / TASKS_TABLE
-    tasks = pd.read_parquet(table) if table.exists() else read_task_log(run_dir)
+    """The task table of a run: the parquet file if complete, else the live log.
+
+    Raises :class:`DamagedRecord` (one line naming the run and the remedy) when neither
+    exists (a finished record whose table was lost: the committed layout keeps no log)
+    or the table cannot be read (truncated, not parquet)."""
+    run_dir = Path(run_dir)
+    table = run_dir / TASKS_TABLE
+    if table.exists():
+        try:
+            tasks = pd.read_parquet(table)
+        except (OSError, ValueError) as error:  # ArrowInvalid is a ValueError
+            first = str(error).strip().splitlines()[0] if str(error).strip() else "unreadable"
+            raise DamagedRecord(
+                f"{table}: cannot be read ({first}); rerun with force=true to compute the run again"
+            ) from None
+    elif (run_dir / TASKS_LOG).exists():
+        tasks = read_task_log(run_dir)
+    else:
+        raise DamagedRecord(
+            f"{run_dir}: neither {TASKS_TABLE} nor {TASKS_LOG} is there, so its tasks are "
+            "lost; rerun with force=true to compute the run again"
+        )
     mask = diverged_mask(tasks)  # a record from before divergence was detected has none
     tasks = tasks.drop(columns="diverged", errors="ignore")
     tasks.insert(tasks.columns.get_loc("reached") + 1, "diverged", mask)
@@ -242,7 +261,7 @@ def readable(run_dir: Path) -> bool:
         load_tasks(run_dir)
     except (OSError, ValueError, DamagedRecord) as error:  # ArrowInvalid is a ValueError
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        logger.warning("skipping %s: its task table cannot be read (%s)", run_dir, first)
+        logger.warning("skipping %s: damaged run record (%s)", run_dir, first)
         return False
     return True
 

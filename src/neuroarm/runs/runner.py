@@ -13,7 +13,9 @@ import logging
 from collections.abc import Iterator
 from pathlib import Path
 
+import yaml
 from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.config import schema  # noqa: F401  (registers the schemas with Hydra)
 from neuroarm.config.digest import run_defining
@@ -28,10 +30,12 @@ from neuroarm.runs.records import (
     METADATA_FILE,
     TASKS_LOG,
     DamagedRecord,
+    load_tasks,
     read_metadata,
     task_lines,
 )
 from neuroarm.runs.reuse import finished_twin, reuse
+from neuroarm.runs.size import refuse_huge
 
 log = logging.getLogger(__name__)
 RUN_LOG = "run.log"
@@ -47,7 +51,15 @@ def completed_record(cfg: DictConfig) -> Path | None:
     run_dir = run_dir_of(cfg)
     if not (run_dir / CONFIG_FILE).exists():
         return None
-    if run_defining(OmegaConf.load(run_dir / CONFIG_FILE)) != run_defining(cfg):
+    stored = stored_config(run_dir)
+    if stored is None:
+        if cfg.force:
+            return None
+        raise DamagedRecord(
+            f"{run_dir / CONFIG_FILE}: empty or not a config (a write cut short, e.g. by a "
+            "full disk); rerun with force=true to start this run over"
+        )
+    if run_defining(stored) != run_defining(cfg):
         if cfg.force:
             return None
         raise ConfigError(
@@ -67,10 +79,21 @@ def completed_record(cfg: DictConfig) -> Path | None:
             f"{run_dir / METADATA_FILE}: not valid JSON; rerun with force=true to start "
             "this run over"
         ) from None
+    if finished and not cfg.force:
+        load_tasks(run_dir)  # a finished record must hold its tasks: DamagedRecord if not
     if finished:
         with contextlib.suppress(OSError):  # a read-only record stays as it is
             checkpoint.remove(run_dir)  # a kill after the final write can leave one behind
     return run_dir if finished and not cfg.force else None
+
+
+def stored_config(run_dir: Path) -> DictConfig | None:
+    """The run's stored ``config.yaml``, or None if it is empty or not a YAML mapping."""
+    try:
+        stored = OmegaConf.load(run_dir / CONFIG_FILE)
+    except (OSError, ValueError, yaml.YAMLError, OmegaConfBaseException):
+        return None
+    return stored if isinstance(stored, DictConfig) and len(stored) else None
 
 
 def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = None) -> Path:
@@ -86,6 +109,7 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
     made_empty = _empty_run_dir(cfg)  # Hydra makes it before the job starts
     try:
         validate(cfg)
+        refuse_huge(cfg)
         done = completed_record(cfg)  # reads only: a finished run needs no lock to be left
         if done is not None:
             log.info("%s already holds a finished run (force=true reruns it)", done)
@@ -106,7 +130,7 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
                 return execute(built, multirun)
     except ConfigError:
         if made_empty is not None:
-            _remove_empty(made_empty)
+            _remove_empty(made_empty, Path(cfg.results_root))
         raise
 
 
@@ -157,12 +181,18 @@ def _empty_run_dir(cfg: DictConfig) -> Path | None:
     return run_dir if run_dir.is_dir() and not any(run_dir.iterdir()) else None
 
 
-def _remove_empty(run_dir: Path) -> None:
-    """Remove the lock file, then the run directory and its experiment's if empty."""
+def _remove_empty(run_dir: Path, results_root: Path) -> None:
+    """Remove the lock file, then the run directory and every empty folder above it up to
+    ``results_root`` (an ``experiment_name`` of ``a/b`` made two)."""
     (run_dir / LOCK_FILE).unlink(missing_ok=True)
-    for directory in (run_dir, run_dir.parent):
-        with contextlib.suppress(OSError):  # not empty
+    root = results_root.resolve()
+    directory = run_dir.resolve()
+    while directory != root and root in directory.parents:
+        try:
             directory.rmdir()
+        except OSError:  # not empty
+            return
+        directory = directory.parent
 
 
 @contextlib.contextmanager

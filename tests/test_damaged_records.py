@@ -1,0 +1,130 @@
+"""Faults of run records and requests (#22 items 2 and 4-8): a finished record that lost
+or broke its table is named, never taken as unrun; one line where a traceback came; no
+leftovers; huge requests refused up front; a sweep goes on past a held point."""
+
+import logging
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import TINY
+from test_runs import run_cli
+
+from neuroarm.analysis.paper import STAGING, remove_dead_staging
+from neuroarm.analysis.summary import summarize_runs
+from neuroarm.config.validation import ConfigError
+from neuroarm.runs import runner
+from neuroarm.runs.lock import run_lock
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    TASKS_LOG,
+    TASKS_TABLE,
+    DamagedRecord,
+    find_runs,
+)
+from neuroarm.runs.runner import run
+from neuroarm.runs.size import MAX_TASKS, refuse_huge
+
+
+@pytest.fixture
+def finished(tiny_config):
+    cfg = tiny_config("record.plots=false")
+    run_dir = run(cfg)
+    (run_dir / TASKS_LOG).unlink()  # the committed layout: no task log beside the table
+    return cfg, run_dir
+
+
+def test_a_lost_table_makes_the_rerun_refuse_with_its_remedy(finished):
+    cfg, run_dir = finished
+    (run_dir / TASKS_TABLE).unlink()
+    with pytest.raises(DamagedRecord, match=r"neither tasks.parquet nor tasks.jsonl.*force=true"):
+        run(cfg)
+
+
+def test_force_recomputes_a_record_that_lost_its_table(finished):
+    cfg, run_dir = finished
+    (run_dir / TASKS_TABLE).unlink()
+    cfg.force = True
+    assert (run(cfg) / TASKS_TABLE).exists()
+
+
+def test_a_truncated_table_is_named_in_one_line_not_a_traceback(finished, caplog):
+    cfg, run_dir = finished
+    table = run_dir / TASKS_TABLE
+    table.write_bytes(table.read_bytes()[:100])
+    with pytest.raises(DamagedRecord, match=r"tasks.parquet: cannot be read"):
+        run(cfg)
+    with caplog.at_level(logging.WARNING):
+        summary = summarize_runs(run_dir.parents[1])
+    assert summary.empty
+    [line] = [r.getMessage() for r in caplog.records if "damaged run record" in r.getMessage()]
+    assert str(run_dir) in line and "\n" not in line
+
+
+def test_an_empty_config_is_a_damaged_record_not_another_config(finished):
+    cfg, run_dir = finished
+    (run_dir / CONFIG_FILE).write_text("")
+    with pytest.raises(DamagedRecord, match=r"config.yaml.*force=true"):
+        run(cfg)
+
+
+# --- #22 items 5-8: one line where a traceback came, no leftovers, huge runs, held points
+
+
+def test_a_results_root_that_is_a_file_is_one_line_and_status_5(tmp_path):
+    (tmp_path / "results").write_text("not a directory")
+    result = run_cli(*TINY, "results_root=results", cwd=tmp_path)
+    assert result.returncode == 5, result.stderr
+    [line] = result.stderr.strip().splitlines()
+    assert line.startswith("neuroarm: ") and "not a directory" in line and "results_root" in line
+
+
+def test_the_staging_folder_of_a_killed_build_is_removed_and_a_live_ones_kept(tmp_path):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (tmp_path / f"{STAGING}{dead.pid}-abc").mkdir()
+    (tmp_path / f"{STAGING}{os.getpid()}-def").mkdir()
+    remove_dead_staging(tmp_path)
+    assert [p.name for p in tmp_path.iterdir()] == [f"{STAGING}{os.getpid()}-def"]
+
+
+def test_a_refused_nested_experiment_name_leaves_no_folder(tiny_config, tmp_path):
+    cfg = tiny_config("experiment_name=a/b", "n_neurons=-5")
+    (Path(cfg.results_root) / "a" / "b" / cfg.run_name).mkdir(parents=True)  # as Hydra does
+    with pytest.raises(ConfigError):
+        run(cfg)
+    assert not (Path(cfg.results_root) / "a").exists()
+
+
+def test_a_huge_request_is_refused_before_anything_is_built(tiny_config, monkeypatch):
+    def never(*args, **kwargs):
+        raise AssertionError("nothing may be built")
+
+    monkeypatch.setattr(runner, "build", never)
+    cfg = tiny_config("task.n_test_tasks=100000000")
+    with pytest.raises(ConfigError, match=r"100000003 tasks .* MiB .*set allow_huge=true"):
+        run(cfg)
+
+
+@pytest.mark.parametrize(("tasks", "refused"), [(MAX_TASKS, False), (MAX_TASKS + 1, True)])
+def test_the_size_limit_at_its_threshold(tiny_config, tasks, refused):
+    # TINY: 1 training cycle over 3 targets, so n_test_tasks = tasks - 3
+    cfg = tiny_config(f"task.n_test_tasks={tasks - 3}")
+    if refused:
+        with pytest.raises(ConfigError):
+            refuse_huge(cfg)
+        cfg.allow_huge = True
+    refuse_huge(cfg)
+
+
+def test_a_sweep_skips_a_point_another_process_holds_and_goes_on(tmp_path, compose_config):
+    results = tmp_path / "results"
+    held = compose_config(*TINY, "n_neurons=30", f"results_root={results}", "experiment_name=sweep")
+    with run_lock(Path(held.results_root) / "sweep" / held.run_name):
+        result = run_cli("-m", "n_neurons=30,40", *TINY[1:], "experiment_name=sweep", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert sorted(find_runs(results, "sweep").n_neurons) == [40]
+    assert "neuroarm: skipped: " in result.stderr
+    assert "the sweep skipped 1 point(s) another process holds" in result.stderr
