@@ -117,7 +117,7 @@ BAD_INPUTS = [
     (["learning_rate=fast"], "learning_rate: Value 'fast' of type 'str' could not be converted"),
     (["n_targets=0"], "n_targets=0 is not allowed: an integer >= 1"),
     (["n_targets=1"], "n_targets=1 is not allowed: a test phase needs >= 2 targets"),
-    (["seed=-1"], "seed=-1 is not allowed: an integer >= 0"),
+    (["seed=-1"], "seed=-1 is not allowed: an integer from 0 to 4294967295"),
     (["adaptation.n_ensembles=0"], "adaptation.n_ensembles=0 is not allowed: an integer >= 1"),
     (
         ["adaptation.backend=gpu"],

@@ -48,6 +48,7 @@ PROFILES = ("paper", "quick")
 ON_DIVERGENCE = ("stop", "reset")
 ADAPTIVE_TERMS = ("network", "integral", "none")  # conf/adaptation/: default, integral, none
 _NET = dynamics.RULES
+SEED_MAX = 2**32 - 1  # numpy's SeedSequence and nengo take seeds up to this
 
 # config key -> the rule its value must follow (objects' rules by reference)
 KEYED_RULES: dict[str, Rule] = {
@@ -55,7 +56,8 @@ KEYED_RULES: dict[str, Rule] = {
     "n_neurons": _NET["n_neurons"],
     "learning_rate": _NET["learning_rate"],
     "n_targets": integer_at_least(1),
-    "seed": integer_at_least(0),
+    "seed": integer_in(0, SEED_MAX),
+    "task.target_seed": optional(integer_in(0, SEED_MAX), "the run's seed"),
     "adaptation.name": one_of(ADAPTIVE_TERMS),
     "adaptation.n_ensembles": _NET["n_ensembles"],
     "adaptation.backend": _NET["backend"],
@@ -285,11 +287,17 @@ def seed_streams(seed: int) -> tuple[np.random.SeedSequence, np.random.SeedSeque
     return targets_stream, schedule_stream
 
 
+def targets_seed_of(cfg: DictConfig) -> int:
+    """The seed of a run's targets: ``task.target_seed``, or the run's ``seed`` if null."""
+    chosen = cfg.task.get("target_seed")
+    return int(cfg.seed if chosen is None else chosen)
+
+
 def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
-    """(n_targets, 3) targets [m] in the arm's target region, from the run's seed."""
+    """(n_targets, 3) targets [m] in the arm's target region, from ``targets_seed_of``."""
     region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
     region["perturbed_joints"] = tuple(region["perturbed_joints"])
-    target_seed = seed_streams(cfg.seed)[0]
+    target_seed = seed_streams(targets_seed_of(cfg))[0]
     try:
         return targets.sample_targets(
             arm, cfg.n_targets, targets.TargetRegion(**region), np.random.default_rng(target_seed)
