@@ -113,6 +113,8 @@ def test_deep_but_normal_pre_synapse_states_are_kept_exactly():
 
 
 def test_result_does_not_depend_on_the_thread_count():
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba has one thread here: one thread against one proves nothing")
     outputs = []
     before = numba.get_num_threads()
     try:

@@ -1,7 +1,6 @@
 """A run that was killed continues from its checkpoint and ends exactly as if never stopped."""
 
 import os
-import random
 import signal
 import subprocess
 import sys
@@ -152,37 +151,46 @@ def _start(cwd: Path) -> subprocess.Popen:
     )
 
 
-def _kill_after(process: subprocess.Popen, log: Path, rows: int, rng: random.Random) -> int:
-    """SIGKILL ``process`` a random moment after the task log reaches ``rows`` rows."""
+def _kill_when(process: subprocess.Popen, log: Path, rows: int, at_checkpoint: bool) -> int:
+    """SIGKILL ``process`` as soon as its task log holds ``rows`` rows (the kill lands
+    inside task ``rows``), or, with ``at_checkpoint``, as soon as the checkpoint after
+    them is on disk: events of the run, not moments of wall time."""
+    checkpoint_file = log.parent / checkpoint.CHECKPOINT_FILE
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and process.poll() is None:
         if log.exists() and log.read_bytes().count(b"\n") >= rows:
-            break
-        time.sleep(0.002)
-    time.sleep(rng.uniform(0.0, 0.05))
+            if not at_checkpoint:
+                break
+            saved = checkpoint.load(log.parent) if checkpoint_file.exists() else None
+            if saved is not None and saved.tasks_done >= rows:
+                break
+        time.sleep(0.001)
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
     return process.returncode
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_killed_twice_at_random_points_gives_the_uninterrupted_tasks(tiny_config, tmp_path, seed):
-    rng = random.Random(seed)
+@pytest.mark.parametrize(("first", "second"), [(5, 30), (12, 44)])
+@pytest.mark.parametrize("at_checkpoint", [False, True], ids=["mid-task", "after-checkpoint"])
+def test_killed_twice_gives_the_uninterrupted_tasks(
+    tiny_config, tmp_path, first, second, at_checkpoint
+):
+    """Killed twice, at fixed tasks of the run (mid-task, or right after a checkpoint),
+    then finished: the same tasks as a run that never stopped."""
     reference_dir = run(tiny_config(*RESUMABLE[len(TINY) :], f"results_root={tmp_path / 'ref'}"))
     reference = load_tasks(reference_dir)
     log = tmp_path / "results" / "default" / reference_dir.name / TASKS_LOG
 
-    first, second = sorted(rng.sample(range(3, 45), 2))
     for rows in (first, second):
-        code = _kill_after(_start(tmp_path), log, rows, rng)
-        assert code == -signal.SIGKILL, f"the run ended before it was killed (seed {seed})"
-        assert len(read_task_log(log.parent)) >= rows - 1
+        code = _kill_when(_start(tmp_path), log, rows, at_checkpoint)
+        assert code == -signal.SIGKILL, f"the run ended before it was killed at {rows}"
+        assert len(read_task_log(log.parent)) >= rows
 
     finisher = _start(tmp_path)
     assert finisher.wait(timeout=300) == 0, finisher.stderr.read().decode()
     same_tasks(load_tasks(log.parent), reference)
     meta = read_metadata(log.parent)
-    assert meta["status"] == "complete" and len(meta["segments"]) >= 3, (seed, first, second)
+    assert meta["status"] == "complete" and len(meta["segments"]) >= 3, (first, second)
 
 
 def test_two_processes_never_write_one_run(tiny_config):

@@ -1,6 +1,7 @@
 """Whole runs, as a user starts them: records on disk, determinism, learning, the CLI."""
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -158,12 +159,16 @@ def test_refused_and_no_op_runs_write_nothing(tmp_path):
 
 
 def test_an_unwritable_results_root_is_one_line(tmp_path):
-    result = run_cli(*TINY, "results_root=/sys/neuroarm", cwd=tmp_path)  # EPERM, even for root
+    """/sys refuses a new folder even to root: EPERM on a host, EROFS in a container
+    (which of the two is the machine's; the one line is the same)."""
+    result = run_cli(*TINY, "results_root=/sys/neuroarm", cwd=tmp_path)
     assert result.returncode == 5
-    assert result.stderr.strip().splitlines() == [
-        "neuroarm: /sys/neuroarm cannot be written (Operation not permitted); choose a "
-        "results_root you can write to"
-    ]
+    [line] = result.stderr.strip().splitlines()
+    assert re.fullmatch(
+        r"neuroarm: /sys/neuroarm cannot be written \((Operation not permitted|Read-only file "
+        r"system)\); choose a results_root you can write to",
+        line,
+    ), line
 
 
 def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
@@ -214,16 +219,31 @@ def _wait_until_loaded(pid: int, library: str, timeout_s: float = 60.0) -> None:
         time.sleep(0.002)
 
 
-@pytest.mark.parametrize("delay_s", [0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0])
-def test_ctrl_c_while_starting_is_one_line(tmp_path, delay_s):
-    """SIGINT at several moments after numpy loads (in the imports, in Hydra's composing,
-    or as the run starts): one line on stderr, exit status 130, no traceback."""
+def _wait_until_exists(path_glob: str, root: Path, timeout_s: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not list(root.glob(path_glob)):
+        assert time.monotonic() < deadline, f"{path_glob} never appeared"
+        time.sleep(0.002)
+
+
+@pytest.mark.parametrize(
+    "event",
+    ["numpy loaded", "mujoco loaded", "the run started"],
+)
+def test_ctrl_c_while_starting_is_one_line(tmp_path, event):
+    """SIGINT at a fixed point of the start (in the imports, once MuJoCo is loaded while
+    Hydra composes, or once the run has begun its first task): one line on stderr, exit
+    status 130, no traceback. Each point is an event of the process, not a delay."""
     process = subprocess.Popen(
-        [sys.executable, str(ROOT / "reproduce" / "run.py"), *TINY],
+        [sys.executable, str(ROOT / "reproduce" / "run.py"), *TINY, "task.max_steps=2000"],
         cwd=tmp_path, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
     )  # fmt: skip
-    _wait_until_loaded(process.pid, "_multiarray_umath")
-    time.sleep(delay_s)
+    if event == "numpy loaded":
+        _wait_until_loaded(process.pid, "_multiarray_umath")
+    elif event == "mujoco loaded":
+        _wait_until_loaded(process.pid, "libmujoco")
+    else:
+        _wait_until_exists("results/*/*/tasks.jsonl", tmp_path)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
     assert "Traceback" not in stderr, stderr

@@ -84,6 +84,8 @@ def test_lucky_probes_beside_a_busy_loop_cost_under_one_percent(restore_threads)
 
 
 def test_switching_threads_every_block_changes_no_number(restore_threads):
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba has one thread here: one thread against one proves nothing")
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     _, fixed = twins(learning_rate=1e-3)
     _, adaptive = twins(learning_rate=1e-3)
@@ -94,5 +96,4 @@ def test_switching_threads_every_block_changes_no_number(restore_threads):
     expected = np.array([fixed.step(x, t) for x, t in steps])
     got = np.array([adaptive.step(x, t) for x, t in steps])
     np.testing.assert_array_equal(got, expected)
-    if numba.config.NUMBA_NUM_THREADS > 1:
-        assert len(chooser.step_s) == 2, "both counts were used"
+    assert len(chooser.step_s) == 2, "both counts were used"
