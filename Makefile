@@ -18,7 +18,7 @@ QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 # condition and Table 1's 5 and 9 targets, seeds 0-2, both readings, seed by seed
 MAP_SEEDS ?= 0 1 2
 
-.PHONY: mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+.PHONY: docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -48,8 +48,12 @@ smoke-sweep: ## a two-point sweep at tiny scale
 summary: ## per-run, per-phase summary of every stored run
 	$(PYTHON) analysis/summarize.py $(RESULTS)
 
-figures: ## every figure, Table 1 and the comparison report from the stored runs
+figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers
 	$(PYTHON) analysis/make_figures.py results_root=$(RESULTS)
+	$(PYTHON) analysis/update_blocks.py
+
+docs: ## the docs site into site/ (strict: any warning fails)
+	NO_MKDOCS_2_WARNING=1 $(PYTHON) -m mkdocs build --strict --site-dir site
 
 reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
 	for experiment in $(EXPERIMENTS); do \

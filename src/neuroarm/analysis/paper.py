@@ -35,7 +35,7 @@ from neuroarm.analysis import (
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.energy import EnergyConstants
 from neuroarm.analysis.geometry import distance_frame, explained
-from neuroarm.analysis.readings import holdout_ids, reading_of, under_reading
+from neuroarm.analysis.readings import holdout_ids, map_of_reading, reading_of, under_reading
 from neuroarm.analysis.study import (
     EXPERIMENTS,
     ConditionRuns,
@@ -173,7 +173,7 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     runs only), the first into ``out``, every other into ``out/reading_<key>/``; the first
     comparison.md also gives every reading's verdict counts."""
     if not settings.paper_readings:
-        return _outputs_of(settings, collect(settings.results_root), out, {})[0]
+        return _outputs_of(settings, collect(settings.results_root), out, {}, "every run")[0]
     studies = {
         key: collect(settings.results_root, keep=under_reading(name))
         for key, name in settings.paper_readings
@@ -182,9 +182,16 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     written, counts = _geometry_outputs(settings, out), {}
     for key, name in others:
         if any(studies[key][exp.name] for exp in EXPERIMENTS):
-            files, counts[name] = _outputs_of(settings, studies[key], out / f"reading_{key}", {})
+            where = out / f"reading_{key}"
+            files, counts[name] = _outputs_of(settings, studies[key], where, {}, _label(name))
             written += files
-    return written + _outputs_of(settings, studies[main], out, counts)[0]
+    main_name = dict(settings.paper_readings)[main]
+    return written + _outputs_of(settings, studies[main], out, counts, _label(main_name))[0]
+
+
+def _label(reading: str) -> str:
+    """A figure's line naming its reading and input map."""
+    return f"reading {reading.removesuffix(' / map tfww')}, input map {map_of_reading(reading)}"
 
 
 def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
@@ -209,9 +216,14 @@ def claim_set(row_id: str, settings: AnalysisSettings) -> str:
 
 
 def _outputs_of(
-    settings: AnalysisSettings, study, out: Path, other_readings: dict[str, pd.DataFrame]
+    settings: AnalysisSettings,
+    study,
+    out: Path,
+    other_readings: dict[str, pd.DataFrame],
+    label: str,
 ) -> tuple[list[Path], pd.DataFrame]:
-    """The paper's outputs of one study into ``out``, and its comparison's rows."""
+    """The paper's outputs of one study into ``out``, and its comparison's rows; ``label``
+    names the reading and input map in every figure's title."""
     from neuroarm.viz import block_diagram, figures
 
     comparison = Comparison(
@@ -220,10 +232,14 @@ def _outputs_of(
     written = figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
     for exp in EXPERIMENTS:
         panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
-        title = f"{exp.figure}: time to target by {exp.label}"
+        seeds = max((len(c.seeds) for c in study[exp.name].values()), default=0)
+        shown = f"each panel: its first seed's run (of {seeds})" if seeds else "not run yet"
+        title = f"{exp.figure}: time to target by {exp.label}\n{label}; {shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
         curves = figures.learning_curves(
-            f"{exp.figure}: learning over time", panels, window=settings.rolling_window
+            f"{exp.figure}: learning over time\n{label}; {shown}",
+            panels,
+            window=settings.rolling_window,
         )
         written += figures.save(curves, out, f"learning_curves_{exp.name}")
     written += _write_table1(comparison, out)
@@ -240,8 +256,8 @@ def _outputs_of(
 def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFrame | None]:
     tasks = condition.tasks(condition.seeds[0]) if condition else None
     label = condition_label(exp, value)
-    if condition and condition.profile != "paper":
-        label += f" [{condition.profile}]"
+    if condition:
+        label += f" [seed {condition.seeds[0]}, {condition.profile} scale]"
     return label, tasks
 
 

@@ -54,7 +54,7 @@ def save(
 
 
 def _panel_grid(n: int, width: float = 3.6, height: float = 2.8):
-    columns = min(n, 3)
+    columns = 2 if n == 4 else min(n, 3)  # four panels (Fig 5) as 2 x 2, none left empty
     rows = -(-n // columns)
     figure, axes = plt.subplots(
         rows, columns, figsize=(width * columns, height * rows), squeeze=False
@@ -188,12 +188,13 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         else:
             sns.scatterplot(data=frame, x="distance_m", y=column, hue="reading",
-                            style="experiment", ax=ax, s=40)  # fmt: skip
-            ax.legend(fontsize="x-small", loc="best")
+                            style="experiment", ax=ax, s=40, legend=ax is axes[-1])  # fmt: skip
         fit = r2.get(column, float("nan"))
         ax.set_title(f"{PHASE_NAMES[phase]} phase (R² over Table 1's runs: {fit:.2f})")
         ax.set_xlabel("mean distance between consecutive targets [m]")
         ax.set_ylabel("mean time to target [steps]")
+    if not frame.empty:  # one legend, beside the data rather than on it
+        axes[-1].legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
     figure.suptitle("How much of the time to target is the targets' geometry")
     figure.tight_layout()
     return figure

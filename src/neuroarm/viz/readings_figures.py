@@ -34,8 +34,9 @@ def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
     ax.imshow(codes, cmap=colours, vmin=-0.5, vmax=len(VERDICT_CODES) - 0.5, aspect="auto")
     ax.grid(False)
     ax.set_xticks(range(len(claim_ids)), claim_ids, rotation=40, ha="right", fontsize=8)
-    labels = [
-        f"{name} [{score}]" for name, score in zip(ranking.reading, ranking.score, strict=True)
+    labels = [  # a reading runs in several stages: the stage and scale tell its rows apart
+        f"{r.reading} ({r.stage.removeprefix('readings_')}, {r.profile}) [{r.score}]"
+        for r in ranking.itertuples()
     ]
     ax.set_yticks(range(len(ranking)), labels, fontsize=7)
     ax.set_title("Fit-set verdicts per reading (seeds pooled) [score]")

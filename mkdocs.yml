@@ -1,0 +1,46 @@
+site_name: neuroarm
+site_description: A reproduction of Supic & Stewart (ICONS 2022), a Jaco2 arm in MuJoCo learning its load online with a Nengo spiking adaptive controller.
+repo_url: ""
+strict: true
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+hooks:
+  - docs/hooks.py
+markdown_extensions:
+  - tables
+  - admonition
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+nav:
+  - Home: index.md
+  - Tutorials:
+      - Getting started: tutorials/getting-started.md
+      - A worked example from Python: tutorials/worked-example.md
+  - How-to guides:
+      - Run sweeps, launchers and SLURM: how-to/sweeps.md
+      - Change one thing and rerun: how-to/change-one-thing.md
+      - Develop and test: how-to/develop.md
+  - Reference:
+      - Configuration: reference/configuration.md
+      - Run records, resume and divergence: reference/run-records.md
+  - Explanation:
+      - The paper and our reading of it: explanation/the-paper.md
+      - Architecture: explanation/architecture.md
+      - abr_control, the reference: explanation/abr-control.md
+      - Speed and reliability: explanation/speed-and-reliability.md
+  - Results:
+      - Does the paper hold?: results/comparison.md
+      - Table 1: results/table1.md
+      - Learning, transient and geometry: results/learning.md
+      - The input map: results/input-map.md
+      - The readings study: results/readings.md
+      - Controllers compared: results/controllers.md
+      - 32 bits against 64: results/precision.md
+      - The figures: results/figures.md

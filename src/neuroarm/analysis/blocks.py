@@ -1,0 +1,153 @@
+"""Generated blocks: every number in README.md and docs/ comes from a generated file.
+
+A block is a region of a Markdown file between
+
+    <!-- block: NAME -->
+    ...
+    <!-- end block -->
+
+whose text :data:`BLOCKS` ``[NAME]`` computes from generated files only (paper_figures/,
+the committed run records, benchmarks/results/). ``make figures`` rewrites every block
+(:func:`refresh`); ``tests/test_docs.py`` fails while any block differs from what its
+files give (:func:`stale`), so a number in the prose cannot outlive its source.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[3]
+FIGURES = ROOT / "paper_figures"
+RUNS = ROOT / "runs"
+PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end block -->)", re.S)
+# which paper_figures folder holds each reading's comparison (conf/analysis.yaml's keys)
+READING_FOLDERS = {
+    "best_fit": "",
+    "spec": "reading_spec",
+    "best_fit_tfww": "reading_best_fit_tfww",
+    "spec_tfww": "reading_spec_tfww",
+}
+VERDICT_ORDER = ("reproduced", "seeds disagree", "direction only", "not reproduced",
+                 "diverged", "not run yet")  # fmt: skip
+
+
+def _verdicts(root: Path) -> str:
+    """Verdict counts of the 43 published numbers, per reading with a comparison."""
+    lines = ["| reading | " + " | ".join(VERDICT_ORDER) + " | partial or other |",
+             "|---" * (len(VERDICT_ORDER) + 2) + "|"]  # fmt: skip
+    for key, folder in READING_FOLDERS.items():
+        path = root / "paper_figures" / folder / "comparison.csv"
+        if not path.exists():
+            continue
+        verdicts = pd.read_csv(path).verdict.fillna("")
+        counts = verdicts.value_counts()
+        other = int(len(verdicts) - counts.reindex(VERDICT_ORDER).fillna(0).sum())
+        cells = [str(int(counts.get(v, 0))) for v in VERDICT_ORDER]
+        lines.append(f"| `{key}` | " + " | ".join(cells) + f" | {other} |")
+    return "\n".join(lines) + "\n"
+
+
+def _input_map(root: Path) -> str:
+    """The input-map rule's pooled verdicts (paper_figures/input_map.csv)."""
+    path = root / "paper_figures" / "input_map.csv"
+    frame = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+    if frame.empty:
+        return "The input-map comparison has no complete pair yet.\n"
+    from neuroarm.analysis.input_map import judgements
+
+    pooled = judgements(frame)
+    pooled = pooled[pooled.scope == "all pairs"].set_index("number")
+    test, train = pooled.loc["test_mean"], pooled.loc["train_mean"]
+    return (
+        f"Over {int(test.n)} pairs (of 18), sct against tfww: test mean "
+        f"{100 * test['mean']:+.1f}% (95% CI {100 * test.low:+.1f} to {100 * test.high:+.1f}%; "
+        f"{test.verdict}), training mean {100 * train['mean']:+.1f}% (95% CI "
+        f"{100 * train.low:+.1f} to {100 * train.high:+.1f}%; {train.verdict}).\n"
+    )
+
+
+def _learning(root: Path) -> str:
+    """Fig 4's paper-style and matched speed-ups and the split's rest, per reading."""
+    path = root / "paper_figures" / "learning.csv"
+    if not path.exists():
+        return "Not run yet.\n"
+    frame = pd.read_csv(path)
+    fig4 = frame[frame.experiment == "fig4_target_count"]
+    lines = ["| reading | runs | paper-style speed-up [%] | matched speed-up [%] | rest [%] |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    for _, row in fig4.iterrows():
+        cells = [
+            row["paper-style speed-up [%]"],
+            row["matched speed-up [%]"],
+            row["split: rest [%]"],
+        ]
+        lines.append(f"| {row.reading} | {row.runs} | " + " | ".join(map(str, cells)) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _default_run(root: Path) -> str:
+    """Wall time and step time of the default run's record (seed 0, best fit, sct)."""
+    runs = sorted((root / "runs" / "fig2_ensemble_size").glob("*n5000x5_lr5e-05_t3_s0_*"))
+    for run_dir in runs:
+        meta = json.loads((run_dir / "metadata.json").read_text())
+        if meta.get("input_map") == "sct" and meta.get("status") == "complete":
+            config = (run_dir / "config.yaml").read_text()
+            if "perturbation: 0.4" not in config:  # the best fit's mid region
+                continue
+            return (
+                f"{meta['n_tasks']} tasks in {meta['wall_s'] / 60:.1f} min "
+                f"({meta['ms_per_step']:.3f} ms per step, {meta['threads']} threads; "
+                f"`runs/fig2_ensemble_size/{run_dir.name}`).\n"
+            )
+    return "No record of the default run yet.\n"
+
+
+BLOCKS: dict[str, Callable[[Path], str]] = {
+    "verdicts": _verdicts,
+    "input-map": _input_map,
+    "learning": _learning,
+    "default-run": _default_run,
+}
+
+
+def rendered(text: str, root: Path = ROOT) -> str:
+    """``text`` with every block's body computed anew."""
+
+    def body(match: re.Match) -> str:
+        name = match["name"]
+        if name not in BLOCKS:
+            raise KeyError(f"unknown generated block {name!r}; known: {sorted(BLOCKS)}")
+        return match[1] + BLOCKS[name](root) + match[4]
+
+    return PATTERN.sub(body, text)
+
+
+def stale(path: Path, root: Path = ROOT) -> list[str]:
+    """The names of the blocks of ``path`` whose text is not what their files give."""
+    text = path.read_text()
+    fresh = rendered(text, root)
+    old = {m["name"]: m["body"] for m in PATTERN.finditer(text)}
+    new = {m["name"]: m["body"] for m in PATTERN.finditer(fresh)}
+    return [name for name in old if old[name] != new[name]]
+
+
+def documents(root: Path = ROOT) -> list[Path]:
+    """README.md and every Markdown page of docs/."""
+    return [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
+
+
+def refresh(root: Path = ROOT) -> list[Path]:
+    """Rewrite every block of every document; return the files that changed."""
+    changed = []
+    for path in documents(root):
+        text = path.read_text()
+        fresh = rendered(text, root)
+        if fresh != text:
+            path.write_text(fresh)
+            changed.append(path)
+    return changed

@@ -1,0 +1,115 @@
+"""The configuration reference, generated: every key of a run's config, its default, what
+is allowed and what it means, from the one source each comes from.
+
+- the keys and their types: the structured schema (:mod:`neuroarm.config.schema`);
+- the defaults: ``conf/config.yaml`` composed as ``reproduce/run.py`` composes it;
+- what is allowed: the rule the key is checked with
+  (:data:`neuroarm.config.validation.KEYED_RULES`);
+- what it means: the comment beside the key in its ``conf/`` file.
+
+The docs site's ``reference/configuration.md`` is this module's output (its mkdocs hook
+calls :func:`reference_markdown`), so the page cannot drift from the code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+from typing import Any
+
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig, OmegaConf
+
+from neuroarm.config import digest, schema  # noqa: F401  (digest: the run_name resolvers)
+from neuroarm.config.validation import KEYED_RULES
+
+CONF = Path(__file__).resolve().parents[3] / "conf"
+COMMENT = re.compile(r"^(?P<indent>\s*)(?P<key>[\w+-]+):[^#\n]*#\s?(?P<comment>.*)$")
+# the conf/ file of each group a key lives in (the default choice of the group)
+GROUP_FILES = {
+    "arm": "arm/jaco2.yaml",
+    "load": "load/extra_gravity.yaml",
+    "controller": "controller/osc.yaml",
+    "adaptation": "adaptation/default.yaml",
+    "task": "task/paper.yaml",
+}
+
+
+def comments() -> dict[str, str]:
+    """Dotted key -> the comment beside it in conf/ (continuation lines joined)."""
+    found: dict[str, str] = {}
+    files = [("", CONF / "config.yaml")] + [(g, CONF / f) for g, f in GROUP_FILES.items()]
+    for group, path in files:
+        stack: list[tuple[int, str]] = []
+        last = None
+        for line in path.read_text().splitlines():
+            match = COMMENT.match(line)
+            if match is None:
+                key_only = re.match(r"^(\s*)([\w+-]+):", line)
+                if key_only:
+                    indent = len(key_only[1])
+                    stack = [(i, k) for i, k in stack if i < indent] + [(indent, key_only[2])]
+                    last = None
+                elif last and line.strip().startswith("#"):  # a comment's next line
+                    found[last] += " " + line.strip().lstrip("#").strip()
+                continue
+            indent = len(match["indent"])
+            stack = [(i, k) for i, k in stack if i < indent] + [(indent, match["key"])]
+            dotted = ".".join(filter(None, [group, *[k for _, k in stack]]))
+            found[dotted] = match["comment"].strip()
+            last = dotted
+    return found
+
+
+def default_config() -> DictConfig:
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("config")
+
+
+def _keys(cls: type, prefix: str = "") -> list[tuple[str, str]]:
+    """(dotted key, type) of every leaf of a schema dataclass."""
+    rows = []
+    for field in dataclasses.fields(cls):
+        dotted = f"{prefix}{field.name}"
+        kind = field.type if isinstance(field.type, str) else getattr(field.type, "__name__", "")
+        target = getattr(schema, str(kind), None)
+        if dataclasses.is_dataclass(target):
+            rows += _keys(target, dotted + ".")
+        else:
+            rows.append((dotted, str(kind)))
+    return rows
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, DictConfig):
+        value = OmegaConf.to_container(value, resolve=True)
+    text = "null" if value is None else str(value)
+    return f"`{text}`"
+
+
+def reference_markdown() -> str:
+    """The reference page: one table row per key."""
+    cfg = default_config()
+    notes = comments()
+    lines = [
+        "| key | type | default | allowed | meaning |",
+        "|---|---|---|---|---|",
+    ]
+    for key, kind in _keys(schema.RunConfig):
+        if key == "load":  # a group whose keys depend on its choice
+            rule = KEYED_RULES.get("load")
+            allowed = rule.allowed if rule is not None else ""
+            lines.append(f"| `load` | group | `{cfg.load.name}` | {allowed} | the load (`load=`) |")
+            for sub in cfg.load:
+                value = OmegaConf.select(cfg, f"load.{sub}")
+                meaning = notes.get(f"load.{sub}", "")
+                lines.append(f"| `load.{sub}` | | {_shown(value)} | | {meaning} |")
+            continue
+        value = OmegaConf.select(cfg, key, throw_on_missing=False)
+        rule = KEYED_RULES.get(key)
+        allowed = rule.allowed if rule is not None else ""
+        meaning = notes.get(key, "").replace("|", "\\|")
+        kind = kind.replace("|", "or")
+        lines.append(f"| `{key}` | {kind} | {_shown(value)} | {allowed} | {meaning} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,74 @@
+"""The docs cannot rot: generated blocks are fresh, the worked example runs, the README
+stays short and the configuration reference covers every key."""
+
+import re
+
+import pytest
+from conftest import ROOT
+
+from neuroarm.analysis import blocks
+from neuroarm.config.reference import reference_markdown
+from neuroarm.config.validation import KEYED_RULES
+
+EXAMPLE = ROOT / "docs" / "tutorials" / "worked-example.md"
+
+
+@pytest.mark.parametrize("path", blocks.documents(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_generated_block_is_fresh(path):
+    assert blocks.stale(path) == [], "run make figures (or analysis/update_blocks.py)"
+
+
+def test_a_changed_source_makes_its_block_stale(tmp_path):
+    """A copy of the tree whose comparison lost a reproduced number: the README's verdict
+    block no longer matches until it is regenerated."""
+    (tmp_path / "paper_figures").mkdir()
+    source = (ROOT / "paper_figures" / "comparison.csv").read_text()
+    lines = source.splitlines()
+    changed = [
+        lines[0],
+        *[line.replace(",reproduced,", ",not reproduced,", 1) for line in lines[1:]],
+    ]
+    (tmp_path / "paper_figures" / "comparison.csv").write_text("\n".join(changed) + "\n")
+    readme = tmp_path / "README.md"
+    readme.write_text(blocks.rendered("<!-- block: verdicts -->\n<!-- end block -->\n", ROOT))
+    assert blocks.stale(readme, tmp_path) == ["verdicts"]
+    readme.write_text(blocks.rendered(readme.read_text(), tmp_path))
+    assert blocks.stale(readme, tmp_path) == []
+
+
+def test_an_unknown_block_is_an_error():
+    with pytest.raises(KeyError, match="unknown generated block 'nope'"):
+        blocks.rendered("<!-- block: nope -->\n<!-- end block -->\n")
+
+
+def test_the_readme_is_short_and_shows_a_result_early():
+    lines = (ROOT / "README.md").read_text().splitlines()
+    assert len(lines) <= 200
+    first_block = next(i for i, line in enumerate(lines) if line.startswith("<!-- block:"))
+    assert first_block < 40, "the first result within the first screen after set-up"
+
+
+def test_the_worked_example_runs(tmp_path, monkeypatch):
+    """Every Python block of the worked example, in order, in one namespace, from a
+    folder that has the committed runs/ (a link) and writes its own results/."""
+    (tmp_path / "runs").symlink_to(ROOT / "runs")
+    (tmp_path / "results").mkdir()
+    monkeypatch.chdir(tmp_path)
+    code = re.findall(r"```python\n(.*?)```", EXAMPLE.read_text(), flags=re.S)
+    assert len(code) == 4
+    namespace: dict = {}
+    for block in code:
+        exec(compile(block, str(EXAMPLE), "exec"), namespace)
+    assert (tmp_path / "results" / "learning_curve.png").exists()
+    assert namespace["verdict"].verdict
+
+
+def test_the_configuration_reference_names_every_checked_key():
+    page = reference_markdown()
+    missing = [key for key in KEYED_RULES if f"`{key}`" not in page]
+    assert missing == []
+
+
+def test_no_doc_points_outside_the_repository():
+    for path in blocks.documents():
+        assert "../shared" not in path.read_text(), path
