@@ -18,7 +18,11 @@ QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 # condition and Table 1's 5 and 9 targets, seeds 0-2, both readings, seed by seed
 MAP_SEEDS ?= 0 1 2
 
-.PHONY: docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+# the claims study's runs (src/neuroarm/data/default_reading_rule.md, prediction_rule.md,
+# variance_rule.md), both readings; resumable, finished runs skipped
+CLAIM_RUN = $(PYTHON) reproduce/run.py -m results_root=$(RESULTS) record.plots=false $(ARGS)
+
+.PHONY: claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -92,3 +96,12 @@ mutation: ## mutation testing of the verdict, statistics and readings rules (min
 	$(PYTHON) -m pip install --quiet -e ".[mutation]"
 	mutmut run --max-children 2 || true
 	mutmut results | grep -c survived || true
+
+claims: ## the claims study's runs: seeds 3-9, Table 1's other rows at 3-5, variance components
+	for reading in best_fit spec; do \
+		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=2500,5000 seed=3,4,5,6,7,8,9 reading=$$reading || exit 1; \
+		$(CLAIM_RUN) +experiment=fig4_target_count n_targets=5,9 seed=3,4,5,6,7,8,9 reading=$$reading || exit 1; \
+		$(CLAIM_RUN) +experiment=fig4_target_count n_targets=4,6,7,8 seed=3,4,5 reading=$$reading || exit 1; \
+		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 task.target_seed=0 seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
+		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 seed=0 task.target_seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
+	done
