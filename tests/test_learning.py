@@ -161,3 +161,29 @@ def test_across_runs_is_the_t_interval_of_the_runs_values():
     assert (got.value, got.low, got.high) == pytest.approx((12.0, 12 - half, 12 + half))
     assert math.isnan(across_runs([]).value)
     assert math.isnan(across_runs([5.0]).low)
+
+
+def test_the_report_writes_one_row_per_experiment_and_reading(tmp_path):
+    """Stored runs of Table 1's 5 targets under one reading, through learning_report."""
+    from types import SimpleNamespace
+
+    from test_readings import spread, write_reading
+
+    from neuroarm.analysis import learning_report
+
+    write_reading(tmp_path, "r", {"table1_t5": (spread(900, 16), spread(700, 50))},
+                  stage="fig4_target_count", factor=4.0)  # fmt: skip
+    settings = SimpleNamespace(
+        results_root=tmp_path, paper_readings=(("spec", "gravity x4 / spec"),)
+    )
+    out = tmp_path / "out"
+    out.mkdir()
+    written = learning_report.write(settings, out)
+    assert {p.name for p in written} == {"learning.md", "learning.csv", "learning_runs.csv",
+                                         "learning.png"}  # fmt: skip
+    summary = pd.read_csv(out / "learning.csv")
+    assert list(summary.experiment) == ["fig4_target_count"]
+    assert summary.runs.iloc[0] == 2 and summary.seeds.iloc[0] == 2
+    runs = pd.read_csv(out / "learning_runs.csv")
+    assert runs.test_mean.tolist() == pytest.approx([700.0, 700.0])
+    assert "gravity x4 / spec" in (out / "learning.md").read_text()
