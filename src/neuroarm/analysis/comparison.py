@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.analysis import verdicts as v
+from neuroarm.analysis.prediction import Target, prediction_cell
 from neuroarm.analysis.stats import PhaseComparison, compare_phases
 from neuroarm.analysis.study import ConditionRuns
 from neuroarm.task.schedule import TEST, TRAIN
@@ -38,10 +39,25 @@ class Row:
     verdict: str = v.NOT_RUN
     seeds: str = ""
     spread: str = ""
+    prediction: str = ""  # prediction_rule.md: the published value in the method's 95% PI?
     profile: str = ""
 
     def as_dict(self) -> dict[str, str]:
         return dict(self.__dict__)
+
+
+def claim_target(claim: dict) -> Target | None:
+    """What the prediction column compares a single-condition claim with: its value, 100%
+    timeouts for "every task at 2000", log10 p for a p value; None for a bound ("under N")
+    or a shape ("peak at 2000")."""
+    kind, value = claim["kind"], claim.get("value")
+    if kind in ("approx_mean", "mean"):
+        return Target(value)
+    if kind == "all_timeouts":
+        return Target(100.0)
+    if kind == "p_below":
+        return Target(value, log=True)
+    return None
 
 
 class Comparison:
@@ -84,7 +100,15 @@ class Comparison:
     def stats(self, exp: str, value: Any, seed: int) -> PhaseComparison:
         return self.measured(exp, value, seed).comparison
 
-    def evaluate(self, row: Row, exp: str, value: Any, rule: v.Evaluator, digits: int = 1) -> Row:
+    def evaluate(
+        self,
+        row: Row,
+        exp: str,
+        value: Any,
+        rule: v.Evaluator,
+        digits: int = 1,
+        target: Target | None = None,
+    ) -> Row:
         """Fill ``row`` with the pooled verdict of ``rule`` and each seed's."""
         condition = self.study.get(exp, {}).get(value)
         if condition is None or not condition.runs:
@@ -121,6 +145,8 @@ class Comparison:
                 row.verdict = v.SEEDS_DISAGREE
             if len(values) > 1:
                 row.spread = f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
+            judged = [e.judged_value for e in per_seed.values() if e.verdict != v.DIVERGED]
+            row.prediction = prediction_cell(judged, target)
         return row
 
     def _disagree(self, pooled: str, n_reproduced: int, n_seeds: int) -> bool:
@@ -137,20 +163,22 @@ class Comparison:
             m = self.margin
             specs = [
                 ("mean_test", "mean test [steps]", f"{entry['mean_test']}",
-                 v.mean_rule(TEST, entry["mean_test"], diff, m)),
+                 v.mean_rule(TEST, entry["mean_test"], diff, m), Target(entry["mean_test"])),
                 ("mean_train", "mean training [steps]", f"{entry['mean_train']}",
-                 v.mean_rule(TRAIN, entry["mean_train"], diff, m)),
+                 v.mean_rule(TRAIN, entry["mean_train"], diff, m), Target(entry["mean_train"])),
                 ("test_ci", "test 95% CI [steps]", "{}-{}".format(*entry["test_ci"]),
-                 v.interval_rule(TEST, entry["test_ci"], m)),
+                 v.interval_rule(TEST, entry["test_ci"], m), Target(np.mean(entry["test_ci"]))),
                 ("train_ci", "training 95% CI [steps]", "{}-{}".format(*entry["train_ci"]),
-                 v.interval_rule(TRAIN, entry["train_ci"], m)),
-                ("p_value", "t-test p", entry["p_value"], v.p_class_rule(entry["p_value"])),
+                 v.interval_rule(TRAIN, entry["train_ci"], m),
+                 Target(np.mean(entry["train_ci"]))),
+                ("p_value", "t-test p", entry["p_value"], v.p_class_rule(entry["p_value"]),
+                 Target(p_class=entry["p_value"])),
             ]  # fmt: skip
-            for key, quantity, published, rule in specs:
+            for key, quantity, published, rule, target in specs:
                 row = Row(f"table1_{n}_{key}", where, quantity, published)
                 if key == "train_ci" and "flag" in entry:
                     row.published += " (as printed; flagged)"
-                rows.append(self.evaluate(row, "fig4_target_count", n, rule))
+                rows.append(self.evaluate(row, "fig4_target_count", n, rule, target=target))
         return rows
 
     def claim_rows(self) -> list[Row]:
@@ -173,7 +201,7 @@ class Comparison:
         """The row of a single-condition claim, judged on ``study[exp][value]``."""
         quantity, published, rule = self.claim_rule(claim)
         row = Row(claim["id"], claim["where"], quantity, published)
-        return self.evaluate(row, exp, value, rule)
+        return self.evaluate(row, exp, value, rule, target=claim_target(claim))
 
     def claim_rule(self, claim: dict) -> tuple[str, str, v.Evaluator]:
         """(quantity, published text, evaluator) of a single-condition claim."""
@@ -198,7 +226,10 @@ class Comparison:
         """The "~15% faster in test" claim at one target count."""
         row = Row(f"{claim['id']}_{n_targets}", claim["where"],
                   f"speed-up test vs training [%], {n_targets} targets", "~15")  # fmt: skip
-        return self.evaluate(row, claim["experiment"], n_targets, v.speedup_rule(claim["value"]))
+        rule = v.speedup_rule(claim["value"])
+        return self.evaluate(
+            row, claim["experiment"], n_targets, rule, target=Target(claim["value"])
+        )
 
     def completion_deficit_row(self, claim: dict) -> Row:
         """Fig 2: how many fewer tasks the smaller ensembles complete [%]."""
@@ -236,6 +267,8 @@ class Comparison:
             if self._disagree(row.verdict, n_repro, len(seeds)):
                 row.verdict = v.SEEDS_DISAGREE
             row.spread = f"{per_seed.mean():.1f} ± {per_seed.std(ddof=1):.1f}"
+            centre = float(np.mean(claim["range"]))  # the published "10-15%"
+            row.prediction = prediction_cell(per_seed.tolist(), Target(centre))
         return row
 
     def rows(self) -> list[Row]:

@@ -35,7 +35,13 @@ from neuroarm.analysis import (
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.energy import EnergyConstants
 from neuroarm.analysis.geometry import distance_frame, explained
-from neuroarm.analysis.readings import holdout_ids, map_of_reading, reading_of, under_reading
+from neuroarm.analysis.readings import (
+    holdout_ids,
+    map_of_reading,
+    reading_of,
+    rule_text,
+    under_reading,
+)
 from neuroarm.analysis.study import (
     EXPERIMENTS,
     ConditionRuns,
@@ -387,6 +393,11 @@ def comparison_markdown(
         parts.append("Each other reading's full report: `reading_<key>/comparison.md`.\n")
     parts += [
         rules_text(comparison.margin),
+        "\n## The `prediction` column answers another question\n",
+        'Not "does our number land near theirs?" (the verdict, unchanged by it) but "could '
+        "the published number have come from this method with another draw of the targets "
+        'and the network?", by the rule committed before the runs it needs:\n',
+        rule_text("prediction_rule.md"),
         "\n## Numbers\n",
         markdown(rows),
         "\n## Runs used\n",

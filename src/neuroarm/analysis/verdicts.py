@@ -48,6 +48,12 @@ class Evaluation:
     ci: str
     verdict: str
     inside_ci: bool | None = None
+    judged: float | None = None  # the number the rule judges, where it is not ``value``
+
+    @property
+    def judged_value(self) -> float:
+        """What the rule compares with the published number (an interval: its centre)."""
+        return self.value if self.judged is None else self.judged
 
 
 Evaluator = Callable[[Measured], Evaluation]
@@ -147,7 +153,7 @@ def interval_rule(phase: str, interval: tuple[float, float], margin: float) -> E
         ours = 0.5 * (estimate.low + estimate.high)
         overlap = bool(estimate.low <= high and low <= estimate.high)
         verdict = REPRODUCED if within(ours, centre, margin) else NOT_REPRODUCED
-        return Evaluation(estimate.value, fmt_ci(estimate), verdict, overlap)
+        return Evaluation(estimate.value, fmt_ci(estimate), verdict, overlap, judged=ours)
 
     return evaluate
 
