@@ -10,6 +10,7 @@ controllers.md, controllers.csv, controllers.png            (PD / integral / SNN
 precision.md, precision.csv                                 (32 bits against 64)
 learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometry, rest)
 input_map.md, input_map.csv                                 (sct against tfww, paired)
+variance.md, variance.csv                                   (targets against network)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """
@@ -31,6 +32,7 @@ from neuroarm.analysis import (
     learning_report,
     precision,
     readings_report,
+    variance_report,
 )
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.energy import EnergyConstants
@@ -88,7 +90,7 @@ class AnalysisSettings:
             raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
 
 
-OUTPUTS = ("paper", "readings", "controllers", "precision", "learning", "input_map")
+OUTPUTS = ("paper", "readings", "controllers", "precision", "learning", "input_map", "variance")
 log = logging.getLogger(__name__)
 
 
@@ -127,6 +129,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += learning_report.write(settings, staging)
         if "input_map" in settings.outputs:
             staged += input_map_report.write(settings, staging)
+        if "variance" in settings.outputs:
+            staged += variance_report.write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)
