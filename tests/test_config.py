@@ -358,3 +358,13 @@ def test_seeds_are_bounded_as_numpy_bounds_them(tiny_config, key, value, allowed
     else:
         with pytest.raises(ConfigError, match=rf"{key}={value} is not allowed"):
             validate(cfg)
+
+
+@pytest.mark.parametrize(("value", "allowed"), [(2, True), (3, True), (1, False), (4, False)])
+def test_test_targets_lie_between_two_and_n_targets(tiny_config, value, allowed):
+    cfg = tiny_config("n_targets=3", f"task.test_targets={value}")
+    if allowed:
+        validate(cfg)
+    else:
+        with pytest.raises(ConfigError, match=r"task.test_targets=\d is not allowed"):
+            validate(cfg)

@@ -58,3 +58,42 @@ def test_schedule_without_training_is_test_only():
 def test_a_test_phase_needs_two_targets():
     with pytest.raises(ValueError, match="a test phase needs >= 2 targets"):
         schedule(1, train_cycles=1, n_test_tasks=1, rng=np.random.default_rng(0))
+
+
+def test_random_order_training_keeps_the_count_and_never_repeats_the_current_target():
+    from neuroarm.task.schedule import RANDOM
+
+    tasks = schedule(4, 5, 10, np.random.default_rng(0), train_order=RANDOM)
+    train = [t for t in tasks if t.phase == "train"]
+    assert len(train) == 20 and [t.cycle for t in train] == [i // 4 for i in range(20)]
+    targets = [t.target for t in tasks]
+    assert all(a != b for a, b in zip(targets, targets[1:], strict=False))
+    assert set(t.target for t in train) == {0, 1, 2, 3}
+    cyclic = [t.target for t in schedule(4, 5, 0, np.random.default_rng(0)) if t.phase == "train"]
+    assert [t.target for t in train] != cyclic
+
+
+def test_the_test_phase_can_visit_the_first_targets_only():
+    tasks = schedule(6, 2, 200, np.random.default_rng(1), test_targets=3)
+    assert {t.target for t in tasks if t.phase == "train"} == set(range(6))
+    assert {t.target for t in tasks if t.phase == "test"} == {0, 1, 2}
+
+
+def test_the_cyclic_default_is_the_schedule_it_always_was():
+    """The test draws of the default are those of the earlier schedule, computed here by
+    its own recipe: from the last training target, uniformly among the others."""
+    rng = np.random.default_rng(7)
+    expected, current = [], 2
+    for _ in range(30):
+        current = int(rng.choice([t for t in range(3) if t != current]))
+        expected.append(current)
+    got = [t.target for t in schedule(3, 4, 30, np.random.default_rng(7)) if t.phase == "test"]
+    assert got == expected
+
+
+def test_the_first_targets_of_a_larger_draw_are_the_smaller_draw(tiny_config):
+    from neuroarm.config.validation import checked_arm
+
+    three = checked_arm(tiny_config("n_targets=3")).targets
+    six = checked_arm(tiny_config("n_targets=6")).targets
+    np.testing.assert_array_equal(six[:3], three)

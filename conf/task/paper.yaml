@@ -12,3 +12,6 @@ train_learning_rate: ${learning_rate}
 test_learning_rate: ${learning_rate}
 target_seed: null          # seeds the targets alone; null: the run's seed (which seeds the
                            # network, the test schedule and every other draw)
+train_order: cyclic        # cyclic: the paper's 1 -> 2 -> ... -> N; random: the same number of
+                           # training tasks, each target drawn as the test phase draws
+test_targets: null         # the test phase visits targets 0..k-1 only; null: all n_targets

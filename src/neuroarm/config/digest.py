@@ -44,6 +44,8 @@ ADDED_AT_DEFAULT = {
     "adaptation.precision": 64,
     "adaptation.input_map": "tfww",
     "task.target_seed": None,
+    "task.train_order": "cyclic",
+    "task.test_targets": None,
 }
 # keys that change nothing unless the network adds the integral branch: left out of the
 # digest of the other adaptive terms (their records predate the keys)

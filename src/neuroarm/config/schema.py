@@ -134,6 +134,8 @@ class TaskConfig:
     train_learning_rate: float = MISSING
     test_learning_rate: float = MISSING
     target_seed: int | None = MISSING
+    train_order: str = MISSING
+    test_targets: int | None = MISSING
 
 
 @dataclass

@@ -39,7 +39,7 @@ from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import LOAD_NAME, LOADS
 from neuroarm.runs.progress import PROGRESS_MODE
 from neuroarm.task import loop, targets
-from neuroarm.task.schedule import TEST_PHASE_TARGETS
+from neuroarm.task.schedule import TEST_PHASE_TARGETS, TRAIN_ORDERS
 
 MAX_THREADS = numba.config.NUMBA_NUM_THREADS
 SCALING_MODES = ("calibrate", "fixed")
@@ -58,6 +58,7 @@ KEYED_RULES: dict[str, Rule] = {
     "n_targets": integer_at_least(1),
     "seed": integer_in(0, SEED_MAX),
     "task.target_seed": optional(integer_in(0, SEED_MAX), "the run's seed"),
+    "task.train_order": one_of(TRAIN_ORDERS),
     "adaptation.name": one_of(ADAPTIVE_TERMS),
     "adaptation.n_ensembles": _NET["n_ensembles"],
     "adaptation.backend": _NET["backend"],
@@ -178,6 +179,14 @@ def validate(cfg: DictConfig) -> None:
     )
     if t.n_test_tasks > 0:
         check_key("n_targets", cfg.n_targets, TEST_PHASE_TARGETS)
+    test_targets = t.get("test_targets")
+    if test_targets is not None:
+        _require(
+            is_int(test_targets) and 2 <= test_targets <= cfg.n_targets,
+            "task.test_targets",
+            test_targets,
+            f"null or an integer from 2 to n_targets ({cfg.n_targets})",
+        )
     _require(
         cfg.n_targets <= cfg.arm.targets.max_draws,
         "n_targets",

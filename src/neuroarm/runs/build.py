@@ -73,7 +73,11 @@ def numba_threads(threads: int | None) -> int:
 
 
 def schedule_of(cfg: DictConfig, rng: np.random.Generator) -> list[ScheduledTask]:
-    return schedule(cfg.n_targets, training_cycles(cfg), cfg.task.n_test_tasks, rng)
+    task = cfg.task
+    return schedule(
+        cfg.n_targets, training_cycles(cfg), task.n_test_tasks, rng,
+        train_order=task.train_order, test_targets=task.test_targets,
+    )  # fmt: skip
 
 
 def load_of(cfg: DictConfig) -> Load:

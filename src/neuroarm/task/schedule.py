@@ -30,20 +30,48 @@ class ScheduledTask:
     target: int
 
 
+CYCLIC, RANDOM = "cyclic", "random"
+TRAIN_ORDERS = (CYCLIC, RANDOM)
+
+
 def schedule(
-    n_targets: int, train_cycles: int, n_test_tasks: int, rng: np.random.Generator
+    n_targets: int,
+    train_cycles: int,
+    n_test_tasks: int,
+    rng: np.random.Generator,
+    train_order: str = CYCLIC,
+    test_targets: int | None = None,
 ) -> list[ScheduledTask]:
-    """Training cycles over targets 0..N-1, then random test tasks (no repeated target)."""
-    tasks = [
-        ScheduledTask(TRAIN, cycle * n_targets + target, cycle, target)
-        for cycle in range(train_cycles)
-        for target in range(n_targets)
-    ]
+    """Training over targets 0..N-1, then random test tasks (never the target the arm is at).
+
+    ``train_order``: ``cyclic`` (the paper's: cycles 0 -> 1 -> ... -> N-1) or ``random``
+    (the same number of tasks, each target drawn from those the arm is not at, as the
+    test phase draws; drawn before the test phase, from the same stream). ``test_targets``:
+    the test phase visits only targets 0..k-1 (None: all N).
+    """
+    k = n_targets if test_targets is None else test_targets
+    if train_order == CYCLIC:
+        tasks = [
+            ScheduledTask(TRAIN, cycle * n_targets + target, cycle, target)
+            for cycle in range(train_cycles)
+            for target in range(n_targets)
+        ]
+    else:
+        tasks, current = [], None
+        for index in range(train_cycles * n_targets):
+            current = _draw(rng, n_targets, current)
+            tasks.append(ScheduledTask(TRAIN, index, index // n_targets, current))
     if n_test_tasks > 0:
-        TEST_PHASE_TARGETS.check("n_targets", n_targets, "schedule")
+        TEST_PHASE_TARGETS.check(
+            "n_targets" if test_targets is None else "test_targets", k, "schedule"
+        )
     current = tasks[-1].target if tasks else None
     for index in range(n_test_tasks):
-        choices = [t for t in range(n_targets) if t != current]
-        current = int(rng.choice(choices))
+        current = _draw(rng, k, current)
         tasks.append(ScheduledTask(TEST, index, -1, current))
     return tasks
+
+
+def _draw(rng: np.random.Generator, n: int, current: int | None) -> int:
+    """A target among 0..n-1 other than ``current``, uniformly."""
+    return int(rng.choice([t for t in range(n) if t != current]))

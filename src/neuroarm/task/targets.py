@@ -54,6 +54,15 @@ def sample_targets(
     arm: Arm, n_targets: int, region: TargetRegion, rng: np.random.Generator
 ) -> np.ndarray:
     """(n_targets, 3) reachable targets [m], drawn by rejection from joint perturbations."""
+    return sample_targets_with_joints(arm, n_targets, region, rng)[0]
+
+
+def sample_targets_with_joints(
+    arm: Arm, n_targets: int, region: TargetRegion, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """The targets of :func:`sample_targets` [m] and the joint angles each was drawn from
+    (n_targets, n_joints) [rad]. Targets are accepted one after the other, so the first k
+    of a draw of N are the draw of k."""
     if n_targets < 1:
         raise ValueError(f"sample_targets: n_targets must be >= 1, got {n_targets}")
     home = arm.home_q
@@ -61,6 +70,7 @@ def sample_targets(
     limited = ~np.isnan(limits[:, 0])
     joints = np.asarray(region.perturbed_joints, dtype=int)
     targets: list[np.ndarray] = []
+    angles: list[np.ndarray] = []
     for _ in range(region.max_draws):
         q = home.copy()
         q[joints] += rng.uniform(-region.perturbation, region.perturbation, size=len(joints))
@@ -77,8 +87,9 @@ def sample_targets(
         if targets and np.linalg.norm(xyz - targets[-1]) < region.min_separation:
             continue
         targets.append(xyz)
+        angles.append(q)
         if len(targets) == n_targets:
-            return np.array(targets)
+            return np.array(targets), np.array(angles)
     raise RuntimeError(
         f"sample_targets: found only {len(targets)} of {n_targets} targets in "
         f"{region.max_draws} draws; loosen the arm's target region"
