@@ -92,10 +92,12 @@ input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skip
 	done; done
 	$(MAKE) figures
 
+# mutmut copies the tree into mutants/ and mutates it there: mutants/src must come before
+# the editable install on the path, or the tests would import the unmutated package
 mutation: ## mutation testing of the verdict, statistics and readings rules (minutes; not in CI)
 	$(PYTHON) -m pip install --quiet -e ".[mutation]"
-	mutmut run --max-children 2 || true
-	mutmut results | grep -c survived || true
+	PYTHONPATH=$(CURDIR)/mutants/src mutmut run --max-children 2 || true
+	PYTHONPATH=$(CURDIR)/mutants/src mutmut results | grep -c survived || true
 
 claims: ## the claims study's runs: seeds 3-9, Table 1's other rows at 3-5, variance components
 	for reading in best_fit spec; do \
