@@ -67,7 +67,7 @@ def test_random_order_training_keeps_the_count_and_never_repeats_the_current_tar
     train = [t for t in tasks if t.phase == "train"]
     assert len(train) == 20 and [t.cycle for t in train] == [i // 4 for i in range(20)]
     targets = [t.target for t in tasks]
-    assert all(a != b for a, b in zip(targets, targets[1:], strict=False))
+    assert all(a != b for a, b in itertools.pairwise(targets))
     assert set(t.target for t in train) == {0, 1, 2, 3}
     cyclic = [t.target for t in schedule(4, 5, 0, np.random.default_rng(0)) if t.phase == "train"]
     assert [t.target for t in train] != cyclic
