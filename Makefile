@@ -22,7 +22,7 @@ MAP_SEEDS ?= 0 1 2
 # variance_rule.md), both readings; resumable, finished runs skipped
 CLAIM_RUN = $(PYTHON) reproduce/run.py -m results_root=$(RESULTS) record.plots=false $(ARGS)
 
-.PHONY: claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+.PHONY: target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -107,3 +107,11 @@ claims: ## the claims study's runs: seeds 3-9, Table 1's other rows at 3-5, vari
 		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 task.target_seed=0 seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
 		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 seed=0 task.target_seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
 	done
+
+target-sets: ## the target-set study's 150 runs (target_sets_rule.md; resumable), then figures
+	$(PYTHON) reproduce/run.py -m +experiment=target_sets results_root=$(RESULTS) record.plots=false $(ARGS)
+	$(MAKE) figures
+
+pretraining: ## the pre-training study's 50 runs (pretraining_rule.md; resumable), then figures
+	$(PYTHON) reproduce/run.py -m +experiment=pretraining results_root=$(RESULTS) record.plots=false $(ARGS)
+	$(MAKE) figures
