@@ -11,6 +11,7 @@ precision.md, precision.csv                                 (32 bits against 64)
 learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometry, rest)
 input_map.md, input_map.csv                                 (sct against tfww, paired)
 variance.md, variance.csv                                   (targets against network)
+pretraining.md, pretraining.csv, pretraining.png            (pre-training strategies)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """
@@ -31,6 +32,7 @@ from neuroarm.analysis import (
     input_map_report,
     learning_report,
     precision,
+    pretraining_report,
     readings_report,
     variance_report,
 )
@@ -90,7 +92,16 @@ class AnalysisSettings:
             raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
 
 
-OUTPUTS = ("paper", "readings", "controllers", "precision", "learning", "input_map", "variance")
+OUTPUTS = (
+    "paper",
+    "readings",
+    "controllers",
+    "precision",
+    "learning",
+    "input_map",
+    "variance",
+    "pretraining",
+)
 log = logging.getLogger(__name__)
 
 
@@ -131,6 +142,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += input_map_report.write(settings, staging)
         if "variance" in settings.outputs:
             staged += variance_report.write(settings, staging)
+        if "pretraining" in settings.outputs:
+            staged += pretraining_report.write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)

@@ -1,0 +1,94 @@
+"""The pre-training comparison (``src/neuroarm/data/pretraining_rule.md``): each strategy
+against the paper's cyclic training, paired by seed.
+
+Per strategy and outcome (test mean [steps], test reach rate [%]): the paired
+differences strategy - cyclic, their mean with the 95% t interval, the paired t-test p,
+Holm-adjusted over the four strategies within the outcome (statsmodels), and the verdict
+(``helps``: adjusted p < 0.05 in the better direction; ``hurts``: the other way;
+otherwise ``no difference detected``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+from statsmodels.stats.multitest import multipletests
+
+from neuroarm.analysis.stats import CONFIDENCE
+from neuroarm.analysis.study import finished_runs
+from neuroarm.runs.records import load_tasks
+from neuroarm.task.schedule import RANDOM, TEST
+
+EXPERIMENT = "pretraining"
+REFERENCE = "cyclic"
+STRATEGIES = ("random", "double", "none", "wider")
+# outcome -> True when lower is better
+OUTCOMES = {"test_mean": True, "test_reach": False}
+HELPS, HURTS, NONE = "helps", "hurts", "no difference detected"
+
+
+def strategy_of(cfg) -> str:
+    """Which strategy of conf/strategy/ a stored config is."""
+    task = cfg.task
+    if not task.train_phase:
+        return "none"
+    if task.get("train_order", "cyclic") == RANDOM:
+        return "random"
+    if task.get("test_targets") is not None:
+        return "wider"
+    if int(task.train_cycles) == 40:
+        return "double"
+    return REFERENCE
+
+
+def outcomes(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
+    """One row per finished run (strategy, seed, both outcomes), and the diverged runs."""
+    rows, diverged = [], []
+    for row, cfg in finished_runs(results_root, EXPERIMENT):
+        if row.status != "complete":
+            diverged.append(row.run_name)
+            continue
+        tasks = load_tasks(row.run_dir)
+        test = tasks[tasks.phase == TEST]
+        rows.append(
+            {
+                "strategy": strategy_of(cfg),
+                "seed": int(cfg.seed),
+                "test_mean": float(test.steps.mean()),
+                "test_reach": 100.0 * float(test.reached.mean()),
+            }
+        )
+    return pd.DataFrame(rows), diverged
+
+
+def compare(frame: pd.DataFrame) -> pd.DataFrame:
+    """Per strategy and outcome: seeds, mean paired difference, 95% CI, p, Holm p, verdict."""
+    rows = []
+    if frame.empty:
+        return pd.DataFrame()
+    wide = frame.pivot_table(index="seed", columns="strategy", values=list(OUTCOMES))
+    for outcome, lower_is_better in OUTCOMES.items():
+        found = []
+        for strategy in STRATEGIES:
+            if (outcome, strategy) not in wide or (outcome, REFERENCE) not in wide:
+                continue
+            d = (wide[(outcome, strategy)] - wide[(outcome, REFERENCE)]).dropna().to_numpy()
+            if len(d) < 2:
+                continue
+            half = stats.t.ppf(0.5 + CONFIDENCE / 2, len(d) - 1) * d.std(ddof=1) / np.sqrt(len(d))
+            p = float(stats.ttest_1samp(d, 0.0).pvalue)
+            found.append({"outcome": outcome, "strategy": strategy, "seeds": len(d),
+                          "mean difference": float(d.mean()), "low": float(d.mean() - half),
+                          "high": float(d.mean() + half), "p": p})  # fmt: skip
+        if not found:
+            continue
+        adjusted = multipletests([r["p"] for r in found], method="holm")[1]
+        for row, p_holm in zip(found, adjusted, strict=True):
+            better = row["mean difference"] < 0 if lower_is_better else row["mean difference"] > 0
+            row["p (Holm)"] = float(p_holm)
+            row["verdict"] = NONE if p_holm >= 0.05 else (HELPS if better else HURTS)
+            rows.append(row)
+    return pd.DataFrame(rows)

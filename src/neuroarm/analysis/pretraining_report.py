@@ -1,0 +1,59 @@
+"""pretraining.md, pretraining.csv and pretraining.png: the pre-training comparison, with
+its rule as committed before its runs (``src/neuroarm/data/pretraining_rule.md``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+
+from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, STRATEGIES, compare, outcomes
+from neuroarm.analysis.readings import rule_text
+from neuroarm.analysis.tables import markdown
+from neuroarm.runs.records import write_text
+
+EXPECTED_SEEDS = 10
+UNITS = {"test_mean": "steps", "test_reach": "points"}
+
+
+def figure(results) -> plt.Figure:
+    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(10, 3.6))
+    for axis, outcome in zip(axes, OUTCOMES, strict=True):
+        mine = results[results.outcome == outcome] if not results.empty else results
+        for i, (_, row) in enumerate(mine.iterrows()):
+            mean = row["mean difference"]
+            axis.errorbar([i], [mean], yerr=[[mean - row.low], [row.high - mean]],
+                          fmt="o", capsize=4)  # fmt: skip
+        axis.axhline(0.0, color="grey", linewidth=0.8)
+        axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
+        axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
+    fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
+                 "interval; reading best_fit, input map sct, 32 bits", fontsize=9)  # fmt: skip
+    fig.tight_layout()
+    return fig
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    frame, diverged = outcomes(settings.results_root)
+    results = compare(frame)
+    seeds = frame.groupby("strategy").seed.nunique() if not frame.empty else {}
+    missing = [f"{s}: {seeds.get(s, 0)}" for s in (REFERENCE, *STRATEGIES)
+               if seeds.get(s, 0) < EXPECTED_SEEDS]  # fmt: skip
+    parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md")]
+    if missing:
+        parts.append(f"\nNot complete (seeds of {EXPECTED_SEEDS}): " + "; ".join(missing) + ".\n")
+    if diverged:
+        parts.append("Diverged, left out: " + ", ".join(diverged) + ".\n")
+    parts += [
+        "\n## Paired differences\n",
+        markdown(results) if not results.empty else "Not run yet.\n",
+    ]
+    written = [
+        write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
+        write_text(out / "pretraining.csv", results.to_csv(index=False)),
+    ]
+    fig = figure(results)
+    fig.savefig(out / "pretraining.png", dpi=120)
+    plt.close(fig)
+    return [*written, out / "pretraining.png"]

@@ -1,0 +1,52 @@
+"""The pre-training comparison, by hand (pretraining_rule.md)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from neuroarm.analysis.pretraining import HELPS, HURTS, NONE, compare, strategy_of
+from neuroarm.api import compose
+
+
+@pytest.mark.parametrize("strategy", ["cyclic", "random", "double", "none", "wider"])
+def test_each_strategys_config_is_recognised(strategy):
+    assert strategy_of(compose("+experiment=pretraining", f"+strategy={strategy}")) == strategy
+
+
+def frame(differences: dict[str, list[float]]) -> pd.DataFrame:
+    """cyclic test means 800 + 10 seed; each strategy's the cyclic ones plus its list."""
+    rows = []
+    for seed in range(10):
+        base = 800.0 + 10 * seed
+        rows.append({"strategy": "cyclic", "seed": seed, "test_mean": base, "test_reach": 80.0})
+        for name, d in differences.items():
+            rows.append({"strategy": name, "seed": seed, "test_mean": base + d[seed],
+                         "test_reach": 80.0 - d[seed] / 10})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_the_paired_difference_its_interval_p_and_holm_by_hand():
+    rng = np.random.default_rng(0)
+    faster = list(-100 + rng.normal(0, 20, 10))  # clearly lower test means
+    slower = list(100 + rng.normal(0, 20, 10))
+    noise = list(rng.normal(0, 20, 10))
+    results = compare(frame({"random": faster, "double": slower, "wider": noise}))
+    means = results[results.outcome == "test_mean"].set_index("strategy")
+    d = np.array(faster)
+    assert means.loc["random", "mean difference"] == pytest.approx(d.mean())
+    half = stats.t.ppf(0.975, 9) * d.std(ddof=1) / np.sqrt(10)
+    assert means.loc["random", "low"] == pytest.approx(d.mean() - half)
+    ps = [stats.ttest_1samp(np.array(x), 0).pvalue for x in (faster, slower, noise)]
+    order = np.argsort(ps)  # Holm: the k-th smallest p times (m - k), made monotone
+    holm = np.empty(3)
+    running = 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (3 - rank) * ps[index]))
+        holm[index] = running
+    assert list(means["p (Holm)"]) == pytest.approx(list(holm))
+    assert means.loc["random", "verdict"] == HELPS
+    assert means.loc["double", "verdict"] == HURTS
+    assert means.loc["wider", "verdict"] == NONE
+    reach = results[results.outcome == "test_reach"].set_index("strategy")
+    assert reach.loc["random", "verdict"] == HELPS, "a higher reach rate is better"
