@@ -12,6 +12,7 @@ learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometr
 input_map.md, input_map.csv                                 (sct against tfww, paired)
 variance.md, variance.csv                                   (targets against network)
 pretraining.md, pretraining.csv, pretraining.png            (pre-training strategies)
+target_sets.md, target_sets.csv, target_sets.png            (what makes a set learn faster)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """
@@ -34,6 +35,7 @@ from neuroarm.analysis import (
     precision,
     pretraining_report,
     readings_report,
+    target_sets_report,
     variance_report,
 )
 from neuroarm.analysis.comparison import Comparison
@@ -144,6 +146,8 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += variance_report.write(settings, staging)
         if "pretraining" in settings.outputs:
             staged += pretraining_report.write(settings, staging)
+        if "target_sets" in settings.outputs:
+            staged += target_sets_report.write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)

@@ -1,0 +1,72 @@
+"""target_sets.md, target_sets.csv and target_sets.png: the target-set study, with its rule
+as committed before its runs (``src/neuroarm/data/target_sets_rule.md``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import pandas as pd
+
+from neuroarm.analysis.readings import rule_text
+from neuroarm.analysis.tables import markdown
+from neuroarm.analysis.target_sets import (
+    N_SETS,
+    OUTCOMES,
+    effects,
+    held_out_scores,
+    importances,
+    matters,
+    study_frame,
+)
+from neuroarm.runs.records import write_text
+
+
+def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
+    """Each outcome against its strongest feature (largest |standardized coefficient|)."""
+    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(4 * len(OUTCOMES), 3.4))
+    for axis, outcome in zip(axes, OUTCOMES, strict=True):
+        mine = effect_rows[effect_rows.outcome == outcome] if not effect_rows.empty else effect_rows
+        if mine.empty:
+            axis.text(0.5, 0.5, "not run yet", ha="center", va="center", transform=axis.transAxes)
+            continue
+        strongest = mine.loc[mine.coefficient.abs().idxmax(), "feature"]
+        axis.scatter(frame[strongest], frame[outcome], s=10)
+        axis.set(xlabel=strongest, ylabel=outcome)
+    fig.suptitle(
+        f"Target sets (up to {N_SETS}, 5 targets each): each outcome against its strongest "
+        "feature; reading best_fit, input map sct, 32 bits",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    frame, left_out = study_frame(settings.results_root)
+    parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
+             f"\nRuns: {len(frame)} of {N_SETS}."]  # fmt: skip
+    if left_out:
+        parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
+    effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
+    if len(frame) < N_SETS:
+        parts.append(" Not complete: nothing is judged before every run is in.\n")
+    elif not frame.empty:
+        scores = pd.DataFrame([s.__dict__ for s in held_out_scores(frame)])
+        chosen = matters(held_out_scores(frame), effect_rows)
+        parts += ["\n## Held-out R^2 against the permutation baseline\n", markdown(scores),
+                  "\n## Effects (standardized, all runs, HC3)\n", markdown(effect_rows),
+                  "\n## The forest's permutation importance (judging half)\n",
+                  markdown(importances(frame)), "\n## What matters, by the rule\n"]  # fmt: skip
+        for outcome in OUTCOMES:
+            names = chosen.get(outcome, [])
+            parts.append(f"- {outcome}: " + (", ".join(names) if names else "nothing measured"))
+    written = [
+        write_text(out / "target_sets.md", "\n".join(parts) + "\n"),
+        write_text(out / "target_sets.csv", frame.to_csv(index=False)),
+    ]
+    fig = figure(frame, effect_rows)
+    fig.savefig(out / "target_sets.png", dpi=120)
+    plt.close(fig)
+    return [*written, out / "target_sets.png"]

@@ -1,0 +1,45 @@
+"""The target-set study's models and criterion on a synthetic study whose answer is known:
+one feature drives the outcome, the others are noise."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from neuroarm.analysis.target_features import FEATURES
+from neuroarm.analysis.target_sets import N_SETS, effects, halves, held_out_scores, matters
+
+
+@pytest.fixture(scope="module")
+def study():
+    rng = np.random.default_rng(5)
+    frame = pd.DataFrame(rng.normal(size=(N_SETS, len(FEATURES))), columns=list(FEATURES))
+    frame.insert(0, "target_seed", np.arange(N_SETS))
+    frame["test_mean"] = 800 + 200 * frame.cycle_distance + rng.normal(0, 40, N_SETS)
+    frame["late_mean"] = 700 + rng.normal(0, 40, N_SETS)  # nothing drives it
+    frame["paper_speedup"] = rng.normal(0, 5, N_SETS)
+    frame["matched_speedup"] = rng.normal(0, 5, N_SETS)
+    return frame
+
+
+def test_the_split_is_the_rules_fixed_half(study):
+    fit, judge = halves(study)
+    order = np.random.default_rng(2026).permutation(N_SETS)
+    assert set(fit.target_seed) == set(order[:75]) and set(judge.target_seed) == set(order[75:])
+
+
+def test_only_the_driving_feature_matters(study):
+    scores = held_out_scores(study, permutations={"linear": 200, "forest": 20})
+    linear = {s.outcome: s for s in scores if s.model == "linear"}
+    assert linear["test_mean"].r2 > 0.8 and linear["test_mean"].p < 0.01
+    assert linear["late_mean"].p > 0.05
+    chosen = matters(scores, effects(study))
+    assert chosen["test_mean"] == ["cycle_distance"]
+    assert chosen["late_mean"] == []
+
+
+def test_the_effects_are_standardized_coefficients_with_holm(study):
+    rows = effects(study)
+    mine = rows[(rows.outcome == "test_mean")].set_index("feature")
+    sd = study.cycle_distance.std(ddof=0)
+    assert mine.loc["cycle_distance", "coefficient"] == pytest.approx(200 * sd, rel=0.1)
+    assert (mine["p (Holm)"] >= mine["p"]).all()
