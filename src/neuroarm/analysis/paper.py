@@ -103,6 +103,7 @@ OUTPUTS = (
     "input_map",
     "variance",
     "pretraining",
+    "target_sets",
 )
 log = logging.getLogger(__name__)
 
