@@ -40,6 +40,9 @@ nav:
       - Table 1: results/table1.md
       - Learning, transient and geometry: results/learning.md
       - The input map: results/input-map.md
+      - Targets against network: results/variance.md
+      - What makes a target set learn faster: results/target-sets.md
+      - Which pre-training helps: results/pretraining.md
       - The readings study: results/readings.md
       - Controllers compared: results/controllers.md
       - 32 bits against 64: results/precision.md

@@ -107,11 +107,59 @@ def _default_run(root: Path) -> str:
     return "No record of the default run yet.\n"
 
 
+def _follow_on(root: Path) -> str:
+    """The follow-on study's answers: what matters for a target set, which pre-training
+    helps (from target_sets_summary.csv and pretraining.csv)."""
+    figures = root / "paper_figures"
+    lines = []
+    summary = figures / "target_sets_summary.csv"
+    frame = pd.read_csv(summary) if summary.exists() else pd.DataFrame()
+    if frame.empty:
+        lines.append("- Target sets: not judged yet (the study judges once all its runs are in).")
+    for row in frame.itertuples():
+        lines.append(f"- Target sets, {row.outcome}: held-out R^2 {row.held_out_r2:.2f} "
+                     f"(permutation p {row.baseline_p:.3f}); matters: {row.matters}.")  # fmt: skip
+    path = figures / "pretraining.csv"
+    pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+    if pre.empty:
+        lines.append("- Pre-training: not run yet.")
+    for _, row in pre.iterrows():
+        lines.append(f"- Pre-training, {row.strategy} against cyclic, {row.outcome}: "
+                     f"{row['mean difference']:+.1f} [{row.low:+.1f}, {row.high:+.1f}] over "
+                     f"{row.seeds} seeds, {row.verdict}.")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def _holdout(root: Path) -> str:
+    """The hold-out's 13 numbers reproduced: on seed 0 (the readings study's hold-out runs,
+    which chose the default) and pooled over the tfww grid's seeds."""
+    figures = root / "paper_figures"
+    seed0 = pd.read_csv(figures / "readings_holdout.csv")
+    names = [c.removesuffix(": verdict") for c in seed0.columns if c.endswith(": verdict")]
+    first = ", ".join(
+        f"{name} {int((seed0[f'{name}: verdict'] == 'reproduced').sum())} of {len(seed0)}"
+        for name in names
+    )
+    pooled = []
+    for key in ("best_fit_tfww", "spec_tfww"):
+        path = figures / READING_FOLDERS[key] / "comparison.csv"
+        if path.exists():
+            rows = pd.read_csv(path)
+            held = rows[rows["set"] == "hold-out"]
+            seeds = held.seeds.str.extract(r"/(\d+) reproduced")[0].dropna().astype(int).max()
+            pooled.append(f"`{key}` {int((held.verdict == 'reproduced').sum())} of {len(held)} "
+                          f"({seeds} seeds)")  # fmt: skip
+    return (f"Seed 0 alone: {first}. Pooled over the seeds, with the seeds rule: "
+            + ", ".join(pooled) + ".\n")  # fmt: skip
+
+
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "verdicts": _verdicts,
     "input-map": _input_map,
     "learning": _learning,
     "default-run": _default_run,
+    "follow-on": _follow_on,
+    "holdout": _holdout,
 }
 
 

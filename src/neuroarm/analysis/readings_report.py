@@ -257,6 +257,13 @@ def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
     )
     confirm = frame[frame.stage == CONFIRM]
     lines.append(default_decision(confirm, scores, unmeasured))
+    lines.append(
+        "\nThis decision rests on one seed: the hold-out's runs are seed 0 alone. "
+        "`comparison.md` judges the same 13 numbers over every seed of the grid (its `set` "
+        "column says which numbers they are; each reading's report is in `reading_<key>/`), "
+        "where the comparison may fall the other way; `src/neuroarm/data/default_reading_rule.md` "
+        "decides the default again on seeds no choice has seen."
+    )
     return lines
 
 

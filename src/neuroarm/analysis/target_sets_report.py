@@ -50,11 +50,18 @@ def write(settings: Any, out: Path) -> list[Path]:
     if left_out:
         parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
     effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
+    summary = pd.DataFrame(columns=["outcome", "held_out_r2", "baseline_p", "matters"])
     if len(frame) < N_SETS:
         parts.append(" Not complete: nothing is judged before every run is in.\n")
     elif not frame.empty:
-        scores = pd.DataFrame([s.__dict__ for s in held_out_scores(frame)])
-        chosen = matters(held_out_scores(frame), effect_rows)
+        found = held_out_scores(frame)
+        scores = pd.DataFrame([s.__dict__ for s in found])
+        chosen = matters(found, effect_rows)
+        summary = pd.DataFrame(
+            [{"outcome": s.outcome, "held_out_r2": s.r2, "baseline_p": s.p,
+              "matters": ", ".join(chosen.get(s.outcome, [])) or "nothing measured"}
+             for s in found if s.model == "linear"]
+        )  # fmt: skip
         parts += ["\n## Held-out R^2 against the permutation baseline\n", markdown(scores),
                   "\n## Effects (standardized, all runs, HC3)\n", markdown(effect_rows),
                   "\n## The forest's permutation importance (judging half)\n",
@@ -65,6 +72,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     written = [
         write_text(out / "target_sets.md", "\n".join(parts) + "\n"),
         write_text(out / "target_sets.csv", frame.to_csv(index=False)),
+        write_text(out / "target_sets_summary.csv", summary.to_csv(index=False)),
     ]
     fig = figure(frame, effect_rows)
     fig.savefig(out / "target_sets.png", dpi=120)
