@@ -96,6 +96,7 @@ input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skip
 # the editable install on the path, or the tests would import the unmutated package
 mutation: ## mutation testing of the verdict, statistics and readings rules (minutes; not in CI)
 	$(PYTHON) -m pip install --quiet -e ".[mutation]"
+	mkdir -p mutants/src  # on the path from the start: Python caches a missing entry as empty
 	PYTHONPATH=$(CURDIR)/mutants/src mutmut run --max-children 2 || true
 	PYTHONPATH=$(CURDIR)/mutants/src mutmut results | grep -c survived || true
 
