@@ -187,3 +187,9 @@ def test_the_report_writes_one_row_per_experiment_and_reading(tmp_path):
     runs = pd.read_csv(out / "learning_runs.csv")
     assert runs.test_mean.tolist() == pytest.approx([700.0, 700.0])
     assert "gravity x4 / spec" in (out / "learning.md").read_text()
+
+
+def test_late_training_is_the_last_five_cycles_by_default():
+    rows = [("train", c, t, 500, True) for c in range(8) for t in range(3)]
+    frame = transitions(table(rows), TARGETS)
+    assert sorted(set(frame[frame.late].cycle)) == [3, 4, 5, 6, 7]

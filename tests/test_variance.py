@@ -43,7 +43,16 @@ def frame(network, targets):
 @pytest.mark.parametrize(
     ("scale", "verdict"),
     # targets' sd = scale x the network's, 10 runs each: F(9, 9) 95% bounds ~ 0.25-4.03
-    [(5.0, TARGETS_DOMINATE), (0.2, NETWORK_DOMINATES), (1.0, NEITHER)],
+    [
+        (5.0, TARGETS_DOMINATE),
+        (0.2, NETWORK_DOMINATES),
+        (1.0, NEITHER),
+        # ratio 4.1: the interval's low end just above 1; ratio 3.0: just below (0.75)
+        (np.sqrt(4.1), TARGETS_DOMINATE),
+        (np.sqrt(3.0), NEITHER),
+        (np.sqrt(1 / 4.1), NETWORK_DOMINATES),
+        (np.sqrt(1 / 3.0), NEITHER),
+    ],
 )
 def test_the_verdict_follows_the_f_interval(scale, verdict):
     base = np.linspace(-1, 1, 10) * 100 + 800
