@@ -363,3 +363,14 @@ def test_the_load_sensitivity_counts_for_the_reading_of_its_other_factors(compos
     assert spec(compose_config("+experiment=load_sensitivity", "load=point_mass", "reading=spec"))
     assert best_fit(compose_config("+experiment=load_sensitivity"))
     assert not best_fit(compose_config("+experiment=fig3_learning_rate", "load=point_mass"))
+
+
+def test_an_unreadable_run_is_left_out_of_its_reading(tmp_path):
+    """A stage run whose table is damaged is skipped (and named by a warning), the rest of
+    its reading kept."""
+    write_reading(tmp_path, "kept", PAPER_LIKE, factor=2.0)
+    damaged = tmp_path / "readings_screen" / "kept_fig3d_lr5e-5_s1" / TASKS_TABLE
+    damaged.write_bytes(damaged.read_bytes()[:50])
+    [reading] = collect_readings(tmp_path)
+    assert set(reading.conditions["fig3d_lr5e-5"].runs) == {0}
+    assert set(reading.conditions["fig5a_no_learning"].runs) == {0, 1}
