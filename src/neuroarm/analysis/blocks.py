@@ -62,13 +62,19 @@ def _input_map(root: Path) -> str:
 
     pooled = judgements(frame)
     pooled = pooled[pooled.scope == "all pairs"].set_index("number")
-    test, train = pooled.loc["test_mean"], pooled.loc["train_mean"]
-    return (
-        f"Over {int(test.n)} pairs (of 18), sct against tfww: test mean "
-        f"{100 * test['mean']:+.1f}% (95% CI {100 * test.low:+.1f} to {100 * test.high:+.1f}%; "
-        f"{test.verdict}), training mean {100 * train['mean']:+.1f}% (95% CI "
-        f"{100 * train.low:+.1f} to {100 * train.high:+.1f}%; {train.verdict}).\n"
-    )
+    parts = []
+    for number, label in (
+        ("test_mean", "test mean"),
+        ("train_mean", "training mean"),
+        ("test_reach", "test reach rate"),
+        ("train_reach", "training reach rate"),
+    ):
+        row = pooled.loc[number]
+        scale, unit = (100, "%") if number.endswith("mean") else (1, " points")
+        parts.append(f"{label} {scale * row['mean']:+.1f}{unit} (95% CI {scale * row.low:+.1f} "
+                     f"to {scale * row.high:+.1f}; {row.verdict})")  # fmt: skip
+    n = int(pooled.loc["test_mean"].n)
+    return f"Over {n} pairs (of 18), sct against tfww: " + ", ".join(parts) + ".\n"
 
 
 def _learning(root: Path) -> str:
