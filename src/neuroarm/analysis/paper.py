@@ -137,23 +137,23 @@ def build(settings: AnalysisSettings) -> list[Path]:
             staged += readings_report.write(settings, staging)
         if "controllers" in settings.outputs and settings.controllers_root is not None:
             staged += controllers_report.write(settings, staging)
-        if "precision" in settings.outputs:
-            staged += precision.write(settings, staging)
-        if "learning" in settings.outputs:
-            staged += learning_report.write(settings, staging)
-        if "input_map" in settings.outputs:
-            staged += input_map_report.write(settings, staging)
-        if "variance" in settings.outputs:
-            staged += variance_report.write(settings, staging)
-        if "pretraining" in settings.outputs:
-            staged += pretraining_report.write(settings, staging)
-        if "target_sets" in settings.outputs:
-            staged += target_sets_report.write(settings, staging)
+        for output, write in STUDY_REPORTS.items():
+            if output in settings.outputs:
+                staged += write(settings, staging)
         return [_move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
     finally:
         shutil.rmtree(staging, ignore_errors=True)
 
 
+# the outputs that are one study's report each: output name -> its writer (settings, folder)
+STUDY_REPORTS = {
+    "precision": precision.write,
+    "learning": learning_report.write,
+    "input_map": input_map_report.write,
+    "variance": variance_report.write,
+    "pretraining": pretraining_report.write,
+    "target_sets": target_sets_report.write,
+}
 STAGING = ".staging-"  # <out_dir>/.staging-<pid>-<random>/: a build's files before the move
 
 

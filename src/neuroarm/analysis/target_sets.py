@@ -76,6 +76,18 @@ def halves(frame: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     return frame[is_fit], frame[~is_fit]
 
 
+def outcome_halves(frame: pd.DataFrame) -> list[tuple[str, pd.DataFrame, pd.DataFrame]]:
+    """Per outcome, the fitting and judging halves of the runs that have it (an outcome
+    with fewer than three runs in either half is left out)."""
+    fit, judge = halves(frame)
+    found = []
+    for outcome in OUTCOMES:
+        f, j = fit.dropna(subset=[outcome]), judge.dropna(subset=[outcome])
+        if len(f) >= 3 and len(j) >= 3:
+            found.append((outcome, f, j))
+    return found
+
+
 def _standardize(fit: pd.DataFrame, other: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
     mean, sd = fit[list(FEATURES)].mean(), fit[list(FEATURES)].std(ddof=0).replace(0, 1)
     return ((fit[list(FEATURES)] - mean) / sd).to_numpy(), (
@@ -97,12 +109,8 @@ def held_out_scores(
     frame: pd.DataFrame, permutations: dict[str, int] = PERMUTATIONS
 ) -> list[Score]:
     """Held-out R^2 of both models per outcome, with the permutation baseline."""
-    fit, judge = halves(frame)
     scores = []
-    for outcome in OUTCOMES:
-        f, j = fit.dropna(subset=[outcome]), judge.dropna(subset=[outcome])
-        if len(f) < 3 or len(j) < 3:
-            continue
+    for outcome, f, j in outcome_halves(frame):
         x_fit, x_judge = _standardize(f, j)
         y_fit, y_judge = f[outcome].to_numpy(), j[outcome].to_numpy()
         raw_fit, raw_judge = f[list(FEATURES)].to_numpy(), j[list(FEATURES)].to_numpy()
@@ -145,12 +153,8 @@ def effects(frame: pd.DataFrame) -> pd.DataFrame:
 
 def importances(frame: pd.DataFrame) -> pd.DataFrame:
     """The forest's permutation importance on the judging half (reported, not judged)."""
-    fit, judge = halves(frame)
     rows = []
-    for outcome in OUTCOMES:
-        f, j = fit.dropna(subset=[outcome]), judge.dropna(subset=[outcome])
-        if len(f) < 3 or len(j) < 3:
-            continue
+    for outcome, f, j in outcome_halves(frame):
         model = forest().fit(f[list(FEATURES)].to_numpy(), f[outcome].to_numpy())
         result = permutation_importance(model, j[list(FEATURES)].to_numpy(), j[outcome].to_numpy(),
                                         n_repeats=50, random_state=0)  # fmt: skip
