@@ -14,7 +14,7 @@ defaults:
   # so a refused or no-op run rewrites nothing: Hydra logs to the terminal alone
   - override hydra/job_logging: stdout
 
-# The keys the paper varies (spec §7).
+# The keys the paper varies (the-paper.md#experiments).
 n_neurons: 5000         # neurons per ensemble: the paper's "ensemble size"
 learning_rate: 5.0e-5   # PES learning rate (phases may override: task.*_learning_rate)
 n_targets: 3
@@ -43,12 +43,12 @@ checkpoint:             # full simulation state in checkpoint.npz, so a killed r
                             # segment's code is recorded); false: such a resume is refused
 
 # A task diverges when a joint speed exceeds max_joint_speed or a value turns
-# non-finite (spec §10: lr 1e-3). It is recorded with the step it happened at.
+# non-finite (an early probe's lr 1e-3 runs did). It is recorded with the step it happened at.
 divergence:
   max_joint_speed: 50.0 # rad/s (choice; the default run's stored reaches peak at 4 rad/s)
   on_divergence: stop   # stop: end the run, keeping every task | reset: arm back home, go on
 
-guards:                 # change the dynamics, so all off by default (spec §10)
+guards:                 # change the dynamics, so all off by default
   torque_limits: false  # true: MuJoCo ctrlrange = ±arm.torque_limits
   training_signal_clip: null   # N m: clip each joint's training signal to ±this
 

@@ -1,4 +1,4 @@
-# DeWolf et al. 2016 dynamics adaptation (spec §4); n_neurons is the top-level key.
+# DeWolf et al. 2016 dynamics adaptation (the-paper.md#network); n_neurons is the top-level key.
 defaults:
   - base_adaptation
   - _self_

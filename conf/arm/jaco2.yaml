@@ -1,4 +1,4 @@
-# Kinova Jaco2, 6 DOF (spec §9); MJCF shipped in neuroarm/models/jaco2.xml.
+# Kinova Jaco2, 6 DOF (the-paper.md#jaco2); MJCF shipped in neuroarm/models/jaco2.xml.
 defaults:
   - base_arm
   - _self_

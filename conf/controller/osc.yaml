@@ -1,4 +1,4 @@
-# Operational space control (spec §3). The paper's "Kd = 10" is read as the
+# Operational space control (the-paper.md#osc). The paper's "Kd = 10" is read as the
 # null-space damping gain (null_kd); the other reading is `controller.kv=10`.
 defaults:
   - base_controller

@@ -1,4 +1,4 @@
-# u += factor * g(q): the reference example's "extra gravity" (spec §5, paper choice).
+# u += factor * g(q): the reference example's "extra gravity" (the-paper.md#load, paper choice).
 defaults:
   - base_extra_gravity
   - _self_

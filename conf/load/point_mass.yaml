@@ -1,4 +1,4 @@
-# A point mass at the end-effector, as MuJoCo xfrc_applied (spec §5).
+# A point mass at the end-effector, as MuJoCo xfrc_applied (the-paper.md#load).
 defaults:
   - base_point_mass
   - _self_

@@ -1,7 +1,7 @@
 # @package _global_
 # The reference example's fixed input scaling instead of the spec's calibration
-# (spec §4 gives these values and notes they do not fit this start pose: joint 0 sits
-# 23 scaled units off, so its input is clipped).
+# (the values below; they do not fit this start pose: joint 0 sits 23 scaled units off, so its
+# input is clipped; the-paper.md#network).
 arm:
   input_scaling:
     mode: fixed

@@ -1,4 +1,4 @@
-# The paper's protocol (spec §6): 20 training cycles over the targets, 1000 test tasks.
+# The paper's protocol (the-paper.md#task): 20 training cycles over the targets, 1000 test tasks.
 defaults:
   - base_task
   - _self_

@@ -4,7 +4,7 @@ Each control step the loop hands :meth:`DynamicsAdaptation.step` the scaled join
 ``x`` (on the unit sphere, n_input + 1 values) and the OSC's training signal u_train
 (one value per adapted joint). The network advances exactly one simulator step of
 ``dt`` and returns its output u_adapt [N m]. PES moves the decoders so that the output
-follows the training signal: the error fed to PES is -u_train (REPRODUCTION.md §4).
+follows the training signal: the error fed to PES is -u_train (the-paper.md#network).
 
 Backends step the same nengo network:
 

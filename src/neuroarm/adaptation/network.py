@@ -1,4 +1,4 @@
-"""The adaptive network of DeWolf et al. (2016) as nengo objects (REPRODUCTION.md §4).
+"""The adaptive network of DeWolf et al. (2016) as nengo objects (the-paper.md#network).
 
     input Node (n+1 values on the unit sphere)
       │ Lowpass(tau_input)                                     for each of n_ensembles:

@@ -426,7 +426,7 @@ def comparison_markdown(
         "\n".join(run_lines) + "\n" if run_lines else "No runs stored yet.\n",
         "\n## Load sensitivity (no published numbers: our runs side by side)\n",
         load_sensitivity_markdown(study, comparison),
-        "\n## Choices the runs depend on (REPRODUCTION.md)\n",
+        "\n## Choices the runs depend on (docs/explanation/the-paper.md)\n",
     ]
     choices: dict[str, set[str]] = {}
     for exp in EXPERIMENTS:

@@ -1,7 +1,7 @@
 """The paper's experiments as stored runs: which run answers which condition.
 
-An experiment (spec §7) varies one thing; a *condition* is one value of it. For every
-experiment and condition this module picks the stored runs, one per seed, preferring
+An experiment (the-paper.md#experiments) varies one thing; a *condition* is one value of
+it. For every experiment and condition this module picks the stored runs, one per seed, preferring
 the ``paper`` profile over ``quick`` (so ``make reproduce-quick`` and full runs can sit
 side by side and the report says which it used). Missing conditions are simply absent:
 later stages say "not run yet".

@@ -21,7 +21,7 @@ from omegaconf import MISSING
 
 @dataclass
 class TargetRegionConfig:
-    """Where random targets are drawn (REPRODUCTION.md §6); see :class:`TargetRegion`."""
+    """Where random targets are drawn (the-paper.md#task); see :class:`TargetRegion`."""
 
     perturbed_joints: list[int] = MISSING
     perturbation: float = MISSING
@@ -34,7 +34,7 @@ class TargetRegionConfig:
 
 @dataclass
 class InputScalingConfig:
-    """How joint states are scaled to the network's input (REPRODUCTION.md §4)."""
+    """How joint states are scaled to the network's input (the-paper.md#network)."""
 
     mode: str = MISSING
     means: list[float] | None = MISSING
@@ -76,7 +76,7 @@ class PointMassConfig:
 
 @dataclass
 class ControllerConfig:
-    """Operational space control gains (REPRODUCTION.md §3)."""
+    """Operational space control gains (the-paper.md#osc)."""
 
     kp: float = MISSING
     kv: float | None = MISSING
@@ -101,7 +101,7 @@ class IntegralConfig:
 
 @dataclass
 class AdaptationConfig:
-    """What adds the integral branch: the spiking network of REPRODUCTION.md §4 (its
+    """What adds the integral branch: the spiking network of the-paper.md#network (its
     simulator and parameters), a classical integral term, or nothing (PD only)."""
 
     name: str = MISSING
@@ -123,7 +123,7 @@ class AdaptationConfig:
 
 @dataclass
 class TaskConfig:
-    """The protocol (REPRODUCTION.md §6): phases, timeout, reach criterion."""
+    """The protocol (the-paper.md#task): phases, timeout, reach criterion."""
 
     name: str = MISSING
     train_phase: bool = MISSING

@@ -1,7 +1,7 @@
 """Operational space control of the end-effector position (Khatib 1987), position only.
 
 At the arm's current state, with J the 3 x n translational Jacobian, M the joint-space
-inertia and g = -qfrc_bias (REPRODUCTION.md §3):
+inertia and g = -qfrc_bias (docs/explanation/the-paper.md#osc):
 
     Mx      = (J M^-1 J^T)^-1            (pinv, rcond 1e-4, if |det(J M^-1 J^T)| < 1e-3)
     e       = x - x_target               [m]

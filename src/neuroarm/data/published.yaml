@@ -1,4 +1,4 @@
-# Every number Supic & Stewart (ICONS 2022) publish, as data (REPRODUCTION.md §8).
+# Every number Supic & Stewart (ICONS 2022) publish, as data (docs/explanation/the-paper.md#experiments).
 # Steps are simulation steps of 1 ms; a timeout counts as 2000.
 # `where` says where in the paper the number stands.
 

@@ -1,4 +1,4 @@
-"""The unmodelled load the arm carries (REPRODUCTION.md §5); the OSC never sees it.
+"""The unmodelled load the arm carries (docs/explanation/the-paper.md#load); the OSC never sees it.
 
 - :class:`NoLoad`: nothing.
 - :class:`ExtraGravity`: an extra joint torque factor * g(q) each step, g = -qfrc_bias

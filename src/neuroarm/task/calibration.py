@@ -1,4 +1,5 @@
-"""Fitting the network's input scaling to the joint states the task will visit (spec §4).
+"""Fitting the network's input scaling to the joint states the task will visit
+(the-paper.md#network).
 
 The reference example's fixed means and scales do not fit this start pose, so by default
 (a **choice**, ``arm.input_scaling.mode=calibrate``) the scaling is fitted to the joint

@@ -1,4 +1,4 @@
-"""The closed loop: one control step in the order of REPRODUCTION.md §2, and one reach.
+"""The closed loop: one control step in the order of the-paper.md#control-step, and one reach.
 
 1. read q, dq                       (kept current by Arm.step)
 2. u = OSC(target); u_train = the OSC's training signal

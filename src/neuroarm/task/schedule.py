@@ -1,4 +1,4 @@
-"""The order the arm visits the targets in (spec §6).
+"""The order the arm visits the targets in (the-paper.md#task).
 
 The schedule has a training phase of ``train_cycles`` cycles 1→2→…→N (N·cycles tasks)
 and a test phase of ``n_test_tasks`` tasks, each to a training target drawn at random,

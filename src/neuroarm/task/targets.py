@@ -1,4 +1,4 @@
-"""Where the targets of the reaching task lie (spec §6).
+"""Where the targets of the reaching task lie (the-paper.md#task).
 
 Targets are reachable points found by forward kinematics: perturb the home pose's
 joints by uniform ±perturbation [rad], keep the end-effector position if every limited

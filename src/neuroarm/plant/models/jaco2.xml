@@ -1,6 +1,6 @@
 <!--
   Kinova Jaco2 (6 DOF, fingers left out), written for neuroarm from the public
-  reference model's kinematic and inertial parameters (REPRODUCTION.md §9).
+  reference model's kinematic and inertial parameters (docs/explanation/the-paper.md#jaco2).
 
   The inertials are explicit, so the capsules below are for looks only: they
   carry no mass (explicit <inertial> wins) and take part in no contact.
