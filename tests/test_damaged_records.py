@@ -128,3 +128,15 @@ def test_a_sweep_skips_a_point_another_process_holds_and_goes_on(tmp_path, compo
     assert sorted(find_runs(results, "sweep").n_neurons) == [40]
     assert "neuroarm: skipped: " in result.stderr
     assert "the sweep skipped 1 point(s) another process holds" in result.stderr
+
+
+def test_a_refused_run_under_a_dotted_results_root_leaves_no_folder(tiny_config, tmp_path):
+    """results_root=x/../y: making the run directory makes x too; a refusal removes it and
+    the run's folders (the results root itself stays, as for any refused run)."""
+    root = tmp_path / "x" / ".." / "y"
+    cfg = tiny_config(f"results_root={root}", "n_neurons=-5")
+    (root / cfg.experiment_name / cfg.run_name).mkdir(parents=True)  # as Hydra does
+    with pytest.raises(ConfigError):
+        run(cfg)
+    assert not (tmp_path / "x").exists()
+    assert list((tmp_path / "y").iterdir()) == []

@@ -183,7 +183,8 @@ def _empty_run_dir(cfg: DictConfig) -> Path | None:
 
 def _remove_empty(run_dir: Path, results_root: Path) -> None:
     """Remove the lock file, then the run directory and every empty folder above it up to
-    ``results_root`` (an ``experiment_name`` of ``a/b`` made two)."""
+    ``results_root`` (an ``experiment_name`` of ``a/b`` made two), and an empty folder that
+    a ``..`` in ``results_root`` stepped out of (``x/../y`` made ``x`` to leave it)."""
     (run_dir / LOCK_FILE).unlink(missing_ok=True)
     root = results_root.resolve()
     directory = run_dir.resolve()
@@ -193,6 +194,10 @@ def _remove_empty(run_dir: Path, results_root: Path) -> None:
         except OSError:  # not empty
             return
         directory = directory.parent
+    parts = results_root.parts
+    for index in reversed([i for i, part in enumerate(parts) if part == ".." and i > 0]):
+        with contextlib.suppress(OSError):  # not empty, or not there
+            Path(*parts[:index]).rmdir()
 
 
 @contextlib.contextmanager
