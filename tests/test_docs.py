@@ -2,6 +2,7 @@
 stays short and the configuration reference covers every key."""
 
 import re
+import shutil
 
 import pytest
 from conftest import ROOT
@@ -22,6 +23,8 @@ def test_a_changed_source_makes_its_block_stale(tmp_path):
     """A copy of the tree whose comparison lost a reproduced number: the README's verdict
     block no longer matches until it is regenerated."""
     (tmp_path / "paper_figures").mkdir()
+    (tmp_path / "conf").mkdir()  # which folder holds which reading: conf/analysis.yaml
+    shutil.copy(ROOT / "conf" / "analysis.yaml", tmp_path / "conf" / "analysis.yaml")
     source = (ROOT / "paper_figures" / "comparison.csv").read_text()
     lines = source.splitlines()
     changed = [

@@ -20,18 +20,22 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
+from omegaconf import OmegaConf
 
 ROOT = Path(__file__).resolve().parents[3]
 FIGURES = ROOT / "paper_figures"
 RUNS = ROOT / "runs"
 PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end block -->)", re.S)
-# which paper_figures folder holds each reading's comparison (conf/analysis.yaml's keys)
-READING_FOLDERS = {
-    "best_fit": "",
-    "spec": "reading_spec",
-    "best_fit_tfww": "reading_best_fit_tfww",
-    "spec_tfww": "reading_spec_tfww",
-}
+
+
+def reading_folders(root: Path) -> dict[str, str]:
+    """Which paper_figures folder holds each paper reading's comparison, from
+    conf/analysis.yaml's ``paper_readings``: the first writes paper_figures/ itself, each
+    other ``reading_<key>/`` (as :mod:`neuroarm.analysis.paper` writes them)."""
+    keys = list(OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings)
+    return {key: "" if i == 0 else f"reading_{key}" for i, key in enumerate(keys)}
+
+
 VERDICT_ORDER = ("reproduced", "seeds disagree", "direction only", "not reproduced",
                  "diverged", "not run yet")  # fmt: skip
 
@@ -40,7 +44,7 @@ def _verdicts(root: Path) -> str:
     """Verdict counts of the 43 published numbers, per reading with a comparison."""
     lines = ["| reading | " + " | ".join(VERDICT_ORDER) + " | partial or other |",
              "|---" * (len(VERDICT_ORDER) + 2) + "|"]  # fmt: skip
-    for key, folder in READING_FOLDERS.items():
+    for key, folder in reading_folders(root).items():
         path = root / "paper_figures" / folder / "comparison.csv"
         if not path.exists():
             continue
@@ -147,8 +151,9 @@ def _holdout(root: Path) -> str:
         for name in names
     )
     pooled = []
+    folders = reading_folders(root)
     for key in ("best_fit_tfww", "spec_tfww"):
-        path = figures / READING_FOLDERS[key] / "comparison.csv"
+        path = figures / folders[key] / "comparison.csv"
         if path.exists():
             rows = pd.read_csv(path)
             held = rows[rows["set"] == "hold-out"]

@@ -219,7 +219,8 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
 
 def _label(reading: str) -> str:
     """A figure's line naming its reading and input map."""
-    return f"reading {reading.removesuffix(' / map tfww')}, input map {map_of_reading(reading)}"
+    factors = " / ".join(p for p in reading.split(" / ") if not p.startswith("map "))
+    return f"reading {factors}, input map {map_of_reading(reading)}"
 
 
 def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
