@@ -9,11 +9,13 @@ the step wrapped in a timer (~0.1 us each): the OSC, the input scaling, the netw
 MuJoCo's step. What is left of the step's time is the loop's own Python (indexing,
 the reach and divergence checks). Each part is then timed alone, repeated back to back
 on the state the loop ended in, so the two columns show what running beside the others
-costs each part (caches, branch predictors). Medians over ``--repeats``.
+costs each part (caches, branch predictors). Medians over ``--repeats``; the table is
+written to ``benchmarks/results/<--name>.md`` (default ``loop_profile``).
 """
 
 import argparse
 import statistics
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -23,6 +25,9 @@ from hydra import compose, initialize_config_dir
 import neuroarm.config.digest
 import neuroarm.config.schema  # noqa: F401  (the schemas, for compose)
 from neuroarm.runs.build import build
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 PARTS = ("OSC", "input scaling", "network", "load", "MuJoCo step")
@@ -54,7 +59,11 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the run config")
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--name", default="loop_profile", help="results file name")
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
+    command = "python benchmarks/loop_profile.py " + " ".join(sys.argv[1:])
+    recorder = Recorder(args.name, command)
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=args.overrides)
     run = build(cfg)
@@ -95,17 +104,25 @@ def main() -> None:
         "load": lambda: timers["load"].function(arm),
         "MuJoCo step": lambda: timers["MuJoCo step"].function(hold),
     }
-    print(
-        f"{cfg.adaptation.n_ensembles} x {cfg.n_neurons} neurons, backend "
-        f"{cfg.adaptation.backend}; us per step, median of {args.repeats} x {args.steps}"
-    )
-    print(f"{'part':<14} {'in the loop':>11} {'alone':>7}")
+    lines = [
+        f"### Where a closed-loop step's time goes: {cfg.adaptation.n_ensembles} x "
+        f"{cfg.n_neurons} neurons, backend {cfg.adaptation.backend}, "
+        f"{cfg.adaptation.precision} bits (us per step, median of {args.repeats} x "
+        f"{args.steps} steps)",
+        "",
+        "| part | in the loop | alone |",
+        "|---|---|---|",
+    ]
     for name in (*PARTS, "loop's own", "step"):
-        line = f"{name:<14} {statistics.median(inside[name]):11.1f}"
+        line = f"| {name} | {statistics.median(inside[name]):.1f} |"
         if name in alone:
             times = [alone_us(alone[name], args.steps) for _ in range(args.repeats)]
-            line += f" {statistics.median(times):7.1f}"
-        print(line)
+            line += f" {statistics.median(times):.1f} |"
+        else:
+            line += " |"
+        lines.append(line)
+    recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
 
 
 if __name__ == "__main__":

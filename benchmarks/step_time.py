@@ -11,7 +11,9 @@ the median over repeats of the mean time per 1 ms step, and the ratio nengo / fu
 The closed loop is the default run's control step (OSC + scaling + network + load +
 MuJoCo) from ``build()``. With ``--precisions 64 32`` each size is timed at each
 precision (``adaptation.precision``), nengo's reference built at the same precision, and
-the last line per size gives the fused 32-bit network's ratio to nengo at 64 and 32 bits.
+a second table gives the fused 32-bit network's ratio to nengo at 64 and 32 bits.
+Each cell is the median over ``--processes`` fresh processes (5 by default), and the
+tables are written to ``benchmarks/results/step_time.md`` with the machine's facts.
 
 ``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
 silent and nengo's filter states decay into subnormals, as inside a real run.
@@ -19,21 +21,26 @@ Run it on an otherwise idle machine: two processes on two cores share caches.
 """
 
 import argparse
+import json
 import statistics
+import subprocess
+import sys
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-import numba
 import numpy as np
 from hydra import compose, initialize_config_dir
 
 import neuroarm
 import neuroarm.config.digest
-import neuroarm.config.schema
+import neuroarm.config.schema  # noqa: F401  (the schemas, for compose)
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.scaling import InputScaling
 from neuroarm.runs.build import build
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SCALING = InputScaling(np.zeros(10), np.ones(10))
@@ -107,6 +114,34 @@ def closed_loop_times(size: str, args: argparse.Namespace, precision: int = 64) 
     return result
 
 
+def measure(args: argparse.Namespace) -> dict[str, dict[str, float]]:
+    """Every cell of the table in this process: ``"<size> <bits>"`` -> times [ms]."""
+    cells = {}
+    for size in args.sizes:
+        for bits in args.precisions:
+            net = network_times(size, args, bits)
+            cell = {"network nengo": net["nengo"], "network fused": net["fused"]}
+            if not args.no_closed_loop:
+                loop = closed_loop_times(size, args, bits)
+                cell |= {"loop nengo": loop["nengo"], "loop fused": loop["fused"]}
+            cells[f"{size} {bits}"] = cell
+    return cells
+
+
+def in_processes(args: argparse.Namespace) -> list[dict[str, dict[str, float]]]:
+    """:func:`measure` in ``args.processes`` fresh processes, one after another."""
+    child = [sys.executable, __file__, "--child", "--sizes", *args.sizes, "--precisions"]
+    child += [str(bits) for bits in args.precisions]
+    child += ["--steps", str(args.steps), "--repeats", str(args.repeats)]
+    child += ["--warmup", str(args.warmup), "--aged-steps", str(args.aged_steps)]
+    child += ["--aged"] * args.aged + ["--no-closed-loop"] * args.no_closed_loop
+    results = []
+    for _ in range(args.processes):
+        done = subprocess.run(child, capture_output=True, text=True, check=True)
+        results.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return results
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", nargs="+", default=["5x2500", "5x5000", "5x10000", "1x5000"])
@@ -117,30 +152,58 @@ def main() -> None:
     parser.add_argument("--aged-steps", type=int, default=6000)
     parser.add_argument("--no-closed-loop", action="store_true")
     parser.add_argument("--precisions", nargs="+", type=int, default=[64], choices=[64, 32])
+    parser.add_argument("--processes", type=int, default=5, help="medians over processes")
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
+    parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    print(
-        f"neuroarm {neuroarm.__version__}, {numba.get_num_threads()} numba threads; "
-        f"ms per 1 ms step, median of {args.repeats} x {args.steps} steps"
+    if args.child:
+        print(json.dumps(measure(args)))
+        return
+    recorder = Recorder("step_time", "python benchmarks/step_time.py " + " ".join(sys.argv[1:]))
+    runs = in_processes(args)
+    median = {
+        cell: {key: statistics.median(run[cell][key] for run in runs) for key in runs[0][cell]}
+        for cell in runs[0]
+    }
+    columns = ["network nengo", "network fused"]
+    columns += [] if args.no_closed_loop else ["loop nengo", "loop fused"]
+    lines = [
+        f"### Time per 1 ms step [ms] (medians of {args.processes} processes, each the "
+        f"median of {args.repeats} x {args.steps} steps"
         + (f", after {args.aged_steps} aged steps" if args.aged else "")
-    )
-    print(f"{'size':>12} | {'network nengo':>13} {'fused':>7} {'ratio':>6} | "
-          f"{'closed loop nengo':>17} {'fused':>7} {'ratio':>6}")  # fmt: skip
-    for size in args.sizes:
-        nets = {}
-        for bits in args.precisions:
-            net = nets[bits] = network_times(size, args, bits)
-            line = f"{size + f' {bits}b':>12} | {net['nengo']:13.3f} {net['fused']:7.3f} "
-            line += f"{net['nengo'] / net['fused']:5.1f}x |"
-            if not args.no_closed_loop:
-                loop = closed_loop_times(size, args, bits)
-                line += f" {loop['nengo']:17.3f} {loop['fused']:7.3f} "
-                line += f"{loop['nengo'] / loop['fused']:5.1f}x"
-            print(line, flush=True)
-        if {64, 32} <= set(nets):
-            fused32 = nets[32]["fused"]
-            print(f"{size:>12}   fused 32-bit network: {nets[64]['nengo'] / fused32:.1f}x nengo "
-                  f"at 64 bits, {nets[32]['nengo'] / fused32:.1f}x nengo at 32 bits, "
-                  f"{nets[64]['fused'] / fused32:.2f}x fused at 64 bits", flush=True)  # fmt: skip
+        + ")",
+        "",
+        "| size | precision | network: nengo | fused | ratio |"
+        + ("" if args.no_closed_loop else " closed loop: nengo | fused | ratio |"),
+        "|---|---|---|---|---|" + ("" if args.no_closed_loop else "---|---|---|"),
+    ]
+    for cell, times in median.items():
+        size, bits = cell.split()
+        line = f"| {size} | {bits} bits | {times['network nengo']:.4f} | "
+        line += f"{times['network fused']:.4f} | "
+        line += f"{times['network nengo'] / times['network fused']:.1f}x |"
+        if not args.no_closed_loop:
+            line += f" {times['loop nengo']:.4f} | {times['loop fused']:.4f} | "
+            line += f"{times['loop nengo'] / times['loop fused']:.1f}x |"
+        lines.append(line)
+    recorder.add("\n".join(lines) + "\n")
+    if {64, 32} <= set(args.precisions):
+        lines = [
+            "### The fused 32-bit network against nengo's reference",
+            "",
+            "| size | vs nengo at 64 bits | vs nengo at 32 bits | vs fused at 64 bits |",
+            "|---|---|---|---|",
+        ]
+        for size in args.sizes:
+            at64, at32 = median[f"{size} 64"], median[f"{size} 32"]
+            fused32 = at32["network fused"]
+            lines.append(
+                f"| {size} | {at64['network nengo'] / fused32:.1f}x | "
+                f"{at32['network nengo'] / fused32:.1f}x | "
+                f"{at64['network fused'] / fused32:.2f}x |"
+            )
+        recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
 
 
 if __name__ == "__main__":

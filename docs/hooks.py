@@ -2,6 +2,9 @@
 
 - ``<!-- generated: configuration -->`` in a page is replaced by the configuration
   reference computed from the schema, the rules and conf/ (neuroarm.config.reference);
+- ``<!-- generated: benchmarks -->`` is replaced by every committed benchmark result,
+  ``benchmarks/results/*.md`` (each names its machine, date, commit and load), so the
+  speed tables are the measurements as written, never numbers typed into a page;
 - paper_figures/*.png are added to the site under ``figures/`` (they are written by
   ``make figures`` and live outside docs/), so the results pages can show them.
 """
@@ -14,6 +17,29 @@ from mkdocs.structure.files import File
 
 ROOT = Path(__file__).resolve().parents[1]
 MARKER = "<!-- generated: configuration -->"
+BENCHMARKS_MARKER = "<!-- generated: benchmarks -->"
+BENCHMARK_TITLES = {
+    "roofline": "Roofline: this machine's limits and the network step against them",
+    "step_time": "Step time: the network and the closed loop, nengo against fused",
+    "loop_profile": "Where a closed-loop step's time goes (64 bits)",
+    "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",
+}
+
+
+def benchmarks_markdown(results: Path = ROOT / "benchmarks" / "results") -> str:
+    """Every ``<name>.md`` in ``results`` under a heading, in BENCHMARK_TITLES' order."""
+    found = {path.stem: path for path in results.glob("*.md")}
+    if not found:
+        return "No benchmark result is committed yet (`benchmarks/results/` is empty).\n"
+    order = [name for name in BENCHMARK_TITLES if name in found]
+    order += sorted(set(found) - set(order))
+    sections = []
+    for name in order:
+        title = BENCHMARK_TITLES.get(name, f"`{name}`")
+        text = found[name].read_text().replace("\n### ", "\n#### ")
+        text = "#### " + text[4:] if text.startswith("### ") else text
+        sections.append(f"### {title}\n\nFrom `benchmarks/results/{name}.md`:\n\n{text}")
+    return "\n".join(sections)
 
 
 def on_files(files, config):
@@ -27,4 +53,6 @@ def on_page_markdown(markdown, page, config, files):
         from neuroarm.config.reference import reference_markdown
 
         markdown = markdown.replace(MARKER, reference_markdown())
+    if BENCHMARKS_MARKER in markdown:
+        markdown = markdown.replace(BENCHMARKS_MARKER, benchmarks_markdown())
     return markdown

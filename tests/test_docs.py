@@ -75,3 +75,32 @@ def test_the_configuration_reference_names_every_checked_key():
 def test_no_doc_points_outside_the_repository():
     for path in blocks.documents():
         assert "../shared" not in path.read_text(), path
+
+
+def _hooks():
+    """docs/hooks.py, the mkdocs hook module (not a package: loaded from its file)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("docs_hooks", ROOT / "docs" / "hooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_speed_page_shows_each_committed_benchmark_as_written(tmp_path):
+    """Every results file appears whole (its header and table rows), known ones first
+    under their titles; none committed says so instead of showing an empty section."""
+    hooks = _hooks()
+    assert "No benchmark result is committed" in hooks.benchmarks_markdown(tmp_path)
+    (tmp_path / "zeta.md").write_text("- machine: X\n\n### A table\n\n| a |\n|---|\n| 1.5 |\n")
+    (tmp_path / "roofline.md").write_text("- machine: Y\n\n| b |\n|---|\n| 2.5 |\n")
+    page = hooks.benchmarks_markdown(tmp_path)
+    assert page.index(hooks.BENCHMARK_TITLES["roofline"]) < page.index("`zeta`")
+    for line in ("- machine: X", "| 1.5 |", "- machine: Y", "| 2.5 |", "#### A table"):
+        assert line in page
+    assert "\n### A table" not in page  # its headings sit under the file's own
+
+
+def test_the_speed_page_has_the_benchmarks_marker():
+    page = (ROOT / "docs" / "explanation" / "speed-and-reliability.md").read_text()
+    assert _hooks().BENCHMARKS_MARKER in page

@@ -1,0 +1,103 @@
+"""Where the benchmark scripts write what they measured: ``benchmarks/results/``.
+
+Each benchmark writes one Markdown file, ``<name>.md``: a header naming the machine
+(CPU model, cores, caches, memory), the date, the commit (and whether the tree was
+dirty), numba's thread count and the machine's load average before and after, then the
+benchmark's own tables. The docs' speed page includes these files as they are
+(``docs/hooks.py``), so every timing in the docs comes from a committed measurement;
+a rerun on another machine writes ``<name>.<host>.md`` beside them with ``--host``.
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+import numba
+
+RESULTS_DIR = Path(__file__).resolve().parent / "results"
+REPOSITORY = Path(__file__).resolve().parents[1]
+
+
+def _lscpu() -> dict[str, str]:
+    try:
+        text = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return {}
+    fields = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        fields[key.strip()] = value.strip()
+    return fields
+
+
+def _git(*args: str) -> str:
+    try:
+        done = subprocess.run(
+            ["git", *args], cwd=REPOSITORY, capture_output=True, text=True, check=True
+        )
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return done.stdout.strip()
+
+
+def _memory_gib() -> float:
+    with open("/proc/meminfo") as meminfo:
+        kib = int(meminfo.readline().split()[1])
+    return kib / 2**20
+
+
+class Recorder:
+    """Collects a benchmark's tables and writes them with the machine's facts.
+
+    Create it before measuring (it reads the load average then) and call
+    :meth:`write` after; a load average above ``busy_load`` at either end is named in
+    the header as a busy machine, because the numbers then mean less.
+    """
+
+    def __init__(self, name: str, command: str, busy_load: float = 0.5) -> None:
+        self.name = name
+        self.command = command
+        self.busy_load = busy_load
+        self.load_before = os.getloadavg()
+        self.started = datetime.datetime.now(datetime.UTC)
+        self.sections: list[str] = []
+
+    def add(self, text: str) -> None:
+        """One block of Markdown (a table with its caption), printed as it is added."""
+        print(text, flush=True)
+        self.sections.append(text.rstrip() + "\n")
+
+    def header(self) -> str:
+        cpu = _lscpu()
+        load_after = os.getloadavg()
+        caches = ", ".join(
+            f"{level} {cpu[key]}"
+            for level, key in (("L1d", "L1d cache"), ("L2", "L2 cache"), ("L3", "L3 cache"))
+            if key in cpu
+        )
+        dirty = _git("status", "--porcelain", "--", "src", "benchmarks") != ""
+        busy = max(self.load_before[0], load_after[0]) > self.busy_load
+        lines = [
+            f"- machine: {cpu.get('Model name', platform.processor())}, "
+            f"{os.cpu_count()} cores, {caches}, {_memory_gib():.0f} GiB",
+            f"- date: {self.started:%Y-%m-%d %H:%M} UTC",
+            f"- commit: {_git('rev-parse', '--short', 'HEAD')}"
+            + (" (with uncommitted changes)" if dirty else ""),
+            f"- numba threads: {numba.get_num_threads()}",
+            f"- load average (1 min) before / after: {self.load_before[0]:.2f} / "
+            f"{load_after[0]:.2f}" + (" (a busy machine)" if busy else " (idle)"),
+            f"- command: `{self.command}`",
+        ]
+        return "\n".join(lines) + "\n"
+
+    def write(self, host: str | None = None) -> Path:
+        RESULTS_DIR.mkdir(exist_ok=True)
+        path = RESULTS_DIR / (f"{self.name}.{host}.md" if host else f"{self.name}.md")
+        text = self.header() + "\n" + "\n".join(self.sections)
+        path.write_text(text)
+        print(f"wrote {path}")
+        return path
