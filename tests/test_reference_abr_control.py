@@ -91,8 +91,15 @@ def test_the_network_equals_abr_controls_dynamics_adaptation(backend, stream):
 def test_nengo_builds_the_references_gains_and_biases():
     network = reference_network("nengo", "learn")
     built = network.simulator.simulator.data[network.net.ensembles[0]]
-    np.testing.assert_array_equal(built.gain, NETWORK["built_gain"])
-    np.testing.assert_array_equal(built.bias, NETWORK["built_bias"])
+    # LIF.gain_bias calls np.exp, whose SIMD kernels depend on the CPU (numpy dispatches
+    # AVX512F and AVX2 versions that differ in the last bit for some arguments): equal
+    # where the reference's numbers were made, 13 of 400 gains off by 4.4e-15 relative
+    # on an AVX2 machine (AMD EPYC, numpy 2.4.6), and 3 biases (1 - gain * intercept,
+    # which cancels) by up to 3.3e-15 absolute. A gain built another way (the rates or
+    # intercepts not the reference's) is off by far more.
+    np.testing.assert_allclose(built.gain, NETWORK["built_gain"], rtol=1e-14, atol=0)
+    bias = NETWORK["built_bias"]
+    np.testing.assert_allclose(built.bias, bias, rtol=0, atol=1e-14 * np.abs(bias).max())
 
 
 def test_without_the_references_ensemble_the_output_differs():

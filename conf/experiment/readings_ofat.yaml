@@ -1,9 +1,8 @@
 # @package _global_
 # Readings study, stage 2 (issue 13): one factor at a time around the screen's best cell.
 # The cell is the one src/neuroarm/data/readings_rule.md selects from the screen's records
-# (runs/readings_screen, paper_figures/readings.md): extra gravity x4, the mid target
-# region (score 5 of 9, tie-break 0.646; gravity x3 / tight also scored 5, tie-break
-# 0.813). Each reading changes one choice from the spec (conf/reading/); the cell itself
+# (runs/readings_screen; its scores and tie-breaks: paper_figures/readings.md): extra
+# gravity x4, the mid target region. Each reading changes one choice from the spec (conf/reading/); the cell itself
 # is the screen's runs, not run again. 6 x 6 x 3 = 108 runs.
 # python reproduce/run.py -m +experiment=readings_ofat
 defaults:

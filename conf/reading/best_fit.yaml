@@ -1,7 +1,7 @@
 # @package _global_
 # The best-fit reading, chosen by the pre-registered rule (src/neuroarm/data/readings_rule.md)
-# at stage 3 of the readings study (paper_figures/readings.md): gravity x4 / mid, 5 of 9
-# fit-set claims at the paper's scale against the spec reading's 3. The same choices as
+# at stage 3 of the readings study (paper_figures/readings.md, which gives its fit-set
+# score at the paper's scale beside the spec reading's): gravity x4 / mid. The same choices as
 # conf/reading/gravity4_mid.yaml (so the same run digests): the spec's extra gravity x4,
 # targets in the mid region (±0.4 rad joint perturbation, >= 0.10 m apart). Whether it
 # replaces the spec reading as the default is the hold-out's to decide

@@ -1,5 +1,5 @@
 # @package _global_
-# The screen's second cell (score 5 of 9, tie-break 0.813): extra gravity x3 (the paper's
+# The screen's second cell (paper_figures/readings.md): extra gravity x3 (the paper's
 # "equivalent weight of 1kg" fixes no factor) and the tight region (±0.25 rad, >= 0.05 m).
 defaults:
   - override /load: extra_gravity_x3

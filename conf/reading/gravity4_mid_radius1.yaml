@@ -1,6 +1,6 @@
 # @package _global_
-# The best one-factor change around the screen's cell (score 4 of 9, tie-break 0.125, the
-# closest fit-set means of any reading; it diverges at lr 1e-3): gravity x4, mid region,
+# The best one-factor change around the screen's cell (stage 2 of the readings study; its
+# score, tie-break and divergences: paper_figures/readings.md): gravity x4, mid region,
 # and nengo's default radius 1 for the unit-sphere input.
 defaults:
   - override /load: extra_gravity
