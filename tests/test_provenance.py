@@ -85,6 +85,16 @@ def test_a_fresh_run_records_one_segment_of_this_code(tiny_config, package_copy)
     assert segment["versions"]["nengo"] and segment["versions"]["numba"]
     assert meta["git_commit"] == segment["git_commit"]
     assert meta["source_digest"] == segment["source_digest"]
+    # the machine: the CPU's model as /proc/cpuinfo names it, and only the SIMD
+    # families that change numpy's last bits (not SSE or MMX, which every x86-64 has)
+    cpu = next(
+        (line.partition(":")[2].strip() for line in open("/proc/cpuinfo") if "model name" in line),
+        None,
+    )
+    if cpu is not None:
+        assert segment["machine"]["cpu"] == cpu
+    assert all(isinstance(name, str) for name in segment["machine"]["numpy_simd"])
+    assert not any(name.startswith(("SSE", "MMX")) for name in segment["machine"]["numpy_simd"])
 
 
 @pytest.mark.parametrize("change", [commit, None], ids=["committed", "dirty"])

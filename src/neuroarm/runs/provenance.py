@@ -16,6 +16,13 @@ shares a run directory (:mod:`neuroarm.config.digest`).
 A resumed run continues only under the same source digest and the same package versions
 (:func:`differences`), so that every task of one record was made by one program; each
 resume is recorded as a segment with its own identity (``metadata.json``'s ``segments``).
+
+Each segment also names the machine (:func:`machine`): the CPU model and the SIMD
+extensions numpy dispatches to. The same code and versions on another CPU can differ in
+the last bit: numpy's ``exp`` has AVX512F and AVX2 kernels, and nengo computes the
+neurons' gains with it (measured: 13 of 400 gains of the abr_control reference ensemble
+off by 4.4e-15 relative on an AVX2 machine, ``tests/test_reference_abr_control.py``),
+so a run repeated elsewhere may take other steps. It is recorded, not refused.
 """
 
 from __future__ import annotations
@@ -49,6 +56,30 @@ def package_versions() -> dict[str, str]:
         except importlib_metadata.PackageNotFoundError:
             versions[name] = "not installed"
     return versions
+
+
+# numpy's dispatch targets that change its results' last bits (x86 and ARM)
+SIMD_FAMILIES = ("AVX", "FMA", "ASIMD", "NEON", "SVE")
+
+
+def machine() -> dict[str, Any]:
+    """The CPU model (``/proc/cpuinfo``, else ``platform.processor()``) and the SIMD
+    extensions this CPU offers numpy, by numpy's names (e.g. ``AVX2``, ``AVX512F``)."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            for line in info:
+                if line.startswith("model name"):
+                    cpu = line.partition(":")[2].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    simd = sorted(name for name, on in features.items() if on and name.startswith(SIMD_FAMILIES))
+    return {"cpu": cpu, "numpy_simd": simd}
 
 
 def _git(path: Path, *arguments: str) -> str | None:
@@ -106,7 +137,13 @@ def code_identity(package_dir: Path | None = None) -> dict[str, Any]:
 
 def segment(first_task: int, at: str) -> dict[str, Any]:
     """One segment of a run's record: from ``first_task`` on, made by this code."""
-    return {"at": at, "first_task": first_task, **code_identity(), "versions": package_versions()}
+    return {
+        "at": at,
+        "first_task": first_task,
+        **code_identity(),
+        "versions": package_versions(),
+        "machine": machine(),
+    }
 
 
 def last_segment(metadata: dict[str, Any]) -> dict[str, Any]:
