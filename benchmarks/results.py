@@ -2,9 +2,10 @@
 
 Each benchmark writes one Markdown file, ``<name>.md``: a header naming the machine
 (CPU model, cores, caches, memory), the date, the commit (and whether the tree was
-dirty), numba's thread count and the machine's load average before and after, then the
-benchmark's own tables. The docs' speed page includes these files as they are
-(``docs/hooks.py``), so every timing in the docs comes from a committed measurement;
+dirty), numba's thread count and how much CPU other processes used while it measured
+(from ``/proc/stat`` less the benchmark's own CPU time), then the benchmark's own
+tables. The docs' speed page includes these files as they are (``docs/hooks.py``), so
+every timing in the docs comes from a committed measurement;
 a rerun on another machine writes ``<name>.<host>.md`` beside them with ``--host``.
 """
 
@@ -14,6 +15,7 @@ import datetime
 import os
 import platform
 import subprocess
+import time
 from pathlib import Path
 
 import numba
@@ -44,6 +46,20 @@ def _git(*args: str) -> str:
     return done.stdout.strip()
 
 
+def _busy_seconds() -> float:
+    """CPU seconds all processes have used since boot (``/proc/stat``'s first line)."""
+    with open("/proc/stat") as stat:
+        fields = stat.readline().split()[1:]
+    user, nice, system, _idle, _iowait, irq, softirq, steal = (int(v) for v in fields[:8])
+    return (user + nice + system + irq + softirq + steal) / os.sysconf("SC_CLK_TCK")
+
+
+def _own_seconds() -> float:
+    """CPU seconds this process and its finished children have used."""
+    times = os.times()
+    return times.user + times.system + times.children_user + times.children_system
+
+
 def _memory_gib() -> float:
     with open("/proc/meminfo") as meminfo:
         kib = int(meminfo.readline().split()[1])
@@ -53,17 +69,18 @@ def _memory_gib() -> float:
 class Recorder:
     """Collects a benchmark's tables and writes them with the machine's facts.
 
-    Create it before measuring (it reads the load average then) and call
-    :meth:`write` after; a load average above ``busy_load`` at either end is named in
-    the header as a busy machine, because the numbers then mean less.
+    Create it before measuring and call :meth:`write` after: the header gives the share
+    of the machine's CPU time that other processes used in between, and names the
+    machine busy above ``busy_share`` (then the numbers mean less).
     """
 
-    def __init__(self, name: str, command: str, busy_load: float = 0.5) -> None:
+    def __init__(self, name: str, command: str, busy_share: float = 0.05) -> None:
         self.name = name
         self.command = command
-        self.busy_load = busy_load
-        self.load_before = os.getloadavg()
+        self.busy_share = busy_share
         self.started = datetime.datetime.now(datetime.UTC)
+        self._clock = time.monotonic()
+        self._busy, self._own = _busy_seconds(), _own_seconds()
         self.sections: list[str] = []
 
     def add(self, text: str) -> None:
@@ -73,14 +90,15 @@ class Recorder:
 
     def header(self) -> str:
         cpu = _lscpu()
-        load_after = os.getloadavg()
+        elapsed = time.monotonic() - self._clock
+        others = (_busy_seconds() - self._busy) - (_own_seconds() - self._own)
+        share = max(others, 0.0) / (elapsed * (os.cpu_count() or 1))
         caches = ", ".join(
             f"{level} {cpu[key]}"
             for level, key in (("L1d", "L1d cache"), ("L2", "L2 cache"), ("L3", "L3 cache"))
             if key in cpu
         )
         dirty = _git("status", "--porcelain", "--", "src", "benchmarks") != ""
-        busy = max(self.load_before[0], load_after[0]) > self.busy_load
         lines = [
             f"- machine: {cpu.get('Model name', platform.processor())}, "
             f"{os.cpu_count()} cores, {caches}, {_memory_gib():.0f} GiB",
@@ -88,8 +106,9 @@ class Recorder:
             f"- commit: {_git('rev-parse', '--short', 'HEAD')}"
             + (" (with uncommitted changes)" if dirty else ""),
             f"- numba threads: {numba.get_num_threads()}",
-            f"- load average (1 min) before / after: {self.load_before[0]:.2f} / "
-            f"{load_after[0]:.2f}" + (" (a busy machine)" if busy else " (idle)"),
+            f"- other processes' CPU use while measuring: {100 * share:.1f}% of "
+            f"{os.cpu_count()} cores over {elapsed / 60:.1f} min"
+            + (" (a busy machine)" if share > self.busy_share else " (idle)"),
             f"- command: `{self.command}`",
         ]
         return "\n".join(lines) + "\n"
