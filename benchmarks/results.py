@@ -98,7 +98,9 @@ class Recorder:
             for level, key in (("L1d", "L1d cache"), ("L2", "L2 cache"), ("L3", "L3 cache"))
             if key in cpu
         )
-        dirty = _git("status", "--porcelain", "--", "src", "benchmarks") != ""
+        # the measured code: the package and the scripts, not the results being written
+        dirty = _git("status", "--porcelain", "--", "src", "benchmarks", ":!benchmarks/results")
+        dirty = dirty not in ("", "unknown")
         lines = [
             f"- machine: {cpu.get('Model name', platform.processor())}, "
             f"{os.cpu_count()} cores, {caches}, {_memory_gib():.0f} GiB",

@@ -20,8 +20,12 @@ Three measurements, each at 64 and 32 bits, on an otherwise idle machine:
    network's thread count. The achieved fraction is bound / measured time.
 
 A triad's bandwidth is about the most a loop of loads and stores gets from a level;
-the network's loops also branch (rare neurons) and meet the threads' barrier twice per
-step, so a fraction of 1 is not expected.
+the network's loops also branch (rare neurons) and meet the threads' barrier, so a
+fraction of 1 is not expected. A last table says where the rest goes, at 5 x 5000: the
+whole ``DynamicsAdaptation.step`` against the bare kernel call (the Python around it),
+the cost of numba's dispatch of the kernel's 21 arguments to a function that does
+nothing, an empty parallel loop (waking the threads and their barrier), and the kernel
+on one thread.
 """
 
 from __future__ import annotations
@@ -85,6 +89,60 @@ def _fma(x, a, b, repeats):
                 v = v * a + b
                 v = v * a + b
                 row[j] = v
+
+
+@numba.njit(cache=True)
+def _nothing(*args):
+    """Returns at once: what calling a compiled function with these arguments costs."""
+    return None
+
+
+@numba.njit(parallel=True, cache=True)
+def _empty_parallel(out):
+    """One parallel loop doing almost nothing: the threads' wake-up and barrier."""
+    for block in numba.prange(out.size):
+        out[block] += 1.0
+
+
+def _median_us(run, calls: int, repeats: int = 5) -> float:
+    """Median over repeats of the mean time [us] of ``calls`` calls of ``run``."""
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        for _ in range(calls):
+            run()
+        times.append((time.perf_counter() - started) / calls * 1e6)
+    return statistics.median(times)
+
+
+def overheads(simulator, network, x, u) -> dict[str, float]:
+    """Where a network step's time goes besides streaming its arrays [us per step]."""
+    from neuroarm.adaptation.fused import _fused_step
+
+    io = simulator.io
+    arguments = (
+        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
+        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
+        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
+        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
+        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
+        io.output, simulator.spike_count,
+    )  # fmt: skip
+    out = np.zeros(10)
+    _nothing(*arguments)
+    _empty_parallel(out)
+    threads = numba.get_num_threads()
+    found = {
+        "DynamicsAdaptation.step": _median_us(lambda: network.step(x, u), 2000),
+        "the kernel alone": _median_us(lambda: _fused_step(*arguments), 2000),
+        "dispatch of its 21 arguments": _median_us(lambda: _nothing(*arguments), 20000),
+        "an empty parallel loop": _median_us(lambda: _empty_parallel(out), 20000),
+    }
+    numba.set_num_threads(1)
+    found["the kernel alone, 1 thread"] = _median_us(lambda: _fused_step(*arguments), 2000)
+    found["an empty parallel loop, 1 thread"] = _median_us(lambda: _empty_parallel(out), 20000)
+    numba.set_num_threads(threads)
+    return found
 
 
 def _median_rate(run, work: float, calls: int) -> float:
@@ -196,7 +254,8 @@ def footprint(simulator) -> int:
 
 
 def network_step_time(size: str, bits: int, steps: int, repeats: int, warmup: int):
-    """Median ms per fused step (learning on) and the spikes per step, and the simulator."""
+    """Median ms per fused step (learning on), the spikes per step, the simulator, the
+    network and its last input."""
     n_ensembles, n_neurons = (int(v) for v in size.split("x"))
     network = DynamicsAdaptation(
         10, 5, n_neurons, n_ensembles, learning_rate=5e-5, seed=0, backend="fused",
@@ -221,7 +280,7 @@ def network_step_time(size: str, bits: int, steps: int, repeats: int, warmup: in
             network.step(x, u)
         times.append((time.perf_counter() - started) / steps * 1e3)
     spikes = float(simulator.spike_count.sum()) / (steps * repeats)
-    return statistics.median(times), spikes, simulator
+    return statistics.median(times), spikes, simulator, network, inputs[-1]
 
 
 def _gb(rate: float) -> str:
@@ -285,7 +344,7 @@ def main() -> None:
     details = []
     for size in args.sizes:
         for bits in DTYPES:
-            measured, spikes, simulator = network_step_time(
+            measured, spikes, simulator, network, last = network_step_time(
                 size, bits, args.steps, args.repeats, args.warmup
             )
             parts = network_parts(simulator, spikes)
@@ -299,9 +358,13 @@ def main() -> None:
                 f"{bound / measured:.2f} |"
             )
             if size == "5x5000":
-                details.append((bits, parts, at, spikes))
+                details.append(
+                    {"bits": bits, "parts": parts, "bandwidth": at, "spikes": spikes,
+                     "bound_us": bound * 1e3, "overheads": overheads(simulator, network, *last)}
+                )  # fmt: skip
     recorder.add("\n".join(summary) + "\n")
-    for bits, parts, at, spikes in details:
+    for detail in details:
+        bits, parts, at, spikes = (detail[k] for k in ("bits", "parts", "bandwidth", "spikes"))
         lines = [
             f"### 5 x 5000 at {bits} bits, per part ({spikes:.0f} spikes per step)",
             "",
@@ -315,6 +378,17 @@ def main() -> None:
                 f"{part.bytes / at * 1e3:.4f} | {part.how} |"
             )
         recorder.add("\n".join(lines) + "\n")
+    lines = [
+        "### Where the rest of a 5 x 5000 step goes [us per step]",
+        "",
+        "| | " + " | ".join(f"{d['bits']} bits" for d in details) + " |",
+        "|---|" + "---|" * len(details),
+        "| the bound above | " + " | ".join(f"{d['bound_us']:.1f}" for d in details) + " |",
+    ]
+    for name in details[0]["overheads"]:
+        cells = " | ".join(f"{d['overheads'][name]:.1f}" for d in details)
+        lines.append(f"| {name} | {cells} |")
+    recorder.add("\n".join(lines) + "\n")
     recorder.write(args.host)
 
 
