@@ -21,16 +21,17 @@ Three measurements, each at 64 and 32 bits, on an otherwise idle machine:
 
 A triad's bandwidth is about the most a loop of loads and stores gets from a level;
 the network's loops also branch (rare neurons) and meet the threads' barrier, so a
-fraction of 1 is not expected. A last table says where the rest goes, at 5 x 5000: the
-whole ``DynamicsAdaptation.step`` against the bare kernel call (the Python around it),
-the cost of numba's dispatch of the kernel's 21 arguments to a function that does
-nothing, an empty parallel loop (waking the threads and their barrier), and the kernel
-on one thread.
+fraction of 1 is not expected. A last table says where the rest goes, at 5 x 5000:
+the whole ``DynamicsAdaptation.step`` against the kernel call with its inputs copied in
+(the Python around it), the two taking turns on the same input stream; numba's dispatch
+of the kernel's 21 arguments to a function that does nothing; an empty parallel loop
+(waking the threads and their barrier); and the kernel on one thread.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import statistics
 import sys
 import time
@@ -115,8 +116,13 @@ def _median_us(run, calls: int, repeats: int = 5) -> float:
     return statistics.median(times)
 
 
-def overheads(simulator, network, x, u) -> dict[str, float]:
-    """Where a network step's time goes besides streaming its arrays [us per step]."""
+def overheads(simulator, network, inputs, steps: int, repeats: int) -> dict[str, float]:
+    """Where a network step's time goes besides streaming its arrays [us per step].
+
+    The three ways of stepping the network take turns, ``steps`` steps each, ``repeats``
+    times (medians), on the same cycled input stream, so that a drift of the network's
+    state (its activity sets the decoding's work) falls on all of them alike.
+    """
     from neuroarm.adaptation.fused import _fused_step
 
     io = simulator.io
@@ -128,18 +134,36 @@ def overheads(simulator, network, x, u) -> dict[str, float]:
         simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
         io.output, simulator.spike_count,
     )  # fmt: skip
+    stream = itertools.cycle(inputs)
+
+    def whole() -> None:
+        network.step(*next(stream))
+
+    def kernel() -> None:
+        x, u = next(stream)
+        simulator._x[:] = x  # what the step copies in, at the kernel's precision
+        np.negative(u, out=simulator._minus_training)
+        _fused_step(*arguments)
+
+    threads = numba.get_num_threads()
+    ways = {
+        "DynamicsAdaptation.step": (whole, threads),
+        "the kernel, its inputs copied in": (kernel, threads),
+        "the kernel, its inputs copied in, 1 thread": (kernel, 1),
+    }
+    times: dict[str, list[float]] = {name: [] for name in ways}
+    for _ in range(repeats):
+        for name, (run, n_threads) in ways.items():
+            numba.set_num_threads(n_threads)
+            times[name].append(_median_us(run, steps, repeats=1))
+    numba.set_num_threads(threads)
+    found = {name: statistics.median(values) for name, values in times.items()}
     out = np.zeros(10)
     _nothing(*arguments)
     _empty_parallel(out)
-    threads = numba.get_num_threads()
-    found = {
-        "DynamicsAdaptation.step": _median_us(lambda: network.step(x, u), 2000),
-        "the kernel alone": _median_us(lambda: _fused_step(*arguments), 2000),
-        "dispatch of its 21 arguments": _median_us(lambda: _nothing(*arguments), 20000),
-        "an empty parallel loop": _median_us(lambda: _empty_parallel(out), 20000),
-    }
+    found["dispatch of its 21 arguments"] = _median_us(lambda: _nothing(*arguments), 20000)
+    found["an empty parallel loop"] = _median_us(lambda: _empty_parallel(out), 20000)
     numba.set_num_threads(1)
-    found["the kernel alone, 1 thread"] = _median_us(lambda: _fused_step(*arguments), 2000)
     found["an empty parallel loop, 1 thread"] = _median_us(lambda: _empty_parallel(out), 20000)
     numba.set_num_threads(threads)
     return found
@@ -255,7 +279,7 @@ def footprint(simulator) -> int:
 
 def network_step_time(size: str, bits: int, steps: int, repeats: int, warmup: int):
     """Median ms per fused step (learning on), the spikes per step, the simulator, the
-    network and its last input."""
+    network and its timed inputs."""
     n_ensembles, n_neurons = (int(v) for v in size.split("x"))
     network = DynamicsAdaptation(
         10, 5, n_neurons, n_ensembles, learning_rate=5e-5, seed=0, backend="fused",
@@ -280,7 +304,7 @@ def network_step_time(size: str, bits: int, steps: int, repeats: int, warmup: in
             network.step(x, u)
         times.append((time.perf_counter() - started) / steps * 1e3)
     spikes = float(simulator.spike_count.sum()) / (steps * repeats)
-    return statistics.median(times), spikes, simulator, network, inputs[-1]
+    return statistics.median(times), spikes, simulator, network, inputs[warmup:]
 
 
 def _gb(rate: float) -> str:
@@ -344,7 +368,7 @@ def main() -> None:
     details = []
     for size in args.sizes:
         for bits in DTYPES:
-            measured, spikes, simulator, network, last = network_step_time(
+            measured, spikes, simulator, network, inputs = network_step_time(
                 size, bits, args.steps, args.repeats, args.warmup
             )
             parts = network_parts(simulator, spikes)
@@ -360,7 +384,8 @@ def main() -> None:
             if size == "5x5000":
                 details.append(
                     {"bits": bits, "parts": parts, "bandwidth": at, "spikes": spikes,
-                     "bound_us": bound * 1e3, "overheads": overheads(simulator, network, *last)}
+                     "bound_us": bound * 1e3,
+                     "overheads": overheads(simulator, network, inputs, args.steps, args.repeats)}
                 )  # fmt: skip
     recorder.add("\n".join(summary) + "\n")
     for detail in details:
