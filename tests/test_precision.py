@@ -16,22 +16,43 @@ def test_32_bit_fused_equals_nengo_at_32_bits(seed, n_neurons, learning_rate):
     """Same spike trains over 3000 steps (a frozen phase from step 1500, learning again
     from 2500); the same weights bit for bit except those below 1e-25, where the fused
     kernel's flush of pre-synaptic activities below 1e-20 (fused.PRE_TINY) leaves 0 for
-    nengo's ~1e-30; outputs to float32 rounding: nengo sums W @ s with BLAS in another
-    order (see fused.py's docstring)."""
+    nengo's ~1e-30; outputs to float32 rounding: nengo sums J = enc @ x and W @ s with
+    BLAS in another order (see fused.py's docstring).
+
+    At 32 bits that order can decide a spike: a voltage that lands on the threshold in
+    one sum and a float32 step above it in the other (seen here at step 1080 of seed 1
+    on an AVX2 machine, whose OpenBLAS kernels add in another order than an AVX512
+    one's). Such a tie ends the comparison: the trajectories then differ by a spike.
+    It must be a tie (the silent side's voltage within 4 float32 steps of 1), and come
+    after at least 1000 identical steps; a wrong kernel fails far from the threshold.
+    """
     reference, fused = twins(
         precision=32, seed=seed, n_neurons=n_neurons, learning_rate=learning_rate
     )
     assert fused.simulator.enc.dtype == np.float32
     assert reference.simulator.voltages[0].dtype == np.float32
-    worst = 0.0
+    tie = 4 * np.finfo(np.float32).eps
+    worst, compared = 0.0, 0
     for step, (x, training) in enumerate(inputs(3000, seed=seed)):
         if step in (1500, 2500):
             rate = 0.0 if step == 1500 else learning_rate
             reference.set_learning_rate(rate)
             fused.set_learning_rate(rate)
         expected, got = reference.step(x, training), fused.step(x, training)
-        for a, b in zip(reference.simulator.spikes, fused.simulator.spikes, strict=True):
-            np.testing.assert_array_equal(a != 0, b != 0, err_msg=f"step {step}")
+        pairs = zip(reference.simulator.spikes, fused.simulator.spikes, strict=True)
+        differ = [np.flatnonzero((a != 0) != (b != 0)) for a, b in pairs]
+        if any(len(d) for d in differ):
+            for e, neurons in enumerate(differ):
+                # the side that did not spike kept its voltage: just below the threshold
+                silent = np.where(
+                    reference.simulator.spikes[e][neurons] != 0,
+                    fused.simulator.voltages[e][neurons],
+                    reference.simulator.voltages[e][neurons],
+                )
+                assert np.all(np.abs(1 - silent) <= tie), f"step {step}: not a threshold tie"
+            assert step >= 1000, f"a tie at step {step}, before 1000 identical steps"
+            break
+        compared += 1
         scale = max(1.0, float(np.abs(expected).max()))
         worst = max(worst, float(np.abs(expected - got).max()) / scale)
     assert worst < 1e-5, f"outputs differ by {worst:.2e} of their scale"
@@ -41,6 +62,7 @@ def test_32_bit_fused_equals_nengo_at_32_bits(seed, n_neurons, learning_rate):
         np.testing.assert_allclose(a[~same], b[~same], rtol=0, atol=1e-25)
         assert same.mean() > 0.5, "most weights are compared bit for bit"
     assert reference.activity().spikes_per_neuron.sum() > 1000
+    assert compared >= 1000
 
 
 def test_building_at_32_bits_leaves_nengo_at_64():
