@@ -5,12 +5,14 @@
 
 Builds the default run (any Hydra overrides apply), lets it reach its first target for
 a warm-up, then times one ``ClosedLoop.reach`` of ``--steps`` steps with every part of
-the step wrapped in a timer (~0.1 us each): the OSC, the input scaling, the network, the load and
-MuJoCo's step. What is left of the step's time is the loop's own Python (indexing,
-the reach and divergence checks). Each part is then timed alone, repeated back to back
-on the state the loop ended in, so the two columns show what running beside the others
-costs each part (caches, branch predictors). Medians over ``--repeats``; the table is
-written to ``benchmarks/results/<--name>.md`` (default ``loop_profile``).
+the Python step (``ClosedLoop.step``) wrapped in a timer (~0.1 us each): the OSC, the
+input scaling, the network, the load and MuJoCo's step. What is left of the step's time
+is the loop's own Python (indexing, the reach and divergence checks). Each part is then
+timed alone, repeated back to back on the state the loop ended in, so the two columns
+show what running beside the others costs each part (caches, branch predictors). A last
+row times the same reach as a run steps it, one compiled call per step
+(``neuroarm.task.compiled_step``) where that applies. Medians over ``--repeats``; the
+table is written to ``benchmarks/results/<--name>.md`` (default ``loop_profile``).
 """
 
 import argparse
@@ -69,6 +71,8 @@ def main() -> None:
     run = build(cfg)
     loop, target = run.loop, run.targets[0]
     arm, osc, adapter = loop.arm, loop.osc, loop.adapter
+    # the parts are timed in the Python step; the compiled step, where it applies, last
+    compiled, loop.compiled_step = loop.compiled_step, None
     loop.reach(target, 300, 0.0)
 
     scaling, network_step = adapter.scaling, adapter.network.step
@@ -121,6 +125,18 @@ def main() -> None:
         else:
             line += " |"
         lines.append(line)
+    if compiled is not None:
+        loop.compiled_step = compiled
+        osc.generate, adapter.scaling = timers["OSC"].function, scaling
+        adapter.network.step, loop.load.torque = network_step, timers["load"].function
+        arm.step = timers["MuJoCo step"].function
+        loop.reach(target, 300, 0.0)  # compiles it (a few seconds, once per process)
+        times = []
+        for _ in range(args.repeats):
+            started = time.perf_counter_ns()
+            reach = loop.reach(target, args.steps, 0.0)
+            times.append((time.perf_counter_ns() - started) / reach.steps / 1e3)
+        lines.append(f"| step, compiled (as a run steps) | {statistics.median(times):.1f} | |")
     recorder.add("\n".join(lines) + "\n")
     recorder.write(args.host)
 

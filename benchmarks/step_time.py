@@ -8,10 +8,12 @@ Each size builds the same network for the ``nengo`` reference simulator and the
 ``fused`` backend in this one process, drives both with the same input stream (a random
 walk of the joint state, scaled before timing starts), excludes a warm-up, and reports
 the median over repeats of the mean time per 1 ms step, and the ratio nengo / fused.
-The closed loop is the default run's control step (OSC + scaling + network + load +
-MuJoCo) from ``build()``. With ``--precisions 64 32`` each size is timed at each
-precision (``adaptation.precision``), nengo's reference built at the same precision, and
-a second table gives the fused 32-bit network's ratio to nengo at 64 and 32 bits.
+The closed loop is the default run's reach (OSC + scaling + network + load + MuJoCo,
+and the reach checks) from ``build()``, as a run steps it: with the fused backend one
+compiled call per step (``neuroarm.task.compiled_step``), with nengo's the Python step.
+With ``--precisions 64 32`` each size is timed at each precision
+(``adaptation.precision``), nengo's reference built at the same precision, and a second
+table gives the fused 32-bit network's ratio to nengo at 64 and 32 bits.
 Each cell is the median over ``--processes`` fresh processes (5 by default), and the
 tables are written to ``benchmarks/results/step_time.md`` with the machine's facts.
 
@@ -105,12 +107,14 @@ def closed_loop_times(size: str, args: argparse.Namespace, precision: int = 64) 
                 ],
             )
         prepared = build(cfg)
-        target = prepared.targets[0]
-        for _ in range(args.warmup):
-            prepared.loop.step(target)
-        result[backend] = median_ms(
-            lambda loop=prepared.loop, target=target: loop.step(target), args.steps, args.repeats
-        )
+        loop, target = prepared.loop, prepared.targets[0]
+        loop.reach(target, args.warmup, 0.0)  # threshold 0: never reached, every step taken
+        times = []
+        for _ in range(args.repeats):
+            started = time.perf_counter()
+            reach = loop.reach(target, args.steps, 0.0)
+            times.append((time.perf_counter() - started) / reach.steps * 1e3)
+        result[backend] = statistics.median(times)
     return result
 
 

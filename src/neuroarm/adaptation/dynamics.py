@@ -268,10 +268,15 @@ class DynamicsAdaptation:
         self.io.x[:] = x
         np.negative(training_signal, out=self.io.minus_training)
         self.simulator.step()
-        self._activity_steps += 1
-        if self.learning_rate != 0.0 and self.io.learning_gain != 0.0:
-            self._weight_updates += self.n_neurons * self.n_ensembles * self.n_output
+        self.count_steps(1)
         return self.io.output.copy()
+
+    def count_steps(self, steps: int) -> None:
+        """Count ``steps`` steps taken (and their PES updates, if learning) in
+        :meth:`activity`; :meth:`step` counts its own, a compiled loop its reach's."""
+        self._activity_steps += steps
+        if self.learning_rate != 0.0 and self.io.learning_gain != 0.0:
+            self._weight_updates += steps * self.n_neurons * self.n_ensembles * self.n_output
 
     def activity(self) -> Activity:
         """Spikes and PES weight updates since :meth:`reset_activity` (or the build)."""

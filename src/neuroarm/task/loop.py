@@ -27,6 +27,7 @@ from neuroarm.config.rules import Rule, check_all, number_above, optional
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load
+from neuroarm.task.compiled_step import CompiledStep
 
 # MuJoCo's warnings when it finds a non-finite or huge value: it zeroes the controls
 # (BADCTRL) or resets the state (BADQPOS, BADQVEL, BADQACC) and goes on
@@ -63,6 +64,9 @@ class ClosedLoop:
     training_signal_clip
         If given, each joint's training signal is clipped to ±this [N m] before the
         network learns from it (a guard; the paper has none).
+    compiled
+        Reach with :class:`~neuroarm.task.compiled_step.CompiledStep` where it applies
+        (the same numbers as :meth:`step`, tested; faster); False: always :meth:`step`.
     """
 
     def __init__(
@@ -74,6 +78,7 @@ class ClosedLoop:
         *,
         max_joint_speed: float = math.inf,
         training_signal_clip: float | None = None,
+        compiled: bool = True,
     ) -> None:
         check_all(
             "ClosedLoop",
@@ -90,6 +95,7 @@ class ClosedLoop:
         self._target_mocap = 0 if arm.model.nmocap else None
         self.last_adapt: np.ndarray | None = None  # u_adapt of the last step [N m]
         load.attach(arm)
+        self.compiled_step = CompiledStep(self) if compiled and CompiledStep.applies(self) else None
 
     def reset_arm(self) -> None:
         """The arm back at rest in its home pose, the load re-attached; the network keeps
@@ -135,8 +141,13 @@ class ClosedLoop:
         ee_position = self.arm.data.xpos[self.arm.ee_body_id]
         instability = [self.arm.data.warning[i] for i in INSTABILITY_WARNINGS]
         resets = sum([w.number for w in instability])
+        compiled = self.compiled_step if observe is None else None
+        steps = compiled.reach_steps(target) if compiled is not None else None
         for step in range(1, max_steps + 1):
-            self.step(target)
+            if steps is not None:
+                next(steps)
+            else:
+                self.step(target)
             if observe is not None:
                 observe(self.arm)
             offset = ee_position - target
@@ -146,10 +157,16 @@ class ClosedLoop:
                 and _speeds_within(qvel, self.max_joint_speed)
                 and sum([w.number for w in instability]) == resets
             ):
-                return Reach(step, False, error, diverged=True)
+                reach = Reach(step, False, error, diverged=True)
+                break
             if error < threshold:
-                return Reach(step, True, error)
-        return Reach(max_steps, False, error)
+                reach = Reach(step, True, error)
+                break
+        else:
+            reach = Reach(max_steps, False, error)
+        if compiled is not None:
+            compiled.finish(reach.steps)
+        return reach
 
 
 @numba.njit(cache=True)
