@@ -9,10 +9,11 @@ the Python step (``ClosedLoop.step``) wrapped in a timer (~0.1 us each): the OSC
 input scaling, the network, the load and MuJoCo's step. What is left of the step's time
 is the loop's own Python (indexing, the reach and divergence checks). Each part is then
 timed alone, repeated back to back on the state the loop ended in, so the two columns
-show what running beside the others costs each part (caches, branch predictors). A last
-row times the same reach as a run steps it, one compiled call per step
-(``neuroarm.task.compiled_step``) where that applies. Medians over ``--repeats``; the
-table is written to ``benchmarks/results/<--name>.md`` (default ``loop_profile``).
+show what running beside the others costs each part (caches, branch predictors). Where
+the compiled step applies (``neuroarm.task.compiled_step``, as a run steps), a second
+table times two fresh builds of the run taking turns, one with each step. Medians over
+``--repeats``; the tables are written to ``benchmarks/results/<--name>.md`` (default
+``loop_profile``).
 """
 
 import argparse
@@ -22,6 +23,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numba
 from hydra import compose, initialize_config_dir
 
 import neuroarm.config.digest
@@ -56,6 +58,36 @@ def alone_us(function: Callable[[], object], steps: int) -> float:
     return (time.perf_counter_ns() - started) / steps / 1e3
 
 
+def python_against_compiled(args: argparse.Namespace) -> list[str]:
+    """Two fresh builds of the run, one reaching with the Python step and one with the
+    compiled step, taking turns ``--repeats`` times; the thread count fixed at numba's
+    (``adaptation.threads``), so that neither loop's thread chooser sets the other's."""
+    overrides = [*args.overrides, f"adaptation.threads={numba.config.NUMBA_NUM_THREADS}"]
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=overrides)
+    runs = {"Python step": build(cfg), "compiled step": build(cfg)}
+    runs["Python step"].loop.compiled_step = None
+    for run in runs.values():  # warm-up; compiles the compiled step (once per process)
+        run.loop.reach(run.targets[0], 300, 0.0)
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(args.repeats):
+        for name, run in runs.items():
+            started = time.perf_counter_ns()
+            reach = run.loop.reach(run.targets[0], args.steps, 0.0)
+            times[name].append((time.perf_counter_ns() - started) / reach.steps / 1e3)
+    python, compiled = (statistics.median(times[name]) for name in runs)
+    return [
+        f"Reaches of the same run, taking turns, {numba.config.NUMBA_NUM_THREADS} threads "
+        f"fixed (us per step, median of {args.repeats} x {args.steps} steps):",
+        "",
+        "| reach | us per step |",
+        "|---|---|",
+        f"| with the Python step | {python:.1f} |",
+        f"| with the compiled step | {compiled:.1f} |",
+        f"| saved | {python - compiled:.1f} ({100 * (python - compiled) / python:.0f}%) |",
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the run config")
@@ -71,7 +103,7 @@ def main() -> None:
     run = build(cfg)
     loop, target = run.loop, run.targets[0]
     arm, osc, adapter = loop.arm, loop.osc, loop.adapter
-    # the parts are timed in the Python step; the compiled step, where it applies, last
+    # the parts are timed in the Python step; the compiled step, where it applies, after
     compiled, loop.compiled_step = loop.compiled_step, None
     loop.reach(target, 300, 0.0)
 
@@ -126,17 +158,7 @@ def main() -> None:
             line += " |"
         lines.append(line)
     if compiled is not None:
-        loop.compiled_step = compiled
-        osc.generate, adapter.scaling = timers["OSC"].function, scaling
-        adapter.network.step, loop.load.torque = network_step, timers["load"].function
-        arm.step = timers["MuJoCo step"].function
-        loop.reach(target, 300, 0.0)  # compiles it (a few seconds, once per process)
-        times = []
-        for _ in range(args.repeats):
-            started = time.perf_counter_ns()
-            reach = loop.reach(target, args.steps, 0.0)
-            times.append((time.perf_counter_ns() - started) / reach.steps / 1e3)
-        lines.append(f"| step, compiled (as a run steps) | {statistics.median(times):.1f} | |")
+        lines += ["", *python_against_compiled(args), ""]
     recorder.add("\n".join(lines) + "\n")
     recorder.write(args.host)
 
