@@ -14,8 +14,11 @@ of its ``metadata.json`` (the reaches only, not the network's build). The machin
 
 The thread policies are ``adaptation.threads`` values: ``null`` (all cores or 1,
 chosen from the step times, ``neuroarm.adaptation.threads``), ``1``, ``2``. Reports
-the median over ``--repeats`` of each cell and its ratio to ``threads=1`` alone.
-Run it on an otherwise idle machine.
+the median over ``--repeats`` of each cell and its ratio to ``threads=1`` alone, and
+writes the table to ``benchmarks/results/busy_machine.md`` (``--host`` for another
+machine). Run it on an otherwise idle machine: the busy process and the second run are
+its own, so the header's share of other processes' CPU counts them (it names the
+machine busy by design).
 """
 
 import argparse
@@ -25,6 +28,9 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
 
 ROOT = Path(__file__).resolve().parents[1]
 MACHINES = ("alone", "busy", "second run")
@@ -69,7 +75,11 @@ def main() -> None:
     parser.add_argument("--machines", nargs="+", default=list(MACHINES), choices=MACHINES)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--test-tasks", type=int, default=10)
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
+    recorder = Recorder(
+        "busy_machine", "python benchmarks/busy_machine.py " + " ".join(sys.argv[1:])
+    )
     results: dict[tuple[str, str], float] = {}
     for repeat in range(args.repeats):
         for machine in args.machines:
@@ -79,14 +89,22 @@ def main() -> None:
                 print(f"repeat {repeat}: threads={policy}, {machine}: "
                       + ", ".join(f"{v:.3f}" for v in values) + " ms/step", flush=True)  # fmt: skip
     reference = statistics.median(results.get(("1", "alone"), [float("nan")]))
-    print("\n| threads | " + " | ".join(args.machines) + " |")
-    print("|---|" + "---|" * len(args.machines))
+    lines = [
+        f"### A run's time per step alone and beside other work: the default run, 1 training "
+        f"cycle and {args.test_tasks} test tasks (ms per step, median of {args.repeats} "
+        "runs per cell, ratio to threads=1 alone)",
+        "",
+        "| threads | " + " | ".join(args.machines) + " |",
+        "|---|" + "---|" * len(args.machines),
+    ]
     for policy in args.policies:
         cells = []
         for machine in args.machines:
             median = statistics.median(results[(policy, machine)])
-            cells.append(f"{median:.3f} ms ({median / reference:.2f}x threads=1 alone)")
-        print(f"| {policy} | " + " | ".join(cells) + " |")
+            cells.append(f"{median:.3f} ({median / reference:.2f}x)")
+        lines.append(f"| {policy} | " + " | ".join(cells) + " |")
+    recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
 
 
 if __name__ == "__main__":

@@ -23,22 +23,32 @@ BENCHMARK_TITLES = {
     "step_time": "Step time: the network and the closed loop, nengo against fused",
     "loop_profile": "Where a closed-loop step's time goes (64 bits)",
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",
+    "busy_machine": "A run beside other work: thread policies alone, busy and shared",
 }
 
 
 def benchmarks_markdown(results: Path = ROOT / "benchmarks" / "results") -> str:
-    """Every ``<name>.md`` in ``results`` under a heading, in BENCHMARK_TITLES' order."""
+    """Every ``<name>.md`` and ``<name>.<host>.md`` in ``results`` under a heading.
+
+    In BENCHMARK_TITLES' order (others after, sorted), each benchmark's file of the first
+    machine before the files other machines wrote beside it (``--host``).
+    """
     found = {path.stem: path for path in results.glob("*.md")}
     if not found:
         return "No benchmark result is committed yet (`benchmarks/results/` is empty).\n"
-    order = [name for name in BENCHMARK_TITLES if name in found]
-    order += sorted(set(found) - set(order))
+    rank = {name: index for index, name in enumerate(BENCHMARK_TITLES)}
+
+    def order(stem: str) -> tuple[int, str, str]:
+        name, _, host = stem.partition(".")
+        return rank.get(name, len(rank)), name, host
+
     sections = []
-    for name in order:
-        title = BENCHMARK_TITLES.get(name, f"`{name}`")
-        text = found[name].read_text().replace("\n### ", "\n#### ")
+    for stem in sorted(found, key=order):
+        name, _, host = stem.partition(".")
+        title = BENCHMARK_TITLES.get(name, f"`{name}`") + (f" (machine `{host}`)" if host else "")
+        text = found[stem].read_text().replace("\n### ", "\n#### ")
         text = "#### " + text[4:] if text.startswith("### ") else text
-        sections.append(f"### {title}\n\nFrom `benchmarks/results/{name}.md`:\n\n{text}")
+        sections.append(f"### {title}\n\nFrom `benchmarks/results/{stem}.md`:\n\n{text}")
     return "\n".join(sections)
 
 

@@ -101,6 +101,18 @@ def test_the_speed_page_shows_each_committed_benchmark_as_written(tmp_path):
     assert "\n### A table" not in page  # its headings sit under the file's own
 
 
+def test_another_machines_benchmark_file_sits_after_the_first_machines(tmp_path):
+    hooks = _hooks()
+    for stem in ("loop_profile.xeon", "step_time", "roofline.xeon", "roofline"):
+        (tmp_path / f"{stem}.md").write_text(f"- machine: {stem}\n")
+    page = hooks.benchmarks_markdown(tmp_path)
+    # BENCHMARK_TITLES' order: roofline, step_time, loop_profile; each machine's own first
+    expected = ["roofline", "roofline.xeon", "step_time", "loop_profile.xeon"]
+    places = [page.index(f"From `benchmarks/results/{stem}.md`") for stem in expected]
+    assert places == sorted(places)
+    assert hooks.BENCHMARK_TITLES["roofline"] + " (machine `xeon`)" in page
+
+
 def test_the_speed_page_has_the_benchmarks_marker():
     page = (ROOT / "docs" / "explanation" / "speed-and-reliability.md").read_text()
     assert _hooks().BENCHMARKS_MARKER in page
