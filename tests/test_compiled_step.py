@@ -139,3 +139,17 @@ def test_an_observer_takes_the_python_step_and_sees_every_step():
 
 def test_applies_names_the_default_loop():
     assert CompiledStep.applies(make_loop(ExtraGravity(4.0), False))
+
+
+def test_the_compiled_steps_first_call_is_not_timed():
+    """It compiles _control_step in the process (seconds): counted, not timed; every
+    later step, in this reach and the next, is timed."""
+    from test_threads import StepLog
+
+    loop = make_loop(ExtraGravity(4.0), True)
+    log = StepLog()
+    loop.adapter.network.simulator.chooser = log
+    first = loop.reach(loop.arm.ee_position + OFFSETS[0], 5, 0.0)
+    second = loop.reach(loop.arm.ee_position + OFFSETS[1], 5, 0.0)
+    assert first.steps == second.steps == 5
+    assert log.calls == ["untimed"] + ["timed"] * 9

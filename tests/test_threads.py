@@ -97,3 +97,41 @@ def test_switching_threads_every_block_changes_no_number(restore_threads):
     got = np.array([adaptive.step(x, t) for x, t in steps])
     np.testing.assert_array_equal(got, expected)
     assert len(chooser.step_s) == 2, "both counts were used"
+
+
+class StepLog:
+    """A chooser's stand-in: which steps were timed, which only counted."""
+
+    def __init__(self) -> None:
+        self.calls: list[str] = []
+
+    def record(self, seconds: float) -> None:
+        self.calls.append("timed")
+
+    def count_untimed(self) -> None:
+        self.calls.append("untimed")
+
+
+def test_an_untimed_step_is_counted_and_leaves_the_choice_alone():
+    chooser = ThreadChooser((2, 1), block_steps=BLOCK, probe_steps=BLOCK // 5)
+    for _ in range(3 * BLOCK):
+        chooser.count_untimed()
+    assert chooser.steps_at == {2: 3 * BLOCK, 1: 0}
+    assert chooser.step_s == {} and chooser.current == 2, "no block ended, nothing measured"
+    # the first block still ends after probe_steps timed steps
+    for _ in range(BLOCK // 5 - 1):
+        chooser.record(1.0)
+    assert chooser.step_s == {}
+    chooser.record(1.0)
+    assert chooser.step_s == {2: 1.0}
+
+
+def test_the_fused_networks_first_step_is_not_timed():
+    """Its first call loads the kernel from numba's cache or compiles it: seconds that a
+    block's mean would charge to the thread count it started at."""
+    _, network = twins()
+    log = StepLog()
+    network.simulator.chooser = log
+    for x, t in inputs(4):
+        network.step(x, t)
+    assert log.calls == ["untimed", "timed", "timed", "timed"]

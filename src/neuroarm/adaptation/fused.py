@@ -209,6 +209,7 @@ class FusedSimulator:
         self.dt = float(dt)
         threads = numba.get_num_threads()
         self.chooser = ThreadChooser((threads, 1)) if adaptive_threads and threads > 1 else None
+        self._timed_before = False  # the first step's time includes the kernel's loading
         # nengo's precision as the network was built (nengo_precision): every array here
         # is of it, so the kernel computes at it
         self.dtype = nengo.rc.float_dtype
@@ -310,8 +311,13 @@ class FusedSimulator:
             self.output_state, self._x, self._minus_training, self.dtype.type(io.learning_gain),
             self.alpha, io.output, self.spike_count,
         )  # fmt: skip
-        if self.chooser is not None:
+        if self.chooser is None:
+            return
+        if self._timed_before:
             self.chooser.record(time.perf_counter() - started)
+        else:  # the first step loaded or compiled the kernel
+            self.chooser.count_untimed()
+            self._timed_before = True
 
     STATE_KEYS = (
         "voltage", "refractory", "pre", "decoders", "alpha_error", "input_state",

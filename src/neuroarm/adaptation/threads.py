@@ -63,6 +63,13 @@ class ThreadChooser:
         self._block_n = 0
         numba.set_num_threads(self.current)
 
+    def count_untimed(self) -> None:
+        """One step at the current count whose time says nothing of the count: the first
+        call of a compiled function in a process compiles it or loads it from numba's
+        cache (seconds, not a step). It is counted in ``steps_at``, not timed, so the
+        first block does not mistake the compilation for the thread count's cost."""
+        self.steps_at[self.current] += 1
+
     def record(self, seconds: float) -> None:
         """One step took ``seconds``; at a block's end, choose the next block's count."""
         self._block_s += seconds

@@ -114,6 +114,7 @@ class CompiledStep:
         self._clip = NO_CLIP if clip is None else float(clip)
         self._extra_gravity = isinstance(loop.load, ExtraGravity)
         self._load_factor = loop.load.factor if self._extra_gravity else 0.0
+        self._timed_before = False  # the first step compiles _control_step
 
     @staticmethod
     def applies(loop) -> bool:
@@ -156,6 +157,10 @@ class CompiledStep:
             mujoco.mj_fullM(model, data, mass)
             if chooser is None:
                 _control_step(jac, mass, *arguments)
+            elif not self._timed_before:  # the first call compiles (seconds): not a step time
+                _control_step(jac, mass, *arguments)
+                chooser.count_untimed()
+                self._timed_before = True
             else:
                 started = time.perf_counter()
                 _control_step(jac, mass, *arguments)
