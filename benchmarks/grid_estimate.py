@@ -15,7 +15,8 @@ experiments share is run once and reused, ``neuroarm.runs.reuse``). For each run
 - *steps per task*: the mean of a stored run of the same config (any experiment, under
   ``--roots``), else the mean over all stored paper-scale runs (said so in its row);
 - *time per step* [ms]: the closed loop's median step at each network size, measured
-  here with ``benchmarks/step_time.py``'s method (``--ms-per-step`` instead skips it);
+  here as a run steps it (``benchmarks/step_time.py``'s reach; ``--ms-per-step``
+  instead skips it);
 - *start-up*: the network build and the calibration of the stored runs (their mean).
 
 Precision: ``--precision 32`` composes the grid at 32 bits (``adaptation.precision=32``,
@@ -27,8 +28,11 @@ Where a grid run is stored and finished under ``--results-root``, its measured w
 stands beside the prediction (``reused`` where make reproduce linked a twin instead of
 running it), and the last line gives the grid's measured span: the first run's start to
 the last run's finish (``started_at`` / ``finished_at`` of metadata.json), which with
-``hydra/launcher=joblib`` is less than the runs' summed wall time. Run it on an otherwise
-idle machine.
+``hydra/launcher=joblib`` is less than the runs' summed wall time. Each measured row
+gives the record's own time per step and the CPU it was made on: a grid made across
+machines or beside other work says so there. The table is written to
+``benchmarks/results/grid_time.md`` (``--host`` for another machine). Run it on an
+otherwise idle machine (the prediction's step time is measured here).
 """
 
 import argparse
@@ -45,9 +49,12 @@ import neuroarm.config.schema  # noqa: F401  (registers the schemas)
 from neuroarm.config.digest import outcome_digest
 from neuroarm.config.sweep import sweep_points
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.build import build, run_dir_of
+from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks, read_metadata
 from neuroarm.runs.reuse import stored_outcome
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF_DIR = str(ROOT / "conf")
@@ -117,31 +124,26 @@ def at_64_bits(cfg: DictConfig) -> DictConfig:
 
 
 def ms_per_step(sizes: set[tuple[int, int]], args) -> dict[tuple[int, int], float]:
-    """The closed loop's median step [ms] per (ensembles, neurons), measured here."""
+    """The closed loop's median step [ms] per (ensembles, neurons), measured here as a
+    run steps it (``step_time.closed_loop_times``: the fused reach, adaptive threads)."""
     if args.ms_per_step is not None:
         return dict.fromkeys(sizes, args.ms_per_step)
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    from step_time import median_ms
+    from step_time import closed_loop_times
 
+    timing = argparse.Namespace(warmup=300, steps=2000, repeats=5)
     measured = {}
     for n_ensembles, n_neurons in sorted(sizes):
-        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-            cfg = compose(
-                "config",
-                overrides=[
-                    f"n_neurons={n_neurons}",
-                    f"adaptation.n_ensembles={n_ensembles}",
-                    f"adaptation.precision={args.precision}",
-                ],
-            )
-        prepared = build(cfg)
-        target = prepared.targets[0]
-        for _ in range(300):
-            prepared.loop.step(target)
-        step_ms = median_ms(lambda loop=prepared.loop, t=target: loop.step(t), 2000, 5)
+        size = f"{n_ensembles}x{n_neurons}"
+        step_ms = closed_loop_times(size, timing, args.precision, ("fused",))["fused"]
         measured[(n_ensembles, n_neurons)] = step_ms
-        print(f"closed loop {n_ensembles}x{n_neurons}: {step_ms:.3f} ms/step", flush=True)
+        print(f"closed loop {size}: {step_ms:.3f} ms/step", flush=True)
     return measured
+
+
+def record_machine(metadata: dict) -> str:
+    """The CPU the record's first segment ran on (records before it named none)."""
+    segments = metadata.get("segments") or [{}]
+    return (segments[0].get("machine") or {}).get("cpu", "not recorded")
 
 
 def main() -> None:
@@ -152,15 +154,24 @@ def main() -> None:
     parser.add_argument("--roots", nargs="+", default=["results", "runs"], help="stored runs")
     parser.add_argument("--ms-per-step", type=float, default=None)
     parser.add_argument("--precision", type=int, default=64, choices=[64, 32])
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
+    recorder = Recorder("grid_time", "python benchmarks/grid_estimate.py " + " ".join(sys.argv[1:]))
     configs = grid(args.reading, args.seeds, args.results_root, args.precision)
     stored = stored_runs([Path(r) for r in args.roots])
     paper = [s for s in stored.values() if s["profile"] == "paper"]
     fallback = statistics.mean(s["steps"] for s in paper) if paper else 2000.0
     startup = statistics.mean(s["startup_s"] for s in paper) if paper else 10.0
     speed = ms_per_step({(c.adaptation.n_ensembles, c.n_neurons) for c in configs}, args)
-    print("\n| run | tasks | steps per task | predicted [min] | measured [min] |")
-    print("|---|---|---|---|---|")
+    lines = [
+        f"### The grid of make reproduce, reading {args.reading}, seeds {args.seeds}, "
+        f"{args.precision} bits: predicted from the step time measured here, beside the "
+        f"records under {args.results_root}",
+        "",
+        "| run | tasks | steps per task | predicted [min] | measured [min] "
+        "| measured ms per step | made on |",
+        "|---|---|---|---|---|---|---|",
+    ]
     total_predicted, total_measured, n_reused = 0.0, 0.0, 0
     started, finished = [], []
     for cfg in configs:
@@ -172,7 +183,7 @@ def main() -> None:
         predicted = tasks * steps * ms / 1000 + startup
         total_predicted += predicted
         run_dir = run_dir_of(cfg)
-        measured = ""
+        measured, step_ms, machine = "", "", ""
         metadata = read_metadata(run_dir) if (run_dir / "metadata.json").exists() else {}
         if metadata.get("status") in FINAL_STATUSES:
             if metadata.get("reused_from"):
@@ -180,15 +191,19 @@ def main() -> None:
                 n_reused += 1
             elif metadata.get("wall_s"):
                 measured = f"{metadata['wall_s'] / 60:.1f}"
+                step_ms = f"{metadata['ms_per_step']:.3f}"
+                machine = record_machine(metadata)
                 total_measured += metadata["wall_s"]
                 started.append(datetime.fromisoformat(metadata["started_at"]))
                 finished.append(datetime.fromisoformat(metadata["finished_at"]))
         name = f"{cfg.experiment_name} {cfg.run_name.rsplit('_', 1)[0]}"
-        print(f"| {name} | {tasks} | {source} | {predicted / 60:.1f} | {measured} |")
+        lines.append(
+            f"| {name} | {tasks} | {source} | {predicted / 60:.1f} | {measured} "
+            f"| {step_ms} | {machine} |"
+        )
     summary = (
-        f"\n{len(configs)} runs (each config once), reading {args.reading}, seeds "
-        f"{args.seeds}, {args.precision} bits: "
-        f"predicted {total_predicted / 3600:.2f} h serially here"
+        f"{len(configs)} runs (each config once): predicted {total_predicted / 3600:.2f} h "
+        "serially here"
     )
     if started:
         span = (max(finished) - min(started)).total_seconds()
@@ -198,7 +213,9 @@ def main() -> None:
         )
     if n_reused:  # each config is listed once, so these twins lie outside the grid
         summary += f"; {n_reused} reused a finished run of another experiment"
-    print(summary)
+    lines += ["", summary + "."]
+    recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
 
 
 if __name__ == "__main__":

@@ -92,10 +92,17 @@ def network_times(size: str, args: argparse.Namespace, precision: int = 64) -> d
     return result
 
 
-def closed_loop_times(size: str, args: argparse.Namespace, precision: int = 64) -> dict[str, float]:
+def closed_loop_times(
+    size: str,
+    args: argparse.Namespace,
+    precision: int = 64,
+    backends: tuple[str, ...] = ("nengo", "fused"),
+) -> dict[str, float]:
+    """The default run's reach as a run steps it [ms per step], per backend: the median
+    over ``args.repeats`` reaches of ``args.steps`` steps after ``args.warmup``."""
     n_ensembles, n_neurons = (int(v) for v in size.split("x"))
     result = {}
-    for backend in ("nengo", "fused"):
+    for backend in backends:
         with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
             cfg = compose(
                 "config",

@@ -24,6 +24,7 @@ BENCHMARK_TITLES = {
     "loop_profile": "Where a closed-loop step's time goes (64 bits)",
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",
     "busy_machine": "A run beside other work: thread policies alone, busy and shared",
+    "grid_time": "A seed of the paper's grid end to end: predicted and measured",
 }
 
 
