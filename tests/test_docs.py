@@ -4,6 +4,7 @@ stays short and the configuration reference covers every key."""
 import re
 import shutil
 
+import pandas as pd
 import pytest
 from conftest import ROOT
 
@@ -37,6 +38,23 @@ def test_a_changed_source_makes_its_block_stale(tmp_path):
     assert blocks.stale(readme, tmp_path) == ["verdicts"]
     readme.write_text(blocks.rendered(readme.read_text(), tmp_path))
     assert blocks.stale(readme, tmp_path) == []
+
+
+def test_the_verdicts_block_counts_the_numbers_judged_on_one_seed(tmp_path):
+    """Hand-worked: of five rows, two judged on one seed (empty seeds), one judged on
+    three, one not run yet and one partial; neither of the last two is counted."""
+    (tmp_path / "conf").mkdir()
+    (tmp_path / "conf" / "analysis.yaml").write_text("paper_readings: [only]\n")
+    (tmp_path / "paper_figures").mkdir()
+    pd.DataFrame(
+        {
+            "verdict": ["reproduced", "not reproduced", "reproduced", "not run yet",
+                        "partial: 300 of 1120 tasks (seed 0)"],
+            "seeds": ["", "", "2/3 reproduced", "", ""],
+        }
+    ).to_csv(tmp_path / "paper_figures" / "comparison.csv", index=False)  # fmt: skip
+    row = blocks.BLOCKS["verdicts"](tmp_path).splitlines()[2]
+    assert row == "| `only` | 2 | 0 | 0 | 1 | 0 | 1 | 1 | 2 |"
 
 
 def test_an_unknown_block_is_an_error():

@@ -41,18 +41,23 @@ VERDICT_ORDER = ("reproduced", "seeds disagree", "direction only", "not reproduc
 
 
 def _verdicts(root: Path) -> str:
-    """Verdict counts of the 43 published numbers, per reading with a comparison."""
-    lines = ["| reading | " + " | ".join(VERDICT_ORDER) + " | partial or other |",
-             "|---" * (len(VERDICT_ORDER) + 2) + "|"]  # fmt: skip
+    """Verdict counts of the 43 published numbers, per reading with a comparison, and
+    how many of the judged numbers rest on one seed (a row without per-seed verdicts:
+    ``comparison.csv``'s ``seeds`` is filled where a condition has several seeds)."""
+    lines = ["| reading | " + " | ".join(VERDICT_ORDER) + " | partial or other | on one seed |",
+             "|---" * (len(VERDICT_ORDER) + 3) + "|"]  # fmt: skip
     for key, folder in reading_folders(root).items():
         path = root / "paper_figures" / folder / "comparison.csv"
         if not path.exists():
             continue
-        verdicts = pd.read_csv(path).verdict.fillna("")
+        frame = pd.read_csv(path)
+        verdicts = frame.verdict.fillna("")
         counts = verdicts.value_counts()
         other = int(len(verdicts) - counts.reindex(VERDICT_ORDER).fillna(0).sum())
+        judged = ~verdicts.isin(["not run yet", ""]) & ~verdicts.str.startswith("partial")
+        one_seed = int((judged & frame.seeds.fillna("").eq("")).sum())
         cells = [str(int(counts.get(v, 0))) for v in VERDICT_ORDER]
-        lines.append(f"| `{key}` | " + " | ".join(cells) + f" | {other} |")
+        lines.append(f"| `{key}` | " + " | ".join(cells) + f" | {other} | {one_seed} |")
     return "\n".join(lines) + "\n"
 
 
