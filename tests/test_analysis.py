@@ -275,6 +275,7 @@ def test_histogram_panels_axes_and_missing_runs():
     assert any(t.get_text() == figures.NOT_RUN for t in second.texts)
 
 
+@pytest.mark.reports
 def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     out = tmp_path / "figures"
     written = build(AnalysisSettings(fig4_root, out, n_resamples=N_RESAMPLES))
@@ -305,6 +306,7 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     assert len(comparison) == 30 + 13
 
 
+@pytest.mark.reports
 def test_build_with_no_runs_at_all(tmp_path):
     written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
     assert len(written) == 27
@@ -369,6 +371,7 @@ def test_a_partial_run_gets_no_verdict(tmp_path):
     assert rows["table1_4_mean_test"].ours == ""
 
 
+@pytest.mark.reports
 def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
     out = tmp_path / "figures"
     build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
@@ -385,6 +388,7 @@ def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
     assert (out / "comparison.md").read_text() != before
 
 
+@pytest.mark.reports
 def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, tmp_path, caplog):
     table = fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE
     table.write_bytes(table.read_bytes()[:100])
@@ -395,6 +399,7 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, 
     assert len(written) == 27
 
 
+@pytest.mark.reports
 def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_path, monkeypatch):
     out = tmp_path / "out"
     build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))

@@ -330,6 +330,7 @@ def test_an_incomplete_hold_out_decides_nothing(tmp_path):
     assert "Default: not decided yet (the hold-out of" in report
 
 
+@pytest.mark.reports
 def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
     cfg = compose_config("+experiment=fig3_learning_rate", "learning_rate=5e-5", "reading=spec")
     run_dir = tmp_path / "runs" / "fig3_learning_rate" / "one"
