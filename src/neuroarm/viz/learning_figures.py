@@ -45,7 +45,9 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
                           lines.test_mean.iloc[0]], ":", color=line.get_color())  # fmt: skip
                 axis.plot([after], [lines.test_mean.iloc[0]], "s", color=line.get_color())
             seeds = int(mine.seeds.max()) if not mine.empty else 0
-            axis.set_title(f"{experiment}\n{reading} ({seeds} seeds)", fontsize=9)
+            scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
+            runs = f"{seeds} seed" + ("" if seeds == 1 else "s")
+            axis.set_title(f"{experiment}\n{reading} ({runs}{scale})", fontsize=9)
             axis.set_xlabel("training cycle (square: test phase)")
             axis.set_ylim(*Y_LIMITS)
             if column == 0:
