@@ -247,9 +247,13 @@ class Comparison:
             row.verdict = f"partial: {partial}" if partial else row.verdict
             return row
 
-        def deficit(seed: int) -> float:
-            c_small = self.measured(exp, small, seed).tasks.reached.mean()
-            c_large = self.measured(exp, large, seed).tasks.reached.mean()
+        def completion(value: Any, among: list[int]) -> float:
+            condition = conditions[value]
+            return float(pd.concat([condition.tasks(s) for s in among]).reached.mean())
+
+        def deficit(among: list[int]) -> float:
+            """Over the tasks of the seeds ``among``, pooled: both sizes on the same seeds."""
+            c_small, c_large = completion(small, among), completion(large, among)
             return 100.0 * (c_large - c_small) / c_large if c_large else float("nan")
 
         def verdict(d: float) -> str:
@@ -257,11 +261,11 @@ class Comparison:
                 return v.REPRODUCED
             return v.DIRECTION if d > 0 else v.NOT_REPRODUCED
 
-        pooled = deficit(POOLED)
+        pooled = deficit(seeds)
         row.ours, row.verdict = v.fmt(pooled), verdict(pooled)
         row.profile = conditions[small].profile or ""
         if len(seeds) > 1:
-            per_seed = np.array([deficit(s) for s in seeds])
+            per_seed = np.array([deficit([s]) for s in seeds])
             n_repro = sum(verdict(d) == v.REPRODUCED for d in per_seed)
             row.seeds = f"{n_repro}/{len(seeds)} reproduced"
             if self._disagree(row.verdict, n_repro, len(seeds)):

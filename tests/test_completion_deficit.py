@@ -1,0 +1,138 @@
+"""Fig 2's "2500 neurons complete 10-15% fewer tasks than 5000", judged by
+``Comparison.completion_deficit_row``: known answers at and beside its thresholds.
+
+The deficit is 100 (c_large - c_small) / c_large of the completion rates (reached tasks
+over all tasks of both phases). Reproduced within [7.5, 17.5] (the published 10-15, +-2.5
+points), ``direction only`` above 0 outside it, ``not reproduced`` at or below 0. The
+rates below are chosen so that each deficit is exact in binary: with 40 of 64 tasks
+reached by the large ensemble (0.625), 37 of 64 (0.578125) gives 7.5 and 33 of 64 gives
+17.5 exactly.
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from neuroarm.analysis import verdicts as v
+from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.study import ConditionRuns
+from neuroarm.task.schedule import TEST, TRAIN
+
+EXP = "fig2_ensemble_size"
+CLAIM = {
+    "id": "fewer_tasks_2500",
+    "where": "text on Fig 2",
+    "experiment": EXP,
+    "conditions": {"n_neurons": [2500, 5000]},
+    "range": [10.0, 15.0],
+}
+
+
+def table(reached: int, n: int) -> pd.DataFrame:
+    """``n`` tasks, half training and half test, the first ``reached`` of them reached
+    (1000 steps) and the rest timed out (2000 steps)."""
+    hit = np.arange(n) < reached
+    return pd.DataFrame(
+        {
+            "phase": [TRAIN if i % 2 else TEST for i in range(n)],
+            "steps": np.where(hit, 1000, 2000),
+            "reached": hit,
+            "diverged": False,
+        }
+    )
+
+
+@dataclass
+class InMemory(ConditionRuns):
+    """A condition whose task tables are given, not read from run records."""
+
+    tables: dict[int, pd.DataFrame] = field(default_factory=dict)
+    unfinished: str = ""
+
+    def tasks(self, seed: int) -> pd.DataFrame:
+        return self.tables[seed]
+
+    @property
+    def max_steps(self) -> int:
+        return 2000
+
+    def partial(self) -> str:
+        return self.unfinished
+
+
+def study(small: dict[int, tuple[int, int]], large: dict[int, tuple[int, int]], **kw):
+    def condition(value, tables):
+        runs = {seed: Path(".") for seed in tables}
+        status = dict.fromkeys(tables, "complete")
+        frames = {seed: table(*counts) for seed, counts in tables.items()}
+        return InMemory(value, "paper", runs, status, frames, **kw)
+
+    return {EXP: {2500: condition(2500, small), 5000: condition(5000, large)}}
+
+
+def row(small, large, **kw):
+    return Comparison(study(small, large, **kw), {}, n_resamples=9, seed=0).completion_deficit_row(
+        CLAIM
+    )
+
+
+@pytest.mark.parametrize(
+    ("small_reached", "n", "ours", "verdict"),
+    [
+        (37, 64, "7.5", v.REPRODUCED),  # exactly at the low threshold
+        (371, 640, "7.2", v.DIRECTION),  # 7.25: just below it
+        (33, 64, "17.5", v.REPRODUCED),  # exactly at the high threshold
+        (329, 640, "17.8", v.DIRECTION),  # 17.75: just above it
+        (36, 64, "10.0", v.REPRODUCED),  # inside
+        (40, 64, "0.0", v.NOT_REPRODUCED),  # no deficit
+        (41, 64, "-2.5", v.NOT_REPRODUCED),  # the small ensemble completes more
+    ],
+)
+def test_the_deficit_and_its_verdict_at_and_beside_the_thresholds(small_reached, n, ours, verdict):
+    large = (40 * n // 64, n)  # 0.625 reached
+    got = row({0: (small_reached, n)}, {0: large})
+    assert (got.ours, got.verdict) == (ours, verdict)
+    assert got.seeds == "" and got.spread == "", "one seed: no per-seed verdicts"
+    assert got.profile == "paper"
+
+
+def test_three_seeds_pool_their_tasks_and_give_each_seeds_verdict():
+    """Hand-worked: the large ensemble reaches every task; the small one 85, 90 and 100 of
+    100 (deficits 15, 10, 0). Pooled: 275 of 300, a deficit of 8.33 (reproduced); 2 of 3
+    seeds reproduce, more than half, so the pooled verdict stands. Spread: mean 8.33,
+    sample sd sqrt(((15-8.33)^2 + (10-8.33)^2 + (0-8.33)^2) / 2) = 7.64."""
+    got = row({0: (85, 100), 1: (90, 100), 2: (100, 100)}, {s: (100, 100) for s in range(3)})
+    assert (got.ours, got.verdict) == ("8.3", v.REPRODUCED)
+    assert got.seeds == "2/3 reproduced"
+    assert got.spread == "8.3 ± 7.6"
+
+
+def test_seeds_that_mostly_do_not_reproduce_make_the_pooled_verdict_disagree():
+    """The large ensemble reaches 40 of 64 in each of 4 seeds; the small one 33, 33, 40
+    and 40 of 64 (deficits 17.5, 17.5, 0, 0). Pooled: 146 of 256 against 160 of 256, a
+    deficit of 8.75 (reproduced), but only 2 of 4 seeds reproduce: not more than half."""
+    got = row(
+        {0: (33, 64), 1: (33, 64), 2: (40, 64), 3: (40, 64)},
+        {s: (40, 64) for s in range(4)},
+    )
+    assert got.ours == "8.8"
+    assert (got.seeds, got.verdict) == ("2/4 reproduced", v.SEEDS_DISAGREE)
+
+
+def test_only_the_seeds_both_sizes_ran_are_compared():
+    """Seed 1 of the small ensemble has no twin: pooled and per seed, the deficit is
+    seed 0's alone (10), not seed 0's large against seeds 0 and 1's small (55)."""
+    got = row({0: (90, 100), 1: (0, 100)}, {0: (100, 100)})
+    assert (got.ours, got.verdict, got.seeds) == ("10.0", v.REPRODUCED, "")
+
+
+def test_an_unfinished_run_or_a_missing_size_judges_nothing():
+    unfinished = row({0: (90, 100)}, {0: (100, 100)}, unfinished="5 of 10 tasks (seed 0)")
+    assert unfinished.verdict == "partial: 5 of 10 tasks (seed 0)" and unfinished.ours == ""
+    missing = Comparison({EXP: {}}, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
+    assert (missing.verdict, missing.ours) == (v.NOT_RUN, "")
+    label = "fewer tasks completed, 2500 vs 5000 neurons [%]"
+    assert (missing.id, missing.quantity, missing.published) == ("fewer_tasks_2500", label, "10-15")
