@@ -168,6 +168,15 @@ def test_the_speedup_rule(speedup, verdict):
     assert v.speedup_rule(15.0)(measured(speedup=speedup)).verdict == verdict
 
 
+@pytest.mark.parametrize(("speedup", "inside"), [(15.5, True), (14.0, True), (13.9, False)])
+def test_the_speedup_rule_reports_our_value_its_ci_and_whether_the_ci_holds_15(speedup, inside):
+    """measured() gives the speed-up's CI as value -+ 1: 15.5 gives 14.5-16.5."""
+    got = v.speedup_rule(15.0)(measured(speedup=speedup))
+    assert got.value == speedup
+    assert got.ci == f"{speedup - 1:.1f}-{speedup + 1:.1f}"
+    assert got.inside_ci is inside
+
+
 # --- "under N steps": the CI below N ---------------------------------------------------------
 
 
