@@ -3,6 +3,7 @@ prediction targets, against hand-written lists (mutmut found them unpinned)."""
 
 from pathlib import Path
 
+import pandas as pd
 from test_completion_deficit import InMemory, table
 
 from neuroarm.analysis import verdicts as v
@@ -10,6 +11,7 @@ from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.prediction import MIN_SEEDS
 from neuroarm.analysis.readings import holdout_ids
 from neuroarm.analysis.study import published
+from neuroarm.task.schedule import TEST, TRAIN
 
 # readings_holdout_rule.md: Table 1's mean test, mean training, test CI, training CI and p
 # at 5 and at 9 targets, the ~15% speed-up at 5 and at 9, and Fig 2's completion deficit
@@ -58,3 +60,88 @@ def test_the_speedup_rows_prediction_is_judged_against_the_published_15():
     assert row.seeds.startswith("0/2 reproduced")
     assert row.prediction == f"n < {MIN_SEEDS}"
     assert MIN_SEEDS > 2
+
+
+def test_every_published_claim_is_a_row_in_the_files_order():
+    """published.yaml's 11 claims; the speed-up at each of its three target counts."""
+    ids = [row.id for row in Comparison({}, published(), n_resamples=9, seed=0).claim_rows()]
+    assert ids == [
+        "speedup_5_6_9_5", "speedup_5_6_9_6", "speedup_5_6_9_9", "fewer_tasks_2500",
+        "lr_1e-3_steps", "lr_1e-5_timeouts", "lr_5e-5_under_1000", "fig5a_all_timeouts",
+        "fig5b_test_timeouts", "fig5d_train_mean", "fig5d_test_mean", "fig5d_p",
+        "fig5c_test_mean",
+    ]  # fmt: skip
+
+
+def phases(train: list[float], test: list[float]) -> pd.DataFrame:
+    steps = [*train, *test]
+    return pd.DataFrame(
+        {
+            "phase": [TRAIN] * len(train) + [TEST] * len(test),
+            "steps": steps,
+            "reached": [s < 2000 for s in steps],
+            "diverged": False,
+        }
+    )
+
+
+def table1_at(n_targets: int) -> dict[str, object]:
+    """Table 1's five rows at ``n_targets`` for two identical seeds: training 800 and
+    1000 steps in turn (mean 900), test 500 and 700 (mean 600), 20 tasks each."""
+    frame = phases([800.0, 1000.0] * 10, [500.0, 700.0] * 10)
+    runs = {seed: Path(".") for seed in (0, 1)}
+    condition = InMemory(n_targets, "paper", runs, dict.fromkeys(runs, "complete"),
+                         {0: frame, 1: frame})  # fmt: skip
+    comparison = Comparison({"fig4_target_count": {n_targets: condition}}, published(), 99, 0)
+    return {
+        row.id: row for row in comparison.table1_rows() if row.id.startswith(f"table1_{n_targets}_")
+    }
+
+
+def test_table1s_rows_judge_each_phase_by_its_own_tasks():
+    """At 5 targets the paper has test 1207.44 < training 1390.44. Ours: test 600, training
+    900, both more than 15% off, the test phase faster as in the paper: direction only.
+    The CIs' centres are as far off: not reproduced. Welch's p of the two phases is far
+    below 0.05 (t = 300 / sqrt(2 * 10526.3 / 20) = 9.2), the paper's class."""
+    rows = table1_at(5)
+    assert [rows[f"table1_5_{k}"].ours for k in ("mean_test", "mean_train")] == ["600.0", "900.0"]
+    assert rows["table1_5_mean_test"].verdict == v.DIRECTION
+    assert rows["table1_5_mean_train"].verdict == v.DIRECTION
+    assert (rows["table1_5_test_ci"].ours, rows["table1_5_test_ci"].verdict) == (
+        "600.0",
+        v.NOT_REPRODUCED,
+    )
+    assert (rows["table1_5_train_ci"].ours, rows["table1_5_train_ci"].verdict) == (
+        "900.0",
+        v.NOT_REPRODUCED,
+    )
+    assert float(rows["table1_5_p_value"].ours) < 1e-6
+    assert rows["table1_5_p_value"].verdict == v.REPRODUCED
+    assert rows["table1_5_p_value"].ci == "", "a p has no interval"
+    for key in ("mean_test", "mean_train", "test_ci", "train_ci"):
+        assert rows[f"table1_5_{key}"].prediction == f"n < {MIN_SEEDS}", key
+    assert rows["table1_5_p_value"].prediction == "2 of 2 on the published side"
+
+
+def test_table1s_direction_follows_the_papers_sign_of_test_minus_training():
+    """At 4 targets the paper's test phase is the slower (757.3 against 714.1); ours is the
+    faster, and both means are more than 15% off: not reproduced, not direction only."""
+    rows = table1_at(4)
+    assert rows["table1_4_mean_test"].verdict == v.NOT_REPRODUCED
+    assert rows["table1_4_mean_train"].verdict == v.NOT_REPRODUCED
+    assert rows["table1_4_p_value"].verdict == v.NOT_REPRODUCED, "the paper has p > 0.05"
+
+
+def test_only_the_flagged_training_ci_says_it_is_kept_as_printed():
+    rows = table1_at(6)
+    assert rows["table1_6_train_ci"].published == "854.61-853.07 (as printed; flagged)"
+    assert rows["table1_6_test_ci"].published == "764.12-791.15"
+    assert table1_at(5)["table1_5_train_ci"].published == "1367.86-1413.02"
+    labels = {key: row.quantity for key, row in rows.items()}
+    assert labels == {
+        "table1_6_mean_test": "mean test [steps]",
+        "table1_6_mean_train": "mean training [steps]",
+        "table1_6_test_ci": "test 95% CI [steps]",
+        "table1_6_train_ci": "training 95% CI [steps]",
+        "table1_6_p_value": "t-test p",
+    }

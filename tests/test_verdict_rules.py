@@ -92,12 +92,18 @@ def test_in_ci_is_shown_but_decides_nothing():
         ((1100.0, 1200.0), v.REPRODUCED, False),  # centre 1150 = 1000 + 15%
         ((1101.0, 1201.0), v.NOT_REPRODUCED, False),  # centre 1151
         ((950.0, 1050.0), v.REPRODUCED, True),
+        ((1010.0, 1030.0), v.REPRODUCED, True),  # touching the published high end
+        ((1010.5, 1030.0), v.REPRODUCED, False),  # just above it
+        ((970.0, 990.0), v.REPRODUCED, True),  # touching the published low end
+        ((970.0, 989.5), v.REPRODUCED, False),  # just below it
     ],
 )
 def test_an_interval_is_judged_by_its_centre(ci, verdict, overlap):
     rule = v.interval_rule(TEST, (990.0, 1010.0), 0.15)  # published centre 1000
-    result = rule(measured(test=sum(ci) / 2, test_ci=ci))
+    result = rule(measured(test=ci[0], test_ci=ci))  # a mean off the centre
     assert (result.verdict, result.inside_ci) == (verdict, overlap)
+    assert result.ci == f"{ci[0]:.1f}-{ci[1]:.1f}"
+    assert result.judged_value == sum(ci) / 2, "judged on the centre, shown as the mean"
 
 
 def test_the_flagged_interval_is_used_as_printed_with_its_bounds_sorted():
