@@ -353,3 +353,10 @@ def test_the_phase_estimate_is_the_phases_own(phase):
     m = measured(train=1000.0, test=700.0, test_ci=(690, 710))
     result = v.mean_rule(phase, 1000.0, None, 0.15)(m)
     assert result.value == (1000.0 if phase == TRAIN else 700.0)
+
+
+@pytest.mark.parametrize(("margin", "shown"), [(0.15, "±15%"), (0.1, "±10%"), (0.125, "±12.5%")])
+def test_the_rules_text_states_the_margin_it_judges_by(margin, shown):
+    text = v.rules_text(margin)
+    assert f"equivalence margin = {shown})" in text
+    assert f"within {shown} of the published value" in text
