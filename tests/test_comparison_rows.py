@@ -9,7 +9,7 @@ from test_completion_deficit import InMemory, table
 from neuroarm.analysis import verdicts as v
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.prediction import MIN_SEEDS
-from neuroarm.analysis.readings import holdout_ids
+from neuroarm.analysis.readings import Reading, fit_claims, holdout_ids, holdout_rows, judge
 from neuroarm.analysis.study import published
 from neuroarm.task.schedule import TEST, TRAIN
 
@@ -145,3 +145,30 @@ def test_only_the_flagged_training_ci_says_it_is_kept_as_printed():
         "table1_6_train_ci": "training 95% CI [steps]",
         "table1_6_p_value": "t-test p",
     }
+
+
+def reading_with(condition: str, test_steps: dict[int, float]) -> Reading:
+    """One reading whose ``condition`` has a run per seed: 20 training tasks at 800 steps,
+    20 test tasks at the seed's ``test_steps``."""
+    frames = {seed: phases([800.0] * 20, [steps] * 20) for seed, steps in test_steps.items()}
+    runs = {seed: Path(".") for seed in frames}
+    runs_of = InMemory(condition, "paper", runs, dict.fromkeys(runs, "complete"), frames)
+    return Reading("a reading", {}, "readings_confirm", "paper", {condition: runs_of}, [])
+
+
+def test_the_readings_rules_score_the_pooled_verdict_without_the_seeds_rule():
+    """readings_rule.md and readings_holdout_rule.md were committed scoring the pooled
+    verdict alone. Seed 0's test mean is inside the margin, seed 1's is not, the pooled
+    mean is inside: `reproduced` for the readings study, `seeds disagree` in the report."""
+    # Table 1 at 5 targets: published test mean 1207.44, +-15% is 1026.3-1388.6
+    reading = reading_with("table1_t5", {0: 1200.0, 1: 900.0})  # pooled 1050
+    rows = {r.id: r for r in holdout_rows(reading, published(), (5,), n_resamples=9, seed=0)}
+    assert rows["table1_5_mean_test"].verdict == v.REPRODUCED
+    report = Comparison(reading.study(), published(), n_resamples=9, seed=0).table1_rows()
+    assert {r.id: r for r in report}["table1_5_mean_test"].verdict == v.SEEDS_DISAGREE
+    # Fig 5 D's test mean 650.85, +-15% is 553.2-748.5
+    reading = reading_with("fig3d_lr5e-5", {0: 650.0, 1: 500.0})  # pooled 575
+    claims = fit_claims(published(), ["fig5d_test_mean"])
+    row = judge(reading, claims, {"published": published(), "n_resamples": 9, "seed": 0})
+    assert row["fig5d_test_mean: verdict"] == v.REPRODUCED
+    assert (row["score"], row["seeds"]) == (1, 2)
