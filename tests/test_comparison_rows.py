@@ -9,7 +9,14 @@ from test_completion_deficit import InMemory, table
 from neuroarm.analysis import verdicts as v
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.prediction import MIN_SEEDS
-from neuroarm.analysis.readings import Reading, fit_claims, holdout_ids, holdout_rows, judge
+from neuroarm.analysis.readings import (
+    Reading,
+    fit_claims,
+    holdout_ids,
+    holdout_rows,
+    judge,
+    spec_reading,
+)
 from neuroarm.analysis.study import published
 from neuroarm.task.schedule import TEST, TRAIN
 
@@ -172,3 +179,9 @@ def test_the_readings_rules_score_the_pooled_verdict_without_the_seeds_rule():
     row = judge(reading, claims, {"published": published(), "n_resamples": 9, "seed": 0})
     assert row["fig5d_test_mean: verdict"] == v.REPRODUCED
     assert (row["score"], row["seeds"]) == (1, 2)
+
+
+def test_the_spec_readings_name_carries_a_map_other_than_the_references():
+    """The names the reports use (learning.md's key: `gravity x4 / spec / map tfww`)."""
+    assert spec_reading("sct") == spec_reading() == "gravity x4 / spec"
+    assert spec_reading("tfww") == "gravity x4 / spec / map tfww"
