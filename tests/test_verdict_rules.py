@@ -128,7 +128,10 @@ def test_the_flagged_interval_is_used_as_printed_with_its_bounds_sorted():
     ],
 )
 def test_a_p_class_is_the_same_side_of_005(published, p, verdict):
-    assert v.p_class_rule(published)(measured(p=p)).verdict == verdict
+    got = v.p_class_rule(published)(measured(p=p))
+    assert got.verdict == verdict
+    assert got.ci == "", "a p has no interval"
+    assert got.value == p or (math.isnan(p) and math.isnan(got.value))
 
 
 @pytest.mark.parametrize(
