@@ -31,7 +31,8 @@ the last run's finish (``started_at`` / ``finished_at`` of metadata.json), which
 ``hydra/launcher=joblib`` is less than the runs' summed wall time. Each measured row
 gives the record's own time per step and the CPU it was made on: a grid made across
 machines or beside other work says so there. The table is written to
-``benchmarks/results/grid_time.md`` (``--host`` for another machine). Run it on an
+``benchmarks/results/<--name>.md`` (default ``grid_time``; ``--host`` for another
+machine). Run it on an
 otherwise idle machine (the prediction's step time is measured here).
 """
 
@@ -154,9 +155,10 @@ def main() -> None:
     parser.add_argument("--roots", nargs="+", default=["results", "runs"], help="stored runs")
     parser.add_argument("--ms-per-step", type=float, default=None)
     parser.add_argument("--precision", type=int, default=64, choices=[64, 32])
+    parser.add_argument("--name", default="grid_time", help="results file name")
     parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
-    recorder = Recorder("grid_time", "python benchmarks/grid_estimate.py " + " ".join(sys.argv[1:]))
+    recorder = Recorder(args.name, "python benchmarks/grid_estimate.py " + " ".join(sys.argv[1:]))
     configs = grid(args.reading, args.seeds, args.results_root, args.precision)
     stored = stored_runs([Path(r) for r in args.roots])
     paper = [s for s in stored.values() if s["profile"] == "paper"]

@@ -25,6 +25,7 @@ BENCHMARK_TITLES = {
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",
     "busy_machine": "A run beside other work: thread policies alone, busy and shared",
     "grid_time": "A seed of the paper's grid end to end: predicted and measured",
+    "grid_time_spec": "The same under the spec reading",
 }
 
 
