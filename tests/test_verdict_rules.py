@@ -228,6 +228,10 @@ def test_peak_at_2000_needs_the_timeout_bin_as_mode_and_half_timing_out():
     assert rule(measured(steps=[2000.0] * 51 + [300.0] * 49)).verdict == v.REPRODUCED
     spread = [2000.0] * 49 + list(np.linspace(100, 1900, 51))
     assert rule(measured(steps=spread)).verdict == v.NOT_REPRODUCED, "49% time out"
+    half = [2000.0] * 50 + list(np.linspace(100, 1900, 50))
+    assert rule(measured(steps=half)).verdict == v.REPRODUCED, "exactly half time out"
+    got = rule(measured(steps=half))
+    assert (got.value, got.ci) == (50.0, "% timeouts")
 
 
 # --- the seeds rule: a pooled reproduced needs more than half of the seeds -----------------
@@ -254,6 +258,24 @@ def welch_by_hand(a: np.ndarray, b: np.ndarray) -> float:
     t = (a.mean() - b.mean()) / math.sqrt(va + vb)
     df = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
     return 2 * stats.t.sf(abs(t), df)
+
+
+@pytest.mark.parametrize(
+    ("train", "test"),
+    [([900.0], [800.0, 700.0]), ([900.0, 800.0], [700.0]), ([5.0, 5.0], [3.0, 3.0, 3.0])],
+)
+def test_the_p_value_is_nan_below_two_tasks_a_phase_or_with_no_spread_at_all(train, test):
+    assert math.isnan(welch_p(np.array(train), np.array(test)))
+
+
+@pytest.mark.parametrize(
+    ("train", "test"),
+    [([2000.0, 2000.0, 2000.0], [400.0, 600.0, 900.0]), ([400.0, 600.0], [2000.0, 2000.0])],
+)
+def test_one_phase_without_spread_is_still_a_welch_test(train, test):
+    """Every training task a timeout is a valid test: the other phase's spread carries it."""
+    a, b = np.array(train), np.array(test)
+    assert welch_p(a, b) == pytest.approx(welch_by_hand(a, b), rel=1e-9, abs=0)
 
 
 def test_the_p_value_is_welchs_not_students():
