@@ -32,8 +32,8 @@ the last run's finish (``started_at`` / ``finished_at`` of metadata.json), which
 gives the record's own time per step and the CPU it was made on: a grid made across
 machines or beside other work says so there. The table is written to
 ``benchmarks/results/<--name>.md`` (default ``grid_time``; ``--host`` for another
-machine). Run it on an
-otherwise idle machine (the prediction's step time is measured here).
+machine). Run it on an otherwise idle machine (the prediction's step time is measured
+here).
 """
 
 import argparse

@@ -248,8 +248,8 @@ class Comparison:
             return row
 
         def completion(value: Any, among: list[int]) -> float:
-            condition = conditions[value]
-            return float(pd.concat([condition.tasks(s) for s in among]).reached.mean())
+            tasks = [self.measured(exp, value, s).tasks for s in among]  # read once, cached
+            return float(pd.concat(tasks).reached.mean())
 
         def deficit(among: list[int]) -> float:
             """Over the tasks of the seeds ``among``, pooled: both sizes on the same seeds."""
