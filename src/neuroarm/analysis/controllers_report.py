@@ -54,10 +54,12 @@ def write(settings: Any, out: Path) -> list[Path]:
     table = summary(runs, settings.energy, settings.n_resamples, settings.seed)
     panels = []
     for (reading, scale, controller), group in grouped(runs).items():
-        label = f"{CONTROLLERS.get(controller, controller)}\n{reading}, {scale}"
+        seeds = figures.seeds_label([r.seed for r in group])
+        label = f"{CONTROLLERS.get(controller, controller)}\n{reading}, {scale}, {seeds}"
         panels.append((label, pd.concat([r.tasks for r in group], ignore_index=True)))
     figure = figures.histograms(
-        "Time to target by controller (seeds pooled)", panels or [("controllers", None)]
+        "Time to target by controller (each panel: its seeds' tasks pooled)",
+        panels or [("controllers", None)],
     )
     written = figures.save(figure, out, "controllers", formats=("png",))
     written.append(write_text(out / "controllers.csv", table.to_csv(index=False)))

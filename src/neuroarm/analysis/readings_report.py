@@ -79,7 +79,9 @@ def sensitivity_frame(readings: list[Reading], ofat_base: str | None) -> pd.Data
             continue
         for factor, level, group in placements:
             for row in metrics.to_dict("records"):
-                records.append({"factor": factor, "level": level, "group": group, **row})
+                records.append({"factor": factor, "level": level, "group": group,
+                                "stage": reading.stage.removeprefix("readings_"),
+                                "profile": reading.profile, **row})  # fmt: skip
     return pd.DataFrame(records)
 
 

@@ -31,6 +31,25 @@ DIVERGED_COLOR = "tab:purple"  # apart from both phase colours
 TASKS_LABEL = "tasks [% of the phase]"
 
 
+def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
+    """The seeds a figure pools, for its title: "seed 0", "seeds 0-2" (a run of
+    consecutive seeds) or "seeds 0, 2, 5"; "no seeds" for none."""
+    unique = sorted({int(s) for s in seeds})
+    if not unique:
+        return "no seeds"
+    if len(unique) == 1:
+        return f"seed {unique[0]}"
+    if unique == list(range(unique[0], unique[-1] + 1)):
+        return f"seeds {unique[0]}-{unique[-1]}"
+    return "seeds " + ", ".join(map(str, unique))
+
+
+def with_map(reading: str) -> str:
+    """A reading's name with its input map always named (``... / map sct`` where the
+    name leaves the default map out), so a legend tells the maps apart."""
+    return reading if " / map " in f" / {reading}" else f"{reading} / map sct"
+
+
 def set_style() -> None:
     sns.set_theme(style="whitegrid", context="paper", font_scale=1.1)
 
@@ -183,6 +202,7 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
     one panel per phase, one colour per reading, one marker per experiment; ``r2``: per
     phase column, the R² of a line through Table 1's runs."""
     figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    frame = frame.assign(reading=frame.reading.map(with_map))
     for ax, (phase, column) in zip(axes, ((TRAIN, "train_mean"), (TEST, "test_mean")), strict=True):
         if frame.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
@@ -195,6 +215,10 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
         ax.set_ylabel("mean time to target [steps]")
     if not frame.empty:  # one legend, beside the data rather than on it
         axes[-1].legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    figure.suptitle("How much of the time to target is the targets' geometry")
+    scales = ", ".join(sorted(set(frame.profile))) or "no"
+    figure.suptitle(
+        "How much of the time to target is the targets' geometry\n"
+        f"one point per run: {scales} scale, {seeds_label(frame.seed)}, no seeds pooled"
+    )
     figure.tight_layout()
     return figure

@@ -10,6 +10,7 @@ from matplotlib.patches import Patch
 from scipy import stats
 
 from neuroarm.analysis import verdicts as v
+from neuroarm.viz.figures import seeds_label
 
 VERDICT_CODES = {
     v.REPRODUCED: (0, "tab:green"),
@@ -35,11 +36,12 @@ def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:
     ax.grid(False)
     ax.set_xticks(range(len(claim_ids)), claim_ids, rotation=40, ha="right", fontsize=8)
     labels = [  # a reading runs in several stages: the stage and scale tell its rows apart
-        f"{r.reading} ({r.stage.removeprefix('readings_')}, {r.profile}) [{r.score}]"
+        f"{r.reading} ({r.stage.removeprefix('readings_')}, {r.profile}, "
+        f"{r.seeds} seed{'' if r.seeds == 1 else 's'}) [{r.score}]"
         for r in ranking.itertuples()
     ]
     ax.set_yticks(range(len(ranking)), labels, fontsize=7)
-    ax.set_title("Fit-set verdicts per reading (seeds pooled) [score]")
+    ax.set_title("Fit-set verdicts per reading (each row: its seeds pooled) [score]")
     handles = [Patch(color=c, label=name) for name, (_, c) in VERDICT_CODES.items()]
     fig.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=8)
     return fig
@@ -68,7 +70,8 @@ def sensitivity(per_seed: pd.DataFrame) -> plt.Figure:
     """Each factor's effect on the lr-0 timeout rate and the lr-5e-5 test mean.
 
     ``per_seed``: one row per reading and seed with columns ``factor``, ``level``,
-    ``group`` (the line a point belongs to), ``timeouts_lr0`` [%] and
+    ``group`` (the line a point belongs to), ``stage`` and ``profile`` (named in the
+    title), ``seed``, ``timeouts_lr0`` [%] and
     ``test_mean_lr5e-5`` [steps]. Points are means over seeds with 95% t intervals.
     """
     factors = list(dict.fromkeys(per_seed.factor))
@@ -100,5 +103,10 @@ def sensitivity(per_seed: pd.DataFrame) -> plt.Figure:
             if metric == "test_mean_lr5e-5":
                 ax.axhline(650.85, color="k", ls=":", lw=1)
             ax.legend(fontsize=7)
-    fig.suptitle("Sensitivity of the readings (mean over seeds, 95% t interval)")
+    stages = " and ".join(dict.fromkeys(per_seed.stage))
+    scales = ", ".join(sorted(set(per_seed.profile)))
+    fig.suptitle(
+        f"Sensitivity of the readings ({stages}; {scales} scale; mean over "
+        f"{seeds_label(per_seed.seed)}, 95% t interval)"
+    )
     return fig

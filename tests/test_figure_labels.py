@@ -1,0 +1,104 @@
+"""Figures that say what they show (issue 28): the seeds, scale, reading and input map a
+figure rests on are in its title, legend or row labels, and no two rows share a label."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import pandas as pd
+import pytest
+
+from neuroarm.viz import figures, readings_figures
+
+
+@pytest.mark.parametrize(
+    ("seeds", "expected"),
+    [
+        ([], "no seeds"),
+        ([3], "seed 3"),
+        ([1, 1, 1], "seed 1"),
+        ([2, 0, 1], "seeds 0-2"),
+        ([0, 1], "seeds 0-1"),
+        ([0, 2, 5], "seeds 0, 2, 5"),
+        ([0, 1, 3], "seeds 0, 1, 3"),
+    ],
+)
+def test_seeds_label_known_answers(seeds, expected):
+    assert figures.seeds_label(seeds) == expected
+
+
+def test_with_map_names_the_default_map_and_keeps_a_named_one():
+    assert figures.with_map("gravity x4 / mid") == "gravity x4 / mid / map sct"
+    assert figures.with_map("gravity x4 / spec / map tfww") == "gravity x4 / spec / map tfww"
+    # a level that merely contains the letters is not a map
+    assert figures.with_map("gravity x4 / mapped") == "gravity x4 / mapped / map sct"
+
+
+def _distance_frame() -> pd.DataFrame:
+    rows = []
+    for i, (reading, seed) in enumerate(
+        [("gravity x4 / mid", 0), ("gravity x4 / mid", 1), ("gravity x4 / mid / map tfww", 0)]
+    ):
+        rows.append(
+            {
+                "experiment": "fig4_target_count",
+                "run_name": f"r{i}",
+                "reading": reading,
+                "profile": "paper",
+                "seed": seed,
+                "n_targets": 5,
+                "learning_rate": 5e-5,
+                "distance_m": 0.2 + 0.1 * i,
+                "train_mean": 900.0 + i,
+                "test_mean": 700.0 + i,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def test_steps_against_distance_names_scale_seeds_and_every_map():
+    figure = figures.steps_against_distance(_distance_frame(), {"train_mean": 0.5})
+    title = figure.get_suptitle()
+    assert "paper scale" in title and "seeds 0-1" in title
+    legend = {t.get_text() for t in figure.axes[-1].get_legend().get_texts()}
+    assert {"gravity x4 / mid / map sct", "gravity x4 / mid / map tfww"} <= legend
+    plt.close(figure)
+
+
+def test_the_verdict_heatmap_tells_stages_and_seed_counts_apart():
+    ranking = pd.DataFrame(
+        {
+            "reading": ["gravity x4 / mid", "gravity x4 / mid"],
+            "stage": ["readings_confirm", "readings_screen"],
+            "profile": ["paper", "quick"],
+            "seeds": [1, 3],
+            "score": [5, 5],
+            "a: verdict": ["reproduced", "not reproduced"],
+        }
+    )
+    figure = readings_figures.verdict_heatmap(ranking, ["a"])
+    labels = [t.get_text() for t in figure.axes[0].get_yticklabels()]
+    assert labels == [
+        "gravity x4 / mid (confirm, paper, 1 seed) [5]",
+        "gravity x4 / mid (screen, quick, 3 seeds) [5]",
+    ]
+    plt.close(figure)
+
+
+def test_the_sensitivity_title_names_stages_scale_and_seeds():
+    per_seed = pd.DataFrame(
+        {
+            "factor": ["load (lines: geometry)"] * 4,
+            "level": ["gravity x1", "gravity x1", "gravity x4", "gravity x4"],
+            "group": ["mid"] * 4,
+            "stage": ["screen"] * 4,
+            "profile": ["quick"] * 4,
+            "seed": [0, 1, 0, 1],
+            "timeouts_lr0": [10.0, 20.0, 100.0, 100.0],
+            "test_mean_lr5e-5": [500.0, 600.0, 700.0, 800.0],
+        }
+    )
+    figure = readings_figures.sensitivity(per_seed)
+    assert figure.get_suptitle() == (
+        "Sensitivity of the readings (screen; quick scale; mean over seeds 0-1, 95% t interval)"
+    )
+    plt.close(figure)
