@@ -149,3 +149,24 @@ def test_a_closed_loop_run_is_the_same_on_both_backends(tiny_config):
     columns = ["phase", "target", "steps", "reached"]
     assert reference[columns].equals(fused[columns])
     np.testing.assert_allclose(fused.final_error, reference.final_error, rtol=1e-9)
+
+
+def test_filter_states_flush_below_the_smallest_normal_only():
+    """A normal state however small decays as nengo's Lowpass does (x exp(-dt / tau)); a
+    subnormal one becomes 0 (the module docstring). 2.2250738585072014e-308 is the
+    smallest normal float64 (IEEE 754: 2**-1022)."""
+    _, fused = twins()
+    sim = fused.simulator
+    kept = [1e-250, 1e-300, 3e-308]  # normal, each x exp(-dt / tau) stays above 2**-1022
+    flushed = [1e-310, 2.2e-308]  # subnormal already
+    sim.input_state[0, :5] = kept + flushed
+    sim.output_state[0, :5] = kept + flushed
+    sim.error_state[:] = kept + flushed
+    fused.step(np.zeros(sim.input_state.shape[1]), np.zeros(5))
+    dt = 0.001
+    for state, tau in ((sim.input_state[0, :5], 0.012), (sim.output_state[0, :5], 0.2),
+                       (sim.error_state, 0.012)):  # fmt: skip
+        expected = np.array(kept) * np.exp(-dt / tau)
+        assert np.all(expected >= 2.0**-1022)
+        np.testing.assert_allclose(state[:3], expected, rtol=1e-12, atol=0)
+        np.testing.assert_array_equal(state[3:], [0.0, 0.0])

@@ -12,7 +12,10 @@ from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import (
     collect_readings,
     consecutive_distance,
+    is_measured,
     ranking,
+    score,
+    tie_break,
     under_reading,
 )
 from neuroarm.analysis.readings_report import write
@@ -375,3 +378,50 @@ def test_an_unreadable_run_is_left_out_of_its_reading(tmp_path):
     [reading] = collect_readings(tmp_path)
     assert set(reading.conditions["fig3d_lr5e-5"].runs) == {0}
     assert set(reading.conditions["fig5a_no_learning"].runs) == {0, 1}
+
+
+def test_the_score_counts_reproduced_verdicts_only():
+    verdicts = ["reproduced", "direction only", "seeds disagree", "not reproduced",
+                "partial: 2 of 3 runs", "not run yet", "diverged", "reproduced"]  # fmt: skip
+    assert score(verdicts) == 2
+    assert score([]) == 0
+
+
+def test_a_direction_only_verdict_scores_nothing(tmp_path):
+    # lr 0 with 40 of 66 tasks at 2000 steps (61%): "every task at 2000" is direction only
+    some_timeouts = (np.r_[np.full(10, 2000.0), spread(700, 6)],
+                     np.r_[np.full(30, 2000.0), spread(700, 20)])  # fmt: skip
+    write_reading(tmp_path, "some", {**PAPER_LIKE, "fig5a_no_learning": some_timeouts})
+    frame = ranking(collect_readings(tmp_path), published(), FIT, n_resamples=N_RESAMPLES, seed=0)
+    row = frame.iloc[0]
+    assert row["fig5a_all_timeouts: verdict"] == "direction only"
+    assert row.score == 8 and row["claims measured"] == 9
+
+
+@pytest.mark.parametrize(
+    ("verdict", "measured"),
+    [("reproduced", True), ("direction only", True), ("not reproduced", True),
+     ("seeds disagree", True), ("diverged", True), ("not run yet", False),
+     ("partial: 40 of 1060 tasks", False), ("partial: 1 of 2 runs", False)],
+)  # fmt: skip
+def test_a_verdict_counts_as_measured_only_on_all_its_data(verdict, measured):
+    assert is_measured(verdict) is measured
+
+
+def test_the_tie_break_known_answers():
+    # (ln 1.1 + |ln 0.9|) / 2, worked by hand: (0.0953102 + 0.1053605) / 2
+    assert tie_break([(110.0, 100.0), (90.0, 100.0)]) == pytest.approx(0.1003353, abs=1e-7)
+    assert tie_break([(50.0, 100.0)]) == pytest.approx(np.log(2.0))
+    assert tie_break([]) == float("inf")
+
+
+def test_a_tie_goes_to_the_closer_mean_above_or_below(tmp_path):
+    # lr 1e-3 published ~1400 steps: 1450 is closer (|ln| 0.035) than 1300 (|ln| 0.074),
+    # though ln(1300 / 1400) is the smaller signed number
+    above = {**PAPER_LIKE, "fig3a_lr1e-3": (spread(1450, 16), spread(1450, 50))}
+    below = {**PAPER_LIKE, "fig3a_lr1e-3": (spread(1300, 16), spread(1300, 50))}
+    write_reading(tmp_path, "above", above, factor=3.0)
+    write_reading(tmp_path, "below", below, factor=2.0)
+    frame = ranking(collect_readings(tmp_path), published(), FIT, n_resamples=N_RESAMPLES, seed=0)
+    assert list(frame.score) == [9, 9]
+    assert frame.reading.iloc[0] == "gravity x3 / spec"
