@@ -7,17 +7,21 @@ from pathlib import Path
 from typing import Any
 
 import matplotlib.pyplot as plt
+import pandas as pd
 
 from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, STRATEGIES, compare, outcomes
 from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
 from neuroarm.runs.records import write_text
+from neuroarm.viz.figures import seeds_label
 
 EXPECTED_SEEDS = 10
 UNITS = {"test_mean": "steps", "test_reach": "points"}
 
 
-def figure(results) -> plt.Figure:
+def figure(results: pd.DataFrame, seeds: str) -> plt.Figure:
+    """Each strategy's paired difference from cyclic training per outcome; ``seeds``: the
+    seeds the pairs come from, for the title (:func:`neuroarm.viz.figures.seeds_label`)."""
     fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(10, 3.6))
     for axis, outcome in zip(axes, OUTCOMES, strict=True):
         mine = results[results.outcome == outcome] if not results.empty else results
@@ -29,7 +33,8 @@ def figure(results) -> plt.Figure:
         axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
         axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
     fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
-                 "interval; reading best_fit, input map sct, 32 bits", fontsize=9)  # fmt: skip
+                 f"interval; reading best_fit, input map sct, 32 bits, paper scale, {seeds}",
+                 fontsize=9)  # fmt: skip
     fig.tight_layout()
     return fig
 
@@ -53,7 +58,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
         write_text(out / "pretraining.csv", results.to_csv(index=False)),
     ]
-    fig = figure(results)
+    fig = figure(results, seeds_label(frame.seed if not frame.empty else []))
     fig.savefig(out / "pretraining.png", dpi=120)
     plt.close(fig)
     return [*written, out / "pretraining.png"]

@@ -36,7 +36,8 @@ def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
         axis.set(xlabel=strongest, ylabel=outcome)
     fig.suptitle(
         f"Target sets (up to {N_SETS}, 5 targets each): each outcome against its strongest "
-        "feature; reading best_fit, input map sct, 32 bits",
+        "feature; reading best_fit, input map sct, 32 bits, network seed 0, 20 training "
+        "cycles, 200 test tasks",
         fontsize=9,
     )
     fig.tight_layout()

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.analysis.study import EXPERIMENTS
-from neuroarm.viz.figures import STEPS_LABEL
+from neuroarm.viz.figures import STEPS_LABEL, with_map
 
 Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
 
@@ -47,7 +47,7 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
             seeds = int(mine.seeds.max()) if not mine.empty else 0
             scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
             runs = f"{seeds} seed" + ("" if seeds == 1 else "s")
-            axis.set_title(f"{experiment}\n{reading} ({runs}{scale})", fontsize=9)
+            axis.set_title(f"{experiment}\n{with_map(reading)} ({runs}{scale})", fontsize=9)
             axis.set_xlabel("training cycle (square: test phase)")
             axis.set_ylim(*Y_LIMITS)
             if column == 0:
