@@ -87,6 +87,7 @@ def row(small, large, **kw):
         (33, 64, "17.5", v.REPRODUCED),  # exactly at the high threshold
         (329, 640, "17.8", v.DIRECTION),  # 17.75: just above it
         (36, 64, "10.0", v.REPRODUCED),  # inside
+        (398, 640, "0.5", v.DIRECTION),  # 0.5: positive, far below the range
         (40, 64, "0.0", v.NOT_REPRODUCED),  # no deficit
         (41, 64, "-2.5", v.NOT_REPRODUCED),  # the small ensemble completes more
     ],
@@ -108,6 +109,19 @@ def test_three_seeds_pool_their_tasks_and_give_each_seeds_verdict():
     assert (got.ours, got.verdict) == ("8.3", v.REPRODUCED)
     assert got.seeds == "2/3 reproduced"
     assert got.spread == "8.3 ± 7.6"
+    # the 95% prediction interval for a new seed: 8.33 +- t(0.975, 2) 7.64 sqrt(1 + 1/3)
+    # = 8.33 +- 4.303 x 7.64 x 1.155 = 8.33 +- 37.95; the published 10-15 (centre 12.5) is in
+    assert got.prediction == "inside (-29.6-46.3, n=3)"
+    assert got.where == "text on Fig 2"
+
+
+def test_two_seeds_give_each_seeds_verdict_and_their_spread():
+    """Deficits 15 and 10 (85 and 90 of 100 against 100 of 100): pooled 175 of 200, 12.5;
+    both reproduce; sd of (15, 10) = 3.54; too few seeds for a prediction interval."""
+    got = row({0: (85, 100), 1: (90, 100)}, {s: (100, 100) for s in range(2)})
+    assert (got.ours, got.verdict, got.seeds) == ("12.5", v.REPRODUCED, "2/2 reproduced")
+    assert got.spread == "12.5 ± 3.5"
+    assert got.prediction == "n < 3"
 
 
 def test_seeds_that_mostly_do_not_reproduce_make_the_pooled_verdict_disagree():
@@ -132,6 +146,14 @@ def test_only_the_seeds_both_sizes_ran_are_compared():
 def test_an_unfinished_run_or_a_missing_size_judges_nothing():
     unfinished = row({0: (90, 100)}, {0: (100, 100)}, unfinished="5 of 10 tasks (seed 0)")
     assert unfinished.verdict == "partial: 5 of 10 tasks (seed 0)" and unfinished.ours == ""
+    one_unfinished = study({0: (90, 100)}, {0: (100, 100)})
+    one_unfinished[EXP][5000].unfinished = "3 of 10 tasks (seed 0)"
+    got = Comparison(one_unfinished, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
+    assert got.verdict == "partial: 3 of 10 tasks (seed 0)" and got.ours == ""
+    one_size = study({0: (90, 100)}, {0: (100, 100)})
+    del one_size[EXP][5000]
+    got = Comparison(one_size, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
+    assert (got.verdict, got.ours) == (v.NOT_RUN, "")
     missing = Comparison({EXP: {}}, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
     assert (missing.verdict, missing.ours) == (v.NOT_RUN, "")
     label = "fewer tasks completed, 2500 vs 5000 neurons [%]"
