@@ -12,8 +12,12 @@ from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import (
     collect_readings,
     consecutive_distance,
+    factor_levels,
+    input_map_of,
     is_measured,
+    load_level,
     ranking,
+    reading_of,
     score,
     tie_break,
     under_reading,
@@ -425,3 +429,48 @@ def test_a_tie_goes_to_the_closer_mean_above_or_below(tmp_path):
     frame = ranking(collect_readings(tmp_path), published(), FIT, n_resamples=N_RESAMPLES, seed=0)
     assert list(frame.score) == [9, 9]
     assert frame.reading.iloc[0] == "gravity x3 / spec"
+
+
+@pytest.mark.parametrize(
+    ("adaptation", "expected"),
+    [
+        ({"name": "network", "input_map": "sct"}, "sct"),
+        ({"name": "network", "input_map": "tfww"}, "tfww"),
+        ({"name": "network"}, "tfww"),  # a record from before adaptation.input_map
+        ({}, "tfww"),  # from before adaptation.name too: the network
+        ({"input_map": "sct"}, "sct"),
+        ({"name": "integral"}, "sct"),  # no network, no map: the spec's level
+        ({"name": "none", "input_map": "tfww"}, "sct"),
+    ],
+)
+def test_the_input_map_of_a_stored_config(adaptation, expected):
+    assert input_map_of(OmegaConf.create({"adaptation": adaptation})) == expected
+
+
+@pytest.mark.parametrize(
+    ("load", "expected"),
+    [
+        ({"name": "extra_gravity", "factor": 4.0}, "gravity x4"),
+        ({"name": "extra_gravity", "factor": 2.5}, "gravity x2.5"),
+        ({"name": "point_mass", "mass_kg": 1.0}, "point mass 1 kg"),
+        ({"name": "a_new_load"}, "a_new_load"),
+    ],
+)
+def test_load_levels_by_hand(load, expected):
+    assert load_level(OmegaConf.create({"load": load})) == expected
+
+
+def test_levels_off_the_design_are_spelled_out(compose_config):
+    cfg = compose_config(
+        "arm.targets.perturbation=0.3", "arm.targets.min_separation=0.12",
+        "controller.kv=10", "adaptation.radius=1.5",
+    )  # fmt: skip
+    levels = factor_levels(cfg)
+    assert levels["geometry"] == "±0.3 rad, >= 0.12 m"
+    assert levels["kv"] == 10.0 and levels["radius"] == 1.5
+    assert factor_levels(compose_config())["kv"] == "sqrt(2 kp)"
+
+
+def test_a_config_without_a_factors_key_is_not_recorded():
+    cfg = OmegaConf.create({"load": {"name": "extra_gravity", "factor": 4.0}})
+    assert reading_of(cfg) == "not recorded"

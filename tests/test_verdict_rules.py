@@ -200,6 +200,25 @@ def test_under_n_steps_is_judged_on_the_ci_not_the_mean():
     assert rule(measured(steps=[1200.0, 1300.0] * 10)).verdict == v.NOT_REPRODUCED
 
 
+# --- "about N steps per task": the mean of every task within the margin ---------------------
+
+
+@pytest.mark.parametrize(
+    ("steps", "verdict"),
+    [
+        ([1610.0] * 10, v.REPRODUCED),  # exactly 15% above 1400
+        ([1611.0] * 10, v.NOT_REPRODUCED),  # just above
+        ([1190.0] * 10, v.REPRODUCED),  # exactly 15% below
+        ([1189.0] * 10, v.NOT_REPRODUCED),  # just below
+        ([400.0, 2400.0] * 5, v.REPRODUCED),  # mean 1400: the spread does not matter
+        ([2000.0] * 10, v.NOT_REPRODUCED),
+    ],
+)
+def test_about_n_steps_is_judged_on_the_mean_of_every_task(steps, verdict):
+    got = v.approx_mean_rule(1400.0, 0.15)(measured(steps=steps))
+    assert (got.value, got.verdict) == (pytest.approx(np.mean(steps)), verdict)
+
+
 # --- "every task at 2000": >= 99% time out ----------------------------------------------------
 
 
