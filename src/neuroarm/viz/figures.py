@@ -46,8 +46,12 @@ def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
 
 def with_map(reading: str) -> str:
     """A reading's name with its input map always named (``... / map sct`` where the
-    name leaves the default map out), so a legend tells the maps apart."""
-    return reading if " / map " in f" / {reading}" else f"{reading} / map sct"
+    name leaves the spec's map out, :func:`~neuroarm.analysis.readings.map_of_reading`),
+    so a legend tells the maps apart."""
+    from neuroarm.analysis.readings import map_of_reading  # not on the run plots' import
+
+    named = f"map {map_of_reading(reading)}"
+    return reading if named in reading.split(" / ") else f"{reading} / {named}"
 
 
 def set_style() -> None:
