@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
+from neuroarm.analysis import pretraining_report, target_sets_report
 from neuroarm.viz import figures, readings_figures
 
 
@@ -102,3 +103,49 @@ def test_the_sensitivity_title_names_stages_scale_and_seeds():
         "Sensitivity of the readings (screen; quick scale; mean over seeds 0-1, 95% t interval)"
     )
     plt.close(figure)
+
+
+@pytest.mark.parametrize(
+    ("values", "expected"),
+    [
+        ([], "precision none"),
+        (["32 bits", "32 bits"], "precision 32 bits"),
+        (["64 bits", "32 bits", "64 bits"], "precision 32 bits | 64 bits"),
+    ],
+)
+def test_values_label_names_every_value_once(values, expected):
+    assert figures.values_label("precision", values) == expected
+
+
+def test_the_pretraining_title_is_read_from_its_runs():
+    frame = pd.DataFrame(
+        {
+            "strategy": ["cyclic", "random", "cyclic"],
+            "seed": [0, 0, 2],
+            "reading": ["gravity x4 / mid", "gravity x4 / mid", "gravity x4 / mid / map tfww"],
+            "precision": [32, 32, 64],
+            "scale": ["paper"] * 3,
+        }
+    )
+    assert pretraining_report.protocol_label(frame) == (
+        "reading gravity x4 / mid / map sct | gravity x4 / mid / map tfww, "
+        "precision 32 bits | 64 bits, scale paper, seeds 0, 2"
+    )
+    assert pretraining_report.protocol_label(frame.iloc[:0]) == "not run yet"
+
+
+def test_the_target_set_title_is_read_from_its_runs():
+    frame = pd.DataFrame(
+        {
+            "reading": ["gravity x4 / mid"] * 2,
+            "precision": [32, 32],
+            "n_targets": [5, 5],
+            "network_seed": [0, 1],
+            "train_cycles": [20, 20],
+            "test_tasks": [200, 200],
+        }
+    )
+    assert target_sets_report.protocol_label(frame) == (
+        "reading gravity x4 / mid / map sct, precision 32 bits, targets per set 5, "
+        "network seed 0 | 1, training cycles 20, test tasks 200"
+    )

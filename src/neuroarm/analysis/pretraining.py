@@ -17,6 +17,7 @@ import pandas as pd
 from scipy import stats
 from statsmodels.stats.multitest import multipletests
 
+from neuroarm.analysis.readings import reading_of
 from neuroarm.analysis.stats import CONFIDENCE
 from neuroarm.analysis.study import finished_runs
 from neuroarm.runs.records import load_tasks
@@ -45,7 +46,8 @@ def strategy_of(cfg) -> str:
 
 
 def outcomes(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
-    """One row per finished run (strategy, seed, both outcomes), and the diverged runs."""
+    """One row per finished run (strategy, seed, what it ran under: reading, precision
+    [bits], task scale; both outcomes), and the diverged runs."""
     rows, diverged = [], []
     for row, cfg in finished_runs(results_root, EXPERIMENT):
         if row.status != "complete":
@@ -57,6 +59,9 @@ def outcomes(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
             {
                 "strategy": strategy_of(cfg),
                 "seed": int(cfg.seed),
+                "reading": reading_of(cfg),
+                "precision": int(cfg.adaptation.precision),
+                "scale": str(cfg.task.name),
                 "test_mean": float(test.steps.mean()),
                 "test_reach": 100.0 * float(test.reached.mean()),
             }

@@ -13,15 +13,28 @@ from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, STRATEGIES, compa
 from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
 from neuroarm.runs.records import write_text
-from neuroarm.viz.figures import seeds_label
+from neuroarm.viz.figures import seeds_label, values_label, with_map
 
 EXPECTED_SEEDS = 10
 UNITS = {"test_mean": "steps", "test_reach": "points"}
 
 
-def figure(results: pd.DataFrame, seeds: str) -> plt.Figure:
-    """Each strategy's paired difference from cyclic training per outcome; ``seeds``: the
-    seeds the pairs come from, for the title (:func:`neuroarm.viz.figures.seeds_label`)."""
+def protocol_label(frame: pd.DataFrame) -> str:
+    """What the runs of ``frame`` (:func:`~neuroarm.analysis.pretraining.outcomes`) ran
+    under, read from their records: reading (with its map), precision, scale and seeds."""
+    if frame.empty:
+        return "not run yet"
+    return ", ".join([
+        values_label("reading", frame.reading.map(with_map)),
+        values_label("precision", frame.precision.map("{} bits".format)),
+        values_label("scale", frame.scale),
+        seeds_label(frame.seed),
+    ])  # fmt: skip
+
+
+def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
+    """Each strategy's paired difference from cyclic training per outcome; ``protocol``:
+    what the runs ran under, for the title (:func:`protocol_label`)."""
     fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(10, 3.6))
     for axis, outcome in zip(axes, OUTCOMES, strict=True):
         mine = results[results.outcome == outcome] if not results.empty else results
@@ -33,7 +46,7 @@ def figure(results: pd.DataFrame, seeds: str) -> plt.Figure:
         axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
         axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
     fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
-                 f"interval; reading best_fit, input map sct, 32 bits, paper scale, {seeds}",
+                 f"interval; {protocol}",
                  fontsize=9)  # fmt: skip
     fig.tight_layout()
     return fig
@@ -58,7 +71,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
         write_text(out / "pretraining.csv", results.to_csv(index=False)),
     ]
-    fig = figure(results, seeds_label(frame.seed if not frame.empty else []))
+    fig = figure(results, protocol_label(frame))
     fig.savefig(out / "pretraining.png", dpi=120)
     plt.close(fig)
     return [*written, out / "pretraining.png"]

@@ -23,6 +23,7 @@ from sklearn.linear_model import LinearRegression
 from sklearn.metrics import r2_score
 from statsmodels.stats.multitest import multipletests
 
+from neuroarm.analysis.readings import reading_of
 from neuroarm.analysis.study import finished_runs
 from neuroarm.analysis.target_features import FEATURES, drawn_targets, features
 from neuroarm.analysis.transitions import matched_speedup, paper_speedup, transitions
@@ -43,8 +44,9 @@ def forest() -> RandomForestRegressor:
 
 
 def study_frame(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
-    """One row per finished run: its target seed, nine features and four outcomes; and
-    the names of the runs left out (diverged)."""
+    """One row per finished run: its target seed, what it ran under (reading, precision
+    [bits], targets per set, network seed, training cycles, test tasks), nine features
+    and four outcomes; and the names of the runs left out (diverged)."""
     rows, left_out = [], []
     arms: dict[str, Arm] = {}
     for row, cfg in finished_runs(results_root, EXPERIMENT):
@@ -58,6 +60,12 @@ def study_frame(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
         rows.append(
             {
                 "target_seed": targets_seed_of(cfg),
+                "reading": reading_of(cfg),
+                "precision": int(cfg.adaptation.precision),
+                "n_targets": int(cfg.n_targets),
+                "network_seed": int(cfg.seed),
+                "train_cycles": int(cfg.task.train_cycles),
+                "test_tasks": int(cfg.task.n_test_tasks),
                 **features(xyz, angles, arm, float(cfg.load.get("factor", 1.0))),
                 "test_mean": float(timed[timed.phase == TEST].steps.mean()),
                 "late_mean": float(timed[timed.late].steps.mean()),

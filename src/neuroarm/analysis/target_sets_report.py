@@ -21,10 +21,28 @@ from neuroarm.analysis.target_sets import (
     study_frame,
 )
 from neuroarm.runs.records import write_text
+from neuroarm.viz.figures import values_label, with_map
+
+
+def protocol_label(frame: pd.DataFrame) -> str:
+    """What the runs of ``frame`` (:func:`~neuroarm.analysis.target_sets.study_frame`) ran
+    under, read from their records: reading (with its map), precision, targets per set,
+    network seed, training cycles and test tasks."""
+    if frame.empty:
+        return "not run yet"
+    return ", ".join([
+        values_label("reading", frame.reading.map(with_map)),
+        values_label("precision", frame.precision.map("{} bits".format)),
+        values_label("targets per set", frame.n_targets),
+        values_label("network seed", frame.network_seed),
+        values_label("training cycles", frame.train_cycles),
+        values_label("test tasks", frame.test_tasks),
+    ])  # fmt: skip
 
 
 def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
-    """Each outcome against its strongest feature (largest |standardized coefficient|)."""
+    """Each outcome against its strongest feature (largest |standardized coefficient|);
+    the title says what the runs ran under (:func:`protocol_label`)."""
     fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(4 * len(OUTCOMES), 3.4))
     for axis, outcome in zip(axes, OUTCOMES, strict=True):
         mine = effect_rows[effect_rows.outcome == outcome] if not effect_rows.empty else effect_rows
@@ -35,9 +53,8 @@ def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
         axis.scatter(frame[strongest], frame[outcome], s=10)
         axis.set(xlabel=strongest, ylabel=outcome)
     fig.suptitle(
-        f"Target sets (up to {N_SETS}, 5 targets each): each outcome against its strongest "
-        "feature; reading best_fit, input map sct, 32 bits, network seed 0, 20 training "
-        "cycles, 200 test tasks",
+        f"Target sets ({len(frame)} of {N_SETS}): each outcome against its "
+        f"strongest feature; {protocol_label(frame)}",
         fontsize=9,
     )
     fig.tight_layout()

@@ -12,8 +12,9 @@ tests can check its panels and axes.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -42,6 +43,14 @@ def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
     if unique == list(range(unique[0], unique[-1] + 1)):
         return f"seeds {unique[0]}-{unique[-1]}"
     return "seeds " + ", ".join(map(str, unique))
+
+
+def values_label(name: str, values: Iterable[Any]) -> str:
+    """What a figure's runs used of one setting, for its title: ``"<name> <value>"`` when
+    they agree, ``"<name> <a> | <b>"`` (sorted) when they do not, ``"<name> none"`` for no
+    runs, so a title read from the records names every value in them."""
+    unique = sorted({str(value) for value in values})
+    return f"{name} {' | '.join(unique) if unique else 'none'}"
 
 
 def with_map(reading: str) -> str:
