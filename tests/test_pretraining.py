@@ -5,7 +5,16 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.analysis.pretraining import HELPS, HURTS, NONE, compare, strategy_of
+from neuroarm.analysis.pretraining import (
+    HELPS,
+    HURTS,
+    NONE,
+    NOT_JUDGED,
+    compare,
+    finished_seeds,
+    judged,
+    strategy_of,
+)
 from neuroarm.api import compose
 
 
@@ -50,3 +59,33 @@ def test_the_paired_difference_its_interval_p_and_holm_by_hand():
     assert means.loc["wider", "verdict"] == NONE
     reach = results[results.outcome == "test_reach"].set_index("strategy")
     assert reach.loc["random", "verdict"] == HELPS, "a higher reach rate is better"
+
+
+ALL = ("cyclic", "random", "double", "none", "wider")
+
+
+def test_finished_seeds_count_diverged_runs_and_strategies_with_none():
+    done = pd.DataFrame({"strategy": ["cyclic", "cyclic", "random"], "seed": [0, 1, 0]})
+    diverged = pd.DataFrame({"strategy": ["random"], "seed": [1], "run_name": ["r"]})
+    assert finished_seeds(done, diverged) == {
+        "cyclic": 2, "random": 2, "double": 0, "none": 0, "wider": 0
+    }  # fmt: skip
+    nothing = pd.DataFrame(columns=["strategy", "seed", "run_name"])
+    assert finished_seeds(pd.DataFrame(), nothing) == dict.fromkeys(ALL, 0)
+
+
+@pytest.mark.parametrize(
+    ("short", "judged_as_ruled"),
+    [(None, True), (9, False), (0, False)],  # every strategy at 10; one at 9; one at 0
+)
+def test_verdicts_wait_for_every_strategys_ten_seeds(short, judged_as_ruled):
+    rng = np.random.default_rng(1)
+    results = compare(frame({"random": list(-100 + rng.normal(0, 20, 10))}))
+    finished = dict.fromkeys(ALL, 10)
+    if short is not None:
+        finished["wider"] = short
+    out = judged(results, finished)
+    assert list(out["mean difference"]) == list(results["mean difference"])
+    expected = list(results.verdict) if judged_as_ruled else [NOT_JUDGED] * len(results)
+    assert list(out.verdict) == expected
+    assert HELPS in list(results.verdict)  # the rule's verdict exists to be withheld

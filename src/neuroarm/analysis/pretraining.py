@@ -29,6 +29,8 @@ STRATEGIES = ("random", "double", "none", "wider")
 # outcome -> True when lower is better
 OUTCOMES = {"test_mean": True, "test_reach": False}
 HELPS, HURTS, NONE = "helps", "hurts", "no difference detected"
+NOT_JUDGED = "not judged yet"
+EXPECTED_SEEDS = 10  # seeds 0-9 per strategy
 
 
 def strategy_of(cfg) -> str:
@@ -45,13 +47,16 @@ def strategy_of(cfg) -> str:
     return REFERENCE
 
 
-def outcomes(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
-    """One row per finished run (strategy, seed, what it ran under: reading, precision
-    [bits], task scale; both outcomes), and the diverged runs."""
+def outcomes(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """One row per complete run (strategy, seed, what it ran under: reading, precision
+    [bits], task scale; both outcomes), and one per diverged run (strategy, seed,
+    run_name)."""
     rows, diverged = [], []
     for row, cfg in finished_runs(results_root, EXPERIMENT):
         if row.status != "complete":
-            diverged.append(row.run_name)
+            diverged.append(
+                {"strategy": strategy_of(cfg), "seed": int(cfg.seed), "run_name": row.run_name}
+            )
             continue
         tasks = load_tasks(row.run_dir)
         test = tasks[tasks.phase == TEST]
@@ -66,7 +71,26 @@ def outcomes(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
                 "test_reach": 100.0 * float(test.reached.mean()),
             }
         )
-    return pd.DataFrame(rows), diverged
+    return pd.DataFrame(rows), pd.DataFrame(diverged, columns=["strategy", "seed", "run_name"])
+
+
+def finished_seeds(frame: pd.DataFrame, diverged: pd.DataFrame) -> dict[str, int]:
+    """Per strategy (cyclic among them), how many of its seeds have finished, complete or
+    diverged (:func:`outcomes`' two frames)."""
+    both = pd.concat([frame[["strategy", "seed"]] if not frame.empty else None,
+                      diverged[["strategy", "seed"]]])  # fmt: skip
+    counts = both.groupby("strategy").seed.nunique()
+    return {s: int(counts.get(s, 0)) for s in (REFERENCE, *STRATEGIES)}
+
+
+def judged(results: pd.DataFrame, finished: dict[str, int]) -> pd.DataFrame:
+    """:func:`compare`'s rows as the rule judges them: once every strategy has finished
+    all ``EXPECTED_SEEDS`` seeds (:func:`finished_seeds`), its verdicts; before that,
+    every verdict reads ``NOT_JUDGED`` (the intervals of the pairs so far stay)."""
+    complete = all(finished.get(s, 0) >= EXPECTED_SEEDS for s in (REFERENCE, *STRATEGIES))
+    if complete or results.empty:
+        return results
+    return results.assign(verdict=NOT_JUDGED)
 
 
 def compare(frame: pd.DataFrame) -> pd.DataFrame:

@@ -9,13 +9,20 @@ from typing import Any
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, STRATEGIES, compare, outcomes
+from neuroarm.analysis.pretraining import (
+    EXPECTED_SEEDS,
+    OUTCOMES,
+    REFERENCE,
+    compare,
+    finished_seeds,
+    judged,
+    outcomes,
+)
 from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
 from neuroarm.runs.records import write_text
 from neuroarm.viz.figures import seeds_label, values_label, with_map
 
-EXPECTED_SEEDS = 10
 UNITS = {"test_mean": "steps", "test_reach": "points"}
 
 
@@ -54,15 +61,16 @@ def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
 
 def write(settings: Any, out: Path) -> list[Path]:
     frame, diverged = outcomes(settings.results_root)
-    results = compare(frame)
-    seeds = frame.groupby("strategy").seed.nunique() if not frame.empty else {}
-    missing = [f"{s}: {seeds.get(s, 0)}" for s in (REFERENCE, *STRATEGIES)
-               if seeds.get(s, 0) < EXPECTED_SEEDS]  # fmt: skip
+    finished = finished_seeds(frame, diverged)
+    results = judged(compare(frame), finished)
+    missing = [f"{s}: {n}" for s, n in finished.items() if n < EXPECTED_SEEDS]
     parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md")]
     if missing:
-        parts.append(f"\nNot complete (seeds of {EXPECTED_SEEDS}): " + "; ".join(missing) + ".\n")
-    if diverged:
-        parts.append("Diverged, left out: " + ", ".join(diverged) + ".\n")
+        counts = "; ".join(missing)
+        parts.append(f"\nNot complete (seeds finished, of {EXPECTED_SEEDS}): {counts}. "
+                     "Nothing is judged before every run is in.\n")  # fmt: skip
+    if not diverged.empty:
+        parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
     parts += [
         "\n## Paired differences\n",
         markdown(results) if not results.empty else "Not run yet.\n",
