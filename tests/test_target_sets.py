@@ -6,7 +6,14 @@ import pandas as pd
 import pytest
 
 from neuroarm.analysis.target_features import FEATURES
-from neuroarm.analysis.target_sets import N_SETS, effects, halves, held_out_scores, matters
+from neuroarm.analysis.target_sets import (
+    N_SETS,
+    all_in,
+    effects,
+    halves,
+    held_out_scores,
+    matters,
+)
 
 
 @pytest.fixture(scope="module")
@@ -43,3 +50,14 @@ def test_the_effects_are_standardized_coefficients_with_holm(study):
     sd = study.cycle_distance.std(ddof=0)
     assert mine.loc["cycle_distance", "coefficient"] == pytest.approx(200 * sd, rel=0.1)
     assert (mine["p (Holm)"] >= mine["p"]).all()
+
+
+@pytest.mark.parametrize(
+    ("complete", "diverged", "expected"),
+    [(150, 0, True), (149, 0, False), (148, 2, True), (147, 2, False), (0, 0, False)],
+)
+def test_the_study_judges_once_every_run_has_finished_diverged_ones_included(
+    complete, diverged, expected
+):
+    frame = pd.DataFrame({"target_seed": range(complete)})
+    assert all_in(frame, [f"run {i}" for i in range(diverged)]) is expected

@@ -76,6 +76,13 @@ def study_frame(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
     return pd.DataFrame(rows), left_out
 
 
+def all_in(frame: pd.DataFrame, left_out: list[str]) -> bool:
+    """Whether every one of the rule's ``N_SETS`` runs has finished: the complete ones
+    (``frame``, :func:`study_frame`) and the diverged ones it left out together; the
+    study judges nothing before."""
+    return len(frame) + len(left_out) >= N_SETS
+
+
 def halves(frame: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The rule's split by target seed: the permutation's first 75 fit, the rest judge."""
     order = np.random.default_rng(SPLIT_SEED).permutation(N_SETS)

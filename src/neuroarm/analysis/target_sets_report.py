@@ -14,6 +14,7 @@ from neuroarm.analysis.tables import markdown
 from neuroarm.analysis.target_sets import (
     N_SETS,
     OUTCOMES,
+    all_in,
     effects,
     held_out_scores,
     importances,
@@ -64,12 +65,12 @@ def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
 def write(settings: Any, out: Path) -> list[Path]:
     frame, left_out = study_frame(settings.results_root)
     parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
-             f"\nRuns: {len(frame)} of {N_SETS}."]  # fmt: skip
+             f"\nRuns: {len(frame) + len(left_out)} of {N_SETS} finished."]  # fmt: skip
     if left_out:
         parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
     effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
     summary = pd.DataFrame(columns=["outcome", "held_out_r2", "baseline_p", "matters"])
-    if len(frame) < N_SETS:
+    if not all_in(frame, left_out):
         parts.append(" Not complete: nothing is judged before every run is in.\n")
     elif not frame.empty:
         found = held_out_scores(frame)
