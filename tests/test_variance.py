@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
+from neuroarm.analysis import variance_report
 from neuroarm.analysis.variance import (
     NEITHER,
     NETWORK,
@@ -60,3 +61,29 @@ def test_the_verdict_follows_the_f_interval(scale, verdict):
     assert {c.number: c.verdict for c in found} == {"test_mean": verdict, "train_mean": verdict}
     share = scale**2 / (scale**2 + 1)
     assert found[0].share_targets == pytest.approx(share)
+
+
+def test_a_reading_is_judged_only_with_both_designs_at_ten_runs():
+    rows = []
+    for reading, n_network, n_targets in (("a", 10, 10), ("b", 10, 9), ("c", 0, 10)):
+        rows += [{"reading": reading, "design": NETWORK}] * n_network
+        rows += [{"reading": reading, "design": TARGETS}] * n_targets
+    counts = variance_report.design_counts(pd.DataFrame(rows))
+    assert counts[("b", TARGETS)] == 9 and counts[("c", NETWORK)] == 0
+    assert variance_report.complete_readings(counts) == {"a"}
+
+
+def test_the_table_withholds_the_verdict_of_an_incomplete_reading():
+    rng = np.random.default_rng(3)
+    rows = []
+    for reading in ("a", "b"):
+        for design, scale in ((NETWORK, 1.0), (TARGETS, 10.0)):
+            for seed in range(10):
+                rows.append({"reading": reading, "design": design, "seed": seed,
+                             "test_mean": 800 + scale * rng.normal(0, 20),
+                             "train_mean": 900 + scale * rng.normal(0, 20)})  # fmt: skip
+    found = components(pd.DataFrame(rows))
+    assert {c.verdict for c in found} == {TARGETS_DOMINATE}
+    shown = variance_report.table(found, {"a"}).set_index(["reading", "number"]).verdict
+    assert set(shown.loc["a"]) == {TARGETS_DOMINATE}
+    assert set(shown.loc["b"]) == {variance_report.NOT_JUDGED}

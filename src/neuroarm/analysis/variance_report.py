@@ -10,7 +10,13 @@ import pandas as pd
 
 from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
-from neuroarm.analysis.variance import components, design_frame, paper_half_width
+from neuroarm.analysis.variance import (
+    NETWORK,
+    TARGETS,
+    components,
+    design_frame,
+    paper_half_width,
+)
 from neuroarm.runs.records import write_text
 
 EXPECTED = 10  # runs per design and reading
@@ -20,7 +26,13 @@ def _interval(e) -> str:
     return f"{e.value:.0f} [{e.low:.0f}, {e.high:.0f}]"
 
 
-def table(found) -> pd.DataFrame:
+NOT_JUDGED = "not judged yet"
+
+
+def table(found, complete: set[str]) -> pd.DataFrame:
+    """One row per reading and number; the verdict only for the readings in ``complete``
+    (both designs at ``EXPECTED`` runs, :func:`complete_readings`), ``NOT_JUDGED``
+    for the others."""
     half = paper_half_width()
     return pd.DataFrame(
         [
@@ -34,7 +46,7 @@ def table(found) -> pd.DataFrame:
                     f"{c.ratio.value:.2f} [{c.ratio.low:.2f}, {c.ratio.high:.2f}]"
                 ),
                 "targets' share": f"{c.share_targets:.2f}",
-                "verdict": c.verdict,
+                "verdict": c.verdict if c.reading in complete else NOT_JUDGED,
                 "sd of a new draw [steps]": f"{c.draw_sd:.0f}",
                 "against the paper's mean CI half-width": f"{c.draw_sd / half:.1f} x",
             }
@@ -43,10 +55,24 @@ def table(found) -> pd.DataFrame:
     )
 
 
+def design_counts(frame: pd.DataFrame) -> dict[tuple[str, str], int]:
+    """Per reading of ``frame`` (:func:`~neuroarm.analysis.variance.design_frame`) and
+    design, its finished runs (0 for a design with none)."""
+    counts = frame.groupby(["reading", "design"]).size() if not frame.empty else pd.Series()
+    readings = sorted(set(frame.reading)) if not frame.empty else []
+    return {(r, d): int(counts.get((r, d), 0)) for r in readings for d in (NETWORK, TARGETS)}
+
+
+def complete_readings(counts: dict[tuple[str, str], int]) -> set[str]:
+    """The readings whose two designs both have ``EXPECTED`` runs: the rule judges them."""
+    readings = {r for r, _ in counts}
+    return {r for r in readings if all(counts[r, d] >= EXPECTED for d in (NETWORK, TARGETS))}
+
+
 def write(settings: Any, out: Path) -> list[Path]:
     frame = design_frame(settings.results_root)
     found = components(frame)
-    counts = frame.groupby(["reading", "design"]).size() if not frame.empty else pd.Series()
+    counts = design_counts(frame)
     incomplete = [f"{r} / {d}: {n}" for (r, d), n in counts.items() if n < EXPECTED]
     parts = ["# Targets against network: where the seeds' spread comes from\n",
              rule_text("variance_rule.md")]  # fmt: skip
@@ -54,8 +80,10 @@ def write(settings: Any, out: Path) -> list[Path]:
         parts.append("\nNot run yet.\n")
     else:
         if incomplete:
-            parts.append(f"\nNot complete (runs of {EXPECTED}): " + "; ".join(incomplete) + ".\n")
-        parts += ["\n## Components\n", markdown(table(found))]
+            listed = "; ".join(incomplete)
+            parts.append(f"\nNot complete (runs of {EXPECTED}): {listed}. A reading is judged "
+                         "once both its designs are complete.\n")  # fmt: skip
+        parts += ["\n## Components\n", markdown(table(found, complete_readings(counts)))]
     text = "\n".join(parts) + "\n"
     return [
         write_text(out / "variance.md", text),
