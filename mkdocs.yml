@@ -41,6 +41,7 @@ nav:
       - Learning, transient and geometry: results/learning.md
       - The input map: results/input-map.md
       - Targets against network: results/variance.md
+      - The default reading on unseen seeds: results/default-reading.md
       - What makes a target set learn faster: results/target-sets.md
       - Which pre-training helps: results/pretraining.md
       - The readings study: results/readings.md

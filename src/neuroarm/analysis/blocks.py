@@ -169,6 +169,20 @@ def _holdout(root: Path) -> str:
             + ", ".join(pooled) + ".\n")  # fmt: skip
 
 
+def _default_reading(root: Path) -> str:
+    """The default-reading rule on seeds 3-9: each reading's score and the decision
+    (from default_reading.csv)."""
+    path = root / "paper_figures" / "default_reading.csv"
+    if not path.exists():
+        return "Seeds 3-9: not run yet.\n"
+    frame = pd.read_csv(path)
+    scores = ", ".join(
+        f"`{row.reading}` {row.score} of {row.numbers} ({row.finished} of {row.runs} runs)"
+        for row in frame.itertuples()
+    )
+    return f"Seeds 3-9: {scores}; {frame.decision.iloc[0]}.\n"
+
+
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "verdicts": _verdicts,
     "input-map": _input_map,
@@ -176,6 +190,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "default-run": _default_run,
     "follow-on": _follow_on,
     "holdout": _holdout,
+    "default-reading": _default_reading,
 }
 
 

@@ -11,6 +11,7 @@ precision.md, precision.csv                                 (32 bits against 64)
 learning.md, learning.csv, learning_runs.csv, learning.png   (transient, geometry, rest)
 input_map.md, input_map.csv                                 (sct against tfww, paired)
 variance.md, variance.csv                                   (targets against network)
+default_reading.md, default_reading.csv                     (the default on seeds 3-9)
 pretraining.md, pretraining.csv, pretraining.png            (pre-training strategies)
 target_sets.md, target_sets.csv, target_sets.png            (what makes a set learn faster)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
@@ -30,6 +31,7 @@ import pandas as pd
 
 from neuroarm.analysis import (
     controllers_report,
+    default_reading_report,
     input_map_report,
     learning_report,
     precision,
@@ -102,6 +104,7 @@ OUTPUTS = (
     "learning",
     "input_map",
     "variance",
+    "default_reading",
     "pretraining",
     "target_sets",
 )
@@ -151,6 +154,7 @@ STUDY_REPORTS = {
     "learning": learning_report.write,
     "input_map": input_map_report.write,
     "variance": variance_report.write,
+    "default_reading": default_reading_report.write,
     "pretraining": pretraining_report.write,
     "target_sets": target_sets_report.write,
 }

@@ -317,9 +317,17 @@ def holdout_ids(target_counts: tuple[int, ...]) -> set[str]:
 def holdout_rows(
     reading: Reading, published: dict, target_counts: tuple[int, ...], **args: Any
 ) -> list[Row]:
-    """The hold-out's numbers of one reading (readings_holdout_rule.md): Table 1's five
-    numbers and the test speed-up at each of ``target_counts``, and Fig 2's deficit."""
+    """The hold-out's numbers of one reading (readings_holdout_rule.md), judged on its
+    pooled verdict alone, as that rule says."""
     comparison = Comparison(reading.study(), published, **args, seeds_must_agree=False)
+    return holdout_numbers(comparison, published, target_counts)
+
+
+def holdout_numbers(
+    comparison: Comparison, published: dict, target_counts: tuple[int, ...]
+) -> list[Row]:
+    """The hold-out's numbers as ``comparison`` judges them: Table 1's five numbers and
+    the test speed-up at each of ``target_counts``, and Fig 2's deficit."""
     rows = [row for row in comparison.table1_rows() if int(row.id.split("_")[1]) in target_counts]
     claims = {claim["id"]: claim for claim in published["claims"]}
     rows += [comparison.speedup_row(claims["speedup_5_6_9"], n) for n in target_counts]
