@@ -89,3 +89,23 @@ def test_verdicts_wait_for_every_strategys_ten_seeds(short, judged_as_ruled):
     expected = list(results.verdict) if judged_as_ruled else [NOT_JUDGED] * len(results)
     assert list(out.verdict) == expected
     assert HELPS in list(results.verdict)  # the rule's verdict exists to be withheld
+
+
+def test_the_readme_sentence_per_outcome():
+    from neuroarm.analysis.blocks import _pretraining_sentence
+
+    rows = pd.DataFrame(
+        {"outcome": ["test_mean"] * 3, "strategy": ["random", "double", "none"],
+         "seeds": [10, 10, 9], "mean difference": [-40.04, 12.0, 300.0],
+         "low": [-70.0, -5.0, 200.0], "high": [-10.0, 29.0, 400.0],
+         "verdict": [HELPS, NONE, HURTS]}
+    )  # fmt: skip
+    assert _pretraining_sentence("test_mean", rows) == (
+        "- Pre-training against cyclic training, test mean [steps]: random -40.0 [-70.0, -10.0] "
+        "(10 seeds); double +12.0 [-5.0, +29.0] (10 seeds); none +300.0 [+200.0, +400.0] "
+        "(9 seeds). By the rule, helps: random; hurts: none; no difference detected: double."
+    )
+    waiting = rows.assign(verdict=NOT_JUDGED).iloc[:1]
+    assert _pretraining_sentence("test_mean", waiting).endswith(
+        "By the rule, not judged yet (the rule judges once all 50 runs are in)."
+    )

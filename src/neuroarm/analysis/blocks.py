@@ -22,6 +22,8 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
+from neuroarm.analysis import pretraining
+
 ROOT = Path(__file__).resolve().parents[3]
 FIGURES = ROOT / "paper_figures"
 RUNS = ROOT / "runs"
@@ -138,11 +140,29 @@ def _follow_on(root: Path) -> str:
     pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if pre.empty:
         lines.append("- Pre-training: not run yet.")
-    for _, row in pre.iterrows():
-        lines.append(f"- Pre-training, {row.strategy} against cyclic, {row.outcome}: "
-                     f"{row['mean difference']:+.1f} [{row.low:+.1f}, {row.high:+.1f}] over "
-                     f"{row.seeds} seeds, {row.verdict}.")  # fmt: skip
+    for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
+        lines.append(_pretraining_sentence(outcome, rows))
     return "\n".join(lines) + "\n"
+
+
+PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
+
+
+def _pretraining_sentence(outcome: str, rows: pd.DataFrame) -> str:
+    """One outcome of pretraining.csv in a sentence: each strategy's paired difference
+    from cyclic training with its 95% CI and seeds, then what the rule says of them."""
+    differences = "; ".join(
+        f"{r.strategy} {r['mean difference']:+.1f} [{r.low:+.1f}, {r.high:+.1f}] ({r.seeds} seeds)"
+        for _, r in rows.iterrows()
+    )
+    if (rows.verdict == pretraining.NOT_JUDGED).all():
+        runs = pretraining.EXPECTED_SEEDS * (1 + len(pretraining.STRATEGIES))
+        judged = f"{pretraining.NOT_JUDGED} (the rule judges once all {runs} runs are in)"
+    else:
+        groups = rows.groupby("verdict", sort=True).strategy.agg(", ".join)
+        judged = "; ".join(f"{verdict}: {names}" for verdict, names in groups.items())
+    label = PRETRAINING_OUTCOMES.get(outcome, outcome)
+    return f"- Pre-training against cyclic training, {label}: {differences}. By the rule, {judged}."
 
 
 def _holdout(root: Path) -> str:
