@@ -149,3 +149,11 @@ def test_the_target_set_title_is_read_from_its_runs():
         "reading gravity x4 / mid / map sct, precision 32 bits, targets per set 5, "
         "network seed 0 | 1, training cycles 20, test tasks 200"
     )
+
+
+@pytest.mark.parametrize(
+    ("seeds", "expected"),
+    [([0], "seed 0 only"), ([2, 0, 1], "seed 0 of seeds 0-2"), ([1, 3], "seed 1 of seeds 1, 3")],
+)
+def test_a_panel_says_which_seed_it_shows_of_which(seeds, expected):
+    assert figures.shown_of(seeds) == expected

@@ -265,8 +265,8 @@ def _outputs_of(
     written = figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
     for exp in EXPERIMENTS:
         panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
-        seeds = max((len(c.seeds) for c in study[exp.name].values()), default=0)
-        shown = f"each panel: its first seed's run (of {seeds})" if seeds else "not run yet"
+        ran = any(study[exp.name].values())
+        shown = "each panel: one seed's run, of the seeds in brackets" if ran else "not run yet"
         title = f"{exp.figure}: time to target by {exp.label}\n{label}; {shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
         curves = figures.learning_curves(
@@ -290,7 +290,9 @@ def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFra
     tasks = condition.tasks(condition.seeds[0]) if condition else None
     label = condition_label(exp, value)
     if condition:
-        label += f" [seed {condition.seeds[0]}, {condition.profile} scale]"
+        from neuroarm.viz.figures import shown_of
+
+        label += f" [{shown_of(condition.seeds)}, {condition.profile} scale]"
     return label, tasks
 
 

@@ -45,6 +45,15 @@ def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
     return "seeds " + ", ".join(map(str, unique))
 
 
+def shown_of(seeds: Sequence[int]) -> str:
+    """Which seed a one-run panel shows, of the seeds its condition has: "seed 0 only",
+    or "seed 0 of seeds 0-2" (the lowest; :func:`seeds_label` names them)."""
+    lowest = min(seeds)
+    if len(set(seeds)) == 1:
+        return f"seed {lowest} only"
+    return f"seed {lowest} of {seeds_label(seeds)}"
+
+
 def values_label(name: str, values: Iterable[Any]) -> str:
     """What a figure's runs used of one setting, for its title: ``"<name> <value>"`` when
     they agree, ``"<name> <a> | <b>"`` (sorted) when they do not, ``"<name> none"`` for no
