@@ -157,3 +157,18 @@ def test_the_target_set_title_is_read_from_its_runs():
 )
 def test_a_panel_says_which_seed_it_shows_of_which(seeds, expected):
     assert figures.shown_of(seeds) == expected
+
+
+@pytest.mark.parametrize(
+    ("counts", "expected"),
+    [
+        ([], "0 seeds"),
+        ([1, 1], "1 seed"),
+        ([3, 3, 3], "3 seeds"),
+        ([1, 3, 1], "1-3 seeds per line"),
+    ],
+)
+def test_a_learning_panel_title_counts_seeds_per_line(counts, expected):
+    from neuroarm.viz.learning_figures import seed_counts
+
+    assert seed_counts(pd.Series(counts, dtype=int)) == expected

@@ -17,6 +17,15 @@ from neuroarm.viz.figures import STEPS_LABEL, with_map
 Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
 
 
+def seed_counts(counts: pd.Series) -> str:
+    """A panel's seeds per line, for its title: "3 seeds", "1 seed", "1-3 seeds per
+    line" where its lines differ, "0 seeds" for none."""
+    low, high = (int(counts.min()), int(counts.max())) if len(counts) else (0, 0)
+    if low == high:
+        return f"{low} seed" + ("" if low == 1 else "s")
+    return f"{low}-{high} seeds per line"
+
+
 def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
     """The figure from :func:`neuroarm.analysis.learning_report.curves` rows (with a
     ``reading`` column); a figure saying "not run yet" without any."""
@@ -37,17 +46,19 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
             axis = axes[row][column]
             mine = curves[(curves.reading == reading) & (curves.experiment == experiment)]
             for condition, lines in mine.groupby("condition", sort=False):
-                line = axis.plot(lines.cycle, lines["mean"], label=str(condition))[0]
+                n = int(lines.seeds.iloc[0])
+                label = f"{condition} ({n} seed{'' if n == 1 else 's'})"
+                line = axis.plot(lines.cycle, lines["mean"], label=label)[0]
                 axis.fill_between(lines.cycle, lines.low, lines.high, alpha=0.2,
                                   color=line.get_color(), linewidth=0)  # fmt: skip
                 after = lines.cycle.max() + 1.5
                 axis.plot([lines.cycle.max(), after], [lines["mean"].iloc[-1],
                           lines.test_mean.iloc[0]], ":", color=line.get_color())  # fmt: skip
                 axis.plot([after], [lines.test_mean.iloc[0]], "s", color=line.get_color())
-            seeds = int(mine.seeds.max()) if not mine.empty else 0
             scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
-            runs = f"{seeds} seed" + ("" if seeds == 1 else "s")
-            axis.set_title(f"{experiment}\n{with_map(reading)} ({runs}{scale})", fontsize=9)
+            axis.set_title(
+                f"{experiment}\n{with_map(reading)} ({seed_counts(mine.seeds)}{scale})", fontsize=9
+            )
             axis.set_xlabel("training cycle (square: test phase)")
             axis.set_ylim(*Y_LIMITS)
             if column == 0:
