@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats
+from synthetic import task_table
 
 from neuroarm.analysis import paper
 from neuroarm.analysis.comparison import Comparison
@@ -33,22 +34,7 @@ def write_run(
     """A run record with the given training and test steps (2000 = timeout)."""
     run_dir = root / experiment / name
     run_dir.mkdir(parents=True)
-    rows = [
-        {
-            "phase": phase,
-            "task": i,
-            "cycle": 0,
-            "target": i % 3,
-            "target_xyz": [0.0, 0.0, 0.5],
-            "steps": float(s),
-            "reached": bool(s < max_steps),
-            "final_error": 0.01,
-            "wall_s": 0.1,
-        }
-        for phase, steps in (("train", train), ("test", test))
-        for i, s in enumerate(steps)
-    ]
-    pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
+    task_table(train, test, max_steps).to_parquet(run_dir / TASKS_TABLE)
     metadata = {
         "experiment_name": experiment,
         "seed": seed,

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from omegaconf import OmegaConf
+from synthetic import task_table
 
 from neuroarm.analysis import default_reading as dr
 from neuroarm.analysis import verdicts as v
@@ -89,16 +90,10 @@ def write_runs(compose_config, root, reading, outcomes, seeds, status="complete"
             cfg = OmegaConf.merge(base, {"seed": seed})
             run_dir = root / experiment / f"{reading}_{override}_s{seed}"
             run_dir.mkdir(parents=True)
-            rows = [
-                {"phase": phase, "task": i, "cycle": 0, "target": i % 3,
-                 "target_xyz": [0.0, 0.0, 0.5], "steps": float(s), "reached": bool(s < 2000),
-                 "diverged": False, "final_error": 0.01, "wall_s": 0.1}
-                for phase, steps in (("train", train), ("test", test))
-                for i, s in enumerate(steps)
-            ]  # fmt: skip
+            tasks = task_table(train, test)
             if status == "diverged":
-                rows[-1]["diverged"] = True
-            pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
+                tasks.loc[tasks.index[-1], "diverged"] = True
+            tasks.to_parquet(run_dir / TASKS_TABLE)
             (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(cfg))
             metadata = {"experiment_name": experiment, "seed": seed, "profile": "paper",
                         "status": status, "learning_rate": float(cfg.learning_rate),

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 from omegaconf import OmegaConf
+from synthetic import task_table
 
 from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import (
@@ -91,14 +92,7 @@ def write_reading(
         for seed in seeds:
             run_dir = root / stage / f"{name}_{condition}_s{seed}"
             run_dir.mkdir(parents=True)
-            rows = [
-                {"phase": phase, "task": i, "cycle": 0, "target": i % 3,
-                 "target_xyz": [0.0, 0.0, 0.5], "steps": float(s), "reached": bool(s < 2000),
-                 "diverged": False, "final_error": 0.01, "wall_s": 0.1}
-                for phase, steps in (("train", train), ("test", test))
-                for i, s in enumerate(steps)
-            ]  # fmt: skip
-            pd.DataFrame(rows).to_parquet(run_dir / TASKS_TABLE)
+            task_table(train, test).to_parquet(run_dir / TASKS_TABLE)
             cfg = config(task, lr, seed, factor, perturbation, size)
             (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.create(cfg)))
             metadata = {

@@ -21,7 +21,7 @@ from neuroarm.analysis.pretraining import (
 from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
 from neuroarm.runs.records import write_text
-from neuroarm.viz.figures import seeds_label, values_label, with_map
+from neuroarm.viz.figures import runs_label, seeds_label
 
 UNITS = {"test_mean": "steps", "test_reach": "points"}
 
@@ -31,12 +31,8 @@ def protocol_label(frame: pd.DataFrame) -> str:
     under, read from their records: reading (with its map), precision, scale and seeds."""
     if frame.empty:
         return "not run yet"
-    return ", ".join([
-        values_label("reading", frame.reading.map(with_map)),
-        values_label("precision", frame.precision.map("{} bits".format)),
-        values_label("scale", frame.scale),
-        seeds_label(frame.seed),
-    ])  # fmt: skip
+    named = runs_label(frame, {"reading": "reading", "precision": "precision", "scale": "scale"})
+    return f"{named}, {seeds_label(frame.seed)}"
 
 
 def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:

@@ -22,23 +22,17 @@ from neuroarm.analysis.target_sets import (
     study_frame,
 )
 from neuroarm.runs.records import write_text
-from neuroarm.viz.figures import values_label, with_map
+from neuroarm.viz.figures import runs_label
+
+PROTOCOL = {"reading": "reading", "precision": "precision", "n_targets": "targets per set",
+            "network_seed": "network seed", "train_cycles": "training cycles",
+            "test_tasks": "test tasks"}  # fmt: skip
 
 
 def protocol_label(frame: pd.DataFrame) -> str:
     """What the runs of ``frame`` (:func:`~neuroarm.analysis.target_sets.study_frame`) ran
-    under, read from their records: reading (with its map), precision, targets per set,
-    network seed, training cycles and test tasks."""
-    if frame.empty:
-        return "not run yet"
-    return ", ".join([
-        values_label("reading", frame.reading.map(with_map)),
-        values_label("precision", frame.precision.map("{} bits".format)),
-        values_label("targets per set", frame.n_targets),
-        values_label("network seed", frame.network_seed),
-        values_label("training cycles", frame.train_cycles),
-        values_label("test tasks", frame.test_tasks),
-    ])  # fmt: skip
+    under, read from their records (:data:`PROTOCOL`)."""
+    return runs_label(frame, PROTOCOL)
 
 
 def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:

@@ -62,6 +62,20 @@ def values_label(name: str, values: Iterable[Any]) -> str:
     return f"{name} {' | '.join(unique) if unique else 'none'}"
 
 
+def runs_label(frame: pd.DataFrame, columns: dict[str, str]) -> str:
+    """What a study's runs (one row each in ``frame``) ran under, for a figure's title:
+    :func:`values_label` of each column, under its name in ``columns``; ``reading`` is
+    shown with its map (:func:`with_map`), ``precision`` in bits; "not run yet" for no
+    runs."""
+    if frame.empty:
+        return "not run yet"
+    shown = {"reading": with_map, "precision": "{} bits".format}
+    return ", ".join(
+        values_label(name, frame[column].map(shown.get(column, str)))
+        for column, name in columns.items()
+    )
+
+
 def with_map(reading: str) -> str:
     """A reading's name with its input map always named (``... / map sct`` where the
     name leaves the spec's map out, :func:`~neuroarm.analysis.readings.map_of_reading`),
