@@ -109,3 +109,33 @@ def test_the_readme_sentence_per_outcome():
     assert _pretraining_sentence("test_mean", waiting).endswith(
         "By the rule, not judged yet (the rule judges once all 50 runs are in)."
     )
+
+
+def test_the_machines_table_counts_runs_per_strategy_and_cpu():
+    from neuroarm.analysis.pretraining_report import machines
+
+    frame = pd.DataFrame(
+        {"strategy": ["random", "cyclic", "cyclic", "random"],
+         "cpu": ["AMD", "Xeon", "Xeon", "Xeon"]}
+    )  # fmt: skip
+    table = machines(frame)
+    assert list(table.strategy) == ["cyclic", "random"]
+    assert table.set_index("strategy").to_dict() == {
+        "AMD": {"cyclic": 0, "random": 1}, "Xeon": {"cyclic": 2, "random": 1}
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("segments", "expected"),
+    [
+        (None, ["not recorded"]),
+        ([{"at": "t0"}], ["not recorded"]),
+        ([{"machine": {"cpu": "AMD"}}], ["AMD"]),
+        ([{"machine": {"cpu": "Xeon"}}, {"machine": {"cpu": "AMD"}},
+          {"machine": {"cpu": "Xeon"}}], ["Xeon", "AMD"]),  # a run resumed elsewhere
+    ],
+)  # fmt: skip
+def test_the_cpus_a_record_ran_on(segments, expected):
+    from neuroarm.runs.provenance import cpus_of
+
+    assert cpus_of({} if segments is None else {"segments": segments}) == expected

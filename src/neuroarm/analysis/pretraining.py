@@ -20,7 +20,8 @@ from statsmodels.stats.multitest import multipletests
 from neuroarm.analysis.readings import reading_of
 from neuroarm.analysis.stats import CONFIDENCE
 from neuroarm.analysis.study import finished_runs
-from neuroarm.runs.records import load_tasks
+from neuroarm.runs.provenance import cpus_of
+from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.task.schedule import RANDOM, TEST
 
 EXPERIMENT = "pretraining"
@@ -49,8 +50,8 @@ def strategy_of(cfg) -> str:
 
 def outcomes(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """One row per complete run (strategy, seed, what it ran under: reading, precision
-    [bits], task scale; both outcomes), and one per diverged run (strategy, seed,
-    run_name)."""
+    [bits], task scale, the CPU model(s) it ran on; both outcomes), and one per diverged
+    run (strategy, seed, run_name)."""
     rows, diverged = [], []
     for row, cfg in finished_runs(results_root, EXPERIMENT):
         if row.status != "complete":
@@ -67,6 +68,7 @@ def outcomes(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
                 "reading": reading_of(cfg),
                 "precision": int(cfg.adaptation.precision),
                 "scale": str(cfg.task.name),
+                "cpu": " + ".join(cpus_of(read_metadata(row.run_dir))),
                 "test_mean": float(test.steps.mean()),
                 "test_reach": 100.0 * float(test.reached.mean()),
             }

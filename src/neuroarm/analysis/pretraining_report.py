@@ -13,6 +13,7 @@ from neuroarm.analysis.pretraining import (
     EXPECTED_SEEDS,
     OUTCOMES,
     REFERENCE,
+    STRATEGIES,
     compare,
     finished_seeds,
     judged,
@@ -33,6 +34,22 @@ def protocol_label(frame: pd.DataFrame) -> str:
         return "not run yet"
     named = runs_label(frame, {"reading": "reading", "precision": "precision", "scale": "scale"})
     return f"{named}, {seeds_label(frame.seed)}"
+
+
+MACHINES = (
+    "One seed's runs share its draws, but the same code on another CPU can take other "
+    "steps (the last bits of numpy's vector kernels differ; `neuroarm.runs.provenance`), so "
+    "a strategy whose runs were made on another CPU than cyclic training's differs from it "
+    "by that as well. The rule does not name the machine, and this report does not "
+    "separate its part. The runs per strategy and CPU:\n"
+)
+
+
+def machines(frame: pd.DataFrame) -> pd.DataFrame:
+    """Runs per strategy (rows, cyclic first) and CPU model (columns)."""
+    order = [s for s in (REFERENCE, *STRATEGIES) if s in set(frame.strategy)]
+    table = pd.crosstab(frame.strategy, frame.cpu).reindex(order)
+    return table.reset_index().rename_axis(columns=None)
 
 
 def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
@@ -70,6 +87,9 @@ def write(settings: Any, out: Path) -> list[Path]:
     parts += [
         "\n## Paired differences\n",
         markdown(results) if not results.empty else "Not run yet.\n",
+        "\n## Machines\n",
+        MACHINES,
+        markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
     ]
     written = [
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),

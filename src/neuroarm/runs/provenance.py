@@ -146,6 +146,13 @@ def segment(first_task: int, at: str) -> dict[str, Any]:
     }
 
 
+def cpus_of(metadata: dict[str, Any]) -> list[str]:
+    """The CPU models a stored record's segments ran on, each once, in order of first
+    use; ``["not recorded"]`` for a record made before segments named the machine."""
+    found = [s.get("machine", {}).get("cpu") for s in metadata.get("segments") or []]
+    return list(dict.fromkeys(c for c in found if c)) or ["not recorded"]
+
+
 def last_segment(metadata: dict[str, Any]) -> dict[str, Any]:
     """The code and versions that made the latest tasks of a stored record. A record
     written before segments were recorded names only its commit and versions."""
