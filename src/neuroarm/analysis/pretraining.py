@@ -48,12 +48,12 @@ def strategy_of(cfg) -> str:
     return REFERENCE
 
 
-def outcomes(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """One row per complete run (strategy, seed, what it ran under: reading, precision
-    [bits], task scale, the CPU model(s) it ran on; both outcomes), and one per diverged
-    run (strategy, seed, run_name)."""
+def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """One row per complete run of ``experiment`` (strategy, seed, what it ran under:
+    reading, precision [bits], task scale, the CPU model(s) it ran on; both outcomes), and
+    one per diverged run (strategy, seed, run_name)."""
     rows, diverged = [], []
-    for row, cfg in finished_runs(results_root, EXPERIMENT):
+    for row, cfg in finished_runs(results_root, experiment):
         if row.status != "complete":
             diverged.append(
                 {"strategy": strategy_of(cfg), "seed": int(cfg.seed), "run_name": row.run_name}
@@ -95,6 +95,15 @@ def judged(results: pd.DataFrame, finished: dict[str, int]) -> pd.DataFrame:
     return results.assign(verdict=NOT_JUDGED)
 
 
+def paired(d: np.ndarray) -> dict[str, float]:
+    """Paired differences ``d`` (one per seed, at least two): their count, mean with the
+    95% t interval (n - 1 degrees of freedom), sd and the one-sample t-test p against 0."""
+    half = stats.t.ppf(0.5 + CONFIDENCE / 2, len(d) - 1) * d.std(ddof=1) / np.sqrt(len(d))
+    return {"seeds": len(d), "mean difference": float(d.mean()),
+            "low": float(d.mean() - half), "high": float(d.mean() + half),
+            "sd": float(d.std(ddof=1)), "p": float(stats.ttest_1samp(d, 0.0).pvalue)}  # fmt: skip
+
+
 def compare(frame: pd.DataFrame) -> pd.DataFrame:
     """Per strategy and outcome: seeds, mean paired difference, 95% CI, p, Holm p, verdict."""
     rows = []
@@ -109,11 +118,7 @@ def compare(frame: pd.DataFrame) -> pd.DataFrame:
             d = (wide[(outcome, strategy)] - wide[(outcome, REFERENCE)]).dropna().to_numpy()
             if len(d) < 2:
                 continue
-            half = stats.t.ppf(0.5 + CONFIDENCE / 2, len(d) - 1) * d.std(ddof=1) / np.sqrt(len(d))
-            p = float(stats.ttest_1samp(d, 0.0).pvalue)
-            found.append({"outcome": outcome, "strategy": strategy, "seeds": len(d),
-                          "mean difference": float(d.mean()), "low": float(d.mean() - half),
-                          "high": float(d.mean() + half), "p": p})  # fmt: skip
+            found.append({"outcome": outcome, "strategy": strategy, **paired(d)})
         if not found:
             continue
         adjusted = multipletests([r["p"] for r in found], method="holm")[1]

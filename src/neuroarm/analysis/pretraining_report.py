@@ -9,6 +9,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import pandas as pd
 
+from neuroarm.analysis import machine_check
 from neuroarm.analysis.pretraining import (
     EXPECTED_SEEDS,
     OUTCOMES,
@@ -52,6 +53,17 @@ def machines(frame: pd.DataFrame) -> pd.DataFrame:
     return table.reset_index().rename_axis(columns=None)
 
 
+def machine_check_section(results_root: Path) -> list[str]:
+    """The machine-check rule, its reruns' state and its table."""
+    table, diverged = machine_check.check(results_root)
+    parts = [rule_text("machine_check_rule.md")]
+    if table.empty:
+        return [*parts, "Not run yet.\n"]
+    if not diverged.empty:
+        parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
+    return [*parts, markdown(table)]
+
+
 def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
     """Each strategy's paired difference from cyclic training per outcome; ``protocol``:
     what the runs ran under, for the title (:func:`protocol_label`)."""
@@ -90,6 +102,8 @@ def write(settings: Any, out: Path) -> list[Path]:
         "\n## Machines\n",
         MACHINES,
         markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
+        "\n## Machine check\n",
+        *machine_check_section(settings.results_root),
     ]
     written = [
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),

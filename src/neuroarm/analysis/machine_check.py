@@ -1,0 +1,51 @@
+"""The machines' part in the pre-training comparison (``src/neuroarm/data/machine_check_rule.md``).
+
+The cyclic strategy's ten runs made again on another CPU, paired by seed with the
+pre-training study's own cyclic records: per outcome (test mean [steps], test reach
+rate [%]) the difference (rerun - record) per seed, its mean with the 95% t interval,
+its sd and the paired t-test p. The machines *differ* if p < 0.05. Nothing is judged
+before all ten reruns have finished.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from neuroarm.analysis import pretraining
+from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, paired
+
+EXPERIMENT = "pretraining_machine_check"
+EXPECTED = 10  # the cyclic strategy's seeds 0-9
+DIFFER, NONE, NOT_JUDGED = "the machines differ", "no machine difference detected", "not judged yet"
+
+
+def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int) -> pd.DataFrame:
+    """Per outcome: the paired difference of ``reruns`` against the cyclic ``records``
+    (both :func:`~neuroarm.analysis.pretraining.outcomes` frames), each side's CPUs and
+    the verdict; ``finished``: reruns finished, complete or diverged."""
+    if records.empty or reruns.empty:
+        return pd.DataFrame()
+    cyclic = records[records.strategy == REFERENCE].set_index("seed")
+    again = reruns.set_index("seed")
+    rows = []
+    for outcome in OUTCOMES:
+        d = (again[outcome] - cyclic[outcome]).dropna().to_numpy()
+        if len(d) < 2:
+            continue
+        found = paired(d)
+        judged = finished >= EXPECTED
+        verdict = (DIFFER if found["p"] < 0.05 else NONE) if judged else NOT_JUDGED
+        rows.append({"outcome": outcome, **found, "verdict": verdict,
+                     "records' CPU": " | ".join(sorted(set(cyclic.cpu))),
+                     "reruns' CPU": " | ".join(sorted(set(again.cpu)))})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def check(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The rule's table and the diverged reruns (strategy, seed, run_name)."""
+    records, _ = pretraining.outcomes(results_root)
+    reruns, diverged = pretraining.outcomes(results_root, EXPERIMENT)
+    finished = (reruns.seed.nunique() if not reruns.empty else 0) + len(diverged)
+    return compare_machines(records, reruns, finished), diverged
