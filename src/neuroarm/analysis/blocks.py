@@ -142,7 +142,23 @@ def _follow_on(root: Path) -> str:
         lines.append("- Pre-training: not run yet.")
     for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
         lines.append(_pretraining_sentence(outcome, rows))
+    path = figures / "machine_check.csv"
+    check = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+    if not check.empty:
+        lines.append(_machine_check_sentence(check))
     return "\n".join(lines) + "\n"
+
+
+def _machine_check_sentence(check: pd.DataFrame) -> str:
+    """machine_check.csv in a sentence: the cyclic reruns against the records per outcome."""
+    reruns, records = check["reruns' CPU"].iloc[0], check["records' CPU"].iloc[0]
+    parts = "; ".join(
+        f"{PRETRAINING_OUTCOMES.get(r.outcome, r.outcome)} {r['mean difference']:+.1f} "
+        f"[{r.low:+.1f}, {r.high:+.1f}], sd {r.sd:.1f} ({r.seeds} seeds, {r.verdict})"
+        for _, r in check.iterrows()
+    )
+    return (f"- The machines' part (`src/neuroarm/data/machine_check_rule.md`): cyclic "
+            f"training again on {reruns} against its records on {records}: {parts}.")  # fmt: skip
 
 
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}

@@ -53,9 +53,9 @@ def machines(frame: pd.DataFrame) -> pd.DataFrame:
     return table.reset_index().rename_axis(columns=None)
 
 
-def machine_check_section(results_root: Path) -> list[str]:
-    """The machine-check rule, its reruns' state and its table."""
-    table, diverged = machine_check.check(results_root)
+def machine_check_section(table: pd.DataFrame, diverged: pd.DataFrame) -> list[str]:
+    """The machine-check rule, its reruns' state and its table
+    (:func:`neuroarm.analysis.machine_check.check`)."""
     parts = [rule_text("machine_check_rule.md")]
     if table.empty:
         return [*parts, "Not run yet.\n"]
@@ -86,6 +86,7 @@ def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
 
 def write(settings: Any, out: Path) -> list[Path]:
     frame, diverged = outcomes(settings.results_root)
+    checked, check_diverged = machine_check.check(settings.results_root)
     finished = finished_seeds(frame, diverged)
     results = judged(compare(frame), finished)
     missing = [f"{s}: {n}" for s, n in finished.items() if n < EXPECTED_SEEDS]
@@ -103,11 +104,12 @@ def write(settings: Any, out: Path) -> list[Path]:
         MACHINES,
         markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
         "\n## Machine check\n",
-        *machine_check_section(settings.results_root),
+        *machine_check_section(checked, check_diverged),
     ]
     written = [
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
         write_text(out / "pretraining.csv", results.to_csv(index=False)),
+        write_text(out / "machine_check.csv", checked.to_csv(index=False)),
     ]
     fig = figure(results, protocol_label(frame))
     fig.savefig(out / "pretraining.png", dpi=120)
