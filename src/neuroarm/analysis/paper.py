@@ -266,11 +266,11 @@ def _outputs_of(
     for exp in EXPERIMENTS:
         panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
         ran = any(study[exp.name].values())
-        shown = "each panel: one seed's run, of the seeds in brackets" if ran else "not run yet"
-        title = f"{exp.figure}: time to target by {exp.label}\n{label}; {shown}"
+        shown = "one run per panel (its condition's seeds in brackets)" if ran else "not run yet"
+        title = f"{exp.figure}: time to target by {exp.label}\n{label}\n{shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
         curves = figures.learning_curves(
-            f"{exp.figure}: learning over time\n{label}; {shown}",
+            f"{exp.figure}: learning over time\n{label}\n{shown}",
             panels,
             window=settings.rolling_window,
         )
@@ -292,7 +292,7 @@ def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFra
     if condition:
         from neuroarm.viz.figures import shown_of
 
-        label += f" [{shown_of(condition.seeds)}, {condition.profile} scale]"
+        label += f"\n[{shown_of(condition.seeds)}, {condition.profile} scale]"
     return label, tasks
 
 
