@@ -17,10 +17,64 @@ from neuroarm.analysis.pretraining import (
 )
 from neuroarm.api import compose
 
+# each strategy as the rule defines it: (n_targets, test_targets, train_phase,
+# train_cycles, train_order); the tasks trained on follow from them
+RULE = {
+    "cyclic": (3, None, True, 20, "cyclic"),
+    "random": (3, None, True, 20, "random"),
+    "double": (3, None, True, 40, "cyclic"),
+    "none": (3, None, False, 20, "cyclic"),
+    "wider": (6, 3, True, 20, "cyclic"),
+}
 
-@pytest.mark.parametrize("strategy", ["cyclic", "random", "double", "none", "wider"])
-def test_each_strategys_config_is_recognised(strategy):
-    assert strategy_of(compose("+experiment=pretraining", f"+strategy={strategy}")) == strategy
+
+def design(cfg) -> tuple:
+    t = cfg.task
+    return (int(cfg.n_targets), t.test_targets, bool(t.train_phase), int(t.train_cycles),
+            t.train_order)  # fmt: skip
+
+
+def sweep_configs(compose_config) -> list:
+    """Every run of ``+experiment=pretraining`` composed as Hydra's basic sweeper
+    composes it: the experiment's sweep params first, then the command line."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    from neuroarm.config.sweep import sweep_points
+
+    hydra = compose_config("+experiment=pretraining", return_hydra_config=True).hydra
+    arguments = [*(f"{k}={v}" for k, v in hydra.sweeper.params.items()), "+experiment=pretraining"]
+    parsed = OverridesParser.create().parse_overrides(arguments)
+    return [compose_config(*point) for point in sweep_points(parsed)]
+
+
+def test_the_sweep_runs_every_strategy_as_the_rule_defines_it(compose_config):
+    configs = sweep_configs(compose_config)
+    assert len(configs) == 50
+    found = {}
+    for cfg in configs:
+        found.setdefault(strategy_of(cfg), set()).add(design(cfg))
+    assert found == {name: {rule} for name, rule in RULE.items()}
+
+
+@pytest.mark.parametrize(
+    ("changes", "expected"),
+    [
+        ({}, "cyclic"),
+        ({"n_targets": 6, "task": {"test_targets": 3}}, "wider"),
+        # the wider strategy's key without its six targets trains cyclically on three
+        ({"task": {"test_targets": 3}}, None),
+        ({"task": {"train_cycles": 40}}, "double"),
+        ({"task": {"train_cycles": 30}}, None),
+        ({"task": {"train_order": "random"}}, "random"),
+        ({"task": {"train_phase": False}}, "none"),
+        ({"n_targets": 4}, None),
+    ],
+)
+def test_a_record_is_a_strategy_only_if_its_design_is_the_rules(changes, expected):
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.merge(compose("+experiment=pretraining", "+strategy=cyclic"), changes)
+    assert strategy_of(cfg) == expected
 
 
 def frame(differences: dict[str, list[float]]) -> pd.DataFrame:

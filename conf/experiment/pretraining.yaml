@@ -5,7 +5,8 @@
 defaults:
   - override /reading: best_fit
 experiment_name: pretraining
-n_targets: 3
+# n_targets: config.yaml's 3. Not set here: Hydra's sweeper composes +strategy before
+# +experiment, so a value here would override the wider strategy's 6 targets.
 n_neurons: 5000
 learning_rate: 5.0e-5
 adaptation:

@@ -45,7 +45,8 @@ def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int)
 
 def check(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The rule's table and the diverged reruns (strategy, seed, run_name)."""
-    records, _ = pretraining.outcomes(results_root)
-    reruns, diverged = pretraining.outcomes(results_root, EXPERIMENT)
+    records = pretraining.outcomes(results_root).frame
+    found = pretraining.outcomes(results_root, EXPERIMENT)
+    reruns, diverged = found.frame, found.diverged
     finished = (reruns.seed.nunique() if not reruns.empty else 0) + len(diverged)
     return compare_machines(records, reruns, finished), diverged

@@ -10,6 +10,7 @@ otherwise ``no difference detected``).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -34,36 +35,62 @@ NOT_JUDGED = "not judged yet"
 EXPECTED_SEEDS = 10  # seeds 0-9 per strategy
 
 
-def strategy_of(cfg) -> str:
-    """Which strategy of conf/strategy/ a stored config is."""
+# each strategy's design as the rule defines it: (n_targets, test_targets, train_phase,
+# train_cycles, train_order); train_cycles is not a design factor without training
+DESIGNS = {
+    (3, None, True, 20, "cyclic"): REFERENCE,
+    (3, None, True, 20, RANDOM): "random",
+    (3, None, True, 40, "cyclic"): "double",
+    (3, None, False, None, "cyclic"): "none",
+    (6, 3, True, 20, "cyclic"): "wider",
+}
+
+
+def strategy_of(cfg) -> str | None:
+    """Which strategy of the rule a stored config runs, by its design (targets, test
+    targets, training phase, cycles and order); None for a design the rule does not name
+    (e.g. the wider strategy's key on three targets, which trains cyclically on them)."""
     task = cfg.task
-    if not task.train_phase:
-        return "none"
-    if task.get("train_order", "cyclic") == RANDOM:
-        return "random"
-    if task.get("test_targets") is not None:
-        return "wider"
-    if int(task.train_cycles) == 40:
-        return "double"
-    return REFERENCE
+    train_phase = bool(task.train_phase)
+    key = (
+        int(cfg.n_targets),
+        task.get("test_targets"),
+        train_phase,
+        int(task.train_cycles) if train_phase else None,
+        task.get("train_order", "cyclic"),
+    )
+    return DESIGNS.get(key)
 
 
-def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """One row per complete run of ``experiment`` (strategy, seed, what it ran under:
-    reading, precision [bits], task scale, the CPU model(s) it ran on; both outcomes), and
-    one per diverged run (strategy, seed, run_name)."""
-    rows, diverged = [], []
+@dataclass(frozen=True)
+class Outcomes:
+    """A study's finished runs (:func:`outcomes`): ``frame``, one row per complete run
+    (strategy, seed, what it ran under: reading, precision [bits], task scale, the CPU
+    model(s) it ran on; both outcomes); ``diverged``, one per diverged run (strategy,
+    seed, run_name); ``off_design``, the run names whose design the rule does not name
+    (:func:`strategy_of`), left out."""
+
+    frame: pd.DataFrame
+    diverged: pd.DataFrame
+    off_design: list[str]
+
+
+def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
+    """The finished runs of ``experiment``, by strategy (:class:`Outcomes`)."""
+    rows, diverged, off_design = [], [], []
     for row, cfg in finished_runs(results_root, experiment):
+        strategy = strategy_of(cfg)
+        if strategy is None:
+            off_design.append(row.run_name)
+            continue
         if row.status != "complete":
-            diverged.append(
-                {"strategy": strategy_of(cfg), "seed": int(cfg.seed), "run_name": row.run_name}
-            )
+            diverged.append({"strategy": strategy, "seed": int(cfg.seed), "run_name": row.run_name})
             continue
         tasks = load_tasks(row.run_dir)
         test = tasks[tasks.phase == TEST]
         rows.append(
             {
-                "strategy": strategy_of(cfg),
+                "strategy": strategy,
                 "seed": int(cfg.seed),
                 "reading": reading_of(cfg),
                 "precision": int(cfg.adaptation.precision),
@@ -73,7 +100,8 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> tuple[pd.DataF
                 "test_reach": 100.0 * float(test.reached.mean()),
             }
         )
-    return pd.DataFrame(rows), pd.DataFrame(diverged, columns=["strategy", "seed", "run_name"])
+    diverged_frame = pd.DataFrame(diverged, columns=["strategy", "seed", "run_name"])
+    return Outcomes(pd.DataFrame(rows), diverged_frame, sorted(off_design))
 
 
 def finished_seeds(frame: pd.DataFrame, diverged: pd.DataFrame) -> dict[str, int]:

@@ -37,6 +37,10 @@ def protocol_label(frame: pd.DataFrame) -> str:
     return f"{named}, {seeds_label(frame.seed)}"
 
 
+OFF_DESIGN = (
+    "\nLeft out, their design (targets, test targets, training phase, cycles, order) none of "
+    "the rule's strategies (`neuroarm.analysis.pretraining.DESIGNS`): "
+)
 MACHINES = (
     "One seed's runs share its draws, but the same code on another CPU can take other "
     "steps (the last bits of numpy's vector kernels differ; `neuroarm.runs.provenance`), so "
@@ -85,7 +89,8 @@ def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
 
 
 def write(settings: Any, out: Path) -> list[Path]:
-    frame, diverged = outcomes(settings.results_root)
+    found = outcomes(settings.results_root)
+    frame, diverged = found.frame, found.diverged
     checked, check_diverged = machine_check.check(settings.results_root)
     finished = finished_seeds(frame, diverged)
     results = judged(compare(frame), finished)
@@ -97,6 +102,8 @@ def write(settings: Any, out: Path) -> list[Path]:
                      "Nothing is judged before every run is in.\n")  # fmt: skip
     if not diverged.empty:
         parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
+    if found.off_design:
+        parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")
     parts += [
         "\n## Paired differences\n",
         markdown(results) if not results.empty else "Not run yet.\n",
