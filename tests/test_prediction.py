@@ -55,3 +55,30 @@ def test_a_p_class_counts_the_seeds_on_its_side():
 
 def test_a_bound_has_no_prediction():
     assert prediction_cell([1.0, 2.0, 3.0], None) == ""
+
+
+@pytest.mark.parametrize(
+    ("claim", "expected"),
+    [
+        ({"kind": "approx_mean", "value": 650.0}, Target(650.0)),
+        ({"kind": "mean", "value": 560.63}, Target(560.63)),
+        ({"kind": "all_timeouts"}, Target(100.0)),  # every task at 2000: 100% timeouts
+        ({"kind": "p_below", "value": 0.011}, Target(0.011, log=True)),
+        ({"kind": "mean_below", "value": 1000.0}, None),  # a bound
+        ({"kind": "mostly_timeouts"}, None),  # a shape
+    ],
+)
+def test_what_a_claims_prediction_compares_with(claim, expected):
+    from neuroarm.analysis.comparison import claim_target
+
+    assert claim_target(claim) == expected
+
+
+def test_every_published_claim_of_a_value_has_its_target():
+    from neuroarm.analysis.comparison import claim_target
+    from neuroarm.analysis.study import published
+
+    targets = {c["id"]: claim_target(c) for c in published()["claims"]}
+    assert targets["fig5d_p"] == Target(0.011, log=True)
+    assert targets["fig5a_all_timeouts"] == Target(100.0)
+    assert targets["fig5c_test_mean"] == Target(559.529)
