@@ -158,3 +158,14 @@ def test_an_unfinished_run_or_a_missing_size_judges_nothing():
     assert (missing.verdict, missing.ours) == (v.NOT_RUN, "")
     label = "fewer tasks completed, 2500 vs 5000 neurons [%]"
     assert (missing.id, missing.quantity, missing.published) == ("fewer_tasks_2500", label, "10-15")
+
+
+def test_sizes_with_no_seed_in_common_judge_nothing():
+    got = row({1: (90, 100)}, {0: (100, 100)})
+    assert (got.verdict, got.ours) == (v.NOT_RUN, "")
+
+
+def test_a_large_ensemble_that_reaches_nothing_gives_no_deficit():
+    """0 of 64 reached by 5000 neurons: the deficit, relative to it, is not a number."""
+    got = row({0: (10, 64)}, {0: (0, 64)})
+    assert (got.ours, got.verdict) == ("nan", v.NOT_REPRODUCED)

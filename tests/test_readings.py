@@ -194,6 +194,20 @@ def test_consecutive_distance_closes_the_cycle():
     assert consecutive_distance(square) == pytest.approx(1.0)
 
 
+def test_a_readings_target_distance_is_its_fig3d_runs_alone(tmp_path):
+    """The targets of write_reading's runs, (0.3, 0, 0.5), (0, 0.3, 0.5), (0.3, 0.3, 0.5):
+    closed-cycle distances sqrt(0.18), 0.3 and 0.3, mean 0.34142. Fig 5 A's run is given
+    targets 1 m apart; it must not enter."""
+    outcomes = {k: PAPER_LIKE[k] for k in ("fig3d_lr5e-5", "fig5a_no_learning")}
+    write_reading(tmp_path, "r", outcomes, seeds=(0,))
+    other = tmp_path / "readings_screen" / "r_fig5a_no_learning_s0" / METADATA_FILE
+    metadata = json.loads(other.read_text())
+    metadata["targets_xyz"] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]
+    other.write_text(json.dumps(metadata))
+    (reading,) = collect_readings(tmp_path)
+    assert reading.distances == [pytest.approx((np.sqrt(0.18) + 0.6) / 3)]
+
+
 READINGS = [
     "spec", "kv10", "vmax1", "one_ensemble", "radius1", "fixed_scaling", "threshold5cm",
     "gravity4_mid", "gravity3_tight", "gravity4_mid_radius1", "best_fit",

@@ -404,3 +404,40 @@ def test_the_rules_text_states_the_margin_it_judges_by(margin, shown):
     text = v.rules_text(margin)
     assert f"equivalence margin = {shown})" in text
     assert f"within {shown} of the published value" in text
+
+
+# --- gaps mutmut found (its count at f8993fe) --------------------------------------------
+
+
+def test_a_phase_mean_of_no_phase_is_an_error():
+    with pytest.raises(ValueError, match="phase=None"):
+        v.mean_rule(None, 900.0, None, 0.15)(measured())
+
+
+def test_under_n_steps_gives_the_same_ci_every_time_and_shows_it():
+    rule = v.mean_below_rule(1000.0, n_resamples=999, seed=0)
+    steps = list(np.linspace(500, 1500, 40))
+    first, again = rule(measured(steps=steps)), rule(measured(steps=steps))
+    assert first.ci == again.ci, "the bootstrap is seeded"
+    low, high = (float(x) for x in first.ci.split("-"))
+    assert low < np.mean(steps) < high
+
+
+def test_about_n_steps_and_p_below_show_no_interval():
+    assert v.approx_mean_rule(1400.0, 0.15)(measured(steps=[1400.0] * 10)).ci == ""
+    assert v.p_below_rule()(measured(p=0.01)).ci == ""
+
+
+def test_timeouts_of_a_phase_without_tasks_are_not_a_number():
+    got = v.timeouts_rule(TRAIN, mode_only=False)(measured(steps=[2000.0] * 10))
+    assert math.isnan(got.value) and got.verdict == v.NOT_REPRODUCED
+
+
+def test_the_timeout_bin_holds_the_timeouts_alone():
+    """Bins of 100 steps from 0: 1950 lies in 1900-2000, a timeout (2000) in 2000-2100.
+    Fifty of each tie, and the tie goes to the first bin: no peak at 2000. A bin from
+    1901 would pool both (100 tasks) and call it one."""
+    rule = v.timeouts_rule(TEST, mode_only=True)
+    assert rule(measured(steps=[1950.0] * 50 + [2000.0] * 50)).verdict == v.NOT_REPRODUCED
+    # the timeouts the mode by one task over the bin just below: a peak
+    assert rule(measured(steps=[1999.0] * 50 + [2000.0] * 51)).verdict == v.REPRODUCED

@@ -20,7 +20,7 @@ import pandas as pd
 
 from neuroarm.analysis.stats import Estimate, PhaseComparison, bootstrap_mean
 from neuroarm.runs.records import diverged_mask
-from neuroarm.task.schedule import TEST
+from neuroarm.task.schedule import TEST, TRAIN
 
 REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
@@ -119,6 +119,8 @@ def within(value: float, published: float, margin: float) -> bool:
 
 
 def _phase_estimate(comparison: PhaseComparison, phase: str) -> Estimate:
+    if phase not in (TRAIN, TEST):
+        raise ValueError(f"phase={phase!r}: a phase mean is of {TRAIN!r} or {TEST!r}")
     return comparison.test if phase == TEST else comparison.train
 
 
