@@ -64,3 +64,10 @@ def test_the_readme_sentence():
         "sd 13.3 (10 seeds, no machine difference detected); test reach rate [points] +1.5 "
         "[+1.2, +1.7], sd 0.3 (10 seeds, the machines differ)."
     )
+
+
+def test_a_reused_copy_is_not_a_rerun():
+    reruns = pd.DataFrame(
+        {"seed": [0, 1, 2], "reused_from": [None, "pretraining/run_s1", None]}
+    )  # fmt: skip
+    assert list(mc.reruns_only(reruns).seed) == [0, 2]

@@ -43,10 +43,18 @@ def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int)
     return pd.DataFrame(rows)
 
 
+def reruns_only(reruns: pd.DataFrame) -> pd.DataFrame:
+    """The runs that were made again: a record reused from the study's own run of the same
+    config (:mod:`neuroarm.runs.reuse`, ``reuse=true``) is a copy of it, not a rerun."""
+    if reruns.empty:
+        return reruns
+    return reruns[reruns.reused_from.isna()]
+
+
 def check(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The rule's table and the diverged reruns (strategy, seed, run_name)."""
     records = pretraining.outcomes(results_root).frame
     found = pretraining.outcomes(results_root, EXPERIMENT)
-    reruns, diverged = found.frame, found.diverged
+    reruns, diverged = reruns_only(found.frame), found.diverged
     finished = (reruns.seed.nunique() if not reruns.empty else 0) + len(diverged)
     return compare_machines(records, reruns, finished), diverged

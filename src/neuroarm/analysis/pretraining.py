@@ -88,6 +88,7 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
             continue
         tasks = load_tasks(row.run_dir)
         test = tasks[tasks.phase == TEST]
+        metadata = read_metadata(row.run_dir)
         rows.append(
             {
                 "strategy": strategy,
@@ -95,7 +96,8 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
                 "reading": reading_of(cfg),
                 "precision": int(cfg.adaptation.precision),
                 "scale": str(cfg.task.name),
-                "cpu": " + ".join(cpus_of(read_metadata(row.run_dir))),
+                "cpu": " + ".join(cpus_of(metadata)),
+                "reused_from": metadata.get("reused_from"),  # a copy of another run's record
                 "test_mean": float(test.steps.mean()),
                 "test_reach": 100.0 * float(test.reached.mean()),
             }
