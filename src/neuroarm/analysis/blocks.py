@@ -146,6 +146,8 @@ def _follow_on(root: Path) -> str:
     check = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if not check.empty:
         lines.append(_machine_check_sentence(check))
+    elif not pre.empty:
+        lines.append(f"- The machines' part (`{MACHINE_RULE}`): not run yet.")
     return "\n".join(lines) + "\n"
 
 
@@ -157,10 +159,11 @@ def _machine_check_sentence(check: pd.DataFrame) -> str:
         f"[{r.low:+.1f}, {r.high:+.1f}], sd {r.sd:.1f} ({r.seeds} seeds, {r.verdict})"
         for _, r in check.iterrows()
     )
-    return (f"- The machines' part (`src/neuroarm/data/machine_check_rule.md`): cyclic "
+    return (f"- The machines' part (`{MACHINE_RULE}`): cyclic "
             f"training again on {reruns} against its records on {records}: {parts}.")  # fmt: skip
 
 
+MACHINE_RULE = "src/neuroarm/data/machine_check_rule.md"
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
 
 
