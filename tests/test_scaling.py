@@ -39,7 +39,10 @@ def test_the_default_map_is_the_references_on_its_own_outputs():
 def test_nengos_sct_is_the_references_map_and_tfww_is_not():
     means, variances, states, sphere = reference_states()
     cube = unit_cube(states, means, variances)
-    np.testing.assert_array_equal(ScatteredHypersphere.spherical_transform_sct(cube), sphere)
+    # equal but for the last bit: numpy's SIMD sin/cos/arcsin kernels differ by CPU (on an
+    # AMD EPYC with AVX2, 276 of 6050 coordinates by up to 4.4e-16 from the reference's)
+    sct = ScatteredHypersphere.spherical_transform_sct(cube)
+    np.testing.assert_allclose(sct, sphere, rtol=0, atol=SCT_TOLERANCE)
     tfww = np.array([InputScaling(means, variances, "tfww")(s[:5], s[5:]) for s in states])
     assert np.abs(tfww - sphere).max() > 1.0, "tfww is another map of the cube"
 
