@@ -35,9 +35,30 @@ def leave_at_ctrl_c() -> None:
     signal.signal(signal.SIGINT, _leave)
 
 
+_interrupted = False  # a Ctrl-C has raised KeyboardInterrupt in this process
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    global _interrupted
+    _interrupted = True
+    signal.default_int_handler(signum, frame)
+
+
+def _quiet_after_interrupt(unraisable: object) -> None:
+    """``sys.unraisablehook``: silent once a Ctrl-C has been raised, Python's otherwise.
+
+    A ``KeyboardInterrupt`` raised inside a constructor (llvmlite's, while numba compiles
+    the first step) leaves an object whose finalizer then fails, and Python prints that
+    as "Exception ignored in ... Traceback" beside the one line the interrupt gives."""
+    if not _interrupted:
+        sys.__unraisablehook__(unraisable)
+
+
 def interrupt_at_ctrl_c() -> None:
-    """From now on Ctrl-C raises ``KeyboardInterrupt`` again, as Python's default does."""
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+    """From now on Ctrl-C raises ``KeyboardInterrupt`` again, as Python's default does;
+    the finalizers it leaves half-built stay quiet (:func:`_quiet_after_interrupt`)."""
+    signal.signal(signal.SIGINT, _interrupt)
+    sys.unraisablehook = _quiet_after_interrupt
 
 
 def was_interrupted(error: BaseException | None) -> bool:
