@@ -14,11 +14,17 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.analysis import pretraining
-from neuroarm.analysis.pretraining import OUTCOMES, REFERENCE, paired
+from neuroarm.analysis.pretraining import (
+    EXPECTED_SEEDS,
+    OUTCOMES,
+    REFERENCE,
+    finished_seeds,
+    paired,
+)
+from neuroarm.analysis.verdicts import NOT_JUDGED
 
 EXPERIMENT = "pretraining_machine_check"
-EXPECTED = 10  # the cyclic strategy's seeds 0-9
-DIFFER, NONE, NOT_JUDGED = "the machines differ", "no machine difference detected", "not judged yet"
+DIFFER, NONE = "the machines differ", "no machine difference detected"
 
 
 def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int) -> pd.DataFrame:
@@ -35,7 +41,7 @@ def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int)
         if len(d) < 2:
             continue
         found = paired(d)
-        judged = finished >= EXPECTED
+        judged = finished >= EXPECTED_SEEDS
         verdict = (DIFFER if found["p"] < 0.05 else NONE) if judged else NOT_JUDGED
         rows.append({"outcome": outcome, **found, "verdict": verdict,
                      "records' CPU": " | ".join(sorted(set(cyclic.cpu))),
@@ -51,10 +57,10 @@ def reruns_only(reruns: pd.DataFrame) -> pd.DataFrame:
     return reruns[reruns.reused_from.isna()]
 
 
-def check(results_root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The rule's table and the diverged reruns (strategy, seed, run_name)."""
-    records = pretraining.outcomes(results_root).frame
+def check(results_root: Path, records: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The rule's table and the diverged reruns (strategy, seed, run_name), against the
+    study's ``records`` (:func:`~neuroarm.analysis.pretraining.outcomes`' frame)."""
     found = pretraining.outcomes(results_root, EXPERIMENT)
     reruns, diverged = reruns_only(found.frame), found.diverged
-    finished = (reruns.seed.nunique() if not reruns.empty else 0) + len(diverged)
+    finished = finished_seeds(reruns, diverged)[REFERENCE]
     return compare_machines(records, reruns, finished), diverged

@@ -21,6 +21,7 @@ from statsmodels.stats.multitest import multipletests
 from neuroarm.analysis.readings import reading_of
 from neuroarm.analysis.stats import CONFIDENCE
 from neuroarm.analysis.study import finished_runs
+from neuroarm.analysis.verdicts import NOT_JUDGED
 from neuroarm.runs.provenance import cpus_of
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.task.schedule import RANDOM, TEST
@@ -31,7 +32,6 @@ STRATEGIES = ("random", "double", "none", "wider")
 # outcome -> True when lower is better
 OUTCOMES = {"test_mean": True, "test_reach": False}
 HELPS, HURTS, NONE = "helps", "hurts", "no difference detected"
-NOT_JUDGED = "not judged yet"
 EXPECTED_SEEDS = 10  # seeds 0-9 per strategy
 
 

@@ -91,7 +91,7 @@ def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
 def write(settings: Any, out: Path) -> list[Path]:
     found = outcomes(settings.results_root)
     frame, diverged = found.frame, found.diverged
-    checked, check_diverged = machine_check.check(settings.results_root)
+    checked, check_diverged = machine_check.check(settings.results_root, frame)
     finished = finished_seeds(frame, diverged)
     results = judged(compare(frame), finished)
     missing = [f"{s}: {n}" for s, n in finished.items() if n < EXPECTED_SEEDS]

@@ -17,6 +17,7 @@ from neuroarm.analysis.variance import (
     design_frame,
     paper_half_width,
 )
+from neuroarm.analysis.verdicts import NOT_JUDGED
 from neuroarm.runs.records import write_text
 
 EXPECTED = 10  # runs per design and reading
@@ -24,9 +25,6 @@ EXPECTED = 10  # runs per design and reading
 
 def _interval(e) -> str:
     return f"{e.value:.0f} [{e.low:.0f}, {e.high:.0f}]"
-
-
-NOT_JUDGED = "not judged yet"
 
 
 def table(found, complete: set[str]) -> pd.DataFrame:

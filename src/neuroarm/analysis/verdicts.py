@@ -26,6 +26,7 @@ REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
 DIRECTION = "direction only"
 NOT_RUN = "not run yet"
+NOT_JUDGED = "not judged yet"  # a study's verdict before all its rule's runs are in
 DIVERGED = "diverged"
 SEEDS_DISAGREE = "seeds disagree"  # pooled reproduced, but not in most seeds
 DEFAULT_MARGIN = 0.15
