@@ -34,21 +34,8 @@ def design(cfg) -> tuple:
             t.train_order)  # fmt: skip
 
 
-def sweep_configs(compose_config) -> list:
-    """Every run of ``+experiment=pretraining`` composed as Hydra's basic sweeper
-    composes it: the experiment's sweep params first, then the command line."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    from neuroarm.config.sweep import sweep_points
-
-    hydra = compose_config("+experiment=pretraining", return_hydra_config=True).hydra
-    arguments = [*(f"{k}={v}" for k, v in hydra.sweeper.params.items()), "+experiment=pretraining"]
-    parsed = OverridesParser.create().parse_overrides(arguments)
-    return [compose_config(*point) for point in sweep_points(parsed)]
-
-
-def test_the_sweep_runs_every_strategy_as_the_rule_defines_it(compose_config):
-    configs = sweep_configs(compose_config)
+def test_the_sweep_runs_every_strategy_as_the_rule_defines_it(sweep_configs):
+    configs = sweep_configs("pretraining")
     assert len(configs) == 50
     found = {}
     for cfg in configs:

@@ -61,3 +61,24 @@ def test_the_study_judges_once_every_run_has_finished_diverged_ones_included(
 ):
     frame = pd.DataFrame({"target_seed": range(complete)})
     assert all_in(frame, [f"run {i}" for i in range(diverged)]) is expected
+
+
+def test_the_sweep_runs_the_rules_150_target_sets(sweep_configs):
+    """Each run as target_sets_rule.md's "Runs" paragraph defines it, read key by key."""
+    configs = sweep_configs("target_sets")
+    assert sorted(int(cfg.task.target_seed) for cfg in configs) == list(range(150))
+    designs = {
+        (
+            int(cfg.seed), int(cfg.n_targets), cfg.load.name, float(cfg.load.factor),
+            float(cfg.arm.targets.perturbation), float(cfg.arm.targets.min_separation),
+            int(cfg.n_neurons), int(cfg.adaptation.n_ensembles), float(cfg.learning_rate),
+            cfg.adaptation.input_map, int(cfg.adaptation.precision), bool(cfg.task.train_phase),
+            int(cfg.task.train_cycles), cfg.task.train_order, cfg.task.test_targets,
+            int(cfg.task.n_test_tasks),
+        )
+        for cfg in configs
+    }  # fmt: skip
+    assert designs == {
+        (0, 5, "extra_gravity", 4.0, 0.4, 0.1, 5000, 5, 5e-5, "sct", 32, True, 20, "cyclic",
+         None, 200)
+    }  # fmt: skip
