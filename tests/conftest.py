@@ -35,18 +35,18 @@ def compose_config() -> Callable[..., DictConfig]:
 
 
 @pytest.fixture
-def sweep_configs(compose_config) -> Callable[[str], list[DictConfig]]:
-    """Every run of ``+experiment=<name>`` composed as Hydra's basic sweeper composes it:
-    the experiment's own sweep params first, then the command line."""
+def sweep_configs(compose_config) -> Callable[..., list[DictConfig]]:
+    """Every run of ``reproduce/run.py -m <arguments>`` composed as Hydra's basic sweeper
+    composes it: the experiment's own sweep params first, then the command line."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
     from neuroarm.config.sweep import sweep_points
 
-    def _sweep(experiment: str) -> list[DictConfig]:
-        command = f"+experiment={experiment}"
-        hydra = compose_config(command, return_hydra_config=True).hydra
-        arguments = [*(f"{k}={v}" for k, v in hydra.sweeper.params.items()), command]
-        parsed = OverridesParser.create().parse_overrides(arguments)
+    def _sweep(*arguments: str) -> list[DictConfig]:
+        experiment = next(a for a in arguments if a.startswith("+experiment="))
+        hydra = compose_config(experiment, return_hydra_config=True).hydra
+        sweep = [f"{k}={v}" for k, v in hydra.sweeper.params.items()]
+        parsed = OverridesParser.create().parse_overrides([*sweep, *arguments])
         return [compose_config(*point) for point in sweep_points(parsed)]
 
     return _sweep

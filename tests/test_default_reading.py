@@ -3,6 +3,7 @@ takes, its decision at and around a tie, and the whole judgement on synthetic re
 whose verdicts are known by construction."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -12,8 +13,11 @@ from synthetic import task_table
 
 from neuroarm.analysis import default_reading as dr
 from neuroarm.analysis import verdicts as v
+from neuroarm.analysis.readings import under_reading
 from neuroarm.analysis.study import published
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+
+ROOT = Path(__file__).resolve().parents[1]
 
 N_RESAMPLES = 999
 # the rule's four conditions: (experiment override, its key's value)
@@ -165,3 +169,49 @@ def test_the_readme_block_gives_both_scores_and_the_decision(tmp_path):
         "Seeds 3-9: `best_fit` 4 of 13 (28 of 28 runs), `spec` 6 of 13 (27 of 28 runs); "
         "not decided yet: 55 of 56.\n"
     )
+
+
+def claims_commands(reading: str) -> list[list[str]]:
+    """The arguments of each ``$(CLAIM_RUN)`` line of the Makefile's ``claims`` recipe, for
+    one reading, as the shell would pass them."""
+    recipe = (ROOT / "Makefile").read_text().split("\nclaims:")[1].split("\n\n")[0]
+    return [
+        line.split("$(CLAIM_RUN)")[1].split("||")[0].replace("$$reading", reading).split()
+        for line in recipe.splitlines()
+        if "$(CLAIM_RUN)" in line
+    ]
+
+
+@pytest.mark.parametrize("reading", sorted(dr.READINGS))
+def test_make_claims_runs_the_rules_28_runs_of_each_reading(sweep_configs, reading):
+    """The recipe's first two lines are the default-reading rule's runs: each of the four
+    conditions at each new seed once, under the reading, all counted by ``in_rule``."""
+    configs = [cfg for command in claims_commands(reading)[:2] for cfg in sweep_configs(*command)]
+    assert all(dr.in_rule(cfg) for cfg in configs)
+    assert all(under_reading(dr.READINGS[reading])(cfg) for cfg in configs)
+    found = sorted((cfg.experiment_name, int(cfg.n_neurons), int(cfg.n_targets), int(cfg.seed))
+                   for cfg in configs)  # fmt: skip
+    conditions = [("fig2_ensemble_size", 2500, 3), ("fig2_ensemble_size", 5000, 3),
+                  ("fig4_target_count", 5000, 5), ("fig4_target_count", 5000, 9)]  # fmt: skip
+    assert found == sorted((*c, seed) for c in conditions for seed in range(3, 10))
+
+
+@pytest.mark.parametrize("reading", sorted(dr.READINGS))
+def test_make_claims_runs_the_variance_rules_two_designs(sweep_configs, reading):
+    """The recipe's last two lines (variance_rule.md): ten network seeds on target set 0,
+    ten target sets with network seed 0, at 5000 neurons, 3 targets, 64 bits."""
+    from neuroarm.analysis.variance import EXPERIMENT
+
+    lines = claims_commands(reading)[-2:]
+    network, targets = (sweep_configs(*command) for command in lines)
+    for cfg in network + targets:
+        assert cfg.experiment_name == EXPERIMENT and under_reading(dr.READINGS[reading])(cfg)
+        assert (int(cfg.n_neurons), int(cfg.n_targets), int(cfg.adaptation.precision)) == (
+            5000, 3, 64,
+        )  # fmt: skip
+    assert sorted((int(c.seed), int(c.task.target_seed)) for c in network) == [
+        (s, 0) for s in range(10)
+    ]
+    assert sorted((int(c.seed), int(c.task.target_seed)) for c in targets) == [
+        (0, t) for t in range(10)
+    ]

@@ -35,7 +35,7 @@ def design(cfg) -> tuple:
 
 
 def test_the_sweep_runs_every_strategy_as_the_rule_defines_it(sweep_configs):
-    configs = sweep_configs("pretraining")
+    configs = sweep_configs("+experiment=pretraining")
     assert len(configs) == 50
     found = {}
     for cfg in configs:

@@ -65,7 +65,7 @@ def test_the_study_judges_once_every_run_has_finished_diverged_ones_included(
 
 def test_the_sweep_runs_the_rules_150_target_sets(sweep_configs):
     """Each run as target_sets_rule.md's "Runs" paragraph defines it, read key by key."""
-    configs = sweep_configs("target_sets")
+    configs = sweep_configs("+experiment=target_sets")
     assert sorted(int(cfg.task.target_seed) for cfg in configs) == list(range(150))
     designs = {
         (
