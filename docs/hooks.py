@@ -20,6 +20,7 @@ MARKER = "<!-- generated: configuration -->"
 BENCHMARKS_MARKER = "<!-- generated: benchmarks -->"
 BENCHMARK_TITLES = {
     "roofline": "Roofline: this machine's limits and the network step against them",
+    "kernel_passes": "The network step pass by pass, each against its share of the bound",
     "step_time": "Step time: the network and the closed loop, nengo against fused",
     "loop_profile": "Where a closed-loop step's time goes (64 bits)",
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",

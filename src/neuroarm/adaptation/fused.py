@@ -76,6 +76,90 @@ def _flush(value: float, tiny: float) -> float:
     return value if abs(value) >= tiny else tiny - tiny
 
 
+@numba.njit(cache=True, inline="always")
+def _encode(J, enc, bias, input_state, e, start):
+    """J = bias + scaled_encoders @ xf for the block of ensemble ``e`` from neuron
+    ``start`` (J's size), each neuron summed over k = 0, 1, ...; one pass over J per
+    input dimension (J stays in L1). The blocks' rows are taken as 1-D contiguous slices
+    here (a 2-D view of a block would not be, and its loops would not vectorise)."""
+    m = J.size
+    stop = start + m
+    J[:] = 0.0
+    for k in range(enc.shape[1]):
+        xk = input_state[e, k]
+        row = enc[e, k, start:stop]
+        for j in range(m):
+            J[j] = J[j] + row[j] * xk
+    bias_b = bias[e, start:stop]
+    for j in range(m):
+        J[j] = bias_b[j] + J[j]
+
+
+@numba.njit(cache=True, inline="always")
+def _pes_update(weights, alpha_error, p_b, e, start):
+    """The pending PES delta W += outer(alpha * e_prev, p_prev) for the block of ``p_b``
+    (ensemble ``e``, from neuron ``start``): one pass over each learned row whose factor
+    is not zero."""
+    m = p_b.size
+    for i in range(weights.shape[1]):
+        ae = alpha_error[e, i]
+        if ae != 0.0:
+            w_i = weights[e, i, start : start + m]
+            for j in range(m):
+                w_i[j] = w_i[j] + ae * p_b[j]
+
+
+@numba.njit(cache=True, inline="always")
+def _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny):
+    """The LIF update of the neurons not refractory this step and the PES pre-synapse as
+    if no neuron spiked, in one vectorisable pass; ``r_b`` flags the rare neurons
+    (refractoriness ending mid-step, or a spike) that :func:`_lif_rare` finishes."""
+    zero, one = dt - dt, dt / dt
+    for j in range(J.size):
+        rt = rt_b[j] - dt
+        delta_t = min(max(dt - rt, zero), dt)
+        v = v_b[j]
+        updated = v - (J[j] - v) * full_factor
+        full = delta_t == dt
+        v = updated if full else v
+        v_b[j] = min_voltage if v < min_voltage else v
+        rt_b[j] = rt
+        s_b[j] = False
+        p_b[j] = _flush(p_b[j] * a_pre, pre_tiny)
+        # mid-step end of refractoriness, or a spike: finished below
+        r_b[j] = (not full and delta_t > zero) or v > one
+
+
+@numba.njit(cache=True, inline="always")
+def _lif_rare(
+    J, v_b, rt_b, p_b, s_b, r_b, count_b, weights, e, start, partial, dt, tau_rc, tau_ref,
+    min_voltage, spike_height, b_pre,
+):  # fmt: skip
+    """Finish the rare neurons of one block: the mid-step end of refractoriness, and the
+    spikes (refractory time, reset, spike flag and count, the pre-synapse's jump, and
+    each spike's learned weights added into the block's ``partial`` sum in index order)."""
+    zero, one = dt - dt, dt / dt
+    for j in range(J.size):
+        if not r_b[j]:
+            continue
+        rt = rt_b[j]
+        delta_t = min(max(dt - rt, zero), dt)
+        v = v_b[j]
+        if delta_t != dt and delta_t > zero:
+            v = v - (J[j] - v) * math.expm1(-delta_t / tau_rc)
+            v_b[j] = min_voltage if v < min_voltage else v
+        if v > one:
+            t_spike = dt + tau_rc * math.log1p(-(v - one) / (J[j] - one))
+            rt_b[j] = tau_ref + t_spike
+            v_b[j] = zero
+            s_b[j] = True
+            count_b[j] += 1
+            # p was p_prev * a_pre + b_pre * 0 = p_prev * a_pre exactly
+            p_b[j] = p_b[j] + b_pre * spike_height
+            for i in range(weights.shape[1]):
+                partial[i] += weights[e, i, start + j] * spike_height
+
+
 @numba.njit(cache=True, fastmath=False, parallel=True)
 def _fused_step(
     enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
@@ -84,22 +168,23 @@ def _fused_step(
 ):  # fmt: skip
     """Advance every neuron one step, SPLIT blocks per ensemble in parallel.
 
-    Per block, in nengo's order: J; then one vectorisable pass doing the pending PES
-    delta, the LIF update of neurons not refractory this step, and the PES pre-synapse
-    as if no neuron spiked; then a pass over the rare neurons (refractoriness ending
-    mid-step, spikes) that finishes them. A block's spikes add into its own partial
-    weighted sum in index order; the caller adds the blocks in order, so the result does
-    not depend on the number of threads. ``spike_count`` counts each neuron's spikes
-    (it changes no other number).
+    Per block, in nengo's order: J (:func:`_encode`); the pending PES delta
+    (:func:`_pes_update`); one vectorisable pass doing the LIF update of neurons not
+    refractory this step and the PES pre-synapse as if no neuron spiked
+    (:func:`_lif_common`); then a pass over the rare neurons (refractoriness ending
+    mid-step, spikes) that finishes them (:func:`_lif_rare`). A block's spikes add into
+    its own partial weighted sum in index order; the caller adds the blocks in order, so
+    the result does not depend on the number of threads. ``spike_count`` counts each
+    neuron's spikes (it changes no other number).
     """
     n_ensembles, dimensions, n_neurons = enc.shape
     n_output = weights.shape[1]
     size = (n_neurons + SPLIT - 1) // SPLIT
     dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, tiny, pre_tiny = lif
     a_in, b_in, a_err, b_err, a_out, b_out = synapses
-    # 0 and 1 of the arrays' precision: a literal 0.0 or 1.0 would make float32
-    # arithmetic float64 (exact: dt - dt = 0, dt / dt = 1)
-    zero, one = dt - dt, dt / dt
+    # 0 of the arrays' precision: a literal 0.0 would make float32 arithmetic float64
+    # (exact: dt - dt = 0)
+    zero = dt - dt
     # the output node reads the output synapses' state before this step updates it
     gate = np.empty(n_output, dtype=error_state.dtype)
     for i in range(n_output):
@@ -115,64 +200,20 @@ def _fused_step(
         e = block // SPLIT
         start = (block % SPLIT) * size
         stop = min(start + size, n_neurons)
-        m = stop - start
         # 0-based loops over slices: numba then knows indices are >= 0 and vectorises
-        J = np.empty(m, dtype=enc.dtype)  # per block: stays in cache, unlike one array for all
+        J = np.empty(stop - start, dtype=enc.dtype)  # per block: stays in cache
         v_b = voltage[e, start:stop]
         rt_b = refractory[e, start:stop]
         p_b = pre[e, start:stop]
         s_b = spikes[e, start:stop]
-        # J = bias + scaled_encoders @ xf, each neuron summed over k = 0, 1, ...
-        J[:] = 0.0
-        for k in range(dimensions):
-            xk = input_state[e, k]
-            row = enc[e, k, start:stop]
-            for j in range(m):
-                J[j] = J[j] + row[j] * xk
-        b_b = bias[e, start:stop]
-        for j in range(m):
-            J[j] = b_b[j] + J[j]
-        # pending PES delta W += outer(alpha * e_prev, p_prev), then the common case
-        for i in range(n_output):
-            ae = alpha_error[e, i]
-            if ae != 0.0:
-                w_i = weights[e, i, start:stop]
-                for j in range(m):
-                    w_i[j] = w_i[j] + ae * p_b[j]
         r_b = rare[e, start:stop]
-        for j in range(m):
-            rt = rt_b[j] - dt
-            delta_t = min(max(dt - rt, zero), dt)
-            v = v_b[j]
-            updated = v - (J[j] - v) * full_factor
-            full = delta_t == dt
-            v = updated if full else v
-            v_b[j] = min_voltage if v < min_voltage else v
-            rt_b[j] = rt
-            s_b[j] = False
-            p_b[j] = _flush(p_b[j] * a_pre, pre_tiny)
-            # mid-step end of refractoriness, or a spike: finished below
-            r_b[j] = (not full and delta_t > zero) or v > one
-        # the rare neurons
-        for j in range(m):
-            if not r_b[j]:
-                continue
-            rt = rt_b[j]
-            delta_t = min(max(dt - rt, zero), dt)
-            v = v_b[j]
-            if delta_t != dt and delta_t > zero:
-                v = v - (J[j] - v) * math.expm1(-delta_t / tau_rc)
-                v_b[j] = min_voltage if v < min_voltage else v
-            if v > one:
-                t_spike = dt + tau_rc * math.log1p(-(v - one) / (J[j] - one))
-                rt_b[j] = tau_ref + t_spike
-                v_b[j] = zero
-                s_b[j] = True
-                spike_count[e, start + j] += 1
-                # p was p_prev * a_pre + b_pre * 0 = p_prev * a_pre exactly
-                p_b[j] = p_b[j] + b_pre * spike_height
-                for i in range(n_output):
-                    partial_weighted[block, i] += weights[e, i, start + j] * spike_height
+        _encode(J, enc, bias, input_state, e, start)
+        _pes_update(weights, alpha_error, p_b, e, start)
+        _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny)
+        _lif_rare(
+            J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
+            partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height, b_pre,
+        )  # fmt: skip
     # output synapses (blocks added in order), input synapses, and this step's PES error
     for e in range(n_ensembles):
         for i in range(n_output):

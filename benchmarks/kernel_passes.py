@@ -1,0 +1,195 @@
+"""Each pass of the fused network step timed against its own share of the bound.
+
+    python benchmarks/kernel_passes.py               # writes benchmarks/results/kernel_passes.md
+    python benchmarks/kernel_passes.py --host mybox  # writes kernel_passes.mybox.md beside it
+
+The roofline (``benchmarks/roofline.py``) gives the whole kernel's achieved fraction of
+its bound. This splits it. The kernel's parallel loop does four passes per block of
+neurons, in order (``neuroarm.adaptation.fused``): the encoding ``_encode``, the PES
+update ``_pes_update``, the LIF update of the common neurons with the pre-synapse
+``_lif_common``, and the rare neurons (spikes, the end of refractoriness mid-step)
+``_lif_rare``; around the loop, a serial head (output, gate, error synapse) and tail
+(output and input synapses). A parallel loop over the same blocks runs the first k
+passes (the very functions the kernel inlines), k = 1 .. 4, and the whole kernel is
+timed beside them; each pass's time is the difference between consecutive prefixes,
+the serial part the whole kernel less all four passes. Every timing starts from the same
+saved network state (5 x 5000 neurons after a warm-up on the roofline's input stream),
+restored before each prefix, because a prefix without the rare pass leaves spiking
+neurons unreset; the first three passes do the same work whatever the state (the PES
+update as long as learning is on), and the rare pass and the whole kernel run from a
+state the network reached itself.
+
+The bound of a pass is the bytes its part streams (``roofline.network_parts``: the
+encoding reads the encoders and biases, the PES update reads and writes the learned
+weights, the common pass reads and writes voltages, refractory times and pre-synapses
+and writes two flag arrays, the rare pass reads a cache line per spike and output)
+divided by the triad's bandwidth at the network's whole footprint with the same threads.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
+from roofline import footprint, network_parts, network_step_time, triad_bandwidth
+
+from neuroarm.adaptation.fused import (
+    SPLIT,
+    _encode,
+    _fused_step,
+    _lif_common,
+    _lif_rare,
+    _pes_update,
+)
+
+PASSES = ("encoding", "PES update", "LIF, common neurons", "LIF, rare neurons")
+# each pass's parts in roofline.network_parts
+PARTS_OF = {
+    "encoding": ("encoding",),
+    "PES update": ("PES",),
+    "LIF, common neurons": ("neuron update", "filters"),
+    "LIF, rare neurons": ("decoding",),
+}
+
+
+@numba.njit(cache=True, fastmath=False, parallel=True)
+def _first_passes(
+    enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes, rare,
+    partial_weighted, lif, spike_count, passes,
+):  # fmt: skip
+    """The kernel's parallel loop doing only its first ``passes`` passes per block (its
+    blocks, slices and calls as ``_fused_step`` makes them)."""
+    n_ensembles, _, n_neurons = enc.shape
+    size = (n_neurons + SPLIT - 1) // SPLIT
+    dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, _, pre_tiny = lif
+    for block in numba.prange(n_ensembles * SPLIT):
+        e = block // SPLIT
+        start = (block % SPLIT) * size
+        stop = min(start + size, n_neurons)
+        J = np.empty(stop - start, dtype=enc.dtype)
+        v_b = voltage[e, start:stop]
+        rt_b = refractory[e, start:stop]
+        p_b = pre[e, start:stop]
+        s_b = spikes[e, start:stop]
+        r_b = rare[e, start:stop]
+        _encode(J, enc, bias, input_state, e, start)
+        if passes >= 2:
+            _pes_update(weights, alpha_error, p_b, e, start)
+        if passes >= 3:
+            _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre,
+                        pre_tiny)  # fmt: skip
+        if passes >= 4:
+            _lif_rare(
+                J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
+                partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height, b_pre,
+            )  # fmt: skip
+
+
+def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, float]:
+    """Median us per call of each prefix of passes and of the whole kernel, every timing
+    from the same saved state; the ways take turns ``repeats`` times."""
+    io = simulator.io
+    state = simulator.state()
+    count = simulator.spike_count.copy()
+    kernel_arguments = (
+        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
+        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
+        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
+        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
+        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
+        io.output, simulator.spike_count,
+    )  # fmt: skip
+    prefix_arguments = (
+        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
+        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
+        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
+        simulator.spike_count,
+    )  # fmt: skip
+    ways = {k: (lambda k=k: _first_passes(*prefix_arguments, k)) for k in range(1, 5)}
+    ways["kernel"] = lambda: _fused_step(*kernel_arguments)
+    numba.set_num_threads(threads)
+    times: dict = {name: [] for name in ways}
+    for run in ways.values():  # compile or load, untimed
+        run()
+    for _ in range(repeats):
+        for name, run in ways.items():
+            simulator.set_state(state)
+            started = time.perf_counter()
+            for _ in range(calls):
+                run()
+            times[name].append((time.perf_counter() - started) / calls * 1e6)
+    simulator.set_state(state)
+    simulator.spike_count[:] = count
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return {name: statistics.median(values) for name, values in times.items()}
+
+
+def split(prefixes: dict) -> dict[str, float]:
+    """Each pass's time [us] from the prefixes' times, and the serial rest."""
+    found = {PASSES[0]: prefixes[1]}
+    for k in range(2, 5):
+        found[PASSES[k - 1]] = prefixes[k] - prefixes[k - 1]
+    found["serial head and tail"] = prefixes["kernel"] - prefixes[4]
+    found["whole kernel"] = prefixes["kernel"]
+    return found
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="5x5000")
+    parser.add_argument("--calls", type=int, default=200)
+    parser.add_argument("--repeats", type=int, default=15)
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
+    args = parser.parse_args()
+    recorder = Recorder(
+        "kernel_passes", "python benchmarks/kernel_passes.py " + " ".join(sys.argv[1:])
+    )
+    threads_max = numba.config.NUMBA_NUM_THREADS
+    thread_counts = sorted({1, threads_max})
+    for bits in (64, 32):
+        _, spikes, simulator, _, _ = network_step_time(args.size, bits, 10, 1, 500)
+        parts = {part.name: part for part in network_parts(simulator, spikes)}
+        measured = {t: split(pass_times(simulator, t, args.calls, args.repeats))
+                    for t in thread_counts}  # fmt: skip
+        bandwidth = {t: triad_bandwidth(footprint(simulator), bits, t) for t in thread_counts}
+        heads = " | ".join(
+            f"{t} thread{'s' if t > 1 else ''}: time [us] | bound [us] | fraction"
+            for t in thread_counts
+        )
+        lines = [
+            f"### {args.size.replace('x', ' x ')} at {bits} bits, per pass "
+            f"({spikes:.0f} spikes per step; medians of {args.repeats} x {args.calls} calls)",
+            "",
+            f"| pass | bytes per step [kB] | {heads} |",
+            "|---|---|" + "---|---|---|" * len(thread_counts),
+        ]
+        for name in (*PASSES, "serial head and tail", "whole kernel"):
+            moved = (
+                sum(parts[p].bytes for p in PARTS_OF[name])
+                if name in PARTS_OF
+                else (sum(p.bytes for p in parts.values()) if name == "whole kernel" else None)
+            )
+            cells = []
+            for t in thread_counts:
+                took = measured[t][name]
+                if moved is None:
+                    cells.append(f"{took:.1f} | | ")
+                else:
+                    bound = moved / bandwidth[t] * 1e6
+                    cells.append(f"{took:.1f} | {bound:.1f} | {bound / took:.2f}")
+            shown = f"{moved / 1e3:.1f}" if moved is not None else ""
+            lines.append(f"| {name} | {shown} | " + " | ".join(cells) + " |")
+        recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,72 @@
+"""benchmarks/kernel_passes.py times the kernel's parallel loop pass by pass: its loop of
+all four passes must be the kernel's loop, so that the passes' times add up to it."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_fused import inputs
+
+from neuroarm.adaptation import DynamicsAdaptation
+from neuroarm.adaptation.fused import _fused_step
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from kernel_passes import _first_passes, split
+
+# what the parallel loop changes; the serial head and tail change the synapse states
+LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
+
+
+def arguments(simulator):
+    io = simulator.io
+    kernel = (
+        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
+        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
+        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
+        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
+        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
+        io.output, simulator.spike_count,
+    )  # fmt: skip
+    return kernel, (*kernel[:12], simulator.spike_count)
+
+
+@pytest.mark.parametrize("precision", [64, 32])
+def test_all_four_passes_are_the_kernels_parallel_loop(precision):
+    network = DynamicsAdaptation(10, 5, 101, 3, learning_rate=1e-4, seed=3, backend="fused",
+                                 precision=precision)  # fmt: skip
+    for x, training in inputs(300, seed=2):
+        network.step(x, training)
+    simulator = network.simulator
+    kernel, prefix = arguments(simulator)
+    spiking = 0
+    for _ in range(50):
+        saved = simulator.state()
+        count = simulator.spike_count.copy()
+        _fused_step(*kernel)
+        after_kernel = {key: getattr(simulator, key).copy() for key in LOOP_STATE}
+        weighted = simulator._partial_weighted.copy()
+        simulator.set_state(saved)
+        simulator.spike_count[:] = count
+        simulator._partial_weighted[:] = 0.0  # as the kernel's serial head does
+        _first_passes(*prefix, 4)
+        for key in LOOP_STATE:
+            np.testing.assert_array_equal(getattr(simulator, key), after_kernel[key], key)
+        np.testing.assert_array_equal(simulator._partial_weighted, weighted)
+        spiking += int(simulator.spiked.sum())
+        simulator.set_state(saved)
+        simulator.spike_count[:] = count
+        _fused_step(*kernel)  # the network goes on as the kernel takes it
+    assert spiking > 100, "the test must exercise the rare pass"
+
+
+def test_each_pass_is_the_difference_of_consecutive_prefixes():
+    found = split({1: 10.0, 2: 25.0, 3: 31.0, 4: 40.0, "kernel": 44.5})
+    assert found == {
+        "encoding": 10.0,
+        "PES update": 15.0,
+        "LIF, common neurons": 6.0,
+        "LIF, rare neurons": 9.0,
+        "serial head and tail": 4.5,
+        "whole kernel": 44.5,
+    }
