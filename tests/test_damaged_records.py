@@ -140,3 +140,22 @@ def test_a_refused_run_under_a_dotted_results_root_leaves_no_folder(tiny_config,
         run(cfg)
     assert not (tmp_path / "x").exists()
     assert list((tmp_path / "y").iterdir()) == []
+
+
+def test_two_task_tables_differ_only_where_a_value_differs():
+    from synthetic import task_table
+
+    from neuroarm.runs.records import task_differences
+
+    ours = task_table([900, 2000], [700, 650])
+    theirs = ours.copy()
+    theirs["wall_s"] = 5.0  # another machine's speed is not a difference
+    assert task_differences(ours, theirs) == []
+    theirs.loc[3, "steps"] = 651.0
+    theirs.at[1, "target_xyz"] = [0.0, 0.0, 0.5000001]
+    assert task_differences(ours, theirs) == [
+        "target_xyz: 1 tasks differ, the first task 1 ((0.0, 0.0, 0.5) against "
+        "(0.0, 0.0, 0.5000001))",
+        "steps: 1 tasks differ, the first task 3 (650.0 against 651.0)",
+    ]
+    assert task_differences(ours, theirs.iloc[:3])[0].startswith("columns or lengths differ")

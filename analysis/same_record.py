@@ -1,0 +1,36 @@
+"""Whether two runs computed the same tasks: their task tables, all but the wall time.
+
+python analysis/same_record.py runs/<experiment>/<run> /tmp/rerun/<experiment>/<run>
+
+Rerun a committed record's config into another results root (``reuse=false``) and
+compare: the same code and config on a machine of the same kind give the same tasks bit
+for bit. Exit status 0 when they are the same, 1 (one line per differing column) when not.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
+
+leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
+
+from neuroarm.runs.records import load_tasks, task_differences
+
+
+def main() -> int:
+    interrupt_at_ctrl_c()
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("ours", type=Path)
+    parser.add_argument("theirs", type=Path)
+    args = parser.parse_args()
+    differences = task_differences(load_tasks(args.ours), load_tasks(args.theirs))
+    for line in differences:
+        print(line)
+    if not differences:
+        print(f"the same tasks: {args.ours} and {args.theirs} (all columns but wall_s)")
+    return 1 if differences else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
