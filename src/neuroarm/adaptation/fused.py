@@ -79,17 +79,32 @@ def _flush(value: float, tiny: float) -> float:
 @numba.njit(cache=True, inline="always")
 def _encode(J, enc, bias, input_state, e, start):
     """J = bias + scaled_encoders @ xf for the block of ensemble ``e`` from neuron
-    ``start`` (J's size), each neuron summed over k = 0, 1, ...; one pass over J per
-    input dimension (J stays in L1). The blocks' rows are taken as 1-D contiguous slices
-    here (a 2-D view of a block would not be, and its loops would not vectorise)."""
+    ``start`` (J's size), each neuron summed over k = 0, 1, ... in order.
+
+    Four input dimensions per pass over J: J + r0 x0 + r1 x1 + r2 x2 + r3 x3, added left
+    to right, is the sum one dimension per pass makes, with a quarter of J's loads and
+    stores (J stays in L1; the encoders stream from L3). The blocks' rows are taken as
+    1-D contiguous slices here (a 2-D view of a block would not be, and its loops would
+    not vectorise)."""
     m = J.size
     stop = start + m
+    dimensions = enc.shape[1]
     J[:] = 0.0
-    for k in range(enc.shape[1]):
+    k = 0
+    while k + 4 <= dimensions:
+        x0, x1, x2, x3 = (input_state[e, k], input_state[e, k + 1], input_state[e, k + 2],
+                          input_state[e, k + 3])  # fmt: skip
+        r0, r1 = enc[e, k, start:stop], enc[e, k + 1, start:stop]
+        r2, r3 = enc[e, k + 2, start:stop], enc[e, k + 3, start:stop]
+        for j in range(m):
+            J[j] = (((J[j] + r0[j] * x0) + r1[j] * x1) + r2[j] * x2) + r3[j] * x3
+        k += 4
+    while k < dimensions:
         xk = input_state[e, k]
         row = enc[e, k, start:stop]
         for j in range(m):
             J[j] = J[j] + row[j] * xk
+        k += 1
     bias_b = bias[e, start:stop]
     for j in range(m):
         J[j] = bias_b[j] + J[j]
