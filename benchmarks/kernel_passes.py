@@ -60,37 +60,47 @@ PARTS_OF = {
 }
 
 
-@numba.njit(cache=True, fastmath=False, parallel=True)
-def _first_passes(
-    enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes, rare,
-    partial_weighted, lif, spike_count, passes,
-):  # fmt: skip
-    """The kernel's parallel loop doing only its first ``passes`` passes per block (its
-    blocks, slices and calls as ``_fused_step`` makes them)."""
-    n_ensembles, _, n_neurons = enc.shape
-    size = (n_neurons + SPLIT - 1) // SPLIT
-    dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, _, pre_tiny = lif
-    for block in numba.prange(n_ensembles * SPLIT):
-        e = block // SPLIT
-        start = (block % SPLIT) * size
-        stop = min(start + size, n_neurons)
-        J = np.empty(stop - start, dtype=enc.dtype)
-        v_b = voltage[e, start:stop]
-        rt_b = refractory[e, start:stop]
-        p_b = pre[e, start:stop]
-        s_b = spikes[e, start:stop]
-        r_b = rare[e, start:stop]
-        _encode(J, enc, bias, input_state, e, start)
-        if passes >= 2:
-            _pes_update(weights, alpha_error, p_b, e, start)
-        if passes >= 3:
-            _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre,
-                        pre_tiny)  # fmt: skip
-        if passes >= 4:
-            _lif_rare(
-                J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
-                partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height, b_pre,
-            )  # fmt: skip
+def _first_passes_kernel(passes: int):
+    """A compiled copy of the kernel's parallel loop doing only its first ``passes``
+    passes per block (its blocks, slices and calls as ``_fused_step`` makes them).
+    ``passes`` is a compile-time constant of each copy, so that no copy tests it at run
+    time (a branch on an argument made the four-pass loop slower than the kernel)."""
+
+    @numba.njit(fastmath=False, parallel=True)
+    def first_passes(
+        enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
+        rare, partial_weighted, lif, spike_count,
+    ):  # fmt: skip
+        n_ensembles, _, n_neurons = enc.shape
+        size = (n_neurons + SPLIT - 1) // SPLIT
+        dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, _, pre_tiny = lif
+        for block in numba.prange(n_ensembles * SPLIT):
+            e = block // SPLIT
+            start = (block % SPLIT) * size
+            stop = min(start + size, n_neurons)
+            J = np.empty(stop - start, dtype=enc.dtype)
+            v_b = voltage[e, start:stop]
+            rt_b = refractory[e, start:stop]
+            p_b = pre[e, start:stop]
+            s_b = spikes[e, start:stop]
+            r_b = rare[e, start:stop]
+            _encode(J, enc, bias, input_state, e, start)
+            if passes >= 2:
+                _pes_update(weights, alpha_error, p_b, e, start)
+            if passes >= 3:
+                _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre,
+                            pre_tiny)  # fmt: skip
+            if passes >= 4:
+                _lif_rare(
+                    J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
+                    partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height,
+                    b_pre,
+                )  # fmt: skip
+
+    return first_passes
+
+
+FIRST_PASSES = {k: _first_passes_kernel(k) for k in range(1, len(PASSES) + 1)}
 
 
 def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, float]:
@@ -113,7 +123,7 @@ def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, f
         simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
         simulator.spike_count,
     )  # fmt: skip
-    ways = {k: (lambda k=k: _first_passes(*prefix_arguments, k)) for k in range(1, 5)}
+    ways = {k: (lambda k=k: FIRST_PASSES[k](*prefix_arguments)) for k in FIRST_PASSES}
     ways["kernel"] = lambda: _fused_step(*kernel_arguments)
     numba.set_num_threads(threads)
     times: dict = {name: [] for name in ways}

@@ -12,7 +12,7 @@ from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.fused import _fused_step
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from kernel_passes import _first_passes, split
+from kernel_passes import FIRST_PASSES, split
 
 # what the parallel loop changes; the serial head and tail change the synapse states
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
@@ -49,7 +49,7 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
         simulator.set_state(saved)
         simulator.spike_count[:] = count
         simulator._partial_weighted[:] = 0.0  # as the kernel's serial head does
-        _first_passes(*prefix, 4)
+        FIRST_PASSES[4](*prefix)
         for key in LOOP_STATE:
             np.testing.assert_array_equal(getattr(simulator, key), after_kernel[key], key)
         np.testing.assert_array_equal(simulator._partial_weighted, weighted)
