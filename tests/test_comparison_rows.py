@@ -3,6 +3,7 @@ prediction targets, against hand-written lists (mutmut found them unpinned)."""
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 from test_completion_deficit import InMemory, table
 
@@ -185,3 +186,44 @@ def test_the_spec_readings_name_carries_a_map_other_than_the_references():
     """The names the reports use (learning.md's key: `gravity x4 / spec / map tfww`)."""
     assert spec_reading("sct") == spec_reading() == "gravity x4 / spec"
     assert spec_reading("tfww") == "gravity x4 / spec / map tfww"
+
+
+def test_each_single_condition_claims_quantity_and_published_text():
+    """The report's "quantity" and "published" columns of every single-condition claim,
+    written out by hand from published.yaml (mutmut found the labels unpinned)."""
+    comparison = Comparison({}, published(), n_resamples=9, seed=0)
+    claims = {c["id"]: c for c in published()["claims"]}
+    found = {cid: comparison.claim_rule(claims[cid])[:2] for cid in (
+        "lr_1e-3_steps", "lr_1e-5_timeouts", "lr_5e-5_under_1000", "fig5a_all_timeouts",
+        "fig5b_test_timeouts", "fig5d_train_mean", "fig5d_test_mean", "fig5d_p",
+        "fig5c_test_mean",
+    )}  # fmt: skip
+    assert found == {
+        "lr_1e-3_steps": ("mean steps per task", "~1400.0"),
+        "lr_1e-5_timeouts": ("timeouts [%]", "not completed, peak at 2000"),
+        "lr_5e-5_under_1000": ("mean steps per task", "< 1000.0"),
+        "fig5a_all_timeouts": ("timeouts [%]", "every task at 2000"),
+        "fig5b_test_timeouts": ("timeouts [%] (test)", "every task at 2000"),
+        "fig5d_train_mean": ("mean train [steps]", "560.63"),
+        "fig5d_test_mean": ("mean test [steps]", "650.85"),
+        "fig5d_p": ("t-test p", "0.011"),
+        "fig5c_test_mean": ("mean test [steps]", "559.529"),
+    }
+
+
+def test_the_under_1000_rows_interval_is_the_same_on_every_build():
+    """Its bootstrap CI is drawn from the comparison's seed: two builds on the same
+    tasks print the same interval, a build with another seed another one."""
+    rng = np.random.default_rng(3)
+    runs = {seed: Path(".") for seed in (0, 1, 2)}
+    frames = {s: phases(list(rng.integers(300, 2000, 60)), list(rng.integers(300, 1500, 40)))
+              for s in runs}  # fmt: skip
+    condition = InMemory(5e-5, "paper", runs, dict.fromkeys(runs, "complete"), frames)
+    claim = next(c for c in published()["claims"] if c["id"] == "lr_5e-5_under_1000")
+
+    def interval(seed: int) -> str:
+        comparison = Comparison({"fig3_learning_rate": {5e-5: condition}}, published(), 99, seed)
+        return comparison.claim_row(claim, "fig3_learning_rate", 5e-5).ci
+
+    assert interval(0) == interval(0)
+    assert interval(0) != interval(1)
