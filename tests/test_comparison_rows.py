@@ -227,3 +227,16 @@ def test_the_under_1000_rows_interval_is_the_same_on_every_build():
 
     assert interval(0) == interval(0)
     assert interval(0) != interval(1)
+    row = Comparison({"fig3_learning_rate": {5e-5: condition}}, published(), 99, 0).claim_row(
+        claim, "fig3_learning_rate", 5e-5
+    )
+    assert (row.id, row.where, row.quantity, row.published) == (
+        "lr_5e-5_under_1000", "text on Fig 3", "mean steps per task", "< 1000.0",
+    )  # fmt: skip
+    assert row.prediction == ""  # a bound has no prediction target (prediction_rule.md)
+    # about 1400 steps has one: three seeds make its prediction interval
+    about = next(c for c in published()["claims"] if c["id"] == "lr_1e-3_steps")
+    row = Comparison({"fig3_learning_rate": {1e-3: condition}}, published(), 99, 0).claim_row(
+        about, "fig3_learning_rate", 1e-3
+    )
+    assert MIN_SEEDS <= 3 and row.prediction.split()[0] in ("inside", "outside")
