@@ -482,3 +482,13 @@ def test_levels_off_the_design_are_spelled_out(compose_config):
 def test_a_config_without_a_factors_key_is_not_recorded():
     cfg = OmegaConf.create({"load": {"name": "extra_gravity", "factor": 4.0}})
     assert reading_of(cfg) == "not recorded"
+
+
+def test_a_collected_conditions_runs_name_their_condition_and_profile(tmp_path):
+    """Each condition's runs carry the fit-set condition they are and the runs' profile,
+    as ``collect_readings`` finds them in the stored configs."""
+    write_reading(tmp_path, "paper_like", PAPER_LIKE, factor=2.0)
+    (reading,) = collect_readings(tmp_path)
+    assert set(reading.conditions) == set(PAPER_LIKE)
+    for name, runs in reading.conditions.items():
+        assert (runs.value, runs.profile) == (name, reading.profile) and reading.profile
