@@ -106,23 +106,11 @@ FIRST_PASSES = {k: _first_passes_kernel(k) for k in range(1, len(PASSES) + 1)}
 def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, float]:
     """Median us per call of each prefix of passes and of the whole kernel, every timing
     from the same saved state; the ways take turns ``repeats`` times."""
-    io = simulator.io
     state = simulator.state()
     count = simulator.spike_count.copy()
-    kernel_arguments = (
-        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
-        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
-        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
-        io.output, simulator.spike_count,
-    )  # fmt: skip
-    prefix_arguments = (
-        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
-        simulator.spike_count,
-    )  # fmt: skip
+    kernel_arguments = simulator.kernel_arguments()
+    # the parallel loop's: the network's arrays up to the LIF parameters, and the counts
+    prefix_arguments = (*kernel_arguments[:12], simulator.spike_count)
     ways = {k: (lambda k=k: FIRST_PASSES[k](*prefix_arguments)) for k in FIRST_PASSES}
     ways["kernel"] = lambda: _fused_step(*kernel_arguments)
     numba.set_num_threads(threads)

@@ -125,15 +125,7 @@ def overheads(simulator, network, inputs, steps: int, repeats: int) -> dict[str,
     """
     from neuroarm.adaptation.fused import _fused_step
 
-    io = simulator.io
-    arguments = (
-        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
-        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
-        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
-        io.output, simulator.spike_count,
-    )  # fmt: skip
+    arguments = simulator.kernel_arguments()
     stream = itertools.cycle(inputs)
 
     def whole() -> None:

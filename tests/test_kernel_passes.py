@@ -18,19 +18,6 @@ from kernel_passes import FIRST_PASSES, split
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
 
 
-def arguments(simulator):
-    io = simulator.io
-    kernel = (
-        simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator._partial_weighted, simulator.lif,
-        simulator.synapses, simulator.error_state, simulator.output_state, simulator._x,
-        simulator._minus_training, simulator.dtype.type(io.learning_gain), simulator.alpha,
-        io.output, simulator.spike_count,
-    )  # fmt: skip
-    return kernel, (*kernel[:12], simulator.spike_count)
-
-
 @pytest.mark.parametrize("precision", [64, 32])
 def test_all_four_passes_are_the_kernels_parallel_loop(precision):
     network = DynamicsAdaptation(10, 5, 101, 3, learning_rate=1e-4, seed=3, backend="fused",
@@ -38,7 +25,8 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
     for x, training in inputs(300, seed=2):
         network.step(x, training)
     simulator = network.simulator
-    kernel, prefix = arguments(simulator)
+    kernel = simulator.kernel_arguments()
+    prefix = (*kernel[:12], simulator.spike_count)
     spiking = 0
     for _ in range(50):
         saved = simulator.state()

@@ -360,13 +360,7 @@ class FusedSimulator:
         if self._x is not io.x:  # 32 bits: the nodes' outputs rounded as nengo rounds them
             self._x[:] = io.x
             self._minus_training[:] = io.minus_training
-        _fused_step(
-            self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
-            self.alpha_error, self.input_state, self.spiked,
-            self._rare, self._partial_weighted, self.lif, self.synapses, self.error_state,
-            self.output_state, self._x, self._minus_training, self.dtype.type(io.learning_gain),
-            self.alpha, io.output, self.spike_count,
-        )  # fmt: skip
+        _fused_step(*self.kernel_arguments())
         if self.chooser is None:
             return
         if self._timed_before:
@@ -374,6 +368,18 @@ class FusedSimulator:
         else:  # the first step loaded or compiled the kernel
             self.chooser.count_untimed()
             self._timed_before = True
+
+    def kernel_arguments(self) -> tuple:
+        """The arguments of :func:`_fused_step` for the next step, in its order: the
+        network's arrays, the node buffers and the learning gate's gain as it is now."""
+        return (
+            self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
+            self.alpha_error, self.input_state, self.spiked, self._rare,
+            self._partial_weighted, self.lif, self.synapses, self.error_state,
+            self.output_state, self._x, self._minus_training,
+            self.dtype.type(self.io.learning_gain), self.alpha, self.io.output,
+            self.spike_count,
+        )  # fmt: skip
 
     STATE_KEYS = (
         "voltage", "refractory", "pre", "decoders", "alpha_error", "input_state",
