@@ -27,6 +27,7 @@ BENCHMARK_TITLES = {
     "busy_machine": "A run beside other work: thread policies alone, busy and shared",
     "grid_time": "A seed of the paper's grid end to end: predicted and measured",
     "grid_time_spec": "The same under the spec reading",
+    "grid_time_32": "The best-fit grid at 32 bits",
 }
 
 
