@@ -103,15 +103,20 @@ def _first_passes_kernel(passes: int):
 FIRST_PASSES = {k: _first_passes_kernel(k) for k in range(1, len(PASSES) + 1)}
 
 
+def prefix_arguments(simulator) -> tuple:
+    """The arguments of a :data:`FIRST_PASSES` loop: the kernel's up to the LIF
+    parameters (``FusedSimulator.kernel_arguments``), and the spike counts."""
+    return (*simulator.kernel_arguments()[:12], simulator.spike_count)
+
+
 def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, float]:
     """Median us per call of each prefix of passes and of the whole kernel, every timing
     from the same saved state; the ways take turns ``repeats`` times."""
     state = simulator.state()
     count = simulator.spike_count.copy()
     kernel_arguments = simulator.kernel_arguments()
-    # the parallel loop's: the network's arrays up to the LIF parameters, and the counts
-    prefix_arguments = (*kernel_arguments[:12], simulator.spike_count)
-    ways = {k: (lambda k=k: FIRST_PASSES[k](*prefix_arguments)) for k in FIRST_PASSES}
+    prefix = prefix_arguments(simulator)
+    ways = {k: (lambda k=k: FIRST_PASSES[k](*prefix)) for k in FIRST_PASSES}
     ways["kernel"] = lambda: _fused_step(*kernel_arguments)
     numba.set_num_threads(threads)
     times: dict = {name: [] for name in ways}
@@ -133,9 +138,9 @@ def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, f
 def split(prefixes: dict) -> dict[str, float]:
     """Each pass's time [us] from the prefixes' times, and the serial rest."""
     found = {PASSES[0]: prefixes[1]}
-    for k in range(2, 5):
+    for k in range(2, len(PASSES) + 1):
         found[PASSES[k - 1]] = prefixes[k] - prefixes[k - 1]
-    found["serial head and tail"] = prefixes["kernel"] - prefixes[4]
+    found["serial head and tail"] = prefixes["kernel"] - prefixes[len(PASSES)]
     found["whole kernel"] = prefixes["kernel"]
     return found
 
@@ -169,12 +174,11 @@ def main() -> None:
             f"| pass | bytes per step [kB] | {heads} |",
             "|---|---|" + "---|---|---|" * len(thread_counts),
         ]
+        # bytes per step of each pass's parts and of the whole kernel; none for the rest
+        moved_by = {name: sum(parts[p].bytes for p in of) for name, of in PARTS_OF.items()}
+        moved_by["whole kernel"] = sum(p.bytes for p in parts.values())
         for name in (*PASSES, "serial head and tail", "whole kernel"):
-            moved = (
-                sum(parts[p].bytes for p in PARTS_OF[name])
-                if name in PARTS_OF
-                else (sum(p.bytes for p in parts.values()) if name == "whole kernel" else None)
-            )
+            moved = moved_by.get(name)
             cells = []
             for t in thread_counts:
                 took = measured[t][name]

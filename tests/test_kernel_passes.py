@@ -12,7 +12,7 @@ from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.fused import _fused_step
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from kernel_passes import FIRST_PASSES, split
+from kernel_passes import FIRST_PASSES, prefix_arguments, split
 
 # what the parallel loop changes; the serial head and tail change the synapse states
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
@@ -26,7 +26,7 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
         network.step(x, training)
     simulator = network.simulator
     kernel = simulator.kernel_arguments()
-    prefix = (*kernel[:12], simulator.spike_count)
+    prefix = prefix_arguments(simulator)
     spiking = 0
     for _ in range(50):
         saved = simulator.state()
