@@ -186,7 +186,8 @@ def _pretraining_sentence(outcome: str, rows: pd.DataFrame) -> str:
 
 def _holdout(root: Path) -> str:
     """The hold-out's 13 numbers reproduced: on seed 0 (the readings study's hold-out runs,
-    which chose the default) and pooled over the tfww grid's seeds."""
+    which chose the default on the earlier map) and pooled over the grid's seeds, for
+    every paper reading (the reference's map and the earlier one)."""
     figures = root / "paper_figures"
     seed0 = pd.read_csv(figures / "readings_holdout.csv")
     names = [c.removesuffix(": verdict") for c in seed0.columns if c.endswith(": verdict")]
@@ -196,8 +197,8 @@ def _holdout(root: Path) -> str:
     )
     pooled = []
     folders = reading_folders(root)
-    for key in ("best_fit_tfww", "spec_tfww"):
-        path = figures / folders[key] / "comparison.csv"
+    for key, folder in folders.items():
+        path = figures / folder / "comparison.csv"
         if path.exists():
             rows = pd.read_csv(path)
             held = rows[rows["set"] == "hold-out"]
