@@ -94,11 +94,13 @@ input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skip
 
 # mutmut copies the tree into mutants/ and mutates it there: mutants/src must come before
 # the editable install on the path, or the tests would import the unmutated package
-mutation: ## mutation testing of the verdict, statistics and readings rules (minutes; not in CI)
+# MUTANTS: mutant-name globs to run only those, e.g. MUTANTS='neuroarm.analysis.target_sets*'
+mutation: ## mutation testing of the rule modules, surviving mutants per module (hours of a core; not in CI)
 	$(PYTHON) -m pip install --quiet -e ".[mutation]"
 	mkdir -p mutants/src  # on the path from the start: Python caches a missing entry as empty
-	PYTHONPATH=$(CURDIR)/mutants/src mutmut run --max-children 2 || true
-	PYTHONPATH=$(CURDIR)/mutants/src mutmut results | grep -c survived || true
+	PYTHONPATH=$(CURDIR)/mutants/src mutmut run --max-children 2 $(MUTANTS) || true
+	PYTHONPATH=$(CURDIR)/mutants/src mutmut results \
+		| sed -n 's/^ *neuroarm\.analysis\.\([a-z_]*\)\..*: survived$$/\1/p' | sort | uniq -c
 
 claims: ## the claims study's runs: seeds 3-9, Table 1's other rows at 3-5, variance components
 	for reading in best_fit spec; do \
