@@ -81,6 +81,18 @@ def test_every_published_claim_is_a_row_in_the_files_order():
     ]  # fmt: skip
 
 
+def test_no_claims_rows_are_lost_whatever_the_files_order():
+    """The speed-up's three rows after the other claims: every claim still has its row."""
+    reordered = {**published(), "claims": published()["claims"][::-1]}
+    ids = [row.id for row in Comparison({}, reordered, n_resamples=9, seed=0).claim_rows()]
+    assert ids == [
+        "fig5c_test_mean", "fig5d_p", "fig5d_test_mean", "fig5d_train_mean",
+        "fig5b_test_timeouts", "fig5a_all_timeouts", "lr_5e-5_under_1000",
+        "lr_1e-5_timeouts", "lr_1e-3_steps", "fewer_tasks_2500",
+        "speedup_5_6_9_5", "speedup_5_6_9_6", "speedup_5_6_9_9",
+    ]  # fmt: skip
+
+
 def phases(train: list[float], test: list[float]) -> pd.DataFrame:
     steps = [*train, *test]
     return pd.DataFrame(

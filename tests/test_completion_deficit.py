@@ -169,3 +169,13 @@ def test_a_large_ensemble_that_reaches_nothing_gives_no_deficit():
     """0 of 64 reached by 5000 neurons: the deficit, relative to it, is not a number."""
     got = row({0: (10, 64)}, {0: (0, 64)})
     assert (got.ours, got.verdict) == ("nan", v.NOT_REPRODUCED)
+
+
+def test_runs_without_a_stored_profile_give_an_empty_profile_cell():
+    one_run = {"runs": {0: Path(".")}, "status": {0: "complete"}}
+    runs = {
+        2500: InMemory(2500, None, **one_run, tables={0: table(36, 64)}),
+        5000: InMemory(5000, None, **one_run, tables={0: table(40, 64)}),
+    }
+    got = Comparison({EXP: runs}, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
+    assert (got.ours, got.profile) == ("10.0", "")

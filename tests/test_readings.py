@@ -11,6 +11,7 @@ from synthetic import task_table
 
 from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import (
+    Reading,
     collect_readings,
     consecutive_distance,
     factor_levels,
@@ -25,7 +26,7 @@ from neuroarm.analysis.readings import (
 )
 from neuroarm.analysis.readings_report import write
 from neuroarm.analysis.study import published
-from neuroarm.analysis.verdicts import REPRODUCED
+from neuroarm.analysis.verdicts import NOT_RUN, REPRODUCED
 from neuroarm.config.validation import validate
 from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
@@ -492,3 +493,14 @@ def test_a_collected_conditions_runs_name_their_condition_and_profile(tmp_path):
     assert set(reading.conditions) == set(PAPER_LIKE)
     for name, runs in reading.conditions.items():
         assert (runs.value, runs.profile) == (name, reading.profile) and reading.profile
+
+
+def test_a_reading_without_runs_is_judged_not_run(tmp_path):
+    # no condition has a run: no seeds (not an error), no target distance, nothing measured
+    empty = Reading("gravity x2 / spec", {}, "readings_screen", "spec", {}, [])
+    row = ranking([empty], published(), FIT, n_resamples=N_RESAMPLES, seed=0).iloc[0]
+    assert row["seeds"] == 0
+    assert np.isnan(row["target distance [m]"])
+    assert row.score == 0 and row["claims measured"] == 0
+    assert {row[f"{claim}: verdict"] for claim in FIT} == {NOT_RUN}
+    assert row["tie-break"] == float("inf")
