@@ -18,6 +18,7 @@ from neuroarm.analysis.readings import (
     input_map_of,
     is_measured,
     load_level,
+    map_of_reading,
     ranking,
     reading_of,
     score,
@@ -504,3 +505,12 @@ def test_a_reading_without_runs_is_judged_not_run(tmp_path):
     assert row.score == 0 and row["claims measured"] == 0
     assert {row[f"{claim}: verdict"] for claim in FIT} == {NOT_RUN}
     assert row["tie-break"] == float("inf")
+
+
+@pytest.mark.parametrize(
+    ("name", "expected"),
+    [("gravity x4 / mid / map tfww", "tfww"), ("gravity x4 / spec", "sct"),
+     ("gravity x2 / map tfww / radius 1", "tfww"), ("gravity x4 / mapped", "sct")],
+)  # fmt: skip
+def test_a_readings_name_says_its_input_map(name, expected):
+    assert map_of_reading(name) == expected
