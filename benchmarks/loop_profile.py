@@ -9,7 +9,13 @@ the Python step (``ClosedLoop.step``) wrapped in a timer (~0.1 us each): the OSC
 input scaling, the network, the load and MuJoCo's step. What is left of the step's time
 is the loop's own Python (indexing, the reach and divergence checks). Each part is then
 timed alone, repeated back to back on the state the loop ended in, so the two columns
-show what running beside the others costs each part (caches, branch predictors). Where
+show what running beside the others costs each part (caches, branch predictors). Two
+more columns time each part alone but with each call after something untimed, to say
+which of two causes the loop's column reproduces: *after a pause*, a busy wait as long
+as the rest of the loop's step (the step less the part, in the loop; it touches no
+memory, so the numba threads' sleep is what it brings back), and *after a sweep*, a
+read and write of a buffer as large as the network's streamed arrays (what the
+network's traffic does to the other parts' data in the caches). Where
 the compiled step applies (``neuroarm.task.compiled_step``, as a run steps), a second
 table times two fresh builds of the run taking turns, one with each step. Medians over
 ``--repeats``; the tables are written to ``benchmarks/results/<--name>.md`` (default
@@ -24,6 +30,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numba
+import numpy as np
 from hydra import compose, initialize_config_dir
 
 import neuroarm.config.digest
@@ -32,6 +39,7 @@ from neuroarm.runs.build import build
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
+from roofline import footprint
 
 CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 PARTS = ("OSC", "input scaling", "network", "load", "MuJoCo step")
@@ -56,6 +64,39 @@ def alone_us(function: Callable[[], object], steps: int) -> float:
     for _ in range(steps):
         function()
     return (time.perf_counter_ns() - started) / steps / 1e3
+
+
+def after_us(function: Callable[[], object], before: Callable[[], object], steps: int) -> float:
+    """Microseconds per call of ``function``, each call after an untimed ``before()``."""
+    total = 0
+    for _ in range(steps):
+        before()
+        started = time.perf_counter_ns()
+        function()
+        total += time.perf_counter_ns() - started
+    return total / steps / 1e3
+
+
+def pause(us: float) -> Callable[[], None]:
+    """A busy wait of ``us`` microseconds that touches no memory."""
+
+    def wait() -> None:
+        until = time.perf_counter_ns() + int(us * 1e3)
+        while time.perf_counter_ns() < until:
+            pass
+
+    return wait
+
+
+def sweep(n_bytes: int) -> Callable[[], None]:
+    """A read and write of ``n_bytes`` of float64s: the caches then hold it, not what a
+    part left there."""
+    buffer = np.zeros(max(n_bytes // 8, 1))
+
+    def touch() -> None:
+        buffer.__iadd__(1.0)
+
+    return touch
 
 
 def python_against_compiled(args: argparse.Namespace) -> list[str]:
@@ -140,22 +181,32 @@ def main() -> None:
         "load": lambda: timers["load"].function(arm),
         "MuJoCo step": lambda: timers["MuJoCo step"].function(hold),
     }
+    streamed = footprint(adapter.network.simulator) if cfg.adaptation.backend == "fused" else 0
+    step_us = statistics.median(inside["step"])
+    threads = cfg.adaptation.threads or "chosen as it runs"
     lines = [
         f"### Where a closed-loop step's time goes: {cfg.adaptation.n_ensembles} x "
         f"{cfg.n_neurons} neurons, backend {cfg.adaptation.backend}, "
-        f"{cfg.adaptation.precision} bits (us per step, median of {args.repeats} x "
-        f"{args.steps} steps)",
+        f"{cfg.adaptation.precision} bits, threads {threads} (us per step, "
+        f"median of {args.repeats} x {args.steps} steps; the sweep: "
+        f"{streamed / 2**20:.2f} MiB)",
         "",
-        "| part | in the loop | alone |",
-        "|---|---|---|",
+        "| part | in the loop | alone | alone, after a pause | alone, after a sweep |",
+        "|---|---|---|---|---|",
     ]
     for name in (*PARTS, "loop's own", "step"):
-        line = f"| {name} | {statistics.median(inside[name]):.1f} |"
+        in_loop = statistics.median(inside[name])
+        line = f"| {name} | {in_loop:.1f} |"
         if name in alone:
-            times = [alone_us(alone[name], args.steps) for _ in range(args.repeats)]
-            line += f" {statistics.median(times):.1f} |"
+            wait, touch = pause(step_us - in_loop), sweep(streamed)
+            columns = [
+                [alone_us(alone[name], args.steps) for _ in range(args.repeats)],
+                [after_us(alone[name], wait, args.steps) for _ in range(args.repeats)],
+                [after_us(alone[name], touch, args.steps) for _ in range(args.repeats)],
+            ]
+            line += "".join(f" {statistics.median(times):.1f} |" for times in columns)
         else:
-            line += " |"
+            line += " | | |"
         lines.append(line)
     if compiled is not None:
         lines += ["", *python_against_compiled(args), ""]
