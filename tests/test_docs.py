@@ -57,6 +57,37 @@ def test_the_verdicts_block_counts_the_numbers_judged_on_one_seed(tmp_path):
     assert row == "| `only` | 2 | 0 | 0 | 1 | 0 | 1 | 1 | 2 |"
 
 
+def test_the_prediction_block_counts_inside_and_names_outside(tmp_path):
+    """Hand-worked: of five rows, two inside and one outside an interval; a p class (k of
+    n on the published side) and a row with too few seeds have none. The earlier map's
+    reading is left out; a reading with no interval says so."""
+    (tmp_path / "conf").mkdir()
+    (tmp_path / "conf" / "analysis.yaml").write_text(
+        "paper_readings: {one: a, two: b, one_tfww: c}\n"
+    )
+    figures = tmp_path / "paper_figures"
+    for folder in ("", "reading_two", "reading_one_tfww"):
+        (figures / folder).mkdir(parents=True, exist_ok=True)
+    pd.DataFrame(
+        {
+            "where": ["Table 1", "Table 1", "Fig 2", "Table 1", "Fig 3"],
+            "quantity": ["mean test", "p", "deficit [%]", "mean train", "mean"],
+            "published": ["750", "<0.05", "10-15", "870", "1400"],
+            "prediction": ["inside (700.0-800.0, n=10)", "9 of 10 on the published side",
+                           "outside (-6.0-4.6, n=10)", "inside (800.0-900.0, n=6)", "n < 3"],
+        }
+    ).to_csv(figures / "comparison.csv", index=False)  # fmt: skip
+    few_seeds = {"where": ["Fig 3"], "quantity": ["mean"], "published": ["1400"],
+                 "prediction": ["n < 3"]}  # fmt: skip
+    pd.DataFrame(few_seeds).to_csv(figures / "reading_two" / "comparison.csv", index=False)
+    (figures / "reading_one_tfww" / "comparison.csv").write_text("not read\n")
+    assert blocks.BLOCKS["prediction"](tmp_path).splitlines() == [
+        "- `one`: inside for 2 of the 3 numbers with an interval (6-10 seeds); outside: "
+        "Fig 2: deficit [%], published 10-15, interval -6.0-4.6, n=10.",
+        "- `two`: no number has a prediction interval yet.",
+    ]
+
+
 def test_an_unknown_block_is_an_error():
     with pytest.raises(KeyError, match="unknown generated block 'nope'"):
         blocks.rendered("<!-- block: nope -->\n<!-- end block -->\n")

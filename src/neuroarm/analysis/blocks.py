@@ -223,6 +223,37 @@ def _default_reading(root: Path) -> str:
     return f"Seeds 3-9: {scores}; {frame.decision.iloc[0]}.\n"
 
 
+def _prediction(root: Path) -> str:
+    """The prediction column of each sct reading's comparison (prediction_rule.md) in a
+    line: how many published values lie inside the method's 95% prediction interval, and
+    which lie outside it, with the seeds the interval rests on."""
+    figures = root / "paper_figures"
+    lines = []
+    for key, folder in reading_folders(root).items():
+        path = figures / folder / "comparison.csv"
+        if key.endswith("_tfww") or not path.exists():
+            continue
+        rows = pd.read_csv(path)
+        column = rows.prediction.fillna("")
+        judged = rows[column.str.match(r"(inside|outside) \(")]
+        if judged.empty:
+            lines.append(f"- `{key}`: no number has a prediction interval yet.")
+            continue
+        seeds = judged.prediction.str.extract(r"n=(\d+)")[0].astype(int)
+        outside = judged[judged.prediction.str.startswith("outside")]
+        named = "; ".join(
+            f"{r.where}: {r.quantity}, published {r.published}, "
+            f"interval {r.prediction.removeprefix('outside (').removesuffix(')')}"
+            for r in outside.itertuples()
+        )
+        lines.append(
+            f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
+            f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
+            + (f"; outside: {named}." if named else "; none outside.")
+        )
+    return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"
+
+
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "verdicts": _verdicts,
     "input-map": _input_map,
@@ -231,6 +262,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "follow-on": _follow_on,
     "holdout": _holdout,
     "default-reading": _default_reading,
+    "prediction": _prediction,
 }
 
 
