@@ -94,7 +94,7 @@ def sweep(n_bytes: int) -> Callable[[], None]:
     buffer = np.zeros(max(n_bytes // 8, 1))
 
     def touch() -> None:
-        buffer.__iadd__(1.0)
+        np.add(buffer, 1.0, out=buffer)
 
     return touch
 
@@ -184,6 +184,7 @@ def main() -> None:
     streamed = footprint(adapter.network.simulator) if cfg.adaptation.backend == "fused" else 0
     step_us = statistics.median(inside["step"])
     threads = cfg.adaptation.threads or "chosen as it runs"
+    touch = sweep(streamed)
     lines = [
         f"### Where a closed-loop step's time goes: {cfg.adaptation.n_ensembles} x "
         f"{cfg.n_neurons} neurons, backend {cfg.adaptation.backend}, "
@@ -198,7 +199,7 @@ def main() -> None:
         in_loop = statistics.median(inside[name])
         line = f"| {name} | {in_loop:.1f} |"
         if name in alone:
-            wait, touch = pause(step_us - in_loop), sweep(streamed)
+            wait = pause(step_us - in_loop)
             columns = [
                 [alone_us(alone[name], args.steps) for _ in range(args.repeats)],
                 [after_us(alone[name], wait, args.steps) for _ in range(args.repeats)],

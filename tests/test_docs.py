@@ -63,7 +63,8 @@ def test_the_prediction_block_counts_inside_and_names_outside(tmp_path):
     reading is left out; a reading with no interval says so."""
     (tmp_path / "conf").mkdir()
     (tmp_path / "conf" / "analysis.yaml").write_text(
-        "paper_readings: {one: a, two: b, one_tfww: c}\n"
+        "paper_readings: {one: gravity x4 / mid, two: gravity x4 / spec,\n"
+        "                 one_tfww: gravity x4 / mid / map tfww}\n"
     )
     figures = tmp_path / "paper_figures"
     for folder in ("", "reading_two", "reading_one_tfww"):

@@ -23,6 +23,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from neuroarm.analysis import pretraining
+from neuroarm.analysis.readings import SPEC_LEVELS, map_of_reading
 
 ROOT = Path(__file__).resolve().parents[3]
 FIGURES = ROOT / "paper_figures"
@@ -224,14 +225,15 @@ def _default_reading(root: Path) -> str:
 
 
 def _prediction(root: Path) -> str:
-    """The prediction column of each sct reading's comparison (prediction_rule.md) in a
-    line: how many published values lie inside the method's 95% prediction interval, and
-    which lie outside it, with the seeds the interval rests on."""
+    """The prediction column of each comparison of a reading on the reference's input map
+    (prediction_rule.md) in a line: how many published values lie inside the method's 95%
+    prediction interval, and which lie outside it, with the seeds the interval rests on."""
     figures = root / "paper_figures"
+    names = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
     lines = []
     for key, folder in reading_folders(root).items():
         path = figures / folder / "comparison.csv"
-        if key.endswith("_tfww") or not path.exists():
+        if map_of_reading(names[key]) != SPEC_LEVELS["map"] or not path.exists():
             continue
         rows = pd.read_csv(path)
         column = rows.prediction.fillna("")
