@@ -13,11 +13,10 @@ from neuroarm.analysis.prediction import MIN_SEEDS
 from neuroarm.analysis.readings import (
     Reading,
     fit_claims,
-    holdout_ids,
-    holdout_rows,
     judge,
     spec_reading,
 )
+from neuroarm.analysis.readings_holdout import holdout_ids, holdout_rows
 from neuroarm.analysis.study import published
 from neuroarm.task.schedule import TEST, TRAIN
 

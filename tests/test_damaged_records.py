@@ -12,7 +12,7 @@ import pytest
 from conftest import TINY
 from test_runs import run_cli
 
-from neuroarm.analysis.paper import STAGING, remove_dead_staging
+from neuroarm.analysis.staging import STAGING, remove_dead_staging
 from neuroarm.analysis.summary import summarize_runs
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs import runner

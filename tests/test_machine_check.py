@@ -50,7 +50,7 @@ def test_a_verdict_waits_for_all_ten_reruns():
 
 
 def test_the_readme_sentence():
-    from neuroarm.analysis.blocks import _machine_check_sentence
+    from neuroarm.analysis.follow_on_blocks import machine_check_sentence
 
     check = pd.DataFrame(
         {"outcome": ["test_mean", "test_reach"], "seeds": [10, 10],
@@ -58,7 +58,7 @@ def test_the_readme_sentence():
          "sd": [13.3, 0.3], "p": [0.22, 1e-9], "verdict": [mc.NONE, mc.DIFFER],
          "records' CPU": ["Xeon"] * 2, "reruns' CPU": ["AMD"] * 2}
     )  # fmt: skip
-    assert _machine_check_sentence(check) == (
+    assert machine_check_sentence(check) == (
         "- The machines' part (`src/neuroarm/data/machine_check_rule.md`): cyclic training "
         "again on AMD against its records on Xeon: test mean [steps] +5.5 [-4.0, +15.0], "
         "sd 13.3 (10 seeds, no machine difference detected); test reach rate [points] +1.5 "

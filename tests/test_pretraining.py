@@ -133,7 +133,7 @@ def test_verdicts_wait_for_every_strategys_ten_seeds(short, judged_as_ruled):
 
 
 def test_the_readme_sentence_per_outcome():
-    from neuroarm.analysis.blocks import _pretraining_sentence
+    from neuroarm.analysis.follow_on_blocks import pretraining_sentence
 
     rows = pd.DataFrame(
         {"outcome": ["test_mean"] * 3, "strategy": ["random", "double", "none"],
@@ -141,13 +141,13 @@ def test_the_readme_sentence_per_outcome():
          "low": [-70.0, -5.0, 200.0], "high": [-10.0, 29.0, 400.0],
          "verdict": [HELPS, NONE, HURTS]}
     )  # fmt: skip
-    assert _pretraining_sentence("test_mean", rows) == (
+    assert pretraining_sentence("test_mean", rows) == (
         "- Pre-training against cyclic training, test mean [steps]: random -40.0 [-70.0, -10.0] "
         "(10 seeds); double +12.0 [-5.0, +29.0] (10 seeds); none +300.0 [+200.0, +400.0] "
         "(9 seeds). By the rule, helps: random; hurts: none; no difference detected: double."
     )
     waiting = rows.assign(verdict=NOT_JUDGED).iloc[:1]
-    assert _pretraining_sentence("test_mean", waiting).endswith(
+    assert pretraining_sentence("test_mean", waiting).endswith(
         "By the rule, not judged yet (the rule judges once all 50 runs are in)."
     )
 

@@ -3,7 +3,7 @@
 
 The best fit (``reading=best_fit``) and the spec reading (``reading=spec``), both on the
 reference's input map ``sct`` at 64 bits, are each judged on the hold-out's 13 numbers
-(:func:`~neuroarm.analysis.readings.holdout_numbers`) over the tasks of seeds 3-9
+(:func:`~neuroarm.analysis.readings_holdout.holdout_numbers`) over the tasks of seeds 3-9
 pooled, with the comparison's seeds rule: a pooled ``reproduced`` that 4 or more of the
 7 seeds do not reproduce counts as ``seeds disagree``. A reading's score is how many of
 the 13 are ``reproduced`` (a diverged run's numbers are not). Once all 56 runs have
@@ -19,7 +19,8 @@ from typing import Any
 
 from neuroarm.analysis import verdicts as v
 from neuroarm.analysis.comparison import Comparison, Row
-from neuroarm.analysis.readings import holdout_numbers, spec_reading, under_reading
+from neuroarm.analysis.readings import spec_reading, under_reading
+from neuroarm.analysis.readings_holdout import holdout_numbers
 from neuroarm.analysis.study import ConditionRuns, collect
 from neuroarm.config.validation import targets_seed_of
 from neuroarm.runs.records import STATUS_DIVERGED

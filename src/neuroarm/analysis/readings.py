@@ -24,7 +24,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison, Row
+from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.study import EXPERIMENTS, ConditionRuns
 from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
 
@@ -72,7 +72,6 @@ CONDITIONS = {
     "table1_t5": Condition("paper", 5e-5, (("fig4_target_count", 5),), n_targets=5),
     "table1_t9": Condition("paper", 5e-5, (("fig4_target_count", 9),), n_targets=9),
 }  # fmt: skip
-HOLDOUT_CONDITIONS = ("fig2_n2500", "table1_t5", "table1_t9")
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
 GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
 # the spec's value of each factor beyond load and geometry (conf/ defaults)
@@ -305,31 +304,3 @@ def ranking(readings: list[Reading], published: dict, fit_ids: list[str], **args
     if not rows:
         return pd.DataFrame()
     return best_first(pd.DataFrame(rows))
-
-
-def holdout_ids(target_counts: tuple[int, ...]) -> set[str]:
-    """The ids of the published numbers :func:`holdout_rows` judges."""
-    table1 = ("mean_test", "mean_train", "test_ci", "train_ci", "p_value")
-    ids = {f"table1_{n}_{key}" for n in target_counts for key in table1}
-    return ids | {f"speedup_5_6_9_{n}" for n in target_counts} | {"fewer_tasks_2500"}
-
-
-def holdout_rows(
-    reading: Reading, published: dict, target_counts: tuple[int, ...], **args: Any
-) -> list[Row]:
-    """The hold-out's numbers of one reading (readings_holdout_rule.md), judged on its
-    pooled verdict alone, as that rule says."""
-    comparison = Comparison(reading.study(), published, **args, seeds_must_agree=False)
-    return holdout_numbers(comparison, published, target_counts)
-
-
-def holdout_numbers(
-    comparison: Comparison, published: dict, target_counts: tuple[int, ...]
-) -> list[Row]:
-    """The hold-out's numbers as ``comparison`` judges them: Table 1's five numbers and
-    the test speed-up at each of ``target_counts``, and Fig 2's deficit."""
-    rows = [row for row in comparison.table1_rows() if int(row.id.split("_")[1]) in target_counts]
-    claims = {claim["id"]: claim for claim in published["claims"]}
-    rows += [comparison.speedup_row(claims["speedup_5_6_9"], n) for n in target_counts]
-    rows.append(comparison.completion_deficit_row(claims["fewer_tasks_2500"]))
-    return rows

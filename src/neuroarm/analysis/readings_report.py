@@ -16,26 +16,23 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.analysis.readings import (
-    HOLDOUT_CONDITIONS,
-    HOLDOUT_STAGE,
     STAGES,
     Reading,
     collect_readings,
-    holdout_rows,
-    is_measured,
     rule_text,
     spec_reading,
 )
 from neuroarm.analysis.readings import (
     ranking as rank_readings,
 )
+from neuroarm.analysis.readings_holdout import holdout_frame
+from neuroarm.analysis.readings_holdout_report import holdout_section
 from neuroarm.analysis.study import published
 from neuroarm.analysis.tables import markdown
 from neuroarm.analysis.verdicts import REPRODUCED, rules_text
 from neuroarm.runs.records import write_text
 from neuroarm.task.schedule import TEST
 
-CONFIRM = "readings_confirm"
 FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
 
 
@@ -214,87 +211,6 @@ def _closest(frame: pd.DataFrame, claim_id: str, published_value: float | None) 
     target = published_value if published_value is not None else 100.0  # timeout claims: %
     best = (values - target).abs().idxmin()
     return f"{frame.reading[best]} with {frame[f'{claim_id}: ours'][best]}"
-
-
-def holdout_frame(readings: list[Reading], settings: Any) -> pd.DataFrame:
-    """One row per hold-out number, one ``<reading>`` / ``<reading>: verdict`` column pair
-    per stage 3 reading with hold-out runs."""
-    table: pd.DataFrame | None = None
-    for reading in readings:
-        if reading.stage != CONFIRM or not set(HOLDOUT_CONDITIONS) & set(reading.conditions):
-            continue
-        rows = holdout_rows(
-            reading, published(), tuple(settings.readings_holdout_targets),
-            n_resamples=settings.n_resamples, seed=settings.seed, margin=settings.margin,
-        )  # fmt: skip
-        mine = pd.DataFrame(
-            {
-                "number": [f"{r.where}: {r.quantity}" for r in rows],
-                "published": [r.published for r in rows],
-                reading.name: [r.ours + (f" [CI {r.ci}]" if r.ci else "") for r in rows],
-                f"{reading.name}: verdict": [r.verdict for r in rows],
-            }
-        )
-        table = mine if table is None else table.merge(mine, on=["number", "published"])
-    return pd.DataFrame() if table is None else table
-
-
-def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
-    """The hold-out's numbers per reading, its scores, and the default's decision."""
-    lines = [f"\n## {HOLDOUT_STAGE} (paper scale)\n", rule_text("readings_holdout_rule.md")]
-    if table.empty:
-        return [*lines, "Not run yet.\n"]
-    names = [c for c in table.columns if c not in ("number", "published") and ": " not in c]
-    shown = table[["number", "published"]].copy()
-    for name in names:
-        shown[name] = table[name] + " (" + table[f"{name}: verdict"] + ")"
-    lines += [markdown(shown), ""]
-    scores = {name: int((table[f"{name}: verdict"] == REPRODUCED).sum()) for name in names}
-    unmeasured = {n for n in names if not table[f"{n}: verdict"].map(is_measured).all()}
-    lines.append(
-        "Hold-out score: "
-        + ", ".join(f"{n} {scores[n]} of {len(table)}" for n in names)
-        + (f" (not complete: {', '.join(sorted(unmeasured))})" if unmeasured else "")
-        + "."
-    )
-    confirm = frame[frame.stage == CONFIRM]
-    lines.append(default_decision(confirm, scores, unmeasured))
-    lines.append(
-        "\nThis decision rests on one seed: the hold-out's runs are seed 0 alone. "
-        "`comparison.md` judges the same 13 numbers over every seed of the grid (its `set` "
-        "column says which numbers they are; each reading's report is in `reading_<key>/`), "
-        "where the comparison may fall the other way; `src/neuroarm/data/default_reading_rule.md` "
-        "decides the default again on seeds no choice has seen."
-    )
-    return lines
-
-
-def default_decision(confirm: pd.DataFrame, holdout: dict[str, int], unmeasured: set) -> str:
-    """Whether stage 3's choice replaces the spec reading as the default (the hold-out rule)."""
-    # stage 3 under the input map the hold-out's readings ran with
-    confirm = confirm[confirm["map"].isin(confirm[confirm.reading.isin(holdout)]["map"])]
-    if confirm.empty:
-        return "Default: not decided yet (stage 3 is not complete)."
-    spec_name = spec_reading(str(confirm["map"].iloc[0]))
-    spec = confirm[confirm.reading == spec_name]
-    if spec.empty or (confirm["claims measured"] < confirm["claims measured"].max()).any():
-        return "Default: not decided yet (stage 3 is not complete)."
-    chosen = confirm.iloc[0]
-    if chosen.reading == spec_name:
-        return "Default: the spec reading stays (stage 3 chooses it)."
-    pair = {chosen.reading, spec_name}
-    if pair - set(holdout) or pair & unmeasured:
-        both = " and ".join(sorted(pair))
-        return f"Default: not decided yet (the hold-out of {both} is not complete)."
-    beats = chosen.score > spec.score.iloc[0]
-    not_worse = holdout[chosen.reading] >= holdout[spec_name]
-    outcome = "replaces" if beats and not_worse else "does not replace"
-    return (
-        f"Default: {chosen.reading} {outcome} the spec reading: fit set {chosen.score} against "
-        f"{spec.score.iloc[0]} ({'beats' if beats else 'does not beat'} it), hold-out "
-        f"{holdout[chosen.reading]} against {holdout[spec_name]} "
-        f"({'not worse' if not_worse else 'worse'})."
-    )
 
 
 def write(settings: Any, out: Path) -> list[Path]:

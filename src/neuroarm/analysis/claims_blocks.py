@@ -1,0 +1,179 @@
+"""The README's and docs' generated blocks on the paper's claims: the verdicts, the
+input map, the learning split, the default run, the hold-out, the default reading on new
+seeds, the prediction column and the variance components (:mod:`neuroarm.analysis.blocks`
+lists them; each computes its text from paper_figures/, conf/ and the run records)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+from omegaconf import OmegaConf
+
+from neuroarm.analysis.readings import SPEC_LEVELS, map_of_reading
+
+
+def reading_folders(root: Path) -> dict[str, str]:
+    """Which paper_figures folder holds each paper reading's comparison, from
+    conf/analysis.yaml's ``paper_readings``: the first writes paper_figures/ itself, each
+    other ``reading_<key>/`` (as :mod:`neuroarm.analysis.paper` writes them)."""
+    keys = list(OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings)
+    return {key: "" if i == 0 else f"reading_{key}" for i, key in enumerate(keys)}
+
+
+VERDICT_ORDER = ("reproduced", "seeds disagree", "direction only", "not reproduced",
+                 "diverged", "not run yet")  # fmt: skip
+
+
+def verdicts(root: Path) -> str:
+    """Verdict counts of the 43 published numbers, per reading with a comparison, and
+    how many of the judged numbers rest on one seed (a row without per-seed verdicts:
+    ``comparison.csv``'s ``seeds`` is filled where a condition has several seeds)."""
+    lines = ["| reading | " + " | ".join(VERDICT_ORDER) + " | partial or other | on one seed |",
+             "|---" * (len(VERDICT_ORDER) + 3) + "|"]  # fmt: skip
+    for key, folder in reading_folders(root).items():
+        path = root / "paper_figures" / folder / "comparison.csv"
+        if not path.exists():
+            continue
+        frame = pd.read_csv(path)
+        verdicts = frame.verdict.fillna("")
+        counts = verdicts.value_counts()
+        other = int(len(verdicts) - counts.reindex(VERDICT_ORDER).fillna(0).sum())
+        judged = ~verdicts.isin(["not run yet", ""]) & ~verdicts.str.startswith("partial")
+        one_seed = int((judged & frame.seeds.fillna("").eq("")).sum())
+        cells = [str(int(counts.get(v, 0))) for v in VERDICT_ORDER]
+        lines.append(f"| `{key}` | " + " | ".join(cells) + f" | {other} | {one_seed} |")
+    return "\n".join(lines) + "\n"
+
+
+def input_map(root: Path) -> str:
+    """The input-map rule's pooled verdicts (paper_figures/input_map.csv)."""
+    path = root / "paper_figures" / "input_map.csv"
+    frame = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+    if frame.empty:
+        return "The input-map comparison has no complete pair yet.\n"
+    from neuroarm.analysis.input_map import judgements
+
+    pooled = judgements(frame)
+    pooled = pooled[pooled.scope == "all pairs"].set_index("number")
+    parts = []
+    for number, label in (
+        ("test_mean", "test mean"),
+        ("train_mean", "training mean"),
+        ("test_reach", "test reach rate"),
+        ("train_reach", "training reach rate"),
+    ):
+        row = pooled.loc[number]
+        scale, unit = (100, "%") if number.endswith("mean") else (1, " points")
+        parts.append(f"{label} {scale * row['mean']:+.1f}{unit} (95% CI {scale * row.low:+.1f} "
+                     f"to {scale * row.high:+.1f}; {row.verdict})")  # fmt: skip
+    n = int(pooled.loc["test_mean"].n)
+    return f"Over {n} pairs (of 18), sct against tfww: " + ", ".join(parts) + ".\n"
+
+
+def learning(root: Path) -> str:
+    """Fig 4's paper-style and matched speed-ups and the split's rest, per reading."""
+    path = root / "paper_figures" / "learning.csv"
+    if not path.exists():
+        return "Not run yet.\n"
+    frame = pd.read_csv(path)
+    fig4 = frame[frame.experiment == "fig4_target_count"]
+    lines = ["| reading | runs | paper-style speed-up [%] | matched speed-up [%] | rest [%] |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    for _, row in fig4.iterrows():
+        cells = [
+            row["paper-style speed-up [%]"],
+            row["matched speed-up [%]"],
+            row["split: rest [%]"],
+        ]
+        lines.append(f"| {row.reading} | {row.runs} | " + " | ".join(map(str, cells)) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def default_run(root: Path) -> str:
+    """Wall time and step time of the default run's record (seed 0, best fit, sct)."""
+    runs = sorted((root / "runs" / "fig2_ensemble_size").glob("*n5000x5_lr5e-05_t3_s0_*"))
+    for run_dir in runs:
+        meta = json.loads((run_dir / "metadata.json").read_text())
+        if meta.get("input_map") == "sct" and meta.get("status") == "complete":
+            config = (run_dir / "config.yaml").read_text()
+            if "perturbation: 0.4" not in config:  # the best fit's mid region
+                continue
+            return (
+                f"{meta['n_tasks']} tasks in {meta['wall_s'] / 60:.1f} min "
+                f"({meta['ms_per_step']:.3f} ms per step, {meta['threads']} threads; "
+                f"`runs/fig2_ensemble_size/{run_dir.name}`).\n"
+            )
+    return "No record of the default run yet.\n"
+
+
+def holdout(root: Path) -> str:
+    """The hold-out's 13 numbers reproduced: on seed 0 (the readings study's hold-out runs,
+    which chose the default on the earlier map) and pooled over the grid's seeds, for
+    every paper reading (the reference's map and the earlier one)."""
+    figures = root / "paper_figures"
+    seed0 = pd.read_csv(figures / "readings_holdout.csv")
+    names = [c.removesuffix(": verdict") for c in seed0.columns if c.endswith(": verdict")]
+    first = ", ".join(
+        f"{name} {int((seed0[f'{name}: verdict'] == 'reproduced').sum())} of {len(seed0)}"
+        for name in names
+    )
+    pooled = []
+    folders = reading_folders(root)
+    for key, folder in folders.items():
+        path = figures / folder / "comparison.csv"
+        if path.exists():
+            rows = pd.read_csv(path)
+            held = rows[rows["set"] == "hold-out"]
+            seeds = held.seeds.str.extract(r"/(\d+) reproduced")[0].dropna().astype(int).max()
+            pooled.append(f"`{key}` {int((held.verdict == 'reproduced').sum())} of {len(held)} "
+                          f"({seeds} seeds)")  # fmt: skip
+    return (f"Seed 0 alone: {first}. Pooled over the seeds, with the seeds rule: "
+            + ", ".join(pooled) + ".\n")  # fmt: skip
+
+
+def default_reading(root: Path) -> str:
+    """The default-reading rule on seeds 3-9: each reading's score and the decision
+    (from default_reading.csv)."""
+    path = root / "paper_figures" / "default_reading.csv"
+    if not path.exists():
+        return "Seeds 3-9: not run yet.\n"
+    frame = pd.read_csv(path)
+    scores = ", ".join(
+        f"`{row.reading}` {row.score} of {row.numbers} ({row.finished} of {row.runs} runs)"
+        for row in frame.itertuples()
+    )
+    return f"Seeds 3-9: {scores}; {frame.decision.iloc[0]}.\n"
+
+
+def prediction(root: Path) -> str:
+    """The prediction column of each comparison of a reading on the reference's input map
+    (prediction_rule.md) in a line: how many published values lie inside the method's 95%
+    prediction interval, and which lie outside it, with the seeds the interval rests on."""
+    figures = root / "paper_figures"
+    names = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
+    lines = []
+    for key, folder in reading_folders(root).items():
+        path = figures / folder / "comparison.csv"
+        if map_of_reading(names[key]) != SPEC_LEVELS["map"] or not path.exists():
+            continue
+        rows = pd.read_csv(path)
+        column = rows.prediction.fillna("")
+        judged = rows[column.str.match(r"(inside|outside) \(")]
+        if judged.empty:
+            lines.append(f"- `{key}`: no number has a prediction interval yet.")
+            continue
+        seeds = judged.prediction.str.extract(r"n=(\d+)")[0].astype(int)
+        outside = judged[judged.prediction.str.startswith("outside")]
+        named = "; ".join(
+            f"{r.where}: {r.quantity}, published {r.published}, "
+            f"interval {r.prediction.removeprefix('outside (').removesuffix(')')}"
+            for r in outside.itertuples()
+        )
+        lines.append(
+            f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
+            f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
+            + (f"; outside: {named}." if named else "; none outside.")
+        )
+    return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"
