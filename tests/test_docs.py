@@ -166,3 +166,35 @@ def test_another_machines_benchmark_file_sits_after_the_first_machines(tmp_path)
 def test_the_speed_page_has_the_benchmarks_marker():
     page = (ROOT / "docs" / "explanation" / "speed-and-reliability.md").read_text()
     assert _hooks().BENCHMARKS_MARKER in page
+
+
+def test_the_variance_block_judges_complete_readings_and_counts_the_others(tmp_path):
+    """Hand-worked: 10 network runs at 0, 2, 0, 2, ... (s2 = 10/9) and 10 target sets at
+    0, 4, 0, 4, ... (s2 = 40/9): ratio 4, F(0.975; 9, 9) = 4.026, so [0.99, 16.10] holds
+    1 (neither); training means 10, 13, ... (s2 = 2.5) and 10, 11, ... (s2 = 2.5/9):
+    ratio 1/9, [0.03, 0.45] lies below 1 (the network). The paper's Table 1 test CIs have
+    half-widths 13.375, 55.0, 13.515, 14.83, 13.795 and 17.26: mean 21.3 steps."""
+    (tmp_path / "conf").mkdir()
+    (tmp_path / "conf" / "analysis.yaml").write_text("paper_readings: {best: one, other: two}\n")
+    rows = []
+    for i in range(10):
+        rows.append(("one", "network varies", i, 0, 2 * (i % 2), 10 + 3 * (i % 2)))
+        rows.append(("one", "targets vary", 0, i, 4 * (i % 2), 10 + (i % 2)))
+    rows += [("two", "network varies", i, 0, i, i) for i in range(3)]
+    rows += [("two", "targets vary", 0, 0, 0, 0)]
+    figures = tmp_path / "paper_figures"
+    figures.mkdir()
+    columns = ["reading", "design", "seed", "target_seed", "test_mean", "train_mean"]
+    pd.DataFrame(rows, columns=columns).to_csv(figures / "variance.csv", index=False)
+    assert blocks.BLOCKS["variance"](tmp_path).splitlines() == [
+        "- `best` (network varies 10 of 10, targets vary 10 of 10): test mean: s2 targets / "
+        "s2 network 4.00 [0.99, 16.10], targets' share 0.80, neither shown to dominate; one "
+        "new draw's sd 2 steps, 0.1 x the paper's mean CI half-width (21.3 steps); training "
+        "mean: s2 targets / s2 network 0.11 [0.03, 0.45], targets' share 0.10, the network "
+        "dominates; one new draw's sd 2 steps, 0.1 x the paper's mean CI half-width (21.3 "
+        "steps).",
+        "- `other`: network varies 3 of 10, targets vary 1 of 10; judged once both designs "
+        "are complete.",
+    ]
+    (figures / "variance.csv").write_text("")
+    assert blocks.BLOCKS["variance"](tmp_path) == "Variance components: not run yet.\n"

@@ -33,6 +33,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "holdout": claims_blocks.holdout,
     "default-reading": claims_blocks.default_reading,
     "prediction": claims_blocks.prediction,
+    "variance": claims_blocks.variance,
 }
 
 
