@@ -1,10 +1,12 @@
 """The rows the comparison report and the readings study judge: their ids, labels and
 prediction targets, against hand-written lists (mutmut found them unpinned)."""
 
+import math
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 from test_completion_deficit import InMemory, table
 
 from neuroarm.analysis import verdicts as v
@@ -251,3 +253,57 @@ def test_the_under_1000_rows_interval_is_the_same_on_every_build():
         about, "fig3_learning_rate", 1e-3
     )
     assert MIN_SEEDS <= 3 and row.prediction.split()[0] in ("inside", "outside")
+
+
+def test_the_tie_break_logs_every_positive_mean_and_leaves_out_the_others():
+    """|log(0.5 / 650.85)| = 7.1716 for a (never seen) mean of half a step: any mean
+    above 0 enters the tie-break; a negative one cannot be logged and is left out."""
+    claims = fit_claims(published(), ["fig5d_test_mean"])
+    args = {"published": published(), "n_resamples": 9, "seed": 0}
+    half = judge(reading_with("fig3d_lr5e-5", {0: 0.5}), claims, args)
+    assert half["tie-break"] == pytest.approx(abs(math.log(0.5 / 650.85)))
+    negative = judge(reading_with("fig3d_lr5e-5", {0: -5.0}), claims, args)
+    assert negative["tie-break"] == math.inf
+
+
+def test_a_timeouts_claim_judges_its_own_phase_and_an_unknown_kind_is_named():
+    """60 training tasks at 2000 steps, 40 test tasks at 300: "peak at 2000" holds for the
+    tasks pooled (60% time out, the mode at 2000), not for the test phase (none do)."""
+    comparison = Comparison({}, published(), n_resamples=9, seed=0)
+    steps = [2000.0] * 60 + [300.0] * 40
+    tasks = pd.DataFrame({"phase": [TRAIN] * 60 + [TEST] * 40, "steps": steps, "reached": True})
+    measured = v.Measured(tasks, None, 2000)
+    pooled = comparison.claim_rule({"kind": "mostly_timeouts"})[2]
+    test_only = comparison.claim_rule({"kind": "mostly_timeouts", "phase": TEST})[2]
+    assert pooled(measured).verdict == v.REPRODUCED
+    assert test_only(measured).verdict == v.NOT_REPRODUCED
+    with pytest.raises(ValueError, match=r"published\.yaml: unknown claim kind 'nope'"):
+        comparison.claim_rule({"kind": "nope"})
+
+
+def test_the_holdout_table_has_a_column_pair_per_stage_3_reading_with_holdout_runs():
+    """Stage 3 readings with a hold-out condition only, in order, however the others are
+    placed; the report's margin (10% here: 1352 steps is 12% above Table 1's 1207.44, a
+    reproduction at the default 15% only); a CI beside a number only where it has one."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from neuroarm.analysis.readings_holdout import holdout_frame
+
+    first = replace(reading_with("table1_t5", {0: 1352.0}), name="first")
+    screen = replace(first, name="screen", stage="readings_screen")
+    elsewhere = replace(reading_with("fig3d_lr5e-5", {0: 650.0}), name="elsewhere")
+    second = replace(reading_with("table1_t5", {0: 1200.0}), name="second")
+    settings = SimpleNamespace(readings_holdout_targets=(5,), n_resamples=9, seed=0, margin=0.10)
+    table = holdout_frame([screen, first, elsewhere, second], settings).set_index("number")
+    assert list(table.columns) == ["published", "first", "first: verdict", "second",
+                                   "second: verdict"]  # fmt: skip
+    mean_test = table.loc["Table 1, 5 targets: mean test [steps]"]
+    assert (mean_test["first: verdict"], mean_test["second: verdict"]) == (
+        v.NOT_REPRODUCED,
+        v.REPRODUCED,
+    )
+    assert mean_test["first"].startswith("1352.0 [CI ")
+    # every task of a phase takes the same steps: no spread, no test, and no CI to show
+    assert table.loc["Table 1, 5 targets: t-test p", "first"] == "nan"
+    assert holdout_frame([screen, elsewhere], settings).empty

@@ -441,3 +441,27 @@ def test_the_timeout_bin_holds_the_timeouts_alone():
     assert rule(measured(steps=[1950.0] * 50 + [2000.0] * 50)).verdict == v.NOT_REPRODUCED
     # the timeouts the mode by one task over the bin just below: a peak
     assert rule(measured(steps=[1999.0] * 50 + [2000.0] * 51)).verdict == v.REPRODUCED
+    # bins 100 steps wide, not one: 50 timeouts against 25 + 25 in 1900-2000 is a tie
+    # with the bin just below (one-step bins would see 50 against 25: a peak)
+    tied = [1920.0] * 25 + [1980.0] * 25 + [2000.0] * 50
+    assert rule(measured(steps=tied)).verdict == v.NOT_REPRODUCED
+
+
+def test_a_diverged_run_names_its_first_diverged_task_and_has_no_value():
+    tasks = pd.DataFrame(
+        {
+            "phase": [TRAIN, TRAIN, TRAIN, TEST],
+            "task": [0, 1, 2, 0],
+            "steps": [400, 37, 120, 55],
+            "diverged": [False, True, False, True],
+        }
+    )
+    got = v.diverged(tasks)
+    assert (got.ci, got.verdict) == (f"{TRAIN} task 1, step 37 (2 diverged)", v.DIVERGED)
+    assert math.isnan(got.value)
+    assert v.diverged(tasks.assign(diverged=False)) is None
+
+
+def test_an_interval_is_printed_with_the_digits_asked_for():
+    assert v.fmt_ci(Estimate(1.0, 1.234, 5.678), 2) == "1.23-5.68"
+    assert v.fmt_ci(Estimate(1.0, 1.234, 5.678)) == "1.2-5.7"
