@@ -10,7 +10,7 @@ import pytest
 from test_completion_deficit import InMemory, table
 
 from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison
+from neuroarm.analysis.comparison import Comparison, Row
 from neuroarm.analysis.prediction import MIN_SEEDS
 from neuroarm.analysis.readings import (
     Reading,
@@ -307,3 +307,43 @@ def test_the_holdout_table_has_a_column_pair_per_stage_3_reading_with_holdout_ru
     # every task of a phase takes the same steps: no spread, no test, and no CI to show
     assert table.loc["Table 1, 5 targets: t-test p", "first"] == "nan"
     assert holdout_frame([screen, elsewhere], settings).empty
+
+
+def test_a_rows_text_worked_by_hand():
+    """Two seeds, 20 training tasks at 800 steps each and 20 test tasks at 500 (seed 0)
+    or 700 (seed 1). Against a published test mean of 550 (margin 15%): pooled 600.00
+    (+9.1%, inside), seed 0 500.00 (-9.1%, inside), seed 1 700.00 (+27%, outside), so one
+    of two seeds: seeds disagree; their spread 600.00 ± 141.42. 550 lies 3 standard
+    errors (100 / sqrt 40) below 600: outside our CI. "~600 steps per task" pools every
+    task: 700.00 (+16.7%), seeds 650.00 (+8.3%) and 750.00 (+25%), and shows no CI. A
+    one-seed condition has no seeds column, and a diverged one names where instead of a
+    number."""
+    runs = {0: Path("."), 1: Path(".")}
+    frames = {0: phases([800.0] * 20, [500.0] * 20), 1: phases([800.0] * 20, [700.0] * 20)}
+    two = InMemory(1, "paper", runs, dict.fromkeys(runs, "complete"), frames)
+    broken = phases([800.0] * 20, [500.0] * 20).assign(task=range(40))
+    broken.loc[3, ["steps", "diverged"]] = (37, True)
+    broken["steps"] = broken.steps.astype(int)  # as a record stores them
+    diverged = InMemory(2, "quick", {0: Path(".")}, {0: "complete"}, {0: broken})
+    single = InMemory(3, "quick", {0: Path(".")}, {0: "complete"}, {0: frames[0]})
+    study = {"e": {1: two, 2: diverged, 3: single}}
+    comparison = Comparison(study, published(), n_resamples=99, seed=0)
+
+    def row(value, quantity, rule, digits=2):
+        return comparison.evaluate(Row("x", "w", quantity, "p"), "e", value, rule, digits)
+
+    mean = row(1, "mean test [steps]", v.mean_rule(TEST, 550.0, None, 0.15))
+    assert (mean.ours, mean.in_ci, mean.verdict, mean.profile) == (
+        "600.00", "no", v.SEEDS_DISAGREE, "paper"
+    )  # fmt: skip
+    assert mean.seeds == "1/2 reproduced; s0: reproduced (500.00), s1: not reproduced (700.00)"
+    assert mean.spread == "600.00 ± 141.42"
+    every = row(1, "mean steps per task", v.approx_mean_rule(600.0, 0.15))
+    assert (every.ours, every.ci, every.in_ci, every.verdict) == (
+        "700.00", "", "", v.NOT_REPRODUCED
+    )  # fmt: skip
+    assert every.seeds == "1/2 reproduced; s0: reproduced (650.00), s1: not reproduced (750.00)"
+    one = row(3, "mean test [steps]", v.mean_rule(TEST, 550.0, None, 0.15), digits=1)
+    assert (one.ours, one.seeds, one.spread, one.profile) == ("500.0", "", "", "quick")
+    broke = row(2, "mean test [steps]", v.mean_rule(TEST, 550.0, None, 0.15))
+    assert (broke.ours, broke.verdict) == (f"{TRAIN} task 3, step 37 (1 diverged)", v.DIVERGED)
