@@ -316,17 +316,23 @@ def test_a_rows_text_worked_by_hand():
     of two seeds: seeds disagree; their spread 600.00 ± 141.42. 550 lies 3 standard
     errors (100 / sqrt 40) below 600: outside our CI. "~600 steps per task" pools every
     task: 700.00 (+16.7%), seeds 650.00 (+8.3%) and 750.00 (+25%), and shows no CI. A
-    one-seed condition has no seeds column, and a diverged one names where instead of a
-    number."""
+    one-seed condition has no seeds column, a diverged one names where instead of a
+    number, and a diverged seed beside a finished one gives the seeds' verdicts but no
+    spread (one value)."""
     runs = {0: Path("."), 1: Path(".")}
-    frames = {0: phases([800.0] * 20, [500.0] * 20), 1: phases([800.0] * 20, [700.0] * 20)}
+
+    def record(test_steps: float) -> pd.DataFrame:  # int steps and task numbers, as stored
+        frame = phases([800.0] * 20, [test_steps] * 20).assign(task=range(40))
+        return frame.astype({"steps": int})
+
+    frames = {0: record(500.0), 1: record(700.0)}
     two = InMemory(1, "paper", runs, dict.fromkeys(runs, "complete"), frames)
-    broken = phases([800.0] * 20, [500.0] * 20).assign(task=range(40))
+    broken = record(500.0)
     broken.loc[3, ["steps", "diverged"]] = (37, True)
-    broken["steps"] = broken.steps.astype(int)  # as a record stores them
     diverged = InMemory(2, "quick", {0: Path(".")}, {0: "complete"}, {0: broken})
     single = InMemory(3, "quick", {0: Path(".")}, {0: "complete"}, {0: frames[0]})
-    study = {"e": {1: two, 2: diverged, 3: single}}
+    mixed = InMemory(4, "paper", runs, dict.fromkeys(runs, "complete"), {0: broken, 1: frames[1]})
+    study = {"e": {1: two, 2: diverged, 3: single, 4: mixed}}
     comparison = Comparison(study, published(), n_resamples=99, seed=0)
 
     def row(value, quantity, rule, digits=2):
@@ -347,3 +353,8 @@ def test_a_rows_text_worked_by_hand():
     assert (one.ours, one.seeds, one.spread, one.profile) == ("500.0", "", "", "quick")
     broke = row(2, "mean test [steps]", v.mean_rule(TEST, 550.0, None, 0.15))
     assert (broke.ours, broke.verdict) == (f"{TRAIN} task 3, step 37 (1 diverged)", v.DIVERGED)
+    # a diverged seed shows its verdict alone, and one seed left has no spread
+    part = row(4, "mean test [steps]", v.mean_rule(TEST, 550.0, None, 0.15))
+    assert (part.ours, part.verdict) == (f"{TRAIN} task 3, step 37 (1 diverged)", v.DIVERGED)
+    assert part.seeds == "0/2 reproduced; s0: diverged, s1: not reproduced (700.00)"
+    assert part.spread == ""
