@@ -87,3 +87,22 @@ def test_the_table_withholds_the_verdict_of_an_incomplete_reading():
     shown = variance_report.table(found, {"a"}).set_index(["reading", "number"]).verdict
     assert set(shown.loc["a"]) == {TARGETS_DOMINATE}
     assert set(shown.loc["b"]) == {variance_report.NOT_JUDGED}
+
+
+def test_the_implication_sets_a_new_draws_sd_beside_the_papers_half_width():
+    """s2 network 9 and s2 targets 16 give one new draw's sd 5 (sqrt 25): 2.5 times a
+    half-width of 2; the targets' share 16 / 25 = 0.64. An unjudged reading is left out."""
+    from neuroarm.analysis.stats import Estimate
+    from neuroarm.analysis.variance import Components
+
+    def made(reading: str) -> Components:
+        return Components(reading, "test_mean", 10, 10, Estimate(9.0), Estimate(16.0),
+                          Estimate(16 / 9), 0.64, NEITHER, 5.0)  # fmt: skip
+
+    text = variance_report.implication([made("a"), made("b")], {"a"}, 2.0)
+    assert (
+        "- a, test_mean: one new draw's sd 5 steps, 2.5 times the half-width (2.0 steps); "
+        "the targets' share 0.64 (neither shown to dominate)." in text.splitlines()
+    )
+    assert "- b," not in text
+    assert variance_report.implication([made("b")], {"a"}, 2.0) == "No reading is judged yet.\n"

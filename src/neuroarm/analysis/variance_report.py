@@ -53,6 +53,29 @@ def table(found, complete: set[str]) -> pd.DataFrame:
     )
 
 
+def implication(found, complete: set[str], half: float) -> str:
+    """What the judged components say of the paper's CIs as a target, per reading and
+    number: one new draw's sd against ``half`` (the mean half-width of the paper's Table 1
+    test CIs [steps]) and the targets' share of its variance."""
+    judged = [c for c in found if c.reading in complete]
+    if not judged:
+        return "No reading is judged yet.\n"
+    lines = [
+        f"- {c.reading}, {c.number}: one new draw's sd {c.draw_sd:.0f} steps, "
+        f"{c.draw_sd / half:.1f} times the half-width ({half:.1f} steps); the targets' "
+        f"share {c.share_targets:.2f} ({c.verdict})."
+        for c in judged
+    ]
+    return (
+        "The paper's 95% CIs are over the tasks of its one draw of targets and network; "
+        "their mean half-width is set beside the spread of a new draw of both:\n\n"
+        + "\n".join(lines)
+        + "\n\nA published mean lying several of its own half-widths from ours is what "
+        "another draw of this method gives; a CI of one run measures that run's target "
+        "set, and is a target for a rerun of the same draw only.\n"
+    )
+
+
 def design_counts(frame: pd.DataFrame) -> dict[tuple[str, str], int]:
     """Per reading of ``frame`` (:func:`~neuroarm.analysis.variance.design_frame`) and
     design, its finished runs (0 for a design with none)."""
@@ -81,7 +104,10 @@ def write(settings: Any, out: Path) -> list[Path]:
             listed = "; ".join(incomplete)
             parts.append(f"\nNot complete (runs of {EXPECTED}): {listed}. A reading is judged "
                          "once both its designs are complete.\n")  # fmt: skip
-        parts += ["\n## Components\n", markdown(table(found, complete_readings(counts)))]
+        complete = complete_readings(counts)
+        parts += ["\n## Components\n", markdown(table(found, complete))]
+        parts += ["\n## What this means for the paper's CIs\n",
+                  implication(found, complete, paper_half_width())]  # fmt: skip
     text = "\n".join(parts) + "\n"
     return [
         write_text(out / "variance.md", text),
