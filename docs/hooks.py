@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 MARKER = "<!-- generated: configuration -->"
 BENCHMARKS_MARKER = "<!-- generated: benchmarks -->"
 BENCHMARK_TITLES = {
+    "targets": "The speed targets against the measurements below",
     "roofline": "Roofline: this machine's limits and the network step against them",
     "kernel_passes": "The network step pass by pass, each against its share of the bound",
     "step_time": "Step time: the network and the closed loop, nengo against fused",

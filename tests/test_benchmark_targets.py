@@ -1,0 +1,169 @@
+"""benchmarks/targets.py judges the speed targets from the committed results' tables:
+hand-written tables in the benchmarks' formats, each target just inside, at and just
+outside its threshold, and the committed targets files as their sources make them."""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import targets
+
+HEADER = """- machine: Test CPU, 2 cores
+- date: 2026-01-01 00:00 UTC
+- commit: abc1234
+- other processes' CPU use while measuring: 0.1% of 2 cores over 1.0 min (idle)
+- command: `python benchmarks/x.py`
+"""
+
+
+def step_time(network_ms: dict[int, float], loop_ms: dict[int, float], ratio: float) -> str:
+    rows = "\n".join(
+        f"| 5x5000 | {bits} bits | 1.0000 | {network_ms[bits]:.4f} | 9.9x | 1.1000 | "
+        f"{loop_ms[bits]:.4f} | 6.6x |"
+        for bits in (64, 32)
+    )
+    return f"""{HEADER}
+### Time per 1 ms step [ms] (medians of 5 processes, each the median of 5 x 1000 steps)
+
+| size | precision | network: nengo | fused | ratio | closed loop: nengo | fused | ratio |
+|---|---|---|---|---|---|---|---|
+{rows}
+
+### The fused 32-bit network against nengo's reference
+
+| size | vs nengo at 64 bits | vs nengo at 32 bits | vs fused at 64 bits |
+|---|---|---|---|
+| 5x5000 | {ratio:.1f}x | 11.1x | 1.33x |
+"""
+
+
+def roofline(fraction_32: float) -> str:
+    return f"""{HEADER}
+### The fused network step against the bound (2 threads, learning on)
+
+| size | precision | bound [ms] | measured [ms] | achieved fraction |
+|---|---|---|---|---|
+| 5x5000 | 64 bits | 0.0409 | 0.0861 | 0.48 |
+| 5x5000 | 32 bits | 0.0204 | 0.0582 | {fraction_32:.2f} |
+"""
+
+
+def grid(minutes: list[float]) -> str:
+    rows = "\n".join(f"| run {i} | 1060 | 400 | {m:.1f} |  |  |  |" for i, m in enumerate(minutes))
+    return f"""{HEADER}
+### The grid of make reproduce, reading best_fit, seeds [2], 64 bits: predicted
+
+| run | tasks | steps per task | predicted [min] | measured [min] | measured ms per step | made on |
+|---|---|---|---|---|---|---|
+{rows}
+
+{len(minutes)} runs (each config once): predicted 0.5 h serially here.
+"""
+
+
+def busy(null_busy: float, one_alone: float) -> str:
+    return f"""{HEADER}
+### A run's time per step alone and beside other work: the default run (ms per step)
+
+| threads | alone | busy | second run |
+|---|---|---|---|
+| null | 0.300 (0.60x) | {null_busy:.3f} (0.99x) | 0.500 (1.00x) |
+| 1 | {one_alone:.3f} (1.00x) | 0.420 (0.89x) | 0.425 (0.90x) |
+"""
+
+
+def write(root: Path, **texts: str) -> dict:
+    for name, text in texts.items():
+        (root / f"{name}.md").write_text(text)
+    return targets.load(root, None)
+
+
+def verdicts(found: dict) -> dict[str, str]:
+    rows = [*targets.step_rows(found), *targets.grid_rows(found), targets.busy_row(found)]
+    return {row[0]: row[2] for row in rows}
+
+
+def test_a_header_and_grouped_columns_are_parsed():
+    result = targets.parse(step_time({64: 0.1, 32: 0.08}, {64: 0.17, 32: 0.12}, 13.0))
+    assert result.header["commit"] == "abc1234"
+    row = result.table("Time per 1 ms step")[1]
+    # the second "fused" is the closed loop's, not the network's
+    assert row["network: fused"] == "0.0800"
+    assert row["closed loop: fused"] == "0.1200"
+    assert targets.number("0.327 (0.69x)") == 0.327
+    assert targets.number("9.8x") == 9.8
+    with pytest.raises(ValueError, match="no number"):
+        targets.number("n/a")
+
+
+# the non-network part is 15 us at 0.0850 - 0.0700 ms (a hand-worked difference)
+@pytest.mark.parametrize(
+    ("loop_32", "verdict"), [(0.0849, "met"), (0.0850, "met"), (0.0851, "missed")]
+)
+def test_the_non_network_part_at_its_threshold(tmp_path, loop_32, verdict):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.07}, {64: 0.2, 32: loop_32}, 21))
+    assert verdicts(found)["non-network part <= 15 us, 32 bits"] == verdict
+    assert verdicts(found)["non-network part <= 15 us, 64 bits"] == "missed"  # 100 us
+    assert verdicts(found)["closed loop <= 70 us, 32 bits"] == "missed"  # 84.9 us and up
+
+
+@pytest.mark.parametrize(
+    ("loop_64", "verdict"), [(0.1249, "met"), (0.1250, "met"), (0.1251, "missed")]
+)
+def test_the_closed_loop_at_its_threshold(tmp_path, loop_64, verdict):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.06}, {64: loop_64, 32: 0.07}, 21))
+    assert verdicts(found)["closed loop <= 125 us, 64 bits"] == verdict
+    assert verdicts(found)["closed loop <= 70 us, 32 bits"] == "met"
+
+
+@pytest.mark.parametrize(("ratio", "verdict"), [(19.9, "missed"), (20.0, "met"), (20.1, "met")])
+def test_the_network_ratio_at_its_threshold(tmp_path, ratio, verdict):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, ratio))
+    assert verdicts(found)["32-bit network >= 20x nengo's 64-bit reference"] == verdict
+
+
+@pytest.mark.parametrize(("fraction", "verdict"), [(0.49, "missed"), (0.50, "met"), (0.51, "met")])
+def test_the_roofline_fraction_at_its_threshold(tmp_path, fraction, verdict):
+    found = write(
+        tmp_path,
+        step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+        roofline=roofline(fraction),
+    )
+    assert verdicts(found)["32-bit network >= 0.5 of its roofline bound (5x5000)"] == verdict
+
+
+# 15 runs of 1.8 min and one of 1.0 +- 0.1: 28.0 min summed at the threshold
+@pytest.mark.parametrize(("last", "verdict"), [(0.9, "met"), (1.0, "met"), (1.1, "missed")])
+def test_the_grid_sum_at_its_threshold(tmp_path, last, verdict):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  grid_time_32=grid([1.8] * 15 + [last]))  # fmt: skip
+    judged = verdicts(found)
+    assert (
+        judged["a seed of the grid <= 28 min, 32 bits"]
+        == f"{verdict} (predicted, not timed end to end)"
+    )
+    assert judged["a seed of the grid <= 50 min, 64 bits"] == "not measured"
+
+
+# null beside a busy process against threads 1 alone: 0.400 / 0.400 = 1.00 at the threshold
+@pytest.mark.parametrize(
+    ("null_busy", "verdict"), [(0.398, "met"), (0.400, "met"), (0.406, "missed")]
+)
+def test_the_busy_machine_at_its_threshold(tmp_path, null_busy, verdict):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  busy_machine=busy(null_busy, 0.400))  # fmt: skip
+    assert (
+        verdicts(found)["default threads beside one busy process <= 1.00x one thread alone"]
+        == verdict
+    )
+
+
+@pytest.mark.parametrize("path", sorted(targets.RESULTS_DIR.glob("targets*.md")), ids=str)
+def test_the_committed_targets_are_their_sources(path):
+    host = path.stem.partition(".")[2] or None
+    assert path.read_text() == targets.markdown(targets.load(targets.RESULTS_DIR, host)), (
+        f"{path.name} is stale: run python benchmarks/targets.py"
+        + (f" --host {host}" if host else "")
+    )
