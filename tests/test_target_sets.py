@@ -82,3 +82,30 @@ def test_the_sweep_runs_the_rules_150_target_sets(sweep_configs):
         (0, 5, "extra_gravity", 4.0, 0.4, 0.1, 5000, 5, 5e-5, "sct", 32, True, 20, "cyclic",
          None, 200)
     }  # fmt: skip
+
+
+def test_the_readme_sentence_per_outcome():
+    """Each feature that matters with its effect and CI, from the effects table by name
+    (not by row order); none that matters said as such; both models' scores."""
+    from neuroarm.analysis.follow_on_blocks import target_set_sentence
+
+    effects = pd.DataFrame(
+        {"outcome": ["test_mean", "test_mean", "test_mean", "late_mean"],
+         "feature": ["spread", "cycle_distance", "height_range", "cycle_distance"],
+         "coefficient": [-3.0, 25.04, -12.0, 99.0], "low": [-9.0, 10.0, -20.0, 50.0],
+         "high": [3.0, 40.0, -4.0, 150.0]}
+    )  # fmt: skip
+    row = pd.Series({"outcome": "test_mean", "held_out_r2": 0.214, "baseline_p": 0.0009,
+                     "forest_r2": -0.05, "forest_p": 0.61,
+                     "matters": "cycle_distance, height_range"})  # fmt: skip
+    assert target_set_sentence(row, effects) == (
+        "- Target sets, test mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), "
+        "-0.05 (forest, p 0.610); by the rule, what matters (per sd of the feature): "
+        "cycle_distance +25.0 [+10.0, +40.0]; height_range -12.0 [-20.0, -4.0]."
+    )
+    nothing = row.copy()
+    nothing["outcome"], nothing["matters"] = "late_mean", "nothing measured"
+    assert target_set_sentence(nothing, effects).endswith(
+        "late-training mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), -0.05 "
+        "(forest, p 0.610); by the rule, no measured feature was shown to matter."
+    )

@@ -9,8 +9,12 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.analysis import pretraining
+from neuroarm.analysis.target_sets import NOTHING_MATTERS
 
 MACHINE_RULE = "src/neuroarm/data/machine_check_rule.md"
+TARGET_SET_OUTCOMES = {"test_mean": "test mean [steps]", "late_mean": "late-training mean [steps]",
+                       "paper_speedup": "paper-style speed-up [%]",
+                       "matched_speedup": "matched speed-up [%]"}  # fmt: skip
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
 
 
@@ -23,9 +27,9 @@ def follow_on(root: Path) -> str:
     frame = pd.read_csv(summary) if summary.exists() else pd.DataFrame()
     if frame.empty:
         lines.append("- Target sets: not judged yet (the study judges once all its runs are in).")
-    for row in frame.itertuples():
-        lines.append(f"- Target sets, {row.outcome}: held-out R^2 {row.held_out_r2:.2f} "
-                     f"(permutation p {row.baseline_p:.3f}); matters: {row.matters}.")  # fmt: skip
+    else:
+        effects = pd.read_csv(figures / "target_sets_effects.csv")
+        lines += [target_set_sentence(row, effects) for _, row in frame.iterrows()]
     path = figures / "pretraining.csv"
     pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if pre.empty:
@@ -39,6 +43,27 @@ def follow_on(root: Path) -> str:
     elif not pre.empty:
         lines.append(f"- The machines' part (`{MACHINE_RULE}`): not run yet.")
     return "\n".join(lines) + "\n"
+
+
+def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
+    """One outcome of target_sets_summary.csv in a sentence: both models' held-out R^2
+    with their permutation p, then the features that matter by the rule, each with its
+    standardized effect (the outcome's change per sd of the feature) and 95% CI."""
+    label = TARGET_SET_OUTCOMES.get(row.outcome, row.outcome)
+    scores = (f"held-out R^2 {row.held_out_r2:.2f} (linear, permutation p {row.baseline_p:.3f}), "
+              f"{row.forest_r2:.2f} (forest, p {row.forest_p:.3f})")  # fmt: skip
+    names = (
+        [] if row.matters == NOTHING_MATTERS else [name.strip() for name in row.matters.split(",")]
+    )
+    start = f"- Target sets, {label}: {scores}; by the rule,"
+    if not names:
+        return f"{start} no measured feature was shown to matter."
+    mine = effects[effects.outcome == row.outcome].set_index("feature")
+    found = "; ".join(
+        f"{name} {mine.coefficient[name]:+.1f} [{mine.low[name]:+.1f}, {mine.high[name]:+.1f}]"
+        for name in names
+    )
+    return f"{start} what matters (per sd of the feature): {found}."
 
 
 def machine_check_sentence(check: pd.DataFrame) -> str:

@@ -14,6 +14,7 @@ variance.md, variance.csv                                   (targets against net
 default_reading.md, default_reading.csv                     (the default on seeds 3-9)
 pretraining.md, pretraining.csv, pretraining.png            (pre-training strategies)
 target_sets.md, target_sets.csv, target_sets.png            (what makes a set learn faster)
+target_sets_summary.csv, target_sets_effects.csv           (the README's block reads them)
 steps_vs_distance.png, steps_vs_distance.csv                (steps against target geometry)
 reading_<key>/                  (the paper's outputs under each further reading)
 """

@@ -37,6 +37,7 @@ N_SETS = 150
 SPLIT_SEED, PERMUTATION_SEED = 2026, 2027
 PERMUTATIONS = {"linear": 1000, "forest": 200}
 OUTCOMES = ("test_mean", "late_mean", "paper_speedup", "matched_speedup")
+NOTHING_MATTERS = "nothing measured"  # what matters for an outcome where no feature does
 
 
 def forest() -> RandomForestRegressor:

@@ -1,5 +1,7 @@
 """target_sets.md, target_sets.csv and target_sets.png: the target-set study, with its rule
-as committed before its runs (``src/neuroarm/data/target_sets_rule.md``)."""
+as committed before its runs (``src/neuroarm/data/target_sets_rule.md``); and for the
+README's block, target_sets_summary.csv (the scores and what matters per outcome) and
+target_sets_effects.csv (the standardized effects)."""
 
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ from neuroarm.analysis.readings import rule_text
 from neuroarm.analysis.tables import markdown
 from neuroarm.analysis.target_sets import (
     N_SETS,
+    NOTHING_MATTERS,
     OUTCOMES,
     all_in,
     effects,
@@ -56,6 +59,11 @@ def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
     return fig
 
 
+# per outcome: the linear model's held-out R^2 and permutation p, the forest's, and the
+# features that matter by the rule (comma-separated, or NOTHING_MATTERS)
+SUMMARY_COLUMNS = ["outcome", "held_out_r2", "baseline_p", "forest_r2", "forest_p", "matters"]
+
+
 def write(settings: Any, out: Path) -> list[Path]:
     frame, left_out = study_frame(settings.results_root)
     parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
@@ -63,17 +71,20 @@ def write(settings: Any, out: Path) -> list[Path]:
     if left_out:
         parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
     effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
-    summary = pd.DataFrame(columns=["outcome", "held_out_r2", "baseline_p", "matters"])
+    summary = pd.DataFrame(columns=SUMMARY_COLUMNS)
     if not all_in(frame, left_out):
         parts.append(" Not complete: nothing is judged before every run is in.\n")
     elif not frame.empty:
         found = held_out_scores(frame)
         scores = pd.DataFrame([s.__dict__ for s in found])
         chosen = matters(found, effect_rows)
+        forests = {s.outcome: s for s in found if s.model == "forest"}
         summary = pd.DataFrame(
             [{"outcome": s.outcome, "held_out_r2": s.r2, "baseline_p": s.p,
-              "matters": ", ".join(chosen.get(s.outcome, [])) or "nothing measured"}
-             for s in found if s.model == "linear"]
+              "forest_r2": forests[s.outcome].r2, "forest_p": forests[s.outcome].p,
+              "matters": ", ".join(chosen.get(s.outcome, [])) or NOTHING_MATTERS}
+             for s in found if s.model == "linear"],
+            columns=SUMMARY_COLUMNS,
         )  # fmt: skip
         parts += ["\n## Held-out R^2 against the permutation baseline\n", markdown(scores),
                   "\n## Effects (standardized, all runs, HC3)\n", markdown(effect_rows),
@@ -81,11 +92,12 @@ def write(settings: Any, out: Path) -> list[Path]:
                   markdown(importances(frame)), "\n## What matters, by the rule\n"]  # fmt: skip
         for outcome in OUTCOMES:
             names = chosen.get(outcome, [])
-            parts.append(f"- {outcome}: " + (", ".join(names) if names else "nothing measured"))
+            parts.append(f"- {outcome}: " + (", ".join(names) if names else NOTHING_MATTERS))
     written = [
         write_text(out / "target_sets.md", "\n".join(parts) + "\n"),
         write_text(out / "target_sets.csv", frame.to_csv(index=False)),
         write_text(out / "target_sets_summary.csv", summary.to_csv(index=False)),
+        write_text(out / "target_sets_effects.csv", effect_rows.to_csv(index=False)),
     ]
     fig = figure(frame, effect_rows)
     fig.savefig(out / "target_sets.png", dpi=120)
