@@ -28,9 +28,12 @@ Where a grid run is stored and finished under ``--results-root``, its measured w
 stands beside the prediction (``reused`` where make reproduce linked a twin instead of
 running it), and the last line gives the grid's measured span: the first run's start to
 the last run's finish (``started_at`` / ``finished_at`` of metadata.json), which with
-``hydra/launcher=joblib`` is less than the runs' summed wall time. Each measured row
-gives the record's own time per step and the CPU it was made on: a grid made across
-machines or beside other work says so there. The table is written to
+``hydra/launcher=joblib`` is less than the runs' summed wall time. Timed end to end: run
+``make reproduce RESULTS=<an empty directory>`` on an idle machine, then this script
+with ``--results-root`` that directory and ``--name grid_e2e`` (``grid_e2e_32`` with
+``--precision 32``): ``benchmarks/targets.py`` judges the grid's time by that span.
+Each measured row gives the record's own time per step and the CPU it was made on: a
+grid made across machines or beside other work says so there. The table is written to
 ``benchmarks/results/<--name>.md`` (default ``grid_time``; ``--host`` for another
 machine). Run it on an otherwise idle machine (the prediction's step time is measured
 here).
@@ -211,7 +214,7 @@ def main() -> None:
         span = (max(finished) - min(started)).total_seconds()
         summary += (
             f"; measured for the {len(started)} runs made: {total_measured / 3600:.2f} h summed, "
-            f"{span / 3600:.2f} h from the first start to the last finish"
+            f"{span / 3600:.2f} h ({span / 60:.1f} min) from the first start to the last finish"
         )
     if n_reused:  # each config is listed once, so these twins lie outside the grid
         summary += f"; {n_reused} reused a finished run of another experiment"

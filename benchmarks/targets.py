@@ -17,8 +17,10 @@ file's commit, date and load. The targets (5 x 5000 neurons, both threads):
 - the 32-bit network >= 20x nengo's 64-bit reference (``step_time``) and >= half of
   its roofline bound (``roofline``'s achieved fraction);
 - a seed of the paper's grid, one run at a time, <= 28 min at 32 bits and <= 50 min
-  at 64 bits (``grid_time``'s predicted column, summed: a prediction from the step
-  time, not a timed run, and the row says so);
+  at 64 bits: timed, the span from the first run's start to the last one's finish of
+  ``grid_e2e[_32]`` (grid_estimate ``--name grid_e2e`` on the results root one ``make
+  reproduce`` filled from empty); else predicted, ``grid_time[_32]``'s predicted column
+  summed, and the row says so;
 - beside one competing process, the default thread policy no slower than one thread
   alone (``busy_machine``'s ratio of ``null``, busy, to ``1``, alone).
 """
@@ -32,7 +34,7 @@ from pathlib import Path
 
 RESULTS_DIR = Path(__file__).resolve().parent / "results"
 SOURCES = ("step_time", "roofline", "kernel_passes", "loop_profile", "loop_profile_32",
-           "grid_time", "grid_time_32", "busy_machine")  # fmt: skip
+           "grid_time", "grid_time_32", "grid_e2e", "grid_e2e_32", "busy_machine")  # fmt: skip
 NON_NETWORK_US = 15.0
 CLOSED_LOOP_US = {32: 70.0, 64: 125.0}
 NETWORK_RATIO = 20.0
@@ -48,6 +50,7 @@ class Result:
 
     header: dict[str, str]
     tables: dict[str, list[dict[str, str]]]
+    lines: list[str]  # its plain lines (captions and sentences)
 
     def table(self, caption_start: str) -> list[dict[str, str]]:
         """The rows of the first table whose caption starts with ``caption_start``."""
@@ -83,7 +86,7 @@ def parse(text: str) -> Result:
     the last caption line before it (a ``### `` heading or a plain line)."""
     header: dict[str, str] = {}
     tables: dict[str, list[dict[str, str]]] = {}
-    caption, columns = "", None
+    caption, columns, lines = "", None, []
     for line in text.splitlines():
         if line.startswith("|"):
             cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
@@ -98,7 +101,8 @@ def parse(text: str) -> Result:
             header[key] = value
         elif line.strip():
             caption = line.removeprefix("### ").strip()
-    return Result(header, tables)
+            lines.append(caption)
+    return Result(header, tables, lines)
 
 
 def load(results: Path, host: str | None) -> dict[str, Result]:
@@ -224,7 +228,14 @@ def bound_row(bounds: Result, passes: Result | None) -> tuple[str, str, str, str
 def grid_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
     """A seed of the paper's grid against its time, from grid_estimate's predicted column."""
     rows = []
-    for bits, name in ((32, "grid_time_32"), (64, "grid_time")):
+    for bits, name, timed in ((32, "grid_time_32", "grid_e2e_32"), (64, "grid_time", "grid_e2e")):
+        label = f"a seed of the grid <= {GRID_MIN[bits]:.0f} min, {bits} bits"
+        span = timed_span(found[timed]) if timed in found else None
+        if span is not None:
+            rows.append((label, f"{span:.1f} min (timed)", at_most(span, GRID_MIN[bits], 1),
+                         f"make reproduce's runs into an empty results root, from the first "
+                         f"start to the last finish ({timed})"))  # fmt: skip
+            continue
         if name not in found:
             rows.append((f"a seed of the grid <= {GRID_MIN[bits]:.0f} min, {bits} bits",
                          "not measured", "not measured", f"no {name}.md"))  # fmt: skip
@@ -232,13 +243,30 @@ def grid_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
         table = found[name].table("The grid of make reproduce")
         predicted = sum(number(r["predicted [min]"]) for r in table)
         rows.append((
-            f"a seed of the grid <= {GRID_MIN[bits]:.0f} min, {bits} bits",
+            label,
             f"{predicted:.1f} min (predicted)",
             at_most(predicted, GRID_MIN[bits], 1) + " (predicted, not timed end to end)",
             f"the {len(table)} runs' predicted minutes summed ({name}): their steps per task "
             "from the records times the closed loop's step measured with it",
         ))  # fmt: skip
     return rows
+
+
+SPAN = re.compile(r"\(([\d.]+) min\) from the first start to the last finish")
+
+
+def timed_span(result: Result) -> float | None:
+    """The span [min] of a grid timed end to end (grid_estimate's ``grid_e2e`` files, read
+    from a results root that one ``make reproduce`` filled): None unless every run of its
+    table was made or reused there."""
+    table = result.table("The grid of make reproduce")
+    if not all(row["measured [min]"] for row in table):
+        return None
+    for line in result.lines:
+        found = SPAN.search(line)
+        if found:
+            return float(found.group(1))
+    return None
 
 
 def busy_row(found: dict[str, Result]) -> tuple[str, str, str, str]:

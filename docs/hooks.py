@@ -29,6 +29,8 @@ BENCHMARK_TITLES = {
     "grid_time": "A seed of the paper's grid end to end: predicted and measured",
     "grid_time_spec": "The same under the spec reading",
     "grid_time_32": "The best-fit grid at 32 bits",
+    "grid_e2e": "A seed of the grid timed end to end (64 bits)",
+    "grid_e2e_32": "A seed of the grid timed end to end (32 bits)",
 }
 
 

@@ -63,6 +63,21 @@ def grid(minutes: list[float]) -> str:
 """
 
 
+def timed_grid(span_min: float, measured: list[str]) -> str:
+    rows = "\n".join(f"| run {i} | 1060 | 400 | 2.0 | {m} | 0.200 | Test CPU |"
+                     for i, m in enumerate(measured))  # fmt: skip
+    return f"""{HEADER}
+### The grid of make reproduce, reading best_fit, seeds [0], 32 bits: predicted
+
+| run | tasks | steps per task | predicted [min] | measured [min] | measured ms per step | made on |
+|---|---|---|---|---|---|---|
+{rows}
+
+3 runs (each config once): predicted 0.10 h serially here; measured for the 3 runs made: \
+0.40 h summed, 0.47 h ({span_min:.1f} min) from the first start to the last finish.
+"""
+
+
 def busy(null_busy: float, one_alone: float) -> str:
     return f"""{HEADER}
 ### A run's time per step alone and beside other work: the default run (ms per step)
@@ -145,6 +160,24 @@ def test_the_grid_sum_at_its_threshold(tmp_path, last, verdict):
         == f"{verdict} (predicted, not timed end to end)"
     )
     assert judged["a seed of the grid <= 50 min, 64 bits"] == "not measured"
+
+
+# a grid timed end to end is judged by its span, the prediction left aside
+@pytest.mark.parametrize(("span", "verdict"), [(27.9, "met"), (28.0, "met"), (28.1, "missed")])
+def test_a_timed_grid_at_its_threshold(tmp_path, span, verdict):
+    e2e = timed_grid(span, ["9.0", "reused", "9.5"])
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  grid_time_32=grid([1.0] * 3), grid_e2e_32=e2e)  # fmt: skip
+    assert verdicts(found)["a seed of the grid <= 28 min, 32 bits"] == verdict
+
+
+def test_a_grid_with_a_run_not_made_is_not_timed(tmp_path):
+    e2e = timed_grid(10.0, ["9.0", "", "9.5"])
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  grid_time_32=grid([1.0] * 3), grid_e2e_32=e2e)  # fmt: skip
+    assert verdicts(found)["a seed of the grid <= 28 min, 32 bits"] == (
+        "met (predicted, not timed end to end)"  # 3.0 min predicted
+    )
 
 
 # null beside a busy process against threads 1 alone: 0.400 / 0.400 = 1.00 at the threshold
