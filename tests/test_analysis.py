@@ -13,7 +13,7 @@ from synthetic import task_table
 from neuroarm.analysis import paper
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.analysis.stats import bootstrap_mean, compare_phases
+from neuroarm.analysis.stats import Estimate, bootstrap_mean, compare_phases
 from neuroarm.analysis.study import collect, published
 from neuroarm.analysis.verdicts import (
     DIRECTION,
@@ -114,6 +114,28 @@ def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_roo
     )
     assert result.speedup.low < result.speedup.value < result.speedup.high
     assert result.completion_test == 1.0
+
+
+def test_the_phase_counts_and_completion_of_a_hand_made_run():
+    """Five training tasks (three reached, one timed out, one diverged) and two test tasks
+    (one reached): completion counts every task of its phase, 3/5 and 1/2, while the
+    steps' statistics leave the diverged task out (4 training and 2 test tasks)."""
+    tasks = pd.DataFrame(
+        {"phase": ["train"] * 5 + ["test"] * 2,
+         "steps": [100, 200, 300, 2000, 50, 80, 2000],
+         "reached": [True, True, True, False, False, True, False],
+         "diverged": [False, False, False, False, True, False, False]}
+    )  # fmt: skip
+    result = compare_phases(tasks, 99, seed=0)
+    assert (result.completion_train, result.completion_test) == (0.6, 0.5)
+    assert (result.n_train, result.n_test, result.n_diverged) == (4, 2, 1)
+    assert result.train.value == 650.0 and result.test.value == 1040.0
+
+
+def test_an_interval_contains_both_its_bounds():
+    interval = Estimate(1.5, low=1.0, high=2.0)
+    assert interval.contains(1.0) and interval.contains(2.0) and interval.contains(1.5)
+    assert not interval.contains(0.999) and not interval.contains(2.001)
 
 
 def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
