@@ -358,3 +358,25 @@ def test_a_rows_text_worked_by_hand():
     assert (part.ours, part.verdict) == (f"{TRAIN} task 3, step 37 (1 diverged)", v.DIVERGED)
     assert part.seeds == "0/2 reproduced; s0: diverged, s1: not reproduced (700.00)"
     assert part.spread == ""
+
+
+def test_a_p_rows_seeds_show_p_to_three_significant_digits():
+    """Seed 0: 20 training tasks at 800, 820, ... and 20 test tasks at 500, 520, ...: Welch's
+    t = 300 / sqrt(2 s^2 / 20) with s^2 = 100 * 20/19, df = 38, p by its formula; seed 1's
+    test equals its training, t = 0, p = 1. Each seed's p is shown to 3 significant
+    digits ("1", not "1.00"; seed 0's p is far below 0.005, not "0.00"); a condition
+    without a stored profile shows an empty profile cell."""
+    from scipy import stats as scipy_stats
+
+    train = [800.0, 820.0] * 10
+    runs = {0: Path("."), 1: Path(".")}
+    frames = {0: phases(train, [500.0, 520.0] * 10), 1: phases(train, train)}
+    condition = InMemory(1, None, runs, dict.fromkeys(runs, "complete"), frames)
+    comparison = Comparison({"e": {1: condition}}, published(), n_resamples=99, seed=0)
+    row = comparison.evaluate(Row("x", "w", "t-test p", "<0.05"), "e", 1, v.p_below_rule(), 2)
+    variance = 100.0 * 20 / 19
+    t = 300.0 / math.sqrt(2 * variance / 20)
+    p0 = 2 * scipy_stats.t.sf(t, 38)
+    assert 0 < p0 < 0.005
+    assert row.seeds == f"1/2 reproduced; s0: reproduced ({p0:.3g}), s1: not reproduced (1)"
+    assert row.profile == ""
