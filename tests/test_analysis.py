@@ -2,6 +2,7 @@
 
 import json
 import time
+import warnings
 
 import matplotlib.image
 import numpy as np
@@ -13,7 +14,7 @@ from synthetic import task_table
 from neuroarm.analysis import paper
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.analysis.stats import Estimate, bootstrap_mean, compare_phases
+from neuroarm.analysis.stats import Estimate, bootstrap_mean, compare_phases, welch_p
 from neuroarm.analysis.study import collect, published
 from neuroarm.analysis.verdicts import (
     DIRECTION,
@@ -130,6 +131,32 @@ def test_the_phase_counts_and_completion_of_a_hand_made_run():
     assert (result.completion_train, result.completion_test) == (0.6, 0.5)
     assert (result.n_train, result.n_test, result.n_diverged) == (4, 2, 1)
     assert result.train.value == 650.0 and result.test.value == 1040.0
+
+
+def test_welch_p_with_one_phase_all_timeouts_is_silent_and_by_formula():
+    """Training: 20 timeouts at 2000 steps (no spread); test: 500, 520, ... (s^2 = 100 *
+    20/19). Welch's t = 1490 / sqrt(s^2 / 20) with df = 19 (the zero-variance phase drops
+    out of Welch-Satterthwaite), and scipy's precision-loss warning stays inside."""
+    test = np.array([500.0, 520.0] * 10)
+    t = 1490.0 / np.sqrt(100.0 * 20 / 19 / 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        p = welch_p(np.full(20, 2000.0), test)
+    assert p == pytest.approx(2 * stats.t.sf(t, 19), rel=1e-9, abs=0)
+
+
+def test_the_phase_statistics_are_reproducible_from_their_seed():
+    """The same seed gives the same intervals; another seed other bootstrap intervals."""
+    rng = np.random.default_rng(1)
+    tasks = pd.DataFrame(
+        {"phase": ["train"] * 30 + ["test"] * 30,
+         "steps": np.r_[rng.normal(900, 80, 30), rng.normal(700, 80, 30)].round(),
+         "reached": True, "diverged": False}
+    )  # fmt: skip
+    first, again, other = (compare_phases(tasks, 199, seed=s) for s in (4, 4, 5))
+    for name in ("train", "test", "speedup"):
+        assert getattr(first, name) == getattr(again, name)
+        assert getattr(first, name).low != getattr(other, name).low
 
 
 def test_an_interval_contains_both_its_bounds():
