@@ -1,6 +1,7 @@
 """The analysis stage on synthetic run records whose distributions we know."""
 
 import json
+import math
 import time
 import warnings
 
@@ -14,7 +15,13 @@ from synthetic import task_table
 from neuroarm.analysis import paper
 from neuroarm.analysis.comparison import Comparison
 from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.analysis.stats import Estimate, bootstrap_mean, compare_phases, welch_p
+from neuroarm.analysis.stats import (
+    Estimate,
+    bootstrap_mean,
+    bootstrap_speedup,
+    compare_phases,
+    welch_p,
+)
 from neuroarm.analysis.study import collect, published
 from neuroarm.analysis.verdicts import (
     DIRECTION,
@@ -157,6 +164,22 @@ def test_the_phase_statistics_are_reproducible_from_their_seed():
     for name in ("train", "test", "speedup"):
         assert getattr(first, name) == getattr(again, name)
         assert getattr(first, name).low != getattr(other, name).low
+
+
+def test_the_speed_up_at_its_edges_worked_by_hand():
+    """100 (m_train - m_test) / m_train. One task in a phase: no speed-up (nan). Two and
+    two (the fewest with an interval): 1000 against 500 is 50%, inside a finite CI. Both
+    phases without spread: 50% exactly, the interval collapsed onto it. Only training
+    without spread (every task a timeout at 2000; test 500, 700, ...): 70%, with an
+    interval around it, since the test tasks still vary."""
+    assert math.isnan(bootstrap_speedup(np.array([1000.0]), np.array([500.0, 600.0]), 99, 0).value)
+    assert math.isnan(bootstrap_speedup(np.array([900.0, 1100.0]), np.array([500.0]), 99, 0).value)
+    two = bootstrap_speedup(np.array([900.0, 1100.0]), np.array([400.0, 600.0]), 99, 0)
+    assert two.value == 50.0 and np.isfinite([two.low, two.high]).all() and two.contains(50.0)
+    flat = bootstrap_speedup(np.full(5, 1000.0), np.full(5, 500.0), 99, 0)
+    assert (flat.value, flat.low, flat.high) == (50.0, 50.0, 50.0)
+    timeouts = bootstrap_speedup(np.full(10, 2000.0), np.array([500.0, 700.0] * 5), 99, 0)
+    assert timeouts.value == 70.0 and timeouts.low < 70.0 < timeouts.high
 
 
 def test_an_interval_contains_both_its_bounds():
