@@ -182,6 +182,17 @@ def test_the_speed_up_at_its_edges_worked_by_hand():
     assert timeouts.value == 70.0 and timeouts.low < 70.0 < timeouts.high
 
 
+def test_the_mean_at_its_edges_worked_by_hand():
+    """No task: nan. One task, or tasks without spread: the mean with the interval
+    collapsed onto it. Two tasks (500, 700): 600, inside a finite interval of width > 0."""
+    assert math.isnan(bootstrap_mean(np.array([]), 99, 0).value)
+    one, flat = bootstrap_mean(np.array([640.0]), 99, 0), bootstrap_mean(np.full(4, 2000.0), 99, 0)
+    assert (one.value, one.low, one.high) == (640.0, 640.0, 640.0)
+    assert (flat.value, flat.low, flat.high) == (2000.0, 2000.0, 2000.0)
+    two = bootstrap_mean(np.array([500.0, 700.0]), 99, 0)
+    assert two.value == 600.0 and two.low < two.high and two.contains(600.0)
+
+
 def test_an_interval_contains_both_its_bounds():
     interval = Estimate(1.5, low=1.0, high=2.0)
     assert interval.contains(1.0) and interval.contains(2.0) and interval.contains(1.5)
