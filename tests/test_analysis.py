@@ -193,6 +193,35 @@ def test_the_mean_at_its_edges_worked_by_hand():
     assert two.value == 600.0 and two.low < two.high and two.contains(600.0)
 
 
+def test_the_speed_up_ci_is_the_exact_percentile_interval_of_a_lattice():
+    """Training flat at 1000 steps, test five tasks at 400 and five at 600: a resample's
+    speed-up is 100 (1000 - m*) / 1000 = 60 - 2K, K ~ Binomial(10, 1/2) the resampled
+    600s. P(K <= 1) = 0.011 < 0.025 < P(K <= 2) = 0.055, so the percentile interval's
+    bounds are K = 8 and K = 2 exactly: [44, 56] (scipy.stats.binom, not the bootstrap)."""
+    k = stats.binom(10, 0.5)
+    low_k, high_k = k.ppf(0.025), k.ppf(0.975)
+    assert (low_k, high_k) == (2, 8)
+    estimate = bootstrap_speedup(np.full(10, 1000.0), np.array([400.0, 600.0] * 5), 9999, 0)
+    assert estimate.value == 50.0
+    assert (estimate.low, estimate.high) == pytest.approx((60 - 2 * high_k, 60 - 2 * low_k))
+
+
+def test_the_speed_up_ci_is_the_percentile_interval_on_skewed_tasks():
+    """Skewed phases (exponential steps): the interval is the percentile bootstrap's, as an
+    independent numpy resampling (40000 two-sample resamples, its own generator) gives it,
+    to within 1 point; BCa's low bound lies about 2.5 points above it on these tasks."""
+    rng = np.random.default_rng(3)
+    train = np.round(rng.exponential(1000, 20) + 200)
+    test = np.round(rng.exponential(300, 20) + 200)
+    draw = np.random.default_rng(11)
+    a, b = train[draw.integers(0, 20, (40000, 20))], test[draw.integers(0, 20, (40000, 20))]
+    resampled = 100 * (a.mean(axis=1) - b.mean(axis=1)) / a.mean(axis=1)
+    low, high = np.percentile(resampled, [2.5, 97.5])
+    estimate = bootstrap_speedup(train, test, 9999, 0)
+    assert estimate.low == pytest.approx(low, abs=1.0)
+    assert estimate.high == pytest.approx(high, abs=1.0)
+
+
 def test_an_interval_contains_both_its_bounds():
     interval = Estimate(1.5, low=1.0, high=2.0)
     assert interval.contains(1.0) and interval.contains(2.0) and interval.contains(1.5)
