@@ -465,3 +465,8 @@ def test_a_diverged_run_names_its_first_diverged_task_and_has_no_value():
 def test_an_interval_is_printed_with_the_digits_asked_for():
     assert v.fmt_ci(Estimate(1.0, 1.234, 5.678), 2) == "1.23-5.68"
     assert v.fmt_ci(Estimate(1.0, 1.234, 5.678)) == "1.2-5.7"
+
+
+def test_a_missing_or_nan_value_is_shown_as_nan_and_others_at_their_digits():
+    assert (v.fmt(None), v.fmt(float("nan"), 3)) == ("nan", "nan")
+    assert (v.fmt(1.25), v.fmt(1.234, 2), v.fmt(-0.04)) == ("1.2", "1.23", "-0.0")
