@@ -189,7 +189,7 @@ def profile_parts(profile: Result) -> str:
     columns = [c for c in timed[0] if c not in ("part", "in the loop")]
     words = [
         f"{r['part']} {r['in the loop']} in the loop"
-        + "".join(f", {r[c]} {c}" for c in columns if r.get(c))
+        + "".join(f" / {r[c]} {c.removeprefix('alone, ')}" for c in columns if r.get(c))
         for r in parts
     ]
     alone = sum(number(r["alone"]) for r in parts if r.get("alone"))
