@@ -109,3 +109,63 @@ def test_the_readme_sentence_per_outcome():
         "late-training mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), -0.05 "
         "(forest, p 0.610); by the rule, no measured feature was shown to matter."
     )
+
+
+def _summary(rows):
+    columns = ["outcome", "held_out_r2", "baseline_p", "forest_r2", "forest_p", "matters"]
+    return pd.DataFrame(rows, columns=columns)
+
+
+def test_the_readme_lead_sentence_worked_by_hand():
+    """Predicted out of sample: held-out R^2 above 0 and permutation p below 0.05 (R^2
+    0.73 and 0.52); not: R^2 -0.01 (p 0.017) and -0.29; the features kept for the
+    predicted outcomes, each once in their order; then the pre-training verdicts."""
+    from neuroarm.analysis.follow_on_blocks import in_short
+
+    summary = _summary([
+        ("test_mean", 0.731, 0.001, 0.6, 0.01, "a, b"),
+        ("late_mean", 0.52, 0.001, 0.5, 0.01, "c, b"),
+        ("paper_speedup", -0.01, 0.017, -0.1, 0.07, "a"),
+        ("matched_speedup", -0.29, 0.8, -0.2, 0.9, "nothing measured"),
+    ])  # fmt: skip
+    none = pd.DataFrame({"outcome": ["test_mean"] * 2, "strategy": ["random", "double"],
+                         "verdict": ["no difference detected"] * 2})  # fmt: skip
+    assert in_short(summary, none) == (
+        "- In short: the test mean and late-training mean are predicted out of sample by a "
+        "set's features (held-out R^2 0.73 and 0.52), the rule keeping a, b and c; the "
+        "paper-style speed-up and matched speed-up are not (held-out R^2 -0.01 and -0.29). "
+        "No pre-training strategy differs from cyclic training on either outcome."
+    )
+    helps = none.assign(verdict=["helps", "no difference detected"])
+    assert in_short(summary, helps).endswith(
+        " Against cyclic training: random helps (test mean [steps]); the others show no difference."
+    )
+    assert in_short(summary, none.assign(verdict="not judged yet")).endswith(
+        "Pre-training: not judged yet."
+    )
+
+
+@pytest.mark.parametrize(
+    ("r2", "p", "predicted"),
+    [(0.0, 0.01, False), (0.001, 0.01, True), (0.3, 0.049, True), (0.3, 0.05, False)],
+)
+def test_predicted_out_of_sample_at_its_thresholds(r2, p, predicted):
+    from neuroarm.analysis.follow_on_blocks import in_short
+
+    text = in_short(_summary([("test_mean", r2, p, 0.0, 1.0, "a")]), pd.DataFrame())
+    assert text.startswith("- In short: the test mean is predicted") == predicted
+    assert ("the test mean is not" in text) == (not predicted)
+
+
+def test_a_kept_feature_without_out_of_sample_skill_is_flagged():
+    from neuroarm.analysis.follow_on_blocks import target_set_sentence
+
+    effects = pd.DataFrame({"outcome": ["paper_speedup"], "feature": ["a"],
+                            "coefficient": [4.5], "low": [2.1], "high": [7.0]})  # fmt: skip
+    row = pd.Series({"outcome": "paper_speedup", "held_out_r2": 0.0, "baseline_p": 0.017,
+                     "forest_r2": -0.09, "forest_p": 0.07, "matters": "a"})  # fmt: skip
+    assert target_set_sentence(row, effects).endswith(
+        "a +4.5 [+2.1, +7.0]; its held-out R^2 is not above 0 (the model predicts the judging "
+        "half no better than its mean): the rule keeps these by the permutation baseline alone."
+    )
+    assert "not above 0" not in target_set_sentence(row.copy().replace({0.0: 0.01}), effects)

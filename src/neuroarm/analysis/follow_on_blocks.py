@@ -25,13 +25,14 @@ def follow_on(root: Path) -> str:
     lines = []
     summary = figures / "target_sets_summary.csv"
     frame = pd.read_csv(summary) if summary.exists() else pd.DataFrame()
+    path = figures / "pretraining.csv"
+    pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if frame.empty:
         lines.append("- Target sets: not judged yet (the study judges once all its runs are in).")
     else:
         effects = pd.read_csv(figures / "target_sets_effects.csv")
+        lines.append(in_short(frame, pre))
         lines += [target_set_sentence(row, effects) for _, row in frame.iterrows()]
-    path = figures / "pretraining.csv"
-    pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
     if pre.empty:
         lines.append("- Pre-training: not run yet.")
     for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
@@ -43,6 +44,45 @@ def follow_on(root: Path) -> str:
     elif not pre.empty:
         lines.append(f"- The machines' part (`{MACHINE_RULE}`): not run yet.")
     return "\n".join(lines) + "\n"
+
+
+def _short(outcome: str) -> str:
+    return TARGET_SET_OUTCOMES.get(outcome, outcome).split(" [")[0]
+
+
+def _and(words: list[str]) -> str:
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
+
+
+def in_short(summary: pd.DataFrame, pre: pd.DataFrame) -> str:
+    """The two answers in a sentence each: which outcomes a set's features predict out of
+    sample (held-out R^2 above 0 and above the permutation baseline) and the features
+    the rule keeps for them; which do not; then what the pre-training rule found."""
+    predicted = summary[(summary.held_out_r2 > 0) & (summary.baseline_p < 0.05)]
+    others = summary.drop(predicted.index)
+    kept = list(dict.fromkeys(
+        name.strip() for m in predicted.matters if m != NOTHING_MATTERS for name in m.split(",")
+    ))  # fmt: skip
+    parts = []
+    if not predicted.empty:
+        r2 = _and([f"{r:.2f}" for r in predicted.held_out_r2])
+        parts.append(f"the {_and([_short(o) for o in predicted.outcome])} "
+                     f"{'is' if len(predicted) == 1 else 'are'} predicted out of sample by a "
+                     f"set's features (held-out R^2 {r2})"
+                     + (f", the rule keeping {_and(kept)}" if kept else ""))  # fmt: skip
+    if not others.empty:
+        r2 = _and([f"{r:.2f}" for r in others.held_out_r2])
+        parts.append(f"the {_and([_short(o) for o in others.outcome])} "
+                     f"{'is' if len(others) == 1 else 'are'} not (held-out R^2 {r2})")  # fmt: skip
+    text = "- In short: " + "; ".join(parts) + "."
+    if pre.empty or (pre.verdict == pretraining.NOT_JUDGED).any():
+        return text + " Pre-training: not judged yet."
+    found = pre[pre.verdict != pretraining.NONE]
+    if found.empty:
+        return text + " No pre-training strategy differs from cyclic training on either outcome."
+    said = _and([f"{r.strategy} {r.verdict} ({PRETRAINING_OUTCOMES.get(r.outcome, r.outcome)})"
+                 for r in found.itertuples()])  # fmt: skip
+    return text + f" Against cyclic training: {said}; the others show no difference."
 
 
 def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
@@ -63,7 +103,10 @@ def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
         f"{name} {mine.coefficient[name]:+.1f} [{mine.low[name]:+.1f}, {mine.high[name]:+.1f}]"
         for name in names
     )
-    return f"{start} what matters (per sd of the feature): {found}."
+    caveat = ("; its held-out R^2 is not above 0 (the model predicts the judging half no "
+              "better than its mean): the rule keeps these by the permutation baseline alone"
+              if row.held_out_r2 <= 0 else "")  # fmt: skip
+    return f"{start} what matters (per sd of the feature): {found}{caveat}."
 
 
 def machine_check_sentence(check: pd.DataFrame) -> str:
