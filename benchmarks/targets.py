@@ -226,7 +226,8 @@ def bound_row(bounds: Result, passes: Result | None) -> tuple[str, str, str, str
 
 
 def grid_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
-    """A seed of the paper's grid against its time, from grid_estimate's predicted column."""
+    """A seed of the paper's grid against its time: timed (grid_e2e[_32]) where measured,
+    else predicted (grid_time[_32]'s predicted column summed)."""
     rows = []
     for bits, name, timed in ((32, "grid_time_32", "grid_e2e_32"), (64, "grid_time", "grid_e2e")):
         label = f"a seed of the grid <= {GRID_MIN[bits]:.0f} min, {bits} bits"
@@ -237,8 +238,7 @@ def grid_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
                          f"start to the last finish ({timed})"))  # fmt: skip
             continue
         if name not in found:
-            rows.append((f"a seed of the grid <= {GRID_MIN[bits]:.0f} min, {bits} bits",
-                         "not measured", "not measured", f"no {name}.md"))  # fmt: skip
+            rows.append((label, "not measured", "not measured", f"no {name}.md"))
             continue
         table = found[name].table("The grid of make reproduce")
         predicted = sum(number(r["predicted [min]"]) for r in table)
@@ -304,9 +304,9 @@ def main() -> None:
     parser.add_argument("--host", help="the machine suffix of the results files")
     args = parser.parse_args()
     found = load(RESULTS_DIR, args.host)
-    missing = [name for name in ("step_time",) if name not in found]
-    if missing:
-        raise SystemExit(f"targets: no {', '.join(missing)}.md in {RESULTS_DIR}")
+    if "step_time" not in found:
+        suffix = f".{args.host}" if args.host else ""
+        raise SystemExit(f"targets: no step_time{suffix}.md in {RESULTS_DIR}")
     path = RESULTS_DIR / (f"targets.{args.host}.md" if args.host else "targets.md")
     path.write_text(markdown(found))
     print(path.read_text())

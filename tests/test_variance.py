@@ -84,7 +84,7 @@ def test_the_table_withholds_the_verdict_of_an_incomplete_reading():
                              "train_mean": 900 + scale * rng.normal(0, 20)})  # fmt: skip
     found = components(pd.DataFrame(rows))
     assert {c.verdict for c in found} == {TARGETS_DOMINATE}
-    shown = variance_report.table(found, {"a"}).set_index(["reading", "number"]).verdict
+    shown = variance_report.table(found, {"a"}, half=20.0).set_index(["reading", "number"]).verdict
     assert set(shown.loc["a"]) == {TARGETS_DOMINATE}
     assert set(shown.loc["b"]) == {variance_report.NOT_JUDGED}
 

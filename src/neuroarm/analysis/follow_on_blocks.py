@@ -46,6 +46,12 @@ def follow_on(root: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def features_named(matters: str) -> list[str]:
+    """The features of a ``matters`` cell of target_sets_summary.csv (comma-separated, or
+    ``NOTHING_MATTERS``)."""
+    return [] if matters == NOTHING_MATTERS else [name.strip() for name in matters.split(",")]
+
+
 def _short(outcome: str) -> str:
     return TARGET_SET_OUTCOMES.get(outcome, outcome).split(" [")[0]
 
@@ -60,9 +66,7 @@ def in_short(summary: pd.DataFrame, pre: pd.DataFrame) -> str:
     the rule keeps for them; which do not; then what the pre-training rule found."""
     predicted = summary[(summary.held_out_r2 > 0) & (summary.baseline_p < 0.05)]
     others = summary.drop(predicted.index)
-    kept = list(dict.fromkeys(
-        name.strip() for m in predicted.matters if m != NOTHING_MATTERS for name in m.split(",")
-    ))  # fmt: skip
+    kept = list(dict.fromkeys(name for m in predicted.matters for name in features_named(m)))
     parts = []
     if not predicted.empty:
         r2 = _and([f"{r:.2f}" for r in predicted.held_out_r2])
@@ -92,9 +96,7 @@ def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
     label = TARGET_SET_OUTCOMES.get(row.outcome, row.outcome)
     scores = (f"held-out R^2 {row.held_out_r2:.2f} (linear, permutation p {row.baseline_p:.3f}), "
               f"{row.forest_r2:.2f} (forest, p {row.forest_p:.3f})")  # fmt: skip
-    names = (
-        [] if row.matters == NOTHING_MATTERS else [name.strip() for name in row.matters.split(",")]
-    )
+    names = features_named(row.matters)
     start = f"- Target sets, {label}: {scores}; by the rule,"
     if not names:
         return f"{start} no measured feature was shown to matter."

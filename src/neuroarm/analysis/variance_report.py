@@ -27,11 +27,11 @@ def _interval(e) -> str:
     return f"{e.value:.0f} [{e.low:.0f}, {e.high:.0f}]"
 
 
-def table(found, complete: set[str]) -> pd.DataFrame:
+def table(found, complete: set[str], half: float) -> pd.DataFrame:
     """One row per reading and number; the verdict only for the readings in ``complete``
     (both designs at ``EXPECTED`` runs, :func:`complete_readings`), ``NOT_JUDGED``
-    for the others."""
-    half = paper_half_width()
+    for the others; one new draw's sd against ``half``, the mean half-width of the
+    paper's Table 1 test CIs [steps]."""
     return pd.DataFrame(
         [
             {
@@ -104,10 +104,10 @@ def write(settings: Any, out: Path) -> list[Path]:
             listed = "; ".join(incomplete)
             parts.append(f"\nNot complete (runs of {EXPECTED}): {listed}. A reading is judged "
                          "once both its designs are complete.\n")  # fmt: skip
-        complete = complete_readings(counts)
-        parts += ["\n## Components\n", markdown(table(found, complete))]
+        complete, half = complete_readings(counts), paper_half_width()
+        parts += ["\n## Components\n", markdown(table(found, complete, half))]
         parts += ["\n## What this means for the paper's CIs\n",
-                  implication(found, complete, paper_half_width())]  # fmt: skip
+                  implication(found, complete, half)]  # fmt: skip
     text = "\n".join(parts) + "\n"
     return [
         write_text(out / "variance.md", text),
