@@ -2,6 +2,7 @@
 
     python benchmarks/busy_machine.py                 # 3 thread policies x 3 machines
     python benchmarks/busy_machine.py --repeats 5 --policies null 1
+    python benchmarks/busy_machine.py --test-tasks 200 --name busy_machine_long   # longer runs
 
 Each measurement is a real run (``reproduce/run.py``, the default reading and
 conditions, 5 x 5000 neurons, 1 training cycle and ``--test-tasks`` test tasks, in a
@@ -15,10 +16,12 @@ of its ``metadata.json`` (the reaches only, not the network's build). The machin
 The thread policies are ``adaptation.threads`` values: ``null`` (all cores or 1,
 chosen from the step times, ``neuroarm.adaptation.threads``), ``1``, ``2``. Reports
 the median over ``--repeats`` of each cell and its ratio to ``threads=1`` alone, and
-writes the table to ``benchmarks/results/busy_machine.md`` (``--host`` for another
-machine). Run it on an otherwise idle machine: the busy process and the second run are
-its own, so the header's share of other processes' CPU counts them (it names the
-machine busy by design).
+writes the table to ``benchmarks/results/busy_machine.md`` (``--name`` for another file,
+``--host`` for another machine). A short run pays the thread chooser's first probes and
+the compiled step's compilation over few steps (3 training tasks and 10 test tasks by
+default); ``--test-tasks 200`` makes each run 203 tasks. Run it on an otherwise idle
+machine: the busy process and the second run are its own, so the header's share of
+other processes' CPU counts them (it names the machine busy by design).
 """
 
 import argparse
@@ -75,11 +78,10 @@ def main() -> None:
     parser.add_argument("--machines", nargs="+", default=list(MACHINES), choices=MACHINES)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--test-tasks", type=int, default=10)
+    parser.add_argument("--name", default="busy_machine", help="results file name")
     parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
-    recorder = Recorder(
-        "busy_machine", "python benchmarks/busy_machine.py " + " ".join(sys.argv[1:])
-    )
+    recorder = Recorder(args.name, "python benchmarks/busy_machine.py " + " ".join(sys.argv[1:]))
     results: dict[tuple[str, str], float] = {}
     for repeat in range(args.repeats):
         for machine in args.machines:

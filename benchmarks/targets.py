@@ -4,8 +4,9 @@
     python benchmarks/targets.py --host xeon   # the files another machine wrote
 
 Measures nothing. It reads the tables the benchmarks wrote to ``benchmarks/results/``
-(``step_time``, ``roofline``, ``kernel_passes``, ``loop_profile``, ``loop_profile_32``,
-``grid_time``, ``grid_time_32`` and ``busy_machine``, each ``<name>[.<host>].md``) and
+(``step_time``, ``roofline``, ``kernel_passes``, ``rare_pass``, ``loop_profile``,
+``loop_profile_32``, ``grid_time``, ``grid_time_32``, ``grid_e2e``, ``grid_e2e_32``,
+``busy_machine`` and ``busy_machine_long``, each ``<name>[.<host>].md``) and
 writes ``targets[.<host>].md``: per target the measured value, met or missed, and the
 measured parts of the gap where one is missed. Every number is one of those files'
 cells, or a sum, difference or ratio of them named in the row; the header names each
@@ -22,7 +23,8 @@ file's commit, date and load. The targets (5 x 5000 neurons, both threads):
   reproduce`` filled from empty); else predicted, ``grid_time[_32]``'s predicted column
   summed, and the row says so;
 - beside one competing process, the default thread policy no slower than one thread
-  alone (``busy_machine``'s ratio of ``null``, busy, to ``1``, alone).
+  alone (``busy_machine``'s ratio of ``null``, busy, to ``1``, alone; a second row from
+  ``busy_machine_long``'s longer runs where measured).
 """
 
 from __future__ import annotations
@@ -33,8 +35,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 RESULTS_DIR = Path(__file__).resolve().parent / "results"
-SOURCES = ("step_time", "roofline", "kernel_passes", "loop_profile", "loop_profile_32",
-           "grid_time", "grid_time_32", "grid_e2e", "grid_e2e_32", "busy_machine")  # fmt: skip
+SOURCES = ("step_time", "roofline", "kernel_passes", "rare_pass", "loop_profile",
+           "loop_profile_32", "grid_time", "grid_time_32", "grid_e2e", "grid_e2e_32",
+           "busy_machine", "busy_machine_long")  # fmt: skip
 NON_NETWORK_US = 15.0
 CLOSED_LOOP_US = {32: 70.0, 64: 125.0}
 NETWORK_RATIO = 20.0
@@ -177,7 +180,7 @@ def step_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
         f"needs the fused network at {nengo / NETWORK_RATIO:.1f} us",
     ))  # fmt: skip
     if bounds is not None:
-        rows.append(bound_row(bounds, found.get("kernel_passes")))
+        rows.append(bound_row(bounds, found.get("kernel_passes"), found.get("rare_pass")))
     return rows
 
 
@@ -207,8 +210,11 @@ def _rows_of(bounds: Result, bits: int) -> list[dict[str, str]]:
             if r["precision"] == f"{bits} bits"]  # fmt: skip
 
 
-def bound_row(bounds: Result, passes: Result | None) -> tuple[str, str, str, str]:
-    """The 32-bit network against half its roofline bound, with the passes' fractions."""
+def bound_row(
+    bounds: Result, passes: Result | None, rare: Result | None
+) -> tuple[str, str, str, str]:
+    """The 32-bit network against half its roofline bound, with the passes' fractions
+    and the rare pass's parts."""
     fractions = {r["size"]: number(r["achieved fraction"]) for r in _rows_of(bounds, 32)}
     reason = "per size: " + ", ".join(f"{size} {value:.2f}" for size, value in fractions.items())
     if passes is not None:
@@ -220,9 +226,21 @@ def bound_row(bounds: Result, passes: Result | None) -> tuple[str, str, str, str
                 if r["pass"] not in ("serial head and tail", "whole kernel")
             )
         )
+    if rare is not None:
+        reason += "; " + rare_parts(rare)
     worst = fractions["5x5000"]
     return (f"32-bit network >= {BOUND_FRACTION} of its roofline bound (5x5000)",
             f"{worst:.2f}", at_least(worst, BOUND_FRACTION, 2), reason)  # fmt: skip
+
+
+def rare_parts(rare: Result) -> str:
+    """The 32-bit rare pass's parts on one thread (rare_pass) in words."""
+    table = {r["part"]: r["time [us]"] for r in rare.table("5 x 5000 at 32 bits, 1 thread")}
+    return (
+        f"the rare pass on 1 thread {table['rare pass']} us (rare_pass): the scan of its flags "
+        f"{table['scan alone']}, expm1 and log1p alone {table['expm1 and log1p alone']}, the "
+        f"rest (mispredicted branches, resets, the spikes' weights) {table['the rest']}"
+    )
 
 
 def grid_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
@@ -269,17 +287,34 @@ def timed_span(result: Result) -> float | None:
     return None
 
 
-def busy_row(found: dict[str, Result]) -> tuple[str, str, str, str]:
-    """The default thread policy beside one busy process against one thread alone."""
+BUSY_CAPTION = "A run's time per step alone and beside other work"
+RUN_LENGTH = re.compile(r"the default run, ([^(]+?) \(")
+
+
+def busy_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
+    """The default thread policy beside one busy process against one thread alone: from
+    busy_machine's short runs, and from busy_machine_long's longer runs where measured."""
     label = f"default threads beside one busy process <= {BUSY_RATIO:.2f}x one thread alone"
     if "busy_machine" not in found:
-        return (label, "not measured", "not measured", "no busy_machine.md")
-    table = found["busy_machine"].table("A run's time per step alone and beside other work")
-    default, single = _row(table, "threads", "null"), _row(table, "threads", "1")
-    ratio = number(default["busy"]) / number(single["alone"])
-    return (label, f"{ratio:.2f}x", at_most(ratio, BUSY_RATIO, 2),
+        return [(label, "not measured", "not measured", "no busy_machine.md")]
+    rows = []
+    for name in ("busy_machine", "busy_machine_long"):
+        if name not in found:
+            continue
+        caption = next(c for c in found[name].tables if c.startswith(BUSY_CAPTION))
+        table = found[name].tables[caption]
+        default, single = _row(table, "threads", "null"), _row(table, "threads", "1")
+        ratio = number(default["busy"]) / number(single["alone"])
+        length = RUN_LENGTH.search(caption)
+        runs = f"runs of {length.group(1)}" if length else "its runs"
+        rows.append((
+            label if name == "busy_machine" else f"{label}, longer runs",
+            f"{ratio:.2f}x",
+            at_most(ratio, BUSY_RATIO, 2),
             f"threads null, busy {default['busy']} ms against threads 1, alone "
-            f"{single['alone']} ms (busy_machine)")  # fmt: skip
+            f"{single['alone']} ms ({name}: {runs})",
+        ))  # fmt: skip
+    return rows
 
 
 def markdown(found: dict[str, Result]) -> str:
@@ -294,7 +329,7 @@ def markdown(found: dict[str, Result]) -> str:
         "| target | measured | verdict | the measured parts |",
         "|---|---|---|---|",
     ]  # fmt: skip
-    rows = [*step_rows(found), *grid_rows(found), busy_row(found)]
+    rows = [*step_rows(found), *grid_rows(found), *busy_rows(found)]
     lines += [f"| {' | '.join(row)} |" for row in rows]
     return "\n".join(lines) + "\n"
 

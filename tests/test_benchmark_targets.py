@@ -78,9 +78,10 @@ def timed_grid(span_min: float, measured: list[str]) -> str:
 """
 
 
-def busy(null_busy: float, one_alone: float) -> str:
+def busy(null_busy: float, one_alone: float, test_tasks: int = 10) -> str:
     return f"""{HEADER}
-### A run's time per step alone and beside other work: the default run (ms per step)
+### A run's time per step alone and beside other work: the default run, 1 training cycle \
+and {test_tasks} test tasks (ms per step, median of 3 runs per cell, ratio to threads=1 alone)
 
 | threads | alone | busy | second run |
 |---|---|---|---|
@@ -96,7 +97,7 @@ def write(root: Path, **texts: str) -> dict:
 
 
 def verdicts(found: dict) -> dict[str, str]:
-    rows = [*targets.step_rows(found), *targets.grid_rows(found), targets.busy_row(found)]
+    rows = [*targets.step_rows(found), *targets.grid_rows(found), *targets.busy_rows(found)]
     return {row[0]: row[2] for row in rows}
 
 
@@ -149,6 +150,33 @@ def test_the_roofline_fraction_at_its_threshold(tmp_path, fraction, verdict):
     assert verdicts(found)["32-bit network >= 0.5 of its roofline bound (5x5000)"] == verdict
 
 
+RARE_PASS = f"""{HEADER}
+### 5 x 5000 at 32 bits, 1 thread: the rare pass split (1093 of 25000 neurons flagged)
+
+| part | time [us] | share |
+|---|---|---|
+| rare pass | 24.0 | 1.00 |
+| scan alone | 8.5 | 0.35 |
+| expm1 and log1p alone | 6.2 | 0.26 |
+| the rest | 9.3 | 0.39 |
+| fork and join, not in the rows above | 1.1 | |
+"""
+
+
+def test_the_roofline_row_names_the_rare_pass_parts(tmp_path):
+    found = write(
+        tmp_path,
+        step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+        roofline=roofline(0.35),
+        rare_pass=RARE_PASS,
+    )
+    (row,) = [r for r in targets.step_rows(found) if "roofline bound (5x5000)" in r[0]]
+    assert row[3].endswith(
+        "; the rare pass on 1 thread 24.0 us (rare_pass): the scan of its flags 8.5, expm1 "
+        "and log1p alone 6.2, the rest (mispredicted branches, resets, the spikes' weights) 9.3"
+    )
+
+
 # 15 runs of 1.8 min and one of 1.0 +- 0.1: 28.0 min summed at the threshold
 @pytest.mark.parametrize(("last", "verdict"), [(0.9, "met"), (1.0, "met"), (1.1, "missed")])
 def test_the_grid_sum_at_its_threshold(tmp_path, last, verdict):
@@ -191,6 +219,19 @@ def test_the_busy_machine_at_its_threshold(tmp_path, null_busy, verdict):
         verdicts(found)["default threads beside one busy process <= 1.00x one thread alone"]
         == verdict
     )
+
+
+def test_longer_runs_beside_a_busy_process_are_a_second_row(tmp_path):
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  busy_machine=busy(0.440, 0.400),
+                  busy_machine_long=busy(0.396, 0.400, 200))  # fmt: skip
+    rows = {row[0]: row for row in targets.busy_rows(found)}
+    short = rows["default threads beside one busy process <= 1.00x one thread alone"]
+    longer = rows["default threads beside one busy process <= 1.00x one thread alone, longer runs"]
+    assert short[1:3] == ("1.10x", "missed")  # 0.440 / 0.400
+    assert longer[1:3] == ("0.99x", "met")  # 0.396 / 0.400
+    assert longer[3].endswith("(busy_machine_long: runs of 1 training cycle and 200 test tasks)")
+    assert short[3].endswith("(busy_machine: runs of 1 training cycle and 10 test tasks)")
 
 
 @pytest.mark.parametrize("path", sorted(targets.RESULTS_DIR.glob("targets*.md")), ids=str)
