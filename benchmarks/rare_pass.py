@@ -1,4 +1,4 @@
-"""The rare-neuron pass of the fused step, split into its scan, its two functions and the rest.
+"""The rare-neuron pass of the fused step, split: its gathering, its two functions, the rest.
 
     python benchmarks/rare_pass.py               # writes benchmarks/results/rare_pass.md
     python benchmarks/rare_pass.py --host mybox  # writes rare_pass.mybox.md beside it
@@ -16,12 +16,13 @@ thread would first fetch its blocks from the other core's cache, which the kerne
 blocks staying on their threads from pass to pass, does not):
 
 - ``rare pass``: ``_lif_rare`` on every block, as the kernel calls it;
-- ``scan alone``: the same, with every rare flag cleared (the loop over the flags, no
-  neuron finished: no branch mispredicted);
+- ``gathering alone``: the same, with every rare flag cleared (the branchless loop that
+  gathers the flagged neurons' indices, none finished);
 - ``expm1 and log1p alone``: the very calls the rare pass makes, on the arguments it
   makes them with (gathered from the state beforehand), in two tight loops;
-- ``the rest``: the rare pass less the two above: the mispredicted branches, the
-  reset and bookkeeping, and each spike's learned weights added into the block's sum;
+- ``the rest``: the rare pass less the two above: the flagged neurons' branches (a
+  mid-step end or a spike, mispredicted at random), the resets and bookkeeping, and
+  each spike's learned weights added into the block's sum;
 - ``fork and join``: a parallel loop over the same blocks doing nothing, subtracted from
   each of the three loops above (the kernel pays it once per step for all its passes).
 
@@ -152,7 +153,7 @@ def timed_calls(run, restore, calls: int, repeats: int) -> float:
 
 
 def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
-    """us per call, on one thread, of the rare pass, its scan alone and its two functions
+    """us per call, on one thread, of the rare pass, its gathering alone and its functions
     alone, each less an empty parallel loop's (``fork and join``), from the state after
     the first three passes (restored before each call)."""
     currents = np.empty_like(simulator.voltage)
@@ -193,13 +194,15 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
         fork = timed_calls(lambda: _empty_blocks(indices), lambda: None, calls, repeats)
         found = {
             "rare pass": timed_calls(rare_pass, restore, calls, repeats) - fork,
-            "scan alone": timed_calls(rare_pass, lambda: restore(True), calls, repeats) - fork,
+            "gathering alone": timed_calls(rare_pass, lambda: restore(True), calls, repeats) - fork,
             "expm1 and log1p alone": timed_calls(functions, lambda: None, calls, repeats) - fork,
         }
     finally:
         restore()
         numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    found["the rest"] = found["rare pass"] - found["scan alone"] - found["expm1 and log1p alone"]
+    found["the rest"] = (
+        found["rare pass"] - found["gathering alone"] - found["expm1 and log1p alone"]
+    )
     found["fork and join"] = fork
     found["flags"] = float(saved["_rare"].sum())
     found["expm1 calls"] = float(len(expm1_args))
@@ -207,7 +210,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     return found
 
 
-ROWS = ("rare pass", "scan alone", "expm1 and log1p alone", "the rest")  # shares of the first
+ROWS = ("rare pass", "gathering alone", "expm1 and log1p alone", "the rest")  # shares of the first
 
 
 def main() -> None:

@@ -237,9 +237,10 @@ def rare_parts(rare: Result) -> str:
     """The 32-bit rare pass's parts on one thread (rare_pass) in words."""
     table = {r["part"]: r["time [us]"] for r in rare.table("5 x 5000 at 32 bits, 1 thread")}
     return (
-        f"the rare pass on 1 thread {table['rare pass']} us (rare_pass): the scan of its flags "
-        f"{table['scan alone']}, expm1 and log1p alone {table['expm1 and log1p alone']}, the "
-        f"rest (mispredicted branches, resets, the spikes' weights) {table['the rest']}"
+        f"the rare pass on 1 thread {table['rare pass']} us (rare_pass): gathering its flagged "
+        f"neurons {table['gathering alone']}, expm1 and log1p alone "
+        f"{table['expm1 and log1p alone']}, the rest (their branches, resets, the spikes' "
+        f"weights) {table['the rest']}"
     )
 
 

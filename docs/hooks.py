@@ -22,7 +22,7 @@ BENCHMARK_TITLES = {
     "targets": "The speed targets against the measurements below",
     "roofline": "Roofline: this machine's limits and the network step against them",
     "kernel_passes": "The network step pass by pass, each against its share of the bound",
-    "rare_pass": "The rare-neuron pass split: its scan, its two functions and the rest",
+    "rare_pass": "The rare-neuron pass split: its gathering, its two functions and the rest",
     "step_time": "Step time: the network and the closed loop, nengo against fused",
     "loop_profile": "Where a closed-loop step's time goes (64 bits)",
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",

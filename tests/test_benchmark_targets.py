@@ -156,7 +156,7 @@ RARE_PASS = f"""{HEADER}
 | part | time [us] | share |
 |---|---|---|
 | rare pass | 24.0 | 1.00 |
-| scan alone | 8.5 | 0.35 |
+| gathering alone | 8.5 | 0.35 |
 | expm1 and log1p alone | 6.2 | 0.26 |
 | the rest | 9.3 | 0.39 |
 | fork and join, not in the rows above | 1.1 | |
@@ -172,8 +172,8 @@ def test_the_roofline_row_names_the_rare_pass_parts(tmp_path):
     )
     (row,) = [r for r in targets.step_rows(found) if "roofline bound (5x5000)" in r[0]]
     assert row[3].endswith(
-        "; the rare pass on 1 thread 24.0 us (rare_pass): the scan of its flags 8.5, expm1 "
-        "and log1p alone 6.2, the rest (mispredicted branches, resets, the spikes' weights) 9.3"
+        "; the rare pass on 1 thread 24.0 us (rare_pass): gathering its flagged neurons 8.5, "
+        "expm1 and log1p alone 6.2, the rest (their branches, resets, the spikes' weights) 9.3"
     )
 
 

@@ -152,11 +152,21 @@ def _lif_rare(
 ):  # fmt: skip
     """Finish the rare neurons of one block: the mid-step end of refractoriness, and the
     spikes (refractory time, reset, spike flag and count, the pre-synapse's jump, and
-    each spike's learned weights added into the block's ``partial`` sum in index order)."""
+    each spike's learned weights added into the block's ``partial`` sum in index order).
+
+    The flagged neurons' indices are gathered first without a branch (every index is
+    written, the count advanced by the flag), then finished in index order, so the
+    numbers are those of a test of each neuron's flag; that test was mispredicted at
+    nearly every rare neuron (a few percent, at random places), and the pass took longer
+    (``benchmarks/results/rare_pass.zen5.md`` as committed in 70c7354, and after)."""
     zero, one = dt - dt, dt / dt
+    flagged = np.empty(J.size, np.int32)
+    n_flagged = 0
     for j in range(J.size):
-        if not r_b[j]:
-            continue
+        flagged[n_flagged] = j
+        n_flagged += r_b[j]
+    for k in range(n_flagged):
+        j = flagged[k]
         rt = rt_b[j]
         delta_t = min(max(dt - rt, zero), dt)
         v = v_b[j]
