@@ -313,7 +313,7 @@ def busy_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
             f"{ratio:.2f}x",
             at_most(ratio, BUSY_RATIO, 2),
             f"threads null, busy {default['busy']} ms against threads 1, alone "
-            f"{single['alone']} ms ({name}: {runs})",
+            f"{single['alone']} ms; threads 1, busy {single['busy']} ms ({name}: {runs})",
         ))  # fmt: skip
     return rows
 
