@@ -43,6 +43,7 @@ from roofline import footprint, network_parts, network_step_time, triad_bandwidt
 
 from neuroarm.adaptation.fused import (
     SPLIT,
+    _block_bounds,
     _encode,
     _fused_step,
     _lif_common,
@@ -72,12 +73,9 @@ def _first_passes_kernel(passes: int):
         rare, partial_weighted, lif, spike_count,
     ):  # fmt: skip
         n_ensembles, _, n_neurons = enc.shape
-        size = (n_neurons + SPLIT - 1) // SPLIT
         dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, _, pre_tiny = lif
         for block in numba.prange(n_ensembles * SPLIT):
-            e = block // SPLIT
-            start = (block % SPLIT) * size
-            stop = min(start + size, n_neurons)
+            e, start, stop = _block_bounds(block, n_neurons)
             J = np.empty(stop - start, dtype=enc.dtype)
             v_b = voltage[e, start:stop]
             rt_b = refractory[e, start:stop]

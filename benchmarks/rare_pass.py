@@ -46,7 +46,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 from roofline import network_step_time
 
-from neuroarm.adaptation.fused import SPLIT, _encode, _lif_common, _lif_rare, _pes_update
+from neuroarm.adaptation.fused import (
+    SPLIT,
+    _block_bounds,
+    _encode,
+    _lif_common,
+    _lif_rare,
+    _pes_update,
+)
 
 # what the rare pass changes, restored before every timed call
 RESTORED = ("voltage", "refractory", "pre", "spiked", "_rare", "spike_count", "_partial_weighted")
@@ -59,12 +66,9 @@ def _first_three_passes(
 ):  # fmt: skip
     """The kernel's first three passes per block, keeping each block's J in ``currents``."""
     n_ensembles, _, n_neurons = enc.shape
-    size = (n_neurons + SPLIT - 1) // SPLIT
     dt, _, _, min_voltage, _, full_factor, a_pre, _, _, pre_tiny = lif
     for block in numba.prange(n_ensembles * SPLIT):
-        e = block // SPLIT
-        start = (block % SPLIT) * size
-        stop = min(start + size, n_neurons)
+        e, start, stop = _block_bounds(block, n_neurons)
         J = currents[e, start:stop]
         v_b, rt_b, p_b = voltage[e, start:stop], refractory[e, start:stop], pre[e, start:stop]
         s_b, r_b = spikes[e, start:stop], rare[e, start:stop]
@@ -80,12 +84,9 @@ def _rare_blocks(
 ):  # fmt: skip
     """``_lif_rare`` on every block, with the kernel's blocks, slices and arguments."""
     n_ensembles, n_neurons = voltage.shape
-    size = (n_neurons + SPLIT - 1) // SPLIT
     dt, tau_rc, tau_ref, min_voltage, spike_height, _, _, b_pre, _, _ = lif
     for block in numba.prange(n_ensembles * SPLIT):
-        e = block // SPLIT
-        start = (block % SPLIT) * size
-        stop = min(start + size, n_neurons)
+        e, start, stop = _block_bounds(block, n_neurons)
         _lif_rare(
             currents[e, start:stop], voltage[e, start:stop], refractory[e, start:stop],
             pre[e, start:stop], spikes[e, start:stop], rare[e, start:stop],
@@ -117,6 +118,18 @@ def _empty_blocks(out):
     nothing but writing its index: the cost of starting and joining the threads."""
     for block in numba.prange(len(out)):
         out[block] = block
+
+
+def first_three_passes(simulator) -> np.ndarray:
+    """Run the kernel's first three passes on the simulator's state (it is left as the
+    common pass leaves it, rare flags set) and return each neuron's J."""
+    currents = np.empty_like(simulator.voltage)
+    _first_three_passes(
+        currents, simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
+        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
+        simulator.spiked, simulator._rare, simulator.lif,
+    )  # fmt: skip
+    return currents
 
 
 def function_arguments(simulator, currents: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -156,12 +169,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     """us per call, on one thread, of the rare pass, its gathering alone and its functions
     alone, each less an empty parallel loop's (``fork and join``), from the state after
     the first three passes (restored before each call)."""
-    currents = np.empty_like(simulator.voltage)
-    _first_three_passes(
-        currents, simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator.lif,
-    )  # fmt: skip
+    currents = first_three_passes(simulator)
     saved = {name: getattr(simulator, name).copy() for name in RESTORED}
     cleared = np.zeros_like(simulator._rare)
 
@@ -210,7 +218,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     return found
 
 
-ROWS = ("rare pass", "gathering alone", "expm1 and log1p alone", "the rest")  # shares of the first
+ROWS = ("rare pass", "gathering alone", "expm1 and log1p alone", "the rest")
 
 
 def main() -> None:

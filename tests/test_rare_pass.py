@@ -12,7 +12,7 @@ from neuroarm.adaptation import DynamicsAdaptation
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from kernel_passes import FIRST_PASSES, prefix_arguments
-from rare_pass import _first_three_passes, _rare_blocks, function_arguments
+from rare_pass import _rare_blocks, first_three_passes, function_arguments
 
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
 
@@ -35,12 +35,7 @@ def test_its_passes_are_the_kernels_and_its_arguments_the_calls_made(precision):
         simulator.spike_count[:] = count
         simulator._partial_weighted[:] = 0.0
 
-        currents = np.empty_like(simulator.voltage)
-        _first_three_passes(
-            currents, simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-            simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-            simulator.spiked, simulator._rare, simulator.lif,
-        )  # fmt: skip
+        currents = first_three_passes(simulator)
         refractory = simulator.refractory.copy()
         voltage = simulator.voltage.copy()
         expm1_args, log1p_args = function_arguments(simulator, currents)

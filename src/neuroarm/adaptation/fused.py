@@ -77,6 +77,15 @@ def _flush(value: float, tiny: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
+def _block_bounds(block: int, n_neurons: int) -> tuple[int, int, int]:
+    """Block ``block`` of the kernel's ``n_ensembles * SPLIT``: its ensemble and its
+    neurons ``start:stop`` (SPLIT blocks per ensemble, the last one shorter)."""
+    size = (n_neurons + SPLIT - 1) // SPLIT
+    start = (block % SPLIT) * size
+    return block // SPLIT, start, min(start + size, n_neurons)
+
+
+@numba.njit(cache=True, inline="always")
 def _encode(J, enc, bias, input_state, e, start):
     """J = bias + scaled_encoders @ xf for the block of ensemble ``e`` from neuron
     ``start`` (J's size), each neuron summed over k = 0, 1, ... in order.
@@ -204,7 +213,6 @@ def _fused_step(
     """
     n_ensembles, dimensions, n_neurons = enc.shape
     n_output = weights.shape[1]
-    size = (n_neurons + SPLIT - 1) // SPLIT
     dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, tiny, pre_tiny = lif
     a_in, b_in, a_err, b_err, a_out, b_out = synapses
     # 0 of the arrays' precision: a literal 0.0 would make float32 arithmetic float64
@@ -222,9 +230,7 @@ def _fused_step(
         error_state[i] = _flush(error_state[i] * a_err + b_err * minus_training[i], tiny)
     partial_weighted[:] = 0.0
     for block in numba.prange(n_ensembles * SPLIT):
-        e = block // SPLIT
-        start = (block % SPLIT) * size
-        stop = min(start + size, n_neurons)
+        e, start, stop = _block_bounds(block, n_neurons)
         # 0-based loops over slices: numba then knows indices are >= 0 and vectorises
         J = np.empty(stop - start, dtype=enc.dtype)  # per block: stays in cache
         v_b = voltage[e, start:stop]
