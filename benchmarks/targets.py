@@ -289,6 +289,17 @@ def timed_span(result: Result) -> float | None:
 
 
 BUSY_CAPTION = "A run's time per step alone and beside other work"
+RATIO = re.compile(r"\((\d+(?:\.\d+)?)x\)")
+
+
+def cell_ratio(cell: str) -> float:
+    """The ratio in a cell's parentheses: ``"0.133 (1.01x)"`` -> 1.01."""
+    found = RATIO.search(cell)
+    if found is None:
+        raise ValueError(f"no ratio in the cell {cell!r}")
+    return float(found.group(1))
+
+
 RUN_LENGTH = re.compile(r"the default run, ([^(]+?) \(")
 
 
@@ -305,7 +316,7 @@ def busy_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
         caption = next(c for c in found[name].tables if c.startswith(BUSY_CAPTION))
         table = found[name].tables[caption]
         default, single = _row(table, "threads", "null"), _row(table, "threads", "1")
-        ratio = number(default["busy"]) / number(single["alone"])
+        ratio = cell_ratio(default["busy"])  # the benchmark's, of its unrounded medians
         length = RUN_LENGTH.search(caption)
         runs = f"runs of {length.group(1)}" if length else "its runs"
         rows.append((

@@ -85,7 +85,7 @@ and {test_tasks} test tasks (ms per step, median of 3 runs per cell, ratio to th
 
 | threads | alone | busy | second run |
 |---|---|---|---|
-| null | 0.300 (0.60x) | {null_busy:.3f} (0.99x) | 0.500 (1.00x) |
+| null | 0.300 (0.60x) | {null_busy:.3f} ({null_busy / one_alone:.2f}x) | 0.500 (1.00x) |
 | 1 | {one_alone:.3f} (1.00x) | 0.420 (0.89x) | 0.425 (0.90x) |
 """
 
@@ -219,6 +219,19 @@ def test_the_busy_machine_at_its_threshold(tmp_path, null_busy, verdict):
         verdicts(found)["default threads beside one busy process <= 1.00x one thread alone"]
         == verdict
     )
+
+
+def test_the_busy_ratio_is_the_benchmarks_not_one_of_rounded_cells(tmp_path):
+    # medians 0.1327 and 0.1314 ms print as 0.133 and 0.131, whose ratio is 1.015;
+    # the benchmark's own ratio of the medians, 1.0099, prints as 1.01x
+    text = busy(0.133, 0.131).replace("0.133 (1.02x)", "0.133 (1.01x)")
+    found = write(tmp_path, step_time=step_time({64: 0.1, 32: 0.05}, {64: 0.2, 32: 0.1}, 20),
+                  busy_machine=text)  # fmt: skip
+    (row,) = targets.busy_rows(found)
+    assert row[1:3] == ("1.01x", "missed")
+    assert targets.cell_ratio("0.250 (1.00x)") == 1.0
+    with pytest.raises(ValueError, match="no ratio"):
+        targets.cell_ratio("0.250")
 
 
 def test_longer_runs_beside_a_busy_process_are_a_second_row(tmp_path):
