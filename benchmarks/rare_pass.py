@@ -171,13 +171,12 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     the first three passes (restored before each call)."""
     currents = first_three_passes(simulator)
     saved = {name: getattr(simulator, name).copy() for name in RESTORED}
-    cleared = np.zeros_like(simulator._rare)
 
     def restore(clear_flags: bool = False) -> None:
         for name, values in saved.items():
             getattr(simulator, name)[...] = values
         if clear_flags:
-            simulator._rare[...] = cleared
+            simulator._rare[...] = False
 
     def rare_pass() -> None:
         _rare_blocks(
@@ -197,7 +196,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     numba.set_num_threads(1)
     try:
         rare_pass()  # compile, untimed
-        _functions_alone(expm1_args, log1p_args, sums)
+        functions()
         _empty_blocks(indices)
         fork = timed_calls(lambda: _empty_blocks(indices), lambda: None, calls, repeats)
         found = {

@@ -55,12 +55,16 @@ class Result:
     tables: dict[str, list[dict[str, str]]]
     lines: list[str]  # its plain lines (captions and sentences)
 
+    def caption(self, caption_start: str) -> str:
+        """The whole caption of the first table whose caption starts with ``caption_start``."""
+        for caption in self.tables:
+            if caption.startswith(caption_start):
+                return caption
+        raise KeyError(f"no table captioned {caption_start!r}")
+
     def table(self, caption_start: str) -> list[dict[str, str]]:
         """The rows of the first table whose caption starts with ``caption_start``."""
-        for caption, rows in self.tables.items():
-            if caption.startswith(caption_start):
-                return rows
-        raise KeyError(f"no table captioned {caption_start!r}")
+        return self.tables[self.caption(caption_start)]
 
 
 def number(cell: str) -> float:
@@ -313,7 +317,7 @@ def busy_rows(found: dict[str, Result]) -> list[tuple[str, str, str, str]]:
     for name in ("busy_machine", "busy_machine_long"):
         if name not in found:
             continue
-        caption = next(c for c in found[name].tables if c.startswith(BUSY_CAPTION))
+        caption = found[name].caption(BUSY_CAPTION)
         table = found[name].tables[caption]
         default, single = _row(table, "threads", "null"), _row(table, "threads", "1")
         ratio = cell_ratio(default["busy"])  # the benchmark's, of its unrounded medians
