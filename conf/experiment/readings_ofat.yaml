@@ -3,7 +3,9 @@
 # The cell is the one src/neuroarm/data/readings_rule.md selects from the screen's records
 # (runs/readings_screen; its scores and tie-breaks: paper_figures/readings.md): extra
 # gravity x4, the mid target region. Each reading changes one choice from the spec (conf/reading/); the cell itself
-# is the screen's runs, not run again. 6 x 6 x 3 = 108 runs.
+# is the screen's runs, not run again. 6 x 6 x 3 = 108 runs, made on the calibrate input
+# scaling (then the default): rerun them with arm.input_scaling.mode=calibrate. The study
+# again under joint_range: readings_ofat_joint_range.yaml.
 # python reproduce/run.py -m +experiment=readings_ofat
 defaults:
   - override /load: extra_gravity

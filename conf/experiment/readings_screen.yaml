@@ -2,7 +2,9 @@
 # Readings study, stage 1 (issue 13): the two strongest factors crossed, load x target
 # geometry, each cell at the six conditions of the fit set (conf/condition/), 3 seeds,
 # quick scale (5 training cycles, 50 test tasks). Seeds are the outermost loop, so an
-# interrupted screen has whole seeds. 3 x 5 x 3 x 6 = 270 runs.
+# interrupted screen has whole seeds. 3 x 5 x 3 x 6 = 270 runs. The first study ran on the
+# calibrate input scaling (add arm.input_scaling.mode=calibrate to rerun it); this file as
+# it stands makes the study again on the default, joint_range (readings_rescreen_rule.md).
 # python reproduce/run.py -m +experiment=readings_screen
 experiment_name: readings_screen
 profile: quick
