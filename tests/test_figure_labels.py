@@ -85,9 +85,10 @@ def test_the_verdict_heatmap_tells_stages_and_seed_counts_apart():
     plt.close(figure)
 
 
-def test_the_sensitivity_title_names_stages_scale_and_seeds():
-    per_seed = pd.DataFrame(
+def _sensitivity_points(study: str) -> pd.DataFrame:
+    return pd.DataFrame(
         {
+            "study": [study] * 4,
             "factor": ["load (lines: geometry)"] * 4,
             "level": ["gravity x1", "gravity x1", "gravity x4", "gravity x4"],
             "group": ["mid"] * 4,
@@ -98,10 +99,29 @@ def test_the_sensitivity_title_names_stages_scale_and_seeds():
             "test_mean_lr5e-5": [500.0, 600.0, 700.0, 800.0],
         }
     )
-    figure = readings_figures.sensitivity(per_seed)
+
+
+def test_the_sensitivity_title_names_stages_scale_and_seeds():
+    figure = readings_figures.sensitivity(_sensitivity_points("input map sct"), 612.5)
     assert figure.get_suptitle() == (
-        "Sensitivity of the readings (screen; quick scale; mean over seeds 0-1, 95% t interval)"
+        "Sensitivity of the readings (screen; quick scale; mean over seeds 0-1, 95% t "
+        "interval; dotted: the paper's Fig 5 D test mean)"
     )
+    dotted = [line for line in figure.axes[1].get_lines() if line.get_linestyle() == ":"]
+    assert [tuple(line.get_ydata()) for line in dotted] == [(612.5, 612.5)]
+    plt.close(figure)
+
+
+def test_each_study_has_its_own_rows_of_the_sensitivity_figure():
+    both = pd.concat([_sensitivity_points("input map sct"),
+                      _sensitivity_points("input map sct, scaling joint_range")])  # fmt: skip
+    figure = readings_figures.sensitivity(both, 612.5)
+    titles = [ax.get_title() for ax in figure.axes if ax.get_title()]
+    assert titles == [
+        "input map sct\nload (lines: geometry)",
+        "input map sct, scaling joint_range\nload (lines: geometry)",
+    ]
+    assert len(figure.axes) == 4  # two metrics per study
     plt.close(figure)
 
 

@@ -11,7 +11,9 @@ from synthetic import task_table
 
 from neuroarm.analysis.paper import AnalysisSettings, build
 from neuroarm.analysis.readings import (
+    SPEC_LEVELS,
     Reading,
+    assign_studies,
     collect_readings,
     consecutive_distance,
     factor_levels,
@@ -544,3 +546,80 @@ def test_an_adaptive_term_without_an_input_is_named_without_a_scaling(compose_co
             assert reading_of(cfg) == "gravity x4 / mid"
     network = compose_config("arm.input_scaling.mode=joint_range")
     assert reading_of(network) == "gravity x4 / mid / scaling joint_range"
+
+
+def _ranked(*rows: tuple[str, str, dict]) -> pd.DataFrame:
+    """A ranking frame by hand: (stage, reading name, levels changed from the spec)."""
+    out = []
+    for stage, name, changed in rows:
+        levels = {"load": "gravity x4", "geometry": "mid", **SPEC_LEVELS, **changed}
+        out.append({"reading": name, "stage": f"readings_{stage}", "profile": "quick", **levels})
+    return pd.DataFrame(out)
+
+
+def test_each_reading_joins_the_study_one_factor_from_its_cell():
+    """Three studies' screen choices (their first screen rows) and stage-2 readings, by hand:
+    the fixed scaling around the joint_range cell (tight) is one factor from that cell and
+    two from the calibrate cell (mid), so it joins joint_range; kv 10 around the calibrate
+    cell joins calibrate; a reading two factors from every cell keeps its own input."""
+    jr = {"geometry": "tight", "scaling": "joint_range"}
+    frame = _ranked(
+        ("screen", "gravity x4 / tight / scaling joint_range", jr),
+        ("screen", "gravity x4 / mid", {}),
+        ("screen", "gravity x4 / mid / map tfww", {"map": "tfww"}),
+        ("screen", "gravity x2 / mid", {"load": "gravity x2"}),  # not its study's choice
+        ("ofat", "gravity x4 / tight / scaling fixed", {"geometry": "tight", "scaling": "fixed"}),
+        ("ofat", "gravity x4 / mid / scaling fixed", {"scaling": "fixed"}),
+        ("ofat", "gravity x4 / mid / kv 10.0", {"kv": 10.0}),
+        ("ofat", "gravity x4 / tight / scaling joint_range / dwell 50", {**jr, "dwell": 50}),
+        ("ofat", "gravity x1 / spec / kv 10.0", {"load": "gravity x1", "geometry": "spec",
+                                                 "kv": 10.0}),
+        ("confirm", "gravity x4 / tight / scaling fixed", {"geometry": "tight",
+                                                           "scaling": "fixed"}),
+        ("confirm", "gravity x4 / spec / scaling joint_range", {"geometry": "spec",
+                                                                "scaling": "joint_range"}),
+    )  # fmt: skip
+    assigned = assign_studies(frame)
+    studies = list(zip(assigned["study map"], assigned["study scaling"], strict=True))
+    assert studies == [
+        ("sct", "joint_range"), ("sct", "calibrate"), ("tfww", "calibrate"), ("sct", "calibrate"),
+        ("sct", "joint_range"), ("sct", "calibrate"), ("sct", "calibrate"),
+        ("sct", "joint_range"), ("sct", "calibrate"),
+        ("sct", "joint_range"), ("sct", "joint_range"),
+    ]  # fmt: skip
+    assert list(assigned.changed) == [
+        "",
+        "",
+        "",
+        "",
+        "scaling fixed",
+        "scaling fixed",
+        "kv 10.0",
+        "dwell 50",
+        "",
+        "",
+        "",
+    ]
+
+
+def test_a_reading_one_factor_from_two_cells_keeps_its_own_input():
+    """gravity x4 / mid / map tfww is one factor from the sct cell (the map) and one from
+    the tfww cell (kv): neither study claims it, so it stays in its own input's."""
+    frame = _ranked(
+        ("screen", "gravity x4 / mid", {}),
+        ("screen", "gravity x4 / mid / map tfww / kv 10.0", {"map": "tfww", "kv": 10.0}),
+        ("ofat", "gravity x4 / mid / map tfww", {"map": "tfww"}),
+    )
+    assigned = assign_studies(frame)
+    assert assigned.loc[2, "study map"] == "tfww" and assigned.loc[2, "changed"] == ""
+
+
+def test_a_dwell_is_a_factor_of_the_reading(compose_config):
+    assert factor_levels(compose_config())["dwell"] == 0
+    dwell = compose_config("reading=dwell50")
+    assert factor_levels(dwell)["dwell"] == 50
+    assert reading_of(dwell).endswith(" / dwell 50")
+    # a record made before the key existed has no dwell: the first step inside counted
+    assert factor_levels(OmegaConf.create(
+        {**OmegaConf.to_container(compose_config()), "task": {"threshold": 0.02}}
+    ))["dwell"] == 0  # fmt: skip

@@ -18,9 +18,11 @@ import pandas as pd
 from neuroarm.analysis.readings import (
     STAGES,
     Reading,
+    assign_studies,
     collect_readings,
     rule_text,
     spec_reading,
+    study_label,
 )
 from neuroarm.analysis.readings import (
     ranking as rank_readings,
@@ -53,30 +55,44 @@ def per_seed_metrics(reading: Reading) -> pd.DataFrame:
     return pd.DataFrame([{"seed": s, **m} for s, m in rows.items()])
 
 
-def sensitivity_frame(readings: list[Reading], ofat_base: str | None) -> pd.DataFrame:
-    """Rows for the sensitivity figure: factor, level, group, and the two metrics."""
+def sensitivity_frame(readings: list[Reading], frame: pd.DataFrame) -> pd.DataFrame:
+    """Rows for the sensitivity figure: study, factor, level, group, and the two metrics.
+
+    ``frame``: the ranking with :func:`assign_studies`'s columns. Each study's screen
+    places its readings by load and by geometry; its one-at-a-time readings (and the
+    screen's choice, where each change starts) by the factor they change.
+    """
     records: list[dict[str, Any]] = []
-    has_ofat = any(r.stage == "readings_ofat" for r in readings)
+    keys = list(zip(frame.stage, frame.profile, frame.reading, strict=True))
+    studies = map(study_label, frame["study map"], frame["study scaling"])
+    label = dict(zip(keys, studies, strict=True))
+    changed = dict(zip(keys, frame.changed, strict=True))
+    bases: dict[str, str] = {}
+    for key in keys:  # frame is best first: each study's first screen row is its choice
+        if key[0] == "readings_screen":
+            bases.setdefault(label[key], key[2])
+    has_ofat = {label[k] for k in keys if k[0] == "readings_ofat"}
     for reading in readings:
         metrics = per_seed_metrics(reading)
-        if metrics.empty:
+        key = (reading.stage, reading.profile, reading.name)
+        if metrics.empty or key not in label:
             continue
-        ofat = f"one at a time around {ofat_base}"
+        study = label[key]
+        ofat = f"one at a time around {bases.get(study)}"
         if reading.stage == "readings_screen":
             placements = [
                 ("load (lines: geometry)", reading.levels["load"], reading.levels["geometry"]),
                 ("geometry (lines: load)", reading.levels["geometry"], reading.levels["load"]),
             ]
-            if has_ofat and reading.name == ofat_base:  # where each one-at-a-time change starts
+            if study in has_ofat and reading.name == bases[study]:  # where each change starts
                 placements.append((ofat, "none (the screen's cell)", "one at a time"))
         elif reading.stage == "readings_ofat":
-            changed = reading.name.split(" / ")[2:] or ["none"]
-            placements = [(ofat, changed[0], "one at a time")]
+            placements = [(ofat, changed[key] or "not one factor", "one at a time")]
         else:
             continue
         for factor, level, group in placements:
             for row in metrics.to_dict("records"):
-                records.append({"factor": factor, "level": level, "group": group,
+                records.append({"study": study, "factor": factor, "level": level, "group": group,
                                 "stage": reading.stage.removeprefix("readings_"),
                                 "profile": reading.profile, **row})  # fmt: skip
     return pd.DataFrame(records)
@@ -86,10 +102,11 @@ def effect_sizes(frame: pd.DataFrame) -> pd.DataFrame:
     """Per factor: the range over its levels of each metric (levels averaged over the
     rest of the design and the seeds)."""
     rows = []
-    for factor, mine in frame.groupby("factor", sort=False):
+    for (study, factor), mine in frame.groupby(["study", "factor"], sort=False):
         means = mine.groupby("level")[list(FIT_CONDITIONS)].mean()
         rows.append(
             {
+                "study": study,
                 "factor": factor,
                 "levels": len(means),
                 "lr 0 timeouts: range [points]": means["timeouts_lr0"].max()
@@ -113,27 +130,19 @@ def _stage_section(stage: str, frame: pd.DataFrame, claim_ids: list[str]) -> lis
     if mine.empty:
         return [f"\n## {stage}\n", "Not run yet.\n"]
     lines: list[str] = []
-    # each input is ranked apart: the map, and joint_range apart from the clipped scalings
-    # (calibrate and the fixed values, a factor of the study made on calibrate)
-    inputs = mine.assign(study_scaling=mine.scaling.map(study_scaling))
-    for (input_map, scaling), runs in inputs.groupby(["map", "study_scaling"], sort=True):
-        lines += _map_section(stage, str(input_map), str(scaling), runs, claim_ids)
+    # each study (the network's input: map x scaling, assign_studies) is ranked apart
+    for (input_map, scaling), runs in mine.groupby(["study map", "study scaling"], sort=True):
+        lines += _study_section(stage, str(input_map), str(scaling), runs, claim_ids)
     return lines
 
 
-def study_scaling(scaling: str) -> str:
-    """The input scaling a reading's study was made on: joint_range, or calibrate (whose
-    study also ran the reference example's fixed values as one factor)."""
-    return "joint_range" if scaling == "joint_range" else "calibrate"
-
-
-def _map_section(
+def _study_section(
     stage: str, input_map: str, scaling: str, mine: pd.DataFrame, claim_ids: list[str]
 ) -> list[str]:
     best = mine.iloc[0]
     scale = mine.profile.iloc[0]
-    shown = f"input map {input_map}" + (", scaling joint_range" if scaling == "joint_range" else "")
-    lines = [f"\n## {stage}, {shown} ({len(mine)} readings, {scale} scale)\n"]
+    study = study_label(input_map, scaling)
+    lines = [f"\n## {stage}, {study} ({len(mine)} readings, {scale} scale)\n"]
     if (mine["claims measured"] < len(claim_ids)).any():
         lines.append(
             "Not complete: the rule chooses once every reading has all "
@@ -174,6 +183,7 @@ def report_markdown(
         "fit-set claim, seeds pooled. Written by `make figures` from the run records in "
         "`runs/`.\n",
         rule_text(),
+        "\n" + rule_text("readings_rescreen_rule.md"),
         "\n" + rules_text(margin),
     ]
     for stage in STAGES:
@@ -188,10 +198,17 @@ def report_markdown(
             "test mean (lr 5e-5), each level averaged over the other factor and the seeds "
             "(`sensitivity.png` shows each point with its 95% interval across seeds).\n"
         )
-        parts.append(markdown(effects.sort_values("lr 5e-5 test mean: range [steps]")[::-1]))
+        ordered = effects.sort_values(
+            ["study", "lr 5e-5 test mean: range [steps]"], ascending=[True, False]
+        )
+        parts.append(markdown(ordered))
     quick = frame[frame.stage != "readings_confirm"]
     parts.append("\n## Claim by claim (stages 1-2, quick scale)\n")
-    parts += claim_summary(quick, claim_ids) if not quick.empty else ["Not run yet."]
+    if quick.empty:
+        parts.append("Not run yet.")
+    for (input_map, scaling), study in quick.groupby(["study map", "study scaling"], sort=True):
+        parts.append(f"\n### {study_label(str(input_map), str(scaling))}\n")
+        parts += claim_summary(study, claim_ids)
     return "\n".join(parts) + "\n"
 
 
@@ -242,9 +259,8 @@ def write(settings: Any, out: Path) -> list[Path]:
     if frame.empty:
         return []
     holdout = holdout_frame(readings, settings)
-    screen = frame[frame.stage == "readings_screen"]
-    ofat_base = screen.reading.iloc[0] if not screen.empty else None
-    sensitivity = sensitivity_frame(readings, ofat_base)
+    frame = pd.concat([frame, assign_studies(frame)], axis=1)
+    sensitivity = sensitivity_frame(readings, frame)
     effects = effect_sizes(sensitivity) if not sensitivity.empty else pd.DataFrame()
     written = [
         write_text(out / "readings.csv", frame.to_csv(index=False)),
@@ -261,6 +277,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         readings_figures.verdict_heatmap(frame, claim_ids), out, "readings", formats=("png",)
     )
     if not sensitivity.empty:
-        figure = readings_figures.sensitivity(sensitivity)
+        claims = {c["id"]: c for c in published()["claims"]}
+        figure = readings_figures.sensitivity(sensitivity, claims["fig5d_test_mean"]["value"])
         written += figures.save(figure, out, "sensitivity", formats=("png",))
     return written

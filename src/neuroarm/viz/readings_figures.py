@@ -66,47 +66,56 @@ def mean_and_halfwidth(values: np.ndarray) -> tuple[float, float]:
     return float(values.mean()), float(stats.t.ppf(0.975, len(values) - 1) * sem)
 
 
-def sensitivity(per_seed: pd.DataFrame) -> plt.Figure:
-    """Each factor's effect on the lr-0 timeout rate and the lr-5e-5 test mean.
+def sensitivity(per_seed: pd.DataFrame, published_test_mean: float) -> plt.Figure:
+    """Each factor's effect on the lr-0 timeout rate and the lr-5e-5 test mean, one pair
+    of rows per study (the network's input).
 
-    ``per_seed``: one row per reading and seed with columns ``factor``, ``level``,
-    ``group`` (the line a point belongs to), ``stage`` and ``profile`` (named in the
-    title), ``seed``, ``timeouts_lr0`` [%] and
-    ``test_mean_lr5e-5`` [steps]. Points are means over seeds with 95% t intervals.
+    ``per_seed``: one row per reading and seed with columns ``study``, ``factor``,
+    ``level``, ``group`` (the line a point belongs to), ``stage`` and ``profile`` (named
+    in the title), ``seed``, ``timeouts_lr0`` [%] and ``test_mean_lr5e-5`` [steps].
+    Points are means over seeds with 95% t intervals; the dotted line is the paper's
+    Fig 5 D test mean, ``published_test_mean`` [steps].
     """
-    factors = list(dict.fromkeys(per_seed.factor))
+    studies = list(dict.fromkeys(per_seed.study))
+    width = max(per_seed.groupby("study").factor.nunique().max(), 1)
     metrics = [("timeouts_lr0", "lr 0: timeouts [%]"), ("test_mean_lr5e-5", "lr 5e-5: test mean")]
+    rows = len(metrics) * len(studies)
     fig, axes = plt.subplots(
-        len(metrics), max(len(factors), 1), figsize=(4.5 * max(len(factors), 1), 6.5),
-        squeeze=False, layout="constrained",
-    )  # fmt: skip
-    for col, factor in enumerate(factors):
-        mine = per_seed[per_seed.factor == factor]
-        levels = sorted(dict.fromkeys(mine.level), key=level_order)
-        for row, (metric, label) in enumerate(metrics):
-            ax = axes[row, col]
-            for group in sorted(dict.fromkeys(mine.group), key=level_order):
-                points = mine[mine.group == group]
-                xs, ys, errs = [], [], []
-                for i, level in enumerate(levels):
-                    values = points[points.level == level][metric].to_numpy()
-                    if len(values):
-                        mean, half = mean_and_halfwidth(values)
-                        xs.append(i)
-                        ys.append(mean)
-                        errs.append(half)
-                ax.errorbar(xs, ys, yerr=errs, marker="o", capsize=3, label=str(group))
-            ax.set_xticks(range(len(levels)), levels, rotation=30, ha="right", fontsize=8)
-            ax.set_ylabel(label)
-            if row == 0:
-                ax.set_title(factor)
-            if metric == "test_mean_lr5e-5":
-                ax.axhline(650.85, color="k", ls=":", lw=1)
-            ax.legend(fontsize=7)
+        rows, width, figsize=(4.5 * width, 3.3 * rows), squeeze=False, layout="constrained"
+    )
+    for block, study in enumerate(studies):
+        of_study = per_seed[per_seed.study == study]
+        factors = list(dict.fromkeys(of_study.factor))
+        for col in range(len(factors), width):
+            for row in range(len(metrics)):
+                axes[block * len(metrics) + row, col].set_visible(False)
+        for col, factor in enumerate(factors):
+            mine = of_study[of_study.factor == factor]
+            levels = sorted(dict.fromkeys(mine.level), key=level_order)
+            for row, (metric, label) in enumerate(metrics):
+                ax = axes[block * len(metrics) + row, col]
+                for group in sorted(dict.fromkeys(mine.group), key=level_order):
+                    points = mine[mine.group == group]
+                    xs, ys, errs = [], [], []
+                    for i, level in enumerate(levels):
+                        values = points[points.level == level][metric].to_numpy()
+                        if len(values):
+                            mean, half = mean_and_halfwidth(values)
+                            xs.append(i)
+                            ys.append(mean)
+                            errs.append(half)
+                    ax.errorbar(xs, ys, yerr=errs, marker="o", capsize=3, label=str(group))
+                ax.set_xticks(range(len(levels)), levels, rotation=30, ha="right", fontsize=8)
+                ax.set_ylabel(label)
+                if row == 0:
+                    ax.set_title(f"{study}\n{factor}", fontsize=9)
+                if metric == "test_mean_lr5e-5":
+                    ax.axhline(published_test_mean, color="k", ls=":", lw=1)
+                ax.legend(fontsize=7)
     stages = " and ".join(dict.fromkeys(per_seed.stage))
     scales = ", ".join(sorted(set(per_seed.profile)))
     fig.suptitle(
         f"Sensitivity of the readings ({stages}; {scales} scale; mean over "
-        f"{seeds_label(per_seed.seed)}, 95% t interval)"
+        f"{seeds_label(per_seed.seed)}, 95% t interval; dotted: the paper's Fig 5 D test mean)"
     )
     return fig
