@@ -110,7 +110,7 @@ input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skip
 
 # mutmut copies the tree into mutants/ and mutates it there: mutants/src must come before
 # the editable install on the path, or the tests would import the unmutated package
-# MUTANTS: mutant-name globs to run only those, e.g. MUTANTS='neuroarm.analysis.target_sets*'
+# MUTANTS: mutant-name globs to run only those, e.g. MUTANTS='neuroarm.studies.target_sets.measure*'
 mutation: ## mutation testing of the rule modules, surviving mutants per module (hours of a core; not in CI)
 	$(PYTHON) -m pip install --quiet -e ".[mutation]"
 	mkdir -p mutants/src  # on the path from the start: Python caches a missing entry as empty

@@ -17,10 +17,12 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import hydra
 from omegaconf import DictConfig
 
-from neuroarm.analysis.energy import EnergyConstants
-from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.analysis.study import DuplicateRuns
 from neuroarm.cli import run_app
+from neuroarm.studies.common.experiments import DuplicateRuns
+from neuroarm.studies.common.settings import AnalysisSettings
+from neuroarm.studies.controllers.energy import EnergyConstants
+from neuroarm.studies.paper.outputs import NoRuns
+from neuroarm.studies.registry import build
 
 log = logging.getLogger(__name__)
 

@@ -10,7 +10,7 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
-from neuroarm.analysis.catalogue import write_index
+from neuroarm.studies.common.catalogue import write_index
 
 
 def main() -> int:

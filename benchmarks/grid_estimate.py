@@ -51,11 +51,11 @@ from omegaconf import DictConfig, OmegaConf
 
 import neuroarm.config.schema  # noqa: F401  (registers the schemas)
 from neuroarm.config.digest import outcome_digest
-from neuroarm.config.sweep import sweep_points
 from neuroarm.config.validation import training_cycles
 from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks, read_metadata
 from neuroarm.runs.reuse import stored_outcome
+from neuroarm.sweep import sweep_points
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder

@@ -54,7 +54,7 @@ readings:
 # The controller comparison (issue 14): runs of +experiment=controllers under this root.
 controllers:
   results_root: ${results_root}
-# Energy per control step: an ESTIMATE from the activity counts (neuroarm/analysis/energy.py).
+# Energy per control step: an ESTIMATE from the activity counts (neuroarm/studies/controllers/energy.py).
 # Every constant is a published per-operation energy [pJ]; change them here.
 energy:
   # Intel Loihi (14 nm): Davies et al. 2018, "Loihi: A Neuromorphic Manycore Processor with

@@ -55,7 +55,7 @@ guards:                 # change the dynamics, so all off by default
 hydra:
   callbacks:
     check_sweep:          # check every run of a sweep before the first one starts
-      _target_: neuroarm.config.sweep.CheckSweep
+      _target_: neuroarm.sweep.CheckSweep
     ctrl_c_stops_runs:    # from here on Ctrl-C stops a run between tasks (before: exits at once)
       _target_: neuroarm.cli.CtrlCStopsRuns
     sweep_summary:        # the points a sweep skipped because another process held them

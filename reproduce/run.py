@@ -19,17 +19,18 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import hydra
 from omegaconf import DictConfig
 
+from neuroarm.api import write_plots
 from neuroarm.cli import SKIPPED, exit_on_config_error, run_app
-from neuroarm.config.sweep import multirun, task_overrides
 from neuroarm.runs.lock import RunInProgress
 from neuroarm.runs.runner import run
+from neuroarm.sweep import multirun, task_overrides
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> str | None:
     with exit_on_config_error():
         try:
-            run(cfg, multirun=multirun(), overrides=task_overrides())
+            run(cfg, multirun=multirun(), overrides=task_overrides(), after_run=write_plots)
         except RunInProgress as error:
             if not multirun():
                 raise  # one run: one line and status 3

@@ -40,7 +40,7 @@ def sweep_configs(compose_config) -> Callable[..., list[DictConfig]]:
     composes it: the experiment's own sweep params first, then the command line."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
-    from neuroarm.config.sweep import sweep_points
+    from neuroarm.sweep import sweep_points
 
     def _sweep(*arguments: str) -> list[DictConfig]:
         experiment = next(a for a in arguments if a.startswith("+experiment="))

@@ -41,7 +41,8 @@ class Mutation:
 
 
 V, C, S, R = (
-    f"src/neuroarm/analysis/{m}.py" for m in ("verdicts", "comparison", "stats", "readings")
+    f"src/neuroarm/studies/{m}.py"
+    for m in ("common/verdicts", "paper/comparison", "common/stats", "readings/measure")
 )
 MUTATIONS = [
     Mutation("every-task-at-2000 threshold 0.99 -> 0.9", V,

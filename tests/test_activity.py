@@ -7,7 +7,7 @@ import pytest
 from test_fused import inputs, twins
 
 from neuroarm.adaptation.activity import COLUMNS, Activity
-from neuroarm.analysis.energy import (
+from neuroarm.studies.controllers.energy import (
     EnergyConstants,
     dense_macs_per_step,
     dense_uj_per_step,

@@ -12,26 +12,28 @@ import pytest
 from scipy import stats
 from synthetic import task_table
 
-from neuroarm.analysis import paper
-from neuroarm.analysis.comparison import Comparison
-from neuroarm.analysis.paper import AnalysisSettings, NoRuns, build
-from neuroarm.analysis.stats import (
+from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
+from neuroarm.studies.common.settings import AnalysisSettings
+from neuroarm.studies.common.stats import (
     Estimate,
     bootstrap_mean,
     bootstrap_speedup,
     compare_phases,
     welch_p,
 )
-from neuroarm.analysis.study import DuplicateRuns, collect, published
-from neuroarm.analysis.table1 import table1_frame
-from neuroarm.analysis.verdicts import (
+from neuroarm.studies.common.verdicts import (
     DIRECTION,
     NOT_REPRODUCED,
     NOT_RUN,
     REPRODUCED,
     SEEDS_DISAGREE,
 )
-from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.paper import outputs as paper
+from neuroarm.studies.paper.comparison import Comparison
+from neuroarm.studies.paper.outputs import NoRuns
+from neuroarm.studies.paper.table1 import table1_frame
+from neuroarm.studies.registry import build
 from neuroarm.viz import figures
 
 N_RESAMPLES = 999
@@ -566,7 +568,7 @@ def test_published_numbers_are_marked_fit_or_hold_out():
 
 
 def test_the_seed_spread_is_set_beside_the_papers_ci(tmp_path):
-    from neuroarm.analysis.table1 import seed_spread
+    from neuroarm.studies.paper.table1 import seed_spread
 
     for seed, shift in enumerate((0, 0, 400)):
         write_run(

@@ -6,8 +6,8 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
-from neuroarm.analysis.catalogue import INDEX_FILE, catalogue
 from neuroarm.api import compose
+from neuroarm.studies.common.catalogue import INDEX_FILE, catalogue
 
 RUNS = Path(__file__).resolve().parents[1] / "runs"
 

@@ -9,17 +9,17 @@ import pandas as pd
 import pytest
 from test_completion_deficit import InMemory, table
 
-from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison, Row
-from neuroarm.analysis.prediction import MIN_SEEDS
-from neuroarm.analysis.readings import (
+from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.experiments import published
+from neuroarm.studies.paper.comparison import Comparison, Row
+from neuroarm.studies.prediction.measure import MIN_SEEDS
+from neuroarm.studies.readings.holdout import holdout_ids, holdout_rows
+from neuroarm.studies.readings.measure import (
     Reading,
     fit_claims,
     judge,
     spec_reading,
 )
-from neuroarm.analysis.readings_holdout import holdout_ids, holdout_rows
-from neuroarm.analysis.study import published
 from neuroarm.task.schedule import TEST, TRAIN
 
 # readings_holdout_rule.md: Table 1's mean test, mean training, test CI, training CI and p
@@ -288,7 +288,7 @@ def test_the_holdout_table_has_a_column_pair_per_stage_3_reading_with_holdout_ru
     from dataclasses import replace
     from types import SimpleNamespace
 
-    from neuroarm.analysis.readings_holdout import holdout_frame
+    from neuroarm.studies.readings.holdout import holdout_frame
 
     first = replace(reading_with("table1_t5", {0: 1352.0}), name="first")
     screen = replace(first, name="screen", stage="readings_screen")

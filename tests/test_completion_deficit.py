@@ -16,9 +16,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison
-from neuroarm.analysis.study import ConditionRuns
+from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.experiments import ConditionRuns
+from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXP = "fig2_ensemble_size"

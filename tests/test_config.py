@@ -317,7 +317,7 @@ def test_a_key_of_the_command_line_replaces_the_sweeps_own_values():
     one point, not three copies of it; a new key adds a dimension in its place."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
-    from neuroarm.config.sweep import sweep_points
+    from neuroarm.sweep import sweep_points
 
     parsed = OverridesParser.create().parse_overrides(
         ["n_neurons=2500,5000,10000", "seed=0,1", "n_neurons=5000", "n_targets=4"]
@@ -385,3 +385,19 @@ def test_test_targets_lie_between_two_and_n_targets(tiny_config, value, allowed)
     else:
         with pytest.raises(ConfigError, match=r"task.test_targets=\d is not allowed"):
             validate(cfg)
+
+
+def test_the_reports_grids_are_the_experiment_files_sweeps():
+    """The analysis reads each figure's grid from its experiment file: the paper's values
+    (its Figs 2-5, and the load sensitivity's two loads x five rates), by hand."""
+    from neuroarm.studies.common.experiments import EXPERIMENTS
+
+    grids = {exp.name: exp.values for exp in EXPERIMENTS}
+    assert grids["fig2_ensemble_size"] == (2500, 5000, 10000)
+    assert grids["fig3_learning_rate"] == (1e-3, 1e-4, 5e-5, 1e-5)
+    assert grids["fig4_target_count"] == (4, 5, 6, 7, 8, 9)
+    assert grids["fig5_training_variants"] == ("no_learning", "frozen_test", "test_only", "paper")
+    rates = (1e-3, 1e-4, 5e-5, 1e-5, 0.0)
+    assert grids["load_sensitivity"] == tuple(
+        (load, lr) for load in ("extra_gravity", "point_mass") for lr in rates
+    )

@@ -6,12 +6,16 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from neuroarm.analysis.controllers import collect, summary
-from neuroarm.analysis.energy import EnergyConstants, dense_macs_per_step, dense_uj_per_step
-from neuroarm.analysis.energy import neuromorphic_uj_per_step as neuromorphic
 from neuroarm.config.digest import config_digest
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.runs.runner import run
+from neuroarm.studies.controllers.energy import (
+    EnergyConstants,
+    dense_macs_per_step,
+    dense_uj_per_step,
+)
+from neuroarm.studies.controllers.energy import neuromorphic_uj_per_step as neuromorphic
+from neuroarm.studies.controllers.measure import collect, summary
 from neuroarm.task.schedule import TEST
 
 CONSTANTS = EnergyConstants(23.6, 120.0, 81.0, 4.6, 5.0)

@@ -12,8 +12,6 @@ import pytest
 from conftest import TINY
 from test_runs import run_cli
 
-from neuroarm.analysis.staging import STAGING, remove_dead_staging
-from neuroarm.analysis.summary import summarize_runs
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs import runner
 from neuroarm.runs.lock import run_lock
@@ -26,6 +24,8 @@ from neuroarm.runs.records import (
 )
 from neuroarm.runs.runner import run
 from neuroarm.runs.size import MAX_STEPS_PER_TASK, MAX_TASKS, refuse_huge
+from neuroarm.studies.common.staging import STAGING, remove_dead_staging
+from neuroarm.studies.common.summary import summarize_runs
 
 
 @pytest.fixture

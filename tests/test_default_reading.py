@@ -11,11 +11,11 @@ import pytest
 from omegaconf import OmegaConf
 from synthetic import task_table
 
-from neuroarm.analysis import default_reading as dr
-from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.readings import under_reading
-from neuroarm.analysis.study import published
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.experiments import published
+from neuroarm.studies.default_reading import measure as dr
+from neuroarm.studies.readings.measure import under_reading
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -161,7 +161,7 @@ def test_a_pooled_match_that_four_of_seven_seeds_miss_is_seeds_disagree(compose_
 
 
 def test_the_readme_block_gives_both_scores_and_the_decision(tmp_path):
-    from neuroarm.analysis.blocks import BLOCKS
+    from neuroarm.studies.common.blocks import BLOCKS
 
     assert BLOCKS["default-reading"](tmp_path) == "Seeds 3-9: not run yet.\n"
     (tmp_path / "paper_figures").mkdir()
@@ -209,7 +209,7 @@ def test_make_claims_runs_the_rules_28_runs_of_each_reading(sweep_configs, readi
 def test_make_claims_runs_the_variance_rules_two_designs(sweep_configs, reading):
     """The recipe's last two lines (variance_rule.md): ten network seeds on target set 0,
     ten target sets with network seed 0, at 5000 neurons, 3 targets, 64 bits."""
-    from neuroarm.analysis.variance import EXPERIMENT
+    from neuroarm.studies.variance.measure import EXPERIMENT
 
     lines = claims_commands(reading)[-2:]
     network, targets = (sweep_configs(*command) for command in lines)

@@ -5,15 +5,15 @@ import pandas as pd
 import pytest
 
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.analysis.stats import compare_phases
-from neuroarm.analysis.summary import summarize_runs
-from neuroarm.analysis.verdicts import DIVERGED
-from neuroarm.analysis.verdicts import diverged as _diverged
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import NoLoad
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.runs.runner import run
+from neuroarm.studies.common.stats import compare_phases
+from neuroarm.studies.common.summary import summarize_runs
+from neuroarm.studies.common.verdicts import DIVERGED
+from neuroarm.studies.common.verdicts import diverged as _diverged
 from neuroarm.task.loop import Adapter, ClosedLoop
 from neuroarm.viz.figures import learning_curves
 

@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 
-from neuroarm.analysis import blocks
 from neuroarm.config.reference import reference_markdown
 from neuroarm.config.validation import KEYED_RULES
+from neuroarm.studies.common import blocks
 
 EXAMPLE = ROOT / "docs" / "tutorials" / "worked-example.md"
 

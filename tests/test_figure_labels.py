@@ -7,8 +7,11 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
-from neuroarm.analysis import pretraining_report, target_sets_report
-from neuroarm.viz import figures, readings_figures
+from neuroarm.studies.pretraining import report as pretraining_report
+from neuroarm.studies.readings import figures as readings_figures
+from neuroarm.studies.readings.labels import with_map
+from neuroarm.studies.target_sets import report as target_sets_report
+from neuroarm.viz import figures
 
 
 @pytest.mark.parametrize(
@@ -28,10 +31,10 @@ def test_seeds_label_known_answers(seeds, expected):
 
 
 def test_with_map_names_the_default_map_and_keeps_a_named_one():
-    assert figures.with_map("gravity x4 / mid") == "gravity x4 / mid / map sct"
-    assert figures.with_map("gravity x4 / spec / map tfww") == "gravity x4 / spec / map tfww"
+    assert with_map("gravity x4 / mid") == "gravity x4 / mid / map sct"
+    assert with_map("gravity x4 / spec / map tfww") == "gravity x4 / spec / map tfww"
     # a level that merely contains the letters is not a map
-    assert figures.with_map("gravity x4 / mapped") == "gravity x4 / mapped / map sct"
+    assert with_map("gravity x4 / mapped") == "gravity x4 / mapped / map sct"
 
 
 def _distance_frame() -> pd.DataFrame:
@@ -57,7 +60,11 @@ def _distance_frame() -> pd.DataFrame:
 
 
 def test_steps_against_distance_names_scale_seeds_and_every_map():
-    figure = figures.steps_against_distance(_distance_frame(), {"train_mean": 0.5})
+    # the figure draws the names it is given; the paper study names every map first
+    frame = _distance_frame()
+    figure = figures.steps_against_distance(
+        frame.assign(reading=frame.reading.map(with_map)), {"train_mean": 0.5}
+    )
     title = figure.get_suptitle()
     assert "paper scale" in title and "seeds 0-1" in title
     legend = {t.get_text() for t in figure.axes[-1].get_legend().get_texts()}
@@ -189,6 +196,6 @@ def test_a_panel_says_which_seed_it_shows_of_which(seeds, expected):
     ],
 )
 def test_a_learning_panel_title_counts_seeds_per_line(counts, expected):
-    from neuroarm.viz.learning_figures import seed_counts
+    from neuroarm.studies.learning.figures import seed_counts
 
     assert seed_counts(pd.Series(counts, dtype=int)) == expected

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from neuroarm.analysis.input_map import MATTERS, NONE, SMALL, judge
+from neuroarm.studies.input_map.measure import MATTERS, NONE, SMALL, judge
 
 
 @pytest.mark.parametrize(

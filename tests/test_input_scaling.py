@@ -9,8 +9,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.analysis import input_scaling as scaling
-from neuroarm.analysis.readings import rule_text
 from neuroarm.runs.saturation import (
     NOT_SATURATED,
     SATURATED,
@@ -20,6 +18,8 @@ from neuroarm.runs.saturation import (
     saturation_label,
     saturation_words,
 )
+from neuroarm.studies.input_scaling import measure as scaling
+from neuroarm.studies.readings.measure import rule_text
 
 
 def test_the_rule_states_the_codes_thresholds():

@@ -7,14 +7,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.analysis.learning import across_runs, design, phase_split
-from neuroarm.analysis.transitions import (
+from neuroarm.studies.common.transitions import (
     cycle_means,
     matched_pairs,
     matched_speedup,
     paper_speedup,
     transitions,
 )
+from neuroarm.studies.learning.measure import across_runs, design, phase_split
 
 # three targets on a line: 0 at x = 0, 1 at x = 0.3, 2 at x = 0.7 (m)
 TARGETS = [[0.0, 0.0, 0.5], [0.3, 0.0, 0.5], [0.7, 0.0, 0.5]]
@@ -169,7 +169,7 @@ def test_the_report_writes_one_row_per_experiment_and_reading(tmp_path):
 
     from test_readings import spread, write_reading
 
-    from neuroarm.analysis import learning_report
+    from neuroarm.studies.learning import report as learning_report
 
     write_reading(tmp_path, "r", {"table1_t5": (spread(900, 16), spread(700, 50))},
                   stage="fig4_target_count", factor=4.0)  # fmt: skip

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.analysis import machine_check as mc
+from neuroarm.studies.machine_check import measure as mc
 
 
 def frames(shifts: list[float]) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -50,7 +50,7 @@ def test_a_verdict_waits_for_all_ten_reruns():
 
 
 def test_the_readme_sentence():
-    from neuroarm.analysis.follow_on_blocks import machine_check_sentence
+    from neuroarm.studies.target_sets.blocks import machine_check_sentence
 
     check = pd.DataFrame(
         {"outcome": ["test_mean", "test_reach"], "seeds": [10, 10],

@@ -82,7 +82,7 @@ def test_precision_is_part_of_the_run_and_its_name(compose_config):
 def test_the_equivalence_report_of_identical_runs_finds_no_difference():
     import pandas as pd
 
-    from neuroarm.analysis.precision import equivalence
+    from neuroarm.studies.precision.measure import equivalence
 
     rng = np.random.default_rng(0)
     tasks = {
@@ -109,7 +109,7 @@ def test_the_precision_report_has_both_scales(tmp_path):
 
     import pandas as pd
 
-    from neuroarm.analysis import precision
+    from neuroarm.studies.precision import measure as precision
 
     def record(experiment, bits, seed, steps):
         run_dir = tmp_path / "runs" / experiment / f"b{bits}s{seed}"

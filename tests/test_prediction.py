@@ -5,7 +5,7 @@ import math
 import pytest
 from scipy import stats
 
-from neuroarm.analysis.prediction import Target, prediction_cell, prediction_interval
+from neuroarm.studies.prediction.measure import Target, prediction_cell, prediction_interval
 
 
 def test_the_interval_by_hand():
@@ -69,14 +69,14 @@ def test_a_bound_has_no_prediction():
     ],
 )
 def test_what_a_claims_prediction_compares_with(claim, expected):
-    from neuroarm.analysis.comparison import claim_target
+    from neuroarm.studies.paper.comparison import claim_target
 
     assert claim_target(claim) == expected
 
 
 def test_every_published_claim_of_a_value_has_its_target():
-    from neuroarm.analysis.comparison import claim_target
-    from neuroarm.analysis.study import published
+    from neuroarm.studies.common.experiments import published
+    from neuroarm.studies.paper.comparison import claim_target
 
     targets = {c["id"]: claim_target(c) for c in published()["claims"]}
     assert targets["fig5d_p"] == Target(0.011, log=True)

@@ -5,7 +5,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.analysis.pretraining import (
+from neuroarm.api import compose
+from neuroarm.studies.pretraining.measure import (
     HELPS,
     HURTS,
     NONE,
@@ -15,7 +16,6 @@ from neuroarm.analysis.pretraining import (
     judged,
     strategy_of,
 )
-from neuroarm.api import compose
 
 # each strategy as the rule defines it: (n_targets, test_targets, train_phase,
 # train_cycles, train_order); the tasks trained on follow from them
@@ -133,7 +133,7 @@ def test_verdicts_wait_for_every_strategys_ten_seeds(short, judged_as_ruled):
 
 
 def test_the_readme_sentence_per_outcome():
-    from neuroarm.analysis.follow_on_blocks import pretraining_sentence
+    from neuroarm.studies.target_sets.blocks import pretraining_sentence
 
     rows = pd.DataFrame(
         {"outcome": ["test_mean"] * 3, "strategy": ["random", "double", "none"],
@@ -153,7 +153,7 @@ def test_the_readme_sentence_per_outcome():
 
 
 def test_the_machines_table_counts_runs_per_strategy_and_cpu():
-    from neuroarm.analysis.pretraining_report import machines
+    from neuroarm.studies.pretraining.report import machines
 
     frame = pd.DataFrame(
         {"strategy": ["random", "cyclic", "cyclic", "random"],

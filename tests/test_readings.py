@@ -9,11 +9,16 @@ from conftest import ROOT
 from omegaconf import OmegaConf
 from synthetic import task_table
 
-from neuroarm.analysis.paper import AnalysisSettings, build
-from neuroarm.analysis.readings import (
+from neuroarm.config.validation import validate
+from neuroarm.runs.build import run_dir_of
+from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.settings import AnalysisSettings
+from neuroarm.studies.common.verdicts import NOT_RUN, REPRODUCED
+from neuroarm.studies.readings.grouping import assign_studies
+from neuroarm.studies.readings.measure import (
     SPEC_LEVELS,
     Reading,
-    assign_studies,
     collect_readings,
     consecutive_distance,
     factor_levels,
@@ -27,12 +32,8 @@ from neuroarm.analysis.readings import (
     tie_break,
     under_reading,
 )
-from neuroarm.analysis.readings_report import write
-from neuroarm.analysis.study import published
-from neuroarm.analysis.verdicts import NOT_RUN, REPRODUCED
-from neuroarm.config.validation import validate
-from neuroarm.runs.build import run_dir_of
-from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.readings.report import write
+from neuroarm.studies.registry import build
 
 N_RESAMPLES = 999
 FIT = [

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT, TINY
 
-from neuroarm.analysis.summary import summarize_runs
+from neuroarm.api import write_plots
 from neuroarm.config.digest import outcome_digest
 from neuroarm.runs.records import (
     SATURATION_COLUMNS,
@@ -23,6 +23,7 @@ from neuroarm.runs.records import (
 )
 from neuroarm.runs.runner import FINISHED, REUSED, planned, run
 from neuroarm.startup import was_interrupted
+from neuroarm.studies.common.summary import summarize_runs
 
 
 def test_a_run_writes_a_complete_record(tiny_config):
@@ -193,7 +194,8 @@ def test_summary_has_one_row_per_run_and_phase(tiny_config, tmp_path):
 def test_stored_trajectories_and_run_plots(tiny_config):
     from neuroarm.runs.trajectories import load as load_trajectories
 
-    run_dir = run(tiny_config("record.trajectories.first=1", "record.trajectories.last=1"))
+    cfg = tiny_config("record.trajectories.first=1", "record.trajectories.last=1")
+    run_dir = run(cfg, after_run=write_plots)
     stored = load_trajectories(run_dir)
     assert set(stored) == {("train", 0), ("train", 2), ("test", 0), ("test", 1)}
     tasks = load_tasks(run_dir).set_index(["phase", "task"])

@@ -4,9 +4,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from neuroarm.analysis.target_features import drawn_targets, features, load_torques
 from neuroarm.config.validation import checked_arm
 from neuroarm.plant.arm import Arm
+from neuroarm.studies.target_sets.features import drawn_targets, features, load_torques
 
 # a 1 x 1 square in the plane z = 0.5 (m): cycle edges 1, 1, 1, 1; pairs: 8 edges of 1 and
 # 4 diagonals of sqrt(2) over 12 ordered pairs

@@ -5,8 +5,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.analysis.target_features import FEATURES
-from neuroarm.analysis.target_sets import (
+from neuroarm.studies.target_sets.features import FEATURES
+from neuroarm.studies.target_sets.measure import (
     N_SETS,
     all_in,
     effects,
@@ -87,7 +87,7 @@ def test_the_sweep_runs_the_rules_150_target_sets(sweep_configs):
 def test_the_readme_sentence_per_outcome():
     """Each feature that matters with its effect and CI, from the effects table by name
     (not by row order); none that matters said as such; both models' scores."""
-    from neuroarm.analysis.follow_on_blocks import target_set_sentence
+    from neuroarm.studies.target_sets.blocks import target_set_sentence
 
     effects = pd.DataFrame(
         {"outcome": ["test_mean", "test_mean", "test_mean", "late_mean"],
@@ -120,7 +120,7 @@ def test_the_readme_lead_sentence_worked_by_hand():
     """Predicted out of sample: held-out R^2 above 0 and permutation p below 0.05 (R^2
     0.73 and 0.52); not: R^2 -0.01 (p 0.017) and -0.29; the features kept for the
     predicted outcomes, each once in their order; then the pre-training verdicts."""
-    from neuroarm.analysis.follow_on_blocks import in_short
+    from neuroarm.studies.target_sets.blocks import in_short
 
     summary = _summary([
         ("test_mean", 0.731, 0.001, 0.6, 0.01, "a, b"),
@@ -150,7 +150,7 @@ def test_the_readme_lead_sentence_worked_by_hand():
     [(0.0, 0.01, False), (0.001, 0.01, True), (0.3, 0.049, True), (0.3, 0.05, False)],
 )
 def test_predicted_out_of_sample_at_its_thresholds(r2, p, predicted):
-    from neuroarm.analysis.follow_on_blocks import in_short
+    from neuroarm.studies.target_sets.blocks import in_short
 
     text = in_short(_summary([("test_mean", r2, p, 0.0, 1.0, "a")]), pd.DataFrame())
     assert text.startswith("- In short: the test mean is predicted") == predicted
@@ -158,7 +158,7 @@ def test_predicted_out_of_sample_at_its_thresholds(r2, p, predicted):
 
 
 def test_a_kept_feature_without_out_of_sample_skill_is_flagged():
-    from neuroarm.analysis.follow_on_blocks import target_set_sentence
+    from neuroarm.studies.target_sets.blocks import target_set_sentence
 
     effects = pd.DataFrame({"outcome": ["paper_speedup"], "feature": ["a"],
                             "coefficient": [4.5], "low": [2.1], "high": [7.0]})  # fmt: skip

@@ -5,8 +5,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.analysis import variance_report
-from neuroarm.analysis.variance import (
+from neuroarm.studies.variance import report as variance_report
+from neuroarm.studies.variance.measure import (
     NEITHER,
     NETWORK,
     NETWORK_DOMINATES,
@@ -92,8 +92,8 @@ def test_the_table_withholds_the_verdict_of_an_incomplete_reading():
 def test_the_implication_sets_a_new_draws_sd_beside_the_papers_half_width():
     """s2 network 9 and s2 targets 16 give one new draw's sd 5 (sqrt 25): 2.5 times a
     half-width of 2; the targets' share 16 / 25 = 0.64. An unjudged reading is left out."""
-    from neuroarm.analysis.stats import Estimate
-    from neuroarm.analysis.variance import Components
+    from neuroarm.studies.common.stats import Estimate
+    from neuroarm.studies.variance.measure import Components
 
     def made(reading: str) -> Components:
         return Components(reading, "test_mean", 10, 10, Estimate(9.0), Estimate(16.0),

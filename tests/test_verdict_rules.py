@@ -9,16 +9,16 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.analysis import verdicts as v
-from neuroarm.analysis.comparison import Comparison
-from neuroarm.analysis.readings import best_first, is_measured, score, tie_break
-from neuroarm.analysis.stats import (
+from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.stats import (
     Estimate,
     PhaseComparison,
     bootstrap_mean,
     bootstrap_speedup,
     welch_p,
 )
+from neuroarm.studies.paper.comparison import Comparison
+from neuroarm.studies.readings.measure import best_first, is_measured, score, tie_break
 from neuroarm.task.schedule import TEST, TRAIN
 
 MAX_STEPS = 2000

@@ -14,24 +14,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hydra import compose as hydra_compose
-from hydra import initialize_config_dir
-from omegaconf import DictConfig
+import numpy as np
+import pandas as pd
 
-from neuroarm.config import digest, schema  # noqa: F401  (the schemas, the run_name resolvers)
+from neuroarm.config.compose import CONF, compose
 from neuroarm.runs import runner
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+__all__ = ["CONF", "compose", "run", "write_plots"]
 
 
-def compose(*overrides: str, results_root: str | Path = "results") -> DictConfig:
-    """The run config for ``overrides`` (Hydra's override syntax, e.g. ``"seed=3"``,
-    ``"+experiment=smoke"``), writing under ``results_root``."""
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return hydra_compose("config", overrides=[*overrides, f"results_root={results_root}"])
+def write_plots(run_dir: Path, tasks: pd.DataFrame, targets: np.ndarray) -> None:
+    """The run plots (learning_curve.png, paths.png) of a run that has just finished: the
+    hook the entry points give the runner."""
+    from neuroarm.viz.run_plots import plot_finished_run  # matplotlib: only once a run ends
+
+    plot_finished_run(run_dir, tasks, targets)
 
 
 def run(*overrides: str, results_root: str | Path = "results") -> Path:
     """Compose and run one config; return its run directory (a finished record of the
     same config is returned as it is, an unfinished one continued)."""
-    return runner.run(compose(*overrides, results_root=results_root))
+    return runner.run(compose(*overrides, results_root=results_root), after_run=write_plots)

@@ -34,7 +34,7 @@ from neuroarm.adaptation.network import (
 )
 from neuroarm.adaptation.precision import PRECISIONS, nengo_precision
 from neuroarm.adaptation.reference import ReferenceSimulator
-from neuroarm.config.rules import (
+from neuroarm.checks import (
     check_all,
     integer_at_least,
     number_above,

@@ -167,7 +167,7 @@ def _lif_rare(
     written, the count advanced by the flag), then finished in index order, so the
     numbers are those of a test of each neuron's flag; that test was mispredicted at
     nearly every rare neuron (a few percent, at random places), and the pass took longer
-    (``benchmarks/results/rare_pass.zen5.md`` as committed in 70c7354, and after)."""
+    (``benchmarks/results/rare_pass.zen5.md``)."""
     zero, one = dt - dt, dt / dt
     flagged = np.empty(J.size, np.int32)
     n_flagged = 0

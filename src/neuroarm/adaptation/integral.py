@@ -1,4 +1,4 @@
-"""The classical integral term in the network's place: Fig 1 A's I-branch (issue 14).
+"""The classical integral term in the network's place: Fig 1 A's I-branch.
 
 Per adapted joint i, with the OSC's training signal u_train [N m] (the PD torque the
 network learns from) and the phase's learning gain g (1 while learning, 0 frozen):
@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from neuroarm.config.rules import check_all, integer_at_least, number_above, number_at_least
+from neuroarm.checks import check_all, integer_at_least, number_above, number_at_least
 
 RULES = {
     "n_output": integer_at_least(1),

@@ -1,4 +1,4 @@
-"""``adaptation=none``: no adaptive term at all, the OSC's PD control alone (issue 14).
+"""``adaptation=none``: no adaptive term at all, the OSC's PD control alone.
 
 Not the same as a network at learning rate 0, which still runs and adds its output
 (zero only because its decoders start at zero). This object stands where the network

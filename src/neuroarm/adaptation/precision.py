@@ -1,4 +1,4 @@
-"""Floating-point precision of the network: 64 bits (the default) or 32 (issue 12).
+"""Floating-point precision of the network: 64 bits (the default) or 32.
 
 nengo has one switch for it, ``nengo.rc["precision"]["bits"]``, read whenever it makes
 an array: the network's parameters (encoders, transforms) as they are set and the

@@ -72,7 +72,7 @@ import numba
 import numpy as np
 from numba.extending import get_cython_function_address
 
-from neuroarm.config.rules import Rule, check_all, finite_numbers, number_above, one_of
+from neuroarm.checks import Rule, check_all, finite_numbers, number_above, one_of
 
 TWO_PI = 2 * np.pi  # nengo's factor of the angles phi_k, k >= 1
 MEANS = finite_numbers()

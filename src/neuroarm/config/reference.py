@@ -15,16 +15,15 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from pathlib import Path
 from typing import Any
 
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config import digest, schema  # noqa: F401  (digest: the run_name resolvers)
+from neuroarm.config.compose import CONF
 from neuroarm.config.validation import KEYED_RULES
 
-CONF = Path(__file__).resolve().parents[3] / "conf"
 COMMENT = re.compile(r"^(?P<indent>\s*)(?P<key>[\w+-]+):[^#\n]*#\s?(?P<comment>.*)$")
 # the conf/ file of each group a key lives in (the default choice of the group)
 GROUP_FILES = {

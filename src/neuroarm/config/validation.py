@@ -31,7 +31,7 @@ from neuroarm.adaptation.scaling import (
     VARIANCES,
     VELOCITY_BOUNDS,
 )
-from neuroarm.config.rules import (
+from neuroarm.checks import (
     Rule,
     boolean,
     integer_at_least,
@@ -44,9 +44,11 @@ from neuroarm.config.rules import (
 from neuroarm.control import osc
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import LOAD_NAME, LOADS
-from neuroarm.runs.progress import PROGRESS_MODE
 from neuroarm.task import loop, targets
 from neuroarm.task.schedule import TEST_PHASE_TARGETS, TRAIN_ORDERS
+
+PROGRESS_MODES = ("auto", "bar", "off")  # runs.progress: a bar, none, or a bar on a terminal
+PROGRESS_MODE = one_of(PROGRESS_MODES)
 
 MAX_THREADS = numba.config.NUMBA_NUM_THREADS
 SCALING_MODES = ("joint_range", "calibrate", "fixed")

@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from neuroarm.config.rules import check_all, number_above, number_at_least, optional
+from neuroarm.checks import check_all, number_above, number_at_least, optional
 from neuroarm.plant.arm import Arm
 
 RULES = {

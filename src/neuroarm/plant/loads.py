@@ -14,7 +14,7 @@ from typing import ClassVar, Protocol
 
 import numpy as np
 
-from neuroarm.config.rules import Rule, check_all, number_at_least, one_of
+from neuroarm.checks import Rule, check_all, number_at_least, one_of
 from neuroarm.plant.arm import Arm
 
 

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from omegaconf import OmegaConf
 
 from neuroarm.adaptation.activity import NO_NETWORK
@@ -32,7 +34,6 @@ from neuroarm.runs.records import (
 )
 from neuroarm.runs.saturation import saturation_words
 from neuroarm.runs.trajectories import TrajectoryRecorder, chosen_tasks
-from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.runs.trajectories import remove_stored as remove_stored_trajectories
 from neuroarm.runs.version_lock import lock_line
 from neuroarm.task.schedule import ScheduledTask
@@ -154,8 +155,14 @@ class _Clock:
         return self.earlier_s + time.perf_counter() - self.started
 
 
-def execute(run: Run, multirun: bool = False) -> Path:
-    """Run every scheduled task from the resume point on; return the run directory."""
+# called once a run has finished with ``record.plots``: (run dir, its tasks, its targets)
+AfterRun = Callable[[Path, pd.DataFrame, np.ndarray], object]
+
+
+def execute(run: Run, multirun: bool = False, after_run: AfterRun | None = None) -> Path:
+    """Run every scheduled task from the resume point on; return the run directory.
+    ``after_run`` (the entry script's run plots) is called on a finished run whose
+    config asks for plots."""
     cfg = run.cfg
     resumed = resume_point(run)
     start = resumed.tasks_done if resumed else 0
@@ -204,7 +211,7 @@ def execute(run: Run, multirun: bool = False) -> Path:
             if wants_checkpoint(run, index + 1):
                 checkpoint.save(run.run_dir, _checkpoint(run, index + 1, clock))
     progress.close()
-    _finish(run, recorder, status, clock)
+    _finish(run, recorder, status, clock, after_run)
     return run.run_dir
 
 
@@ -218,8 +225,10 @@ def _checkpoint(run: Run, tasks_done: int, clock: _Clock) -> Checkpoint:
     )
 
 
-def _finish(run: Run, recorder: RunRecorder, status: str, clock: _Clock) -> None:
-    """Write the final record, drop the checkpoint, log the outcome, draw the plots."""
+def _finish(
+    run: Run, recorder: RunRecorder, status: str, clock: _Clock, after_run: AfterRun | None
+) -> None:
+    """Write the final record, drop the checkpoint, log the outcome, call ``after_run``."""
     wall_s = clock.wall_s
     ms_per_step = 1000.0 * wall_s / max(clock.steps, 1)
     warnings = run.loop.arm.warnings()
@@ -250,7 +259,5 @@ def _finish(run: Run, recorder: RunRecorder, status: str, clock: _Clock) -> None
         saturation_words(recorder.metadata["input_saturation"]),
     )
     run.network.close()
-    if run.cfg.record.plots:
-        from neuroarm.viz.run_plots import write_run_plots
-
-        write_run_plots(run.run_dir, tasks, load_trajectories(run.run_dir), run.targets)
+    if run.cfg.record.plots and after_run is not None:
+        after_run(run.run_dir, tasks, run.targets)

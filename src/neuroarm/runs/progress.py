@@ -14,10 +14,7 @@ from collections import deque
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
-from neuroarm.config.rules import one_of
-
-PROGRESS_MODES = ("auto", "bar", "off")
-PROGRESS_MODE = one_of(PROGRESS_MODES)
+from neuroarm.config.validation import PROGRESS_MODE
 
 
 def wants_bar(mode: str, multirun: bool) -> bool:

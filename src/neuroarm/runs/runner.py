@@ -22,7 +22,7 @@ from neuroarm.config.digest import run_defining
 from neuroarm.config.validation import ConfigError, validate
 from neuroarm.runs import checkpoint, provenance
 from neuroarm.runs.build import build, run_dir_of
-from neuroarm.runs.execute import execute
+from neuroarm.runs.execute import AfterRun, execute
 from neuroarm.runs.lock import LOCK_FILE, run_lock
 from neuroarm.runs.records import (
     CONFIG_FILE,
@@ -117,7 +117,12 @@ def stored_config(run_dir: Path) -> DictConfig | None:
     return stored if isinstance(stored, DictConfig) and len(stored) else None
 
 
-def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = None) -> Path:
+def run(
+    cfg: DictConfig,
+    multirun: bool = False,
+    overrides: list[str] | None = None,
+    after_run: AfterRun | None = None,
+) -> Path:
     """Run ``cfg`` unless a finished record of it exists; return its run directory.
 
     An unfinished record (a killed run) is continued from its last checkpoint. Raises
@@ -126,6 +131,7 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
     finished one is left as it is.
     ``multirun``: one of several runs of a sweep (no progress bar, a line per run).
     ``overrides``: the command line's overrides, recorded in ``metadata.json``.
+    ``after_run``: called on a run finished here that asks for plots (``record.plots``).
     """
     made_empty = _empty_run_dir(cfg)  # Hydra makes it before the job starts
     try:
@@ -148,7 +154,7 @@ def run(cfg: DictConfig, multirun: bool = False, overrides: list[str] | None = N
             built = build(cfg)
             built.metadata["overrides"] = list(overrides or [])
             with run_log(built.run_dir):
-                return execute(built, multirun)
+                return execute(built, multirun, after_run)
     except ConfigError:
         if made_empty is not None:
             _remove_empty(made_empty, str(cfg.results_root))

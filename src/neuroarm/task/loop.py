@@ -25,7 +25,7 @@ import numpy as np
 
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import ANGLE_CLIPPED, ANY_CLIPPED, N_CLIP_COUNTERS
-from neuroarm.config.rules import Rule, check_all, number_above, optional
+from neuroarm.checks import Rule, check_all, number_above, optional
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load

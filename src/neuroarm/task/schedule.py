@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from neuroarm.config.rules import Rule
+from neuroarm.checks import Rule
 
 TRAIN = "train"
 TEST = "test"

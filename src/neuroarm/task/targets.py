@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from neuroarm.config.rules import (
+from neuroarm.checks import (
     check_all,
     finite_number,
     integer_at_least,

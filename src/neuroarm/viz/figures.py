@@ -21,7 +21,6 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
-from neuroarm.analysis.verdicts import NOT_RUN
 from neuroarm.runs.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 
@@ -30,6 +29,7 @@ PHASE_NAMES = {TRAIN: "training", TEST: "test"}
 STEPS_LABEL = "time to target [steps of 1 ms]"
 DIVERGED_COLOR = "tab:purple"  # apart from both phase colours
 TASKS_LABEL = "tasks [% of the phase]"
+NOT_RUN = "not run yet"  # an empty panel (the studies' verdict for a condition not run)
 
 
 def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
@@ -60,30 +60,6 @@ def values_label(name: str, values: Iterable[Any]) -> str:
     runs, so a title read from the records names every value in them."""
     unique = sorted({str(value) for value in values})
     return f"{name} {' | '.join(unique) if unique else 'none'}"
-
-
-def runs_label(frame: pd.DataFrame, columns: dict[str, str]) -> str:
-    """What a study's runs (one row each in ``frame``) ran under, for a figure's title:
-    :func:`values_label` of each column, under its name in ``columns``; ``reading`` is
-    shown with its map (:func:`with_map`), ``precision`` in bits; "not run yet" for no
-    runs."""
-    if frame.empty:
-        return "not run yet"
-    shown = {"reading": with_map, "precision": "{} bits".format}
-    return ", ".join(
-        values_label(name, frame[column].map(shown.get(column, str)))
-        for column, name in columns.items()
-    )
-
-
-def with_map(reading: str) -> str:
-    """A reading's name with its input map always named (``... / map sct`` where the
-    name leaves the spec's map out, :func:`~neuroarm.analysis.readings.map_of_reading`),
-    so a legend tells the maps apart."""
-    from neuroarm.analysis.readings import map_of_reading  # not on the run plots' import
-
-    named = f"map {map_of_reading(reading)}"
-    return reading if named in reading.split(" / ") else f"{reading} / {named}"
 
 
 def set_style() -> None:
@@ -238,7 +214,6 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
     one panel per phase, one colour per reading, one marker per experiment; ``r2``: per
     phase column, the R² of a line through Table 1's runs."""
     figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-    frame = frame.assign(reading=frame.reading.map(with_map))
     for ax, (phase, column) in zip(axes, ((TRAIN, "train_mean"), (TEST, "test_mean")), strict=True):
         if frame.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)

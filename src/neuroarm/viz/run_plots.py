@@ -14,7 +14,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.viz import figures
+
+
+def plot_finished_run(run_dir: Path, tasks: pd.DataFrame, targets: np.ndarray) -> list[Path]:
+    """The run plots of a finished run, its trajectories read from its record."""
+    return write_run_plots(run_dir, tasks, load_trajectories(run_dir), targets)
 
 
 def write_run_plots(

@@ -1,1 +1,0 @@
-"""The analysis stage: runs per condition, statistics, verdicts, reports."""

@@ -1,0 +1,21 @@
+"""A run config from Hydra overrides, composed from ``conf/`` as ``reproduce/run.py``
+composes it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+from omegaconf import DictConfig
+
+from neuroarm.config import digest, schema  # noqa: F401  (the schemas, the run_name resolvers)
+
+CONF = Path(__file__).resolve().parents[3] / "conf"
+
+
+def compose(*overrides: str, results_root: str | Path = "results") -> DictConfig:
+    """The run config for ``overrides`` (Hydra's override syntax, e.g. ``"seed=3"``,
+    ``"+experiment=smoke"``), writing under ``results_root``."""
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return hydra_compose("config", overrides=[*overrides, f"results_root={results_root}"])

@@ -1,0 +1,3 @@
+"""The studies: each folder one study of the run records (its measure, its report, its
+figures' data), over ``common/`` (runs per condition, statistics, verdict rules, tables,
+blocks); :mod:`neuroarm.studies.registry` is what ``make figures`` loops over."""

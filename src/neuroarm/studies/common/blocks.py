@@ -1,0 +1,78 @@
+"""Generated blocks: every number in README.md and docs/ comes from a generated file.
+
+A block is a region of a Markdown file between
+
+    <!-- block: NAME -->
+    ...
+    <!-- end block -->
+
+whose text :data:`BLOCKS` ``[NAME]`` computes from generated files only (paper_figures/,
+the committed run records, benchmarks/results/). ``make figures`` rewrites every block
+(:func:`refresh`); ``tests/test_docs.py`` fails while any block differs from what its
+files give (:func:`stale`), so a number in the prose cannot outlive its source.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+from neuroarm.studies.input_scaling import report as input_scaling_report
+from neuroarm.studies.paper import blocks as claims_blocks
+from neuroarm.studies.target_sets import blocks as follow_on_blocks
+
+ROOT = Path(__file__).resolve().parents[4]
+PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end block -->)", re.S)
+
+
+BLOCKS: dict[str, Callable[[Path], str]] = {
+    "verdicts": claims_blocks.verdicts,
+    "input-map": claims_blocks.input_map,
+    "input-scaling": input_scaling_report.block,
+    "learning": claims_blocks.learning,
+    "default-run": claims_blocks.default_run,
+    "follow-on": follow_on_blocks.follow_on,
+    "holdout": claims_blocks.holdout,
+    "default-reading": claims_blocks.default_reading,
+    "prediction": claims_blocks.prediction,
+    "variance": claims_blocks.variance,
+}
+
+
+def rendered(text: str, root: Path = ROOT) -> str:
+    """``text`` with every block's body computed anew."""
+
+    def body(match: re.Match) -> str:
+        name = match["name"]
+        if name not in BLOCKS:
+            raise KeyError(f"unknown generated block {name!r}; known: {sorted(BLOCKS)}")
+        return match[1] + BLOCKS[name](root) + match[4]
+
+    return PATTERN.sub(body, text)
+
+
+def stale(path: Path, root: Path = ROOT) -> list[str]:
+    """The names of the blocks of ``path`` whose text is not what their files give."""
+    text = path.read_text()
+    fresh = rendered(text, root)
+    old = {m["name"]: m["body"] for m in PATTERN.finditer(text)}
+    new = {m["name"]: m["body"] for m in PATTERN.finditer(fresh)}
+    return [name for name in old if old[name] != new[name]]
+
+
+def documents(root: Path = ROOT) -> list[Path]:
+    """README.md and every Markdown page of docs/."""
+    return [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
+
+
+def refresh(root: Path = ROOT) -> list[Path]:
+    """Rewrite every block of every document; return the files that changed."""
+    changed = []
+    for path in documents(root):
+        text = path.read_text()
+        fresh = rendered(text, root)
+        if fresh != text:
+            path.write_text(fresh)
+            changed.append(path)
+    return changed

@@ -1,0 +1,63 @@
+"""runs/index.csv: one row per finished run record, saying what it is, so a run can be
+found by what it is rather than by its digest.
+
+Columns: experiment, run_name, reading (the readings study's name of its config),
+input_map, input_scaling (``none`` without a network), seed, target_seed, n_neurons,
+learning_rate, n_targets, profile (scale), status, n_tasks, saturation, git_commit (of
+its first segment) and cpu (of its segments, "machine unknown" for a record made before
+segments named it). Unfinished runs (a run in progress, a killed one) are not listed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+from omegaconf import OmegaConf
+
+from neuroarm.runs.provenance import cpus_of
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
+from neuroarm.runs.saturation import UNMEASURED
+from neuroarm.studies.readings.measure import input_map_of, reading_of, scaling_of
+
+INDEX_FILE = "index.csv"
+COLUMNS = ("experiment", "run_name", "reading", "input_map", "input_scaling", "seed",
+           "target_seed", "n_neurons", "learning_rate", "n_targets", "profile", "status",
+           "n_tasks", "saturation", "git_commit", "cpu")  # fmt: skip
+
+
+def catalogue(results_root: Path) -> pd.DataFrame:
+    """One row per finished run under ``results_root`` (a config and metadata whose
+    status is final), in path order."""
+    rows = []
+    for meta_path in sorted(Path(results_root).glob(f"*/*/{METADATA_FILE}")):
+        run_dir = meta_path.parent
+        if not (run_dir / CONFIG_FILE).is_file():
+            continue
+        meta = read_metadata(run_dir)
+        if meta.get("status") not in FINAL_STATUSES:
+            continue
+        cfg = OmegaConf.load(run_dir / CONFIG_FILE)
+        cpus = cpus_of(meta)
+        target_seed = cfg.task.get("target_seed")
+        is_network = cfg.adaptation.get("name", "network") == "network"
+        rows.append({
+            "experiment": run_dir.parent.name, "run_name": run_dir.name,
+            "reading": reading_of(cfg), "input_map": input_map_of(cfg),
+            "input_scaling": scaling_of(cfg) if is_network else "none",
+            "seed": int(cfg.seed),
+            "target_seed": int(cfg.seed if target_seed is None else target_seed),
+            "n_neurons": int(cfg.n_neurons), "learning_rate": float(cfg.learning_rate),
+            "n_targets": int(cfg.n_targets), "profile": cfg.get("profile", "paper"),
+            "status": meta.get("status"), "n_tasks": meta.get("n_tasks"),
+            "saturation": (meta.get("input_saturation") or {}).get("label", UNMEASURED),
+            "git_commit": (meta.get("git_commit") or "")[:12],
+            "cpu": "machine unknown" if cpus == ["not recorded"] else "; ".join(cpus),
+        })  # fmt: skip
+    return pd.DataFrame(rows, columns=list(COLUMNS)).astype({"n_tasks": "Int64"})
+
+
+def write_index(results_root: Path) -> Path:
+    path = Path(results_root) / INDEX_FILE
+    catalogue(results_root).to_csv(path, index=False)
+    return path

@@ -1,0 +1,111 @@
+"""The default reading decided again on seeds no choice has seen
+(``src/neuroarm/data/default_reading_rule.md``).
+
+The best fit (``reading=best_fit``) and the spec reading (``reading=spec``), both on the
+reference's input map ``sct`` at 64 bits, are each judged on the hold-out's 13 numbers
+(:func:`~neuroarm.studies.readings.holdout.holdout_numbers`) over the tasks of seeds 3-9
+pooled, with the comparison's seeds rule: a pooled ``reproduced`` that 4 or more of the
+7 seeds do not reproduce counts as ``seeds disagree``. A reading's score is how many of
+the 13 are ``reproduced`` (a diverged run's numbers are not). Once all 56 runs have
+finished, the best fit stays the default if its score is at least the spec reading's;
+otherwise the spec reading becomes the default.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from neuroarm.config.validation import targets_seed_of
+from neuroarm.runs.records import STATUS_DIVERGED
+from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.experiments import ConditionRuns, collect
+from neuroarm.studies.paper.comparison import Comparison, Row
+from neuroarm.studies.readings.holdout import holdout_numbers
+from neuroarm.studies.readings.measure import spec_reading, under_reading
+
+NEW_SEEDS = tuple(range(3, 10))
+PRECISION = 64  # bits
+# config key -> the reading name it is judged under (both on the reference's map)
+READINGS = {"best_fit": "gravity x4 / mid", "spec": spec_reading()}
+# (experiment, the run key it varies, value): the hold-out's four conditions
+CONDITIONS = (
+    ("fig2_ensemble_size", "n_neurons", 5000),
+    ("fig2_ensemble_size", "n_neurons", 2500),
+    ("fig4_target_count", "n_targets", 5),
+    ("fig4_target_count", "n_targets", 9),
+)
+HOLDOUT_TARGETS = (5, 9)
+EXPECTED_RUNS = len(READINGS) * len(CONDITIONS) * len(NEW_SEEDS)  # 56
+BEST_FIT_STAYS = "the best fit stays the default"
+SPEC_BECOMES = "the spec reading becomes the default"
+
+
+def in_rule(cfg: Any) -> bool:
+    """Whether a stored config is one of the rule's runs, under whichever reading: a new
+    seed, 64 bits, targets drawn from the run's seed, one of the four conditions (Fig 2's
+    at 3 targets, Table 1's at 5000 neurons), paper protocol at lr 5e-5."""
+    if int(cfg.seed) not in NEW_SEEDS or int(cfg.adaptation.precision) != PRECISION:
+        return False
+    if targets_seed_of(cfg) != int(cfg.seed) or cfg.task.name != "paper":
+        return False
+    if abs(float(cfg.learning_rate) - 5e-5) > 1e-12:
+        return False
+    for experiment, key, value in CONDITIONS:
+        if cfg.experiment_name == experiment and int(cfg[key]) == value:
+            other = ("n_targets", 3) if key == "n_neurons" else ("n_neurons", 5000)
+            return int(cfg[other[0]]) == other[1]
+    return False
+
+
+def study_of(results_root: Path, reading: str) -> dict[str, dict[Any, ConditionRuns]]:
+    """The rule's runs of one reading (its name), where the comparison looks for them."""
+    under = under_reading(reading)
+    return collect(results_root, keep=lambda cfg: in_rule(cfg) and under(cfg))
+
+
+@dataclass(frozen=True)
+class Judged:
+    """One reading's part in the decision."""
+
+    key: str
+    rows: list[Row]
+    finished: int  # of the reading's 28 runs, complete or diverged
+    diverged: list[str]  # run names
+
+    @property
+    def score(self) -> int:
+        return sum(row.verdict == v.REPRODUCED for row in self.rows)
+
+
+def judge(
+    results_root: Path, published: dict, n_resamples: int, seed: int, margin: float
+) -> list[Judged]:
+    """Both readings' 13 numbers on seeds 3-9 pooled, their finished and diverged runs."""
+    found = []
+    for key, name in READINGS.items():
+        study = study_of(results_root, name)
+        conditions = [study[e].get(value) for e, _, value in CONDITIONS]
+        finished = sum(done for c in conditions if c is not None for done in c.complete.values())
+        diverged = [
+            c.runs[s].name
+            for c in conditions
+            if c is not None
+            for s, status in c.status.items()
+            if status == STATUS_DIVERGED
+        ]
+        comparison = Comparison(study, published, n_resamples, seed, margin, True)
+        rows = holdout_numbers(comparison, published, HOLDOUT_TARGETS)
+        found.append(Judged(key, rows, int(finished), sorted(diverged)))
+    return found
+
+
+def decision(scores: dict[str, int], numbers: int, finished: int) -> str:
+    """The rule's decision from the two scores (of ``numbers``), once all
+    ``EXPECTED_RUNS`` have finished (``finished``: complete or diverged)."""
+    if finished < EXPECTED_RUNS:
+        return f"not decided yet: {finished} of {EXPECTED_RUNS} runs finished"
+    best, spec = scores["best_fit"], scores["spec"]
+    outcome = BEST_FIT_STAYS if best >= spec else SPEC_BECOMES
+    return f"{outcome} (best fit {best} of {numbers}, spec reading {spec} of {numbers})"

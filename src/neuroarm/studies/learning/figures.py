@@ -1,0 +1,75 @@
+"""learning.png: mean steps per training cycle, with the seeds' 95% interval, and each
+condition's test-phase level beside its curve.
+
+One panel per experiment and reading (rows: readings, columns: experiments); one line
+per condition; the test phase's mean is drawn as a marker at the cycle after the last,
+joined to the curve by a dotted line, so the eye compares it with late training.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import pandas as pd
+
+from neuroarm.studies.common.experiments import EXPERIMENTS
+from neuroarm.studies.readings.labels import with_map
+from neuroarm.viz.figures import STEPS_LABEL
+
+Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
+
+
+def seed_counts(counts: pd.Series) -> str:
+    """A panel's seeds per line, for its title: "3 seeds", "1 seed", "1-3 seeds per
+    line" where its lines differ, "0 seeds" for none."""
+    low, high = (int(counts.min()), int(counts.max())) if len(counts) else (0, 0)
+    if low == high:
+        return f"{low} seed" + ("" if low == 1 else "s")
+    return f"{low}-{high} seeds per line"
+
+
+def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
+    """The figure from :func:`neuroarm.studies.learning.report.curves` rows (with a
+    ``reading`` column); a figure saying "not run yet" without any."""
+    if curves is None or curves.empty:
+        figure, axis = plt.subplots(figsize=(6, 3))
+        axis.text(0.5, 0.5, "not run yet", ha="center", va="center")
+        axis.set_axis_off()
+        return figure
+    readings = list(dict.fromkeys(curves.reading))
+    present = set(curves.experiment)
+    experiments = [e.name for e in EXPERIMENTS if e.name in present]  # the paper's order
+    figure, axes = plt.subplots(
+        len(readings), len(experiments), figsize=(4.2 * len(experiments), 3.4 * len(readings)),
+        sharey=True, squeeze=False,
+    )  # fmt: skip
+    for row, reading in enumerate(readings):
+        for column, experiment in enumerate(experiments):
+            axis = axes[row][column]
+            mine = curves[(curves.reading == reading) & (curves.experiment == experiment)]
+            for condition, lines in mine.groupby("condition", sort=False):
+                n = int(lines.seeds.iloc[0])
+                label = f"{condition} ({n} seed{'' if n == 1 else 's'})"
+                line = axis.plot(lines.cycle, lines["mean"], label=label)[0]
+                axis.fill_between(lines.cycle, lines.low, lines.high, alpha=0.2,
+                                  color=line.get_color(), linewidth=0)  # fmt: skip
+                after = lines.cycle.max() + 1.5
+                axis.plot([lines.cycle.max(), after], [lines["mean"].iloc[-1],
+                          lines.test_mean.iloc[0]], ":", color=line.get_color())  # fmt: skip
+                axis.plot([after], [lines.test_mean.iloc[0]], "s", color=line.get_color())
+            scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
+            axis.set_title(
+                f"{experiment}\n{with_map(reading)} ({seed_counts(mine.seeds)}{scale})", fontsize=9
+            )
+            axis.set_xlabel("training cycle (square: test phase)")
+            axis.set_ylim(*Y_LIMITS)
+            if column == 0:
+                axis.set_ylabel(f"mean {STEPS_LABEL}")
+            if not mine.empty:
+                axis.legend(fontsize=7, loc="upper right", framealpha=0.8)
+    figure.suptitle(
+        "Learning curves per training cycle: mean over seeds, 95% t interval across seeds "
+        "(cut at the axes), and the test phase's level (square)",
+        fontsize=10,
+    )
+    figure.tight_layout()
+    return figure

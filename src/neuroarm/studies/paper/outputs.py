@@ -1,0 +1,145 @@
+"""The paper's outputs: Figs 1-5 and their learning curves, Table 1, comparison.md|csv
+(each for every reading of ``settings.paper_readings``), and steps_vs_distance.png|csv."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import pandas as pd
+
+from neuroarm.runs.records import find_runs, write_text
+from neuroarm.studies.common.experiments import (
+    EXPERIMENTS,
+    ConditionRuns,
+    collect,
+    condition_label,
+    published,
+)
+from neuroarm.studies.common.settings import AnalysisSettings
+from neuroarm.studies.paper.comparison import Comparison
+from neuroarm.studies.paper.geometry import distance_frame, explained
+from neuroarm.studies.paper.report import comparison_markdown, write_table1
+from neuroarm.studies.readings.holdout import holdout_ids
+from neuroarm.studies.readings.labels import with_map
+from neuroarm.studies.readings.measure import map_of_reading, under_reading
+from neuroarm.viz import block_diagram, figures
+
+log = logging.getLogger(__name__)
+
+
+class NoRuns(RuntimeError):
+    """There are no runs to report on, and a report is already stored."""
+
+
+def write(settings: AnalysisSettings, out: Path) -> list[Path]:
+    """Every output of the paper into ``out`` (refused, :class:`NoRuns`, if there is no
+    run of the paper's experiments and a report is already stored)."""
+    _refuse_an_empty_report(settings)
+    return _paper_outputs(settings, out)
+
+
+def _refuse_an_empty_report(settings: AnalysisSettings) -> None:
+    runs = find_runs(settings.results_root)
+    names = {exp.name for exp in EXPERIMENTS}
+    n_runs = int(runs.experiment.isin(names).sum()) if not runs.empty else 0
+    log.info("found %d runs of the paper's experiments under %s", n_runs, settings.results_root)
+    stored = settings.out_dir / "comparison.md"
+    if n_runs == 0 and stored.exists() and not settings.replace_with_empty:
+        raise NoRuns(
+            f"no runs of the paper's experiments under {settings.results_root}: not "
+            f"replacing the stored report {stored} and its figures with empty ones "
+            "(replace_with_empty=true does; "
+            "outputs=[readings] writes the readings report alone)"
+        )
+
+
+def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
+    """Figs 1-5, Table 1 and the comparison for each of ``settings.paper_readings`` (its
+    runs only), the first into ``out``, every other into ``out/reading_<key>/``; the first
+    comparison.md also gives every reading's verdict counts."""
+    if not settings.paper_readings:
+        return _outputs_of(settings, collect(settings.results_root), out, {}, "every run")[0]
+    studies = {
+        key: collect(settings.results_root, keep=under_reading(name))
+        for key, name in settings.paper_readings
+    }
+    (main, _), *others = settings.paper_readings
+    written, counts = _geometry_outputs(settings, out), {}
+    for key, name in others:
+        if any(studies[key][exp.name] for exp in EXPERIMENTS):
+            where = out / f"reading_{key}"
+            files, counts[name] = _outputs_of(settings, studies[key], where, {}, _label(name))
+            written += files
+    main_name = dict(settings.paper_readings)[main]
+    return written + _outputs_of(settings, studies[main], out, counts, _label(main_name))[0]
+
+
+def _label(reading: str) -> str:
+    """A figure's line naming its reading and input map."""
+    factors = " / ".join(p for p in reading.split(" / ") if not p.startswith("map "))
+    return f"reading {factors}, input map {map_of_reading(reading)}"
+
+
+def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
+    """steps_vs_distance.png and .csv over every finished run of the paper's experiments."""
+    frame = distance_frame(settings.results_root)
+    # R^2 over Table 1's runs, whose conditions differ in nothing but their targets
+    table1 = frame[frame.experiment == "fig4_target_count"]
+    r2 = {column: explained(table1, column) for column in ("train_mean", "test_mean")}
+    frame = frame.assign(reading=frame.reading.map(with_map))
+    figure = figures.steps_against_distance(frame, r2)
+    written = figures.save(figure, out, "steps_vs_distance", formats=("png",))
+    return [*written, write_text(out / "steps_vs_distance.csv", frame.to_csv(index=False))]
+
+
+def claim_set(row_id: str, settings: AnalysisSettings) -> str:
+    """Which set of the readings study a published number belongs to: ``fit`` (chose the
+    reading), ``hold-out`` (judged only after the choice) or '' (neither)."""
+    if row_id in settings.readings_fit:
+        return "fit"
+    return "hold-out" if row_id in holdout_ids(settings.readings_holdout_targets) else ""
+
+
+def _outputs_of(
+    settings: AnalysisSettings,
+    study,
+    out: Path,
+    other_readings: dict[str, pd.DataFrame],
+    label: str,
+) -> tuple[list[Path], pd.DataFrame]:
+    """The paper's outputs of one study into ``out``, and its comparison's rows; ``label``
+    names the reading and input map in every figure's title."""
+    comparison = Comparison(
+        study, published(), settings.n_resamples, settings.seed, settings.margin
+    )
+    written = figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
+    for exp in EXPERIMENTS:
+        panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
+        ran = any(study[exp.name].values())
+        shown = "one run per panel (its condition's seeds in brackets)" if ran else "not run yet"
+        title = f"{exp.figure}: time to target by {exp.label}\n{label}\n{shown}"
+        written += figures.save(figures.histograms(title, panels), out, exp.name)
+        curves = figures.learning_curves(
+            f"{exp.figure}: learning over time\n{label}\n{shown}",
+            panels,
+            window=settings.rolling_window,
+        )
+        written += figures.save(curves, out, f"learning_curves_{exp.name}")
+    written += write_table1(comparison, out)
+    rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
+    rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
+    markdown_text = comparison_markdown(rows, study, comparison, other_readings)
+    written += [
+        write_text(out / "comparison.csv", rows.to_csv(index=False)),
+        write_text(out / "comparison.md", markdown_text),
+    ]
+    return written, rows
+
+
+def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFrame | None]:
+    tasks = condition.tasks(condition.seeds[0]) if condition else None
+    label = condition_label(exp, value)
+    if condition:
+        label += f"\n[{figures.shown_of(condition.seeds)}, {condition.profile} scale]"
+    return label, tasks

@@ -1,0 +1,1 @@
+"""Is the float32 network the same science as float64?"""

@@ -1,0 +1,1 @@
+"""The pre-training comparison (``src/neuroarm/data/pretraining_rule.md``)."""

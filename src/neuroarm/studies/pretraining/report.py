@@ -1,0 +1,125 @@
+"""pretraining.md, pretraining.csv and pretraining.png: the pre-training comparison, with
+its rule as committed before its runs (``src/neuroarm/data/pretraining_rule.md``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import pandas as pd
+
+from neuroarm.runs.records import write_text
+from neuroarm.studies.common.tables import markdown
+from neuroarm.studies.machine_check import measure as machine_check
+from neuroarm.studies.pretraining.measure import (
+    EXPECTED_SEEDS,
+    OUTCOMES,
+    REFERENCE,
+    STRATEGIES,
+    compare,
+    finished_seeds,
+    judged,
+    outcomes,
+)
+from neuroarm.studies.readings.labels import runs_label
+from neuroarm.studies.readings.measure import rule_text
+from neuroarm.viz.figures import seeds_label
+
+UNITS = {"test_mean": "steps", "test_reach": "points"}
+
+
+def protocol_label(frame: pd.DataFrame) -> str:
+    """What the runs of ``frame`` (:func:`~neuroarm.studies.pretraining.measure.outcomes`) ran
+    under, read from their records: reading (with its map), precision, scale and seeds."""
+    if frame.empty:
+        return "not run yet"
+    named = runs_label(frame, {"reading": "reading", "precision": "precision", "scale": "scale"})
+    return f"{named}, {seeds_label(frame.seed)}"
+
+
+OFF_DESIGN = (
+    "\nLeft out, their design (targets, test targets, training phase, cycles, order) none of "
+    "the rule's strategies (`neuroarm.studies.pretraining.measure.DESIGNS`): "
+)
+MACHINES = (
+    "One seed's runs share its draws, but the same code on another CPU can take other "
+    "steps (the last bits of numpy's vector kernels differ; `neuroarm.runs.provenance`), so "
+    "a strategy whose runs were made on another CPU than cyclic training's differs from it "
+    "by that as well. The rule does not name the machine, and this report does not "
+    "separate its part. The runs per strategy and CPU:\n"
+)
+
+
+def machines(frame: pd.DataFrame) -> pd.DataFrame:
+    """Runs per strategy (rows, cyclic first) and CPU model (columns)."""
+    order = [s for s in (REFERENCE, *STRATEGIES) if s in set(frame.strategy)]
+    table = pd.crosstab(frame.strategy, frame.cpu).reindex(order)
+    return table.reset_index().rename_axis(columns=None)
+
+
+def machine_check_section(table: pd.DataFrame, diverged: pd.DataFrame) -> list[str]:
+    """The machine-check rule, its reruns' state and its table
+    (:func:`neuroarm.studies.machine_check.measure.check`)."""
+    parts = [rule_text("machine_check_rule.md")]
+    if table.empty:
+        return [*parts, "Not run yet.\n"]
+    if not diverged.empty:
+        parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
+    return [*parts, markdown(table)]
+
+
+def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
+    """Each strategy's paired difference from cyclic training per outcome; ``protocol``:
+    what the runs ran under, for the title (:func:`protocol_label`)."""
+    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(10, 3.6))
+    for axis, outcome in zip(axes, OUTCOMES, strict=True):
+        mine = results[results.outcome == outcome] if not results.empty else results
+        for i, (_, row) in enumerate(mine.iterrows()):
+            mean = row["mean difference"]
+            axis.errorbar([i], [mean], yerr=[[mean - row.low], [row.high - mean]],
+                          fmt="o", capsize=4)  # fmt: skip
+        axis.axhline(0.0, color="grey", linewidth=0.8)
+        axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
+        axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
+    fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
+                 f"interval; {protocol}",
+                 fontsize=9)  # fmt: skip
+    fig.tight_layout()
+    return fig
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    found = outcomes(settings.results_root)
+    frame, diverged = found.frame, found.diverged
+    checked, check_diverged = machine_check.check(settings.results_root, frame)
+    finished = finished_seeds(frame, diverged)
+    results = judged(compare(frame), finished)
+    missing = [f"{s}: {n}" for s, n in finished.items() if n < EXPECTED_SEEDS]
+    parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md")]
+    if missing:
+        counts = "; ".join(missing)
+        parts.append(f"\nNot complete (seeds finished, of {EXPECTED_SEEDS}): {counts}. "
+                     "Nothing is judged before every run is in.\n")  # fmt: skip
+    if not diverged.empty:
+        parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
+    if found.off_design:
+        parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")
+    parts += [
+        "\n## Paired differences\n",
+        markdown(results) if not results.empty else "Not run yet.\n",
+        "\n## Machines\n",
+        MACHINES,
+        markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
+        "\n## Machine check\n",
+        *machine_check_section(checked, check_diverged),
+    ]
+    written = [
+        write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
+        write_text(out / "pretraining.csv", results.to_csv(index=False)),
+        write_text(out / "machine_check.csv", checked.to_csv(index=False)),
+    ]
+    fig = figure(results, protocol_label(frame))
+    fig.savefig(out / "pretraining.png", dpi=120)
+    plt.close(fig)
+    return [*written, out / "pretraining.png"]

@@ -1,0 +1,76 @@
+"""The registry of studies: each output name of ``make figures`` and the study that writes
+it, and :func:`build`, which writes the ones asked for, all or nothing.
+
+paper             Figs 1-5, learning curves, Table 1, comparison.md|csv, steps_vs_distance
+readings          readings.md|csv, readings.png, sensitivity.png (the readings study)
+controllers       controllers.md|csv|png (PD / integral / SNN)
+precision         precision.md|csv (32 bits against 64)
+learning          learning.md|csv, learning_runs.csv, learning.png
+input_map         input_map.md|csv (sct against tfww, paired)
+input_scaling     input_scaling.md|csv (joint_range against calibrate)
+variance          variance.md|csv (targets against network)
+default_reading   default_reading.md|csv (the default on seeds 3-9)
+pretraining       pretraining.md|csv|png (pre-training strategies)
+target_sets       target_sets.md|csv|png, target_sets_summary.csv, target_sets_effects.csv
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
+from neuroarm.studies.common.staging import STAGING, move, remove_dead_staging
+from neuroarm.studies.controllers import report as controllers_report
+from neuroarm.studies.default_reading import report as default_reading_report
+from neuroarm.studies.input_map import report as input_map_report
+from neuroarm.studies.input_scaling import report as input_scaling_report
+from neuroarm.studies.learning import report as learning_report
+from neuroarm.studies.paper import outputs as paper_outputs
+from neuroarm.studies.precision import measure as precision
+from neuroarm.studies.pretraining import report as pretraining_report
+from neuroarm.studies.readings import report as readings_report
+from neuroarm.studies.target_sets import report as target_sets_report
+from neuroarm.studies.variance import report as variance_report
+from neuroarm.viz import figures
+
+Writer = Callable[[AnalysisSettings, Path], list[Path]]
+# output name -> its study's writer (settings, folder) -> the files written
+STUDIES: dict[str, Writer] = {
+    "paper": paper_outputs.write,
+    "readings": readings_report.write,
+    "controllers": controllers_report.write,
+    "precision": precision.write,
+    "learning": learning_report.write,
+    "input_map": input_map_report.write,
+    "input_scaling": input_scaling_report.write,
+    "variance": variance_report.write,
+    "default_reading": default_reading_report.write,
+    "pretraining": pretraining_report.write,
+    "target_sets": target_sets_report.write,
+}
+assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's studies"
+
+
+def build(settings: AnalysisSettings) -> list[Path]:
+    """Write each study of ``settings.outputs``, in the registry's order.
+
+    All or nothing: every file is written into a staging folder inside ``out_dir`` first
+    and moved into place (each move atomic) only once all of them are written, so an
+    error leaves the stored outputs as they were, never old and new mixed.
+    """
+    figures.set_style()
+    settings.out_dir.mkdir(parents=True, exist_ok=True)
+    remove_dead_staging(settings.out_dir)
+    staging = Path(tempfile.mkdtemp(prefix=f"{STAGING}{os.getpid()}-", dir=settings.out_dir))
+    try:
+        staged = []
+        for output, write in STUDIES.items():
+            if output in settings.outputs:
+                staged += write(settings, staging)
+        return [move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)

@@ -1,0 +1,108 @@
+"""The package's floors: every import between packages goes down, none goes back up.
+
+Floors, bottom first (docs/explanation/architecture.md): the parameter checks (and the
+package data); the arm and the adaptive network; the controller; the task; configs;
+runs; figures; studies; then the entry points (api, cli, sweep, startup). A
+function-local import between packages says on its line why it must be lazy.
+"""
+
+import ast
+from pathlib import Path
+
+import pytest
+from conftest import ROOT
+
+PACKAGE = ROOT / "src" / "neuroarm"
+FLOORS = [
+    {"checks", "data"},  # data: the rules and published numbers, no code
+    {"plant", "adaptation"},
+    {"control"},
+    {"task"},
+    {"config"},
+    {"runs"},
+    {"viz"},
+    {"studies"},
+    {"api", "cli", "sweep", "startup"},
+]
+FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
+# the modules longer than the 300 lines a module should keep under, as they stand; a new
+# one fails, and one brought under the limit must leave this list
+LONG_MODULES = {
+    "adaptation/dynamics.py", "adaptation/scaling.py", "adaptation/fused.py",
+    "runs/records.py", "config/validation.py", "studies/readings/measure.py",
+}  # fmt: skip
+
+
+def package_of(module: str) -> str:
+    """``neuroarm.a.b`` -> ``a``; ``neuroarm`` itself -> ``""``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def imports_of(tree: ast.AST) -> list[tuple[ast.stmt, str, bool]]:
+    """(statement, imported neuroarm module, inside a function) for every import."""
+    found: list[tuple[ast.stmt, str, bool]] = []
+
+    def visit(node: ast.AST, in_function: bool) -> None:
+        for child in ast.iter_child_nodes(node):
+            inside = in_function or isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef)
+            if isinstance(child, ast.ImportFrom) and (child.module or "").startswith("neuroarm"):
+                found.append((child, child.module, inside))
+            elif isinstance(child, ast.Import):
+                found.extend((child, a.name, inside) for a in child.names
+                             if a.name.startswith("neuroarm"))  # fmt: skip
+            visit(child, inside)
+
+    visit(tree, False)
+    return found
+
+
+def edges(package: Path = PACKAGE) -> list[tuple[str, str, str, int, bool, str]]:
+    """(from package, to package, file, line, local, line text) per cross-package import."""
+    rows = []
+    for path in sorted(package.rglob("*.py")):
+        module = ".".join(path.relative_to(package.parent).with_suffix("").parts)
+        source = path.read_text()
+        lines = source.splitlines()
+        for node, target, local in imports_of(ast.parse(source)):
+            a, b = package_of(module.removesuffix(".__init__")), package_of(target)
+            if a and b and a != b:
+                rows.append((a, b, str(path.relative_to(package)), node.lineno, local,
+                             lines[node.lineno - 1]))  # fmt: skip
+    return rows
+
+
+def upward(rows) -> list[str]:
+    return [f"{f}:{n}: {a} -> {b}" for a, b, f, n, _, _ in rows
+            if FLOOR.get(b, -1) > FLOOR.get(a, len(FLOORS))]  # fmt: skip
+
+
+def test_every_package_has_a_floor():
+    modules = {p.stem for p in PACKAGE.glob("*.py") if p.stem != "__init__"}
+    packages = {p.parent.name for p in PACKAGE.glob("*/__init__.py")}
+    assert modules | packages == set(FLOOR), "a new package needs its floor in FLOORS"
+
+
+def test_no_import_runs_back_up():
+    assert upward(edges()) == []
+
+
+def test_an_upward_import_is_caught(tmp_path):
+    """A checks module importing the runs (the floor above) is found, by hand."""
+    (tmp_path / "neuroarm" / "checks").mkdir(parents=True)
+    (tmp_path / "neuroarm" / "checks" / "x.py").write_text("from neuroarm.runs import a\n")
+    (tmp_path / "neuroarm" / "runs").mkdir()
+    (tmp_path / "neuroarm" / "runs" / "y.py").write_text("from neuroarm.checks import b\n")
+    assert upward(edges(tmp_path / "neuroarm")) == ["checks/x.py:1: checks -> runs"]
+
+
+def test_a_lazy_import_between_packages_says_why():
+    silent = [f"{f}:{n}" for _, _, f, n, local, text in edges() if local and "#" not in text]
+    assert silent == [], "a function-local import between packages needs a comment why"
+
+
+@pytest.mark.parametrize("limit", [300])
+def test_modules_stay_short(limit):
+    long = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
+            if len(p.read_text().splitlines()) > limit}  # fmt: skip
+    assert long == LONG_MODULES
