@@ -32,6 +32,7 @@ nav:
       - Run records, resume and divergence: reference/run-records.md
   - Explanation:
       - The paper and our reading of it: explanation/the-paper.md
+      - Glossary: explanation/glossary.md
       - Architecture: explanation/architecture.md
       - abr_control, the reference: explanation/abr-control.md
       - Speed and reliability: explanation/speed-and-reliability.md

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from neuroarm.studies.input_scaling import report as input_scaling_report
 from neuroarm.studies.paper import blocks as claims_blocks
+from neuroarm.studies.paper import plain_words
 from neuroarm.studies.target_sets import blocks as follow_on_blocks
 
 ROOT = Path(__file__).resolve().parents[4]
@@ -27,6 +28,7 @@ PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- en
 
 
 BLOCKS: dict[str, Callable[[Path], str]] = {
+    "plain-words": plain_words.plain_words,
     "verdicts": claims_blocks.verdicts,
     "input-map": claims_blocks.input_map,
     "input-scaling": input_scaling_report.block,

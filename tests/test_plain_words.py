@@ -1,0 +1,109 @@
+"""The README's plain-language summary, on comparison rows written by hand."""
+
+import pandas as pd
+import pytest
+
+from neuroarm.studies.paper.plain_words import (
+    DIVERGES,
+    INSIDE,
+    OUTSIDE,
+    reading_line,
+    reason,
+    seed_count,
+    summary_lines,
+)
+
+CLAIMS = {
+    "fewer_tasks_2500": "2500 neurons complete 10-15% fewer tasks than 5000",
+    "lr_1e-3_steps": "learning rate 1e-3: about 1400 steps per task",
+    "speedup_5_6_9": "tasks complete ~15% faster in test",
+}
+
+
+def row(id_, where, quantity, published, ours, verdict, seeds="", spread=None, prediction=""):
+    return {"id": id_, "where": where, "quantity": quantity, "published": published,
+            "ours": ours, "verdict": verdict, "seeds": seeds, "spread": spread,
+            "prediction": prediction}  # fmt: skip
+
+
+def table1(verdicts, prediction="inside (1-2, n=3)"):
+    names = ["mean test [steps]", "mean training [steps]", "test 95% CI [steps]",
+             "training 95% CI [steps]", "t-test p"]  # fmt: skip
+    published = ["757.3", "714.1", "743.9-770.7", "671.5-756.6", ">0.05"]
+    return [row(f"table1_4_{i}", "Table 1, 4 targets", q, p, "1.0", verdict,
+                "1/3 reproduced; s0: ...", "702.9 ± 212.0", prediction)
+            for i, (q, p, verdict)
+            in enumerate(zip(names, published, verdicts, strict=True))]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("seeds", "n"), [("2/6 reproduced; s0: x", 6), ("10/10 reproduced; s0: y", 10), ("", 1),
+                     (float("nan"), 1)],
+)  # fmt: skip
+def test_the_seeds_a_row_pools(seeds, n):
+    assert seed_count(seeds) == n
+
+
+@pytest.mark.parametrize(
+    ("verdict", "prediction", "expected"),
+    [
+        ("reproduced", "outside (1-2, n=3)", ""),  # reproduced: no reason, whatever else
+        ("not reproduced", "outside (1-2, n=3)", OUTSIDE),
+        ("not reproduced", "inside (1-2, n=3)", INSIDE),
+        ("direction only", "inside (1-2, n=3)", INSIDE),
+        ("seeds disagree", "outside (1-2, n=3)", OUTSIDE),
+        ("not reproduced", "", ""),  # no interval: no clause
+        ("diverged", "", DIVERGES),
+        ("not run yet", "outside (1-2, n=3)", ""),
+    ],
+)
+def test_the_reason_clause_by_hand(verdict, prediction, expected):
+    assert (
+        reason(pd.Series(row("x", "w", "q", "1", "2", verdict, prediction=prediction))) == expected
+    )
+
+
+def test_one_claim_one_line_in_words():
+    frame = pd.DataFrame([
+        row("fewer_tasks_2500", "text on Fig 2", "fewer tasks completed [%]", "10-15", "-0.6",
+            "not reproduced", "0/10 reproduced; s0: ...", "-0.7 ± 2.3", "outside (-6.0-4.6, n=10)"),
+        row("lr_1e-3_steps", "text on Fig 3", "mean steps per task", "~1400.0",
+            "test task 807, step 1920 (3 diverged)", "diverged"),
+    ])  # fmt: skip
+    assert summary_lines(frame, CLAIMS) == [
+        "- **Fig 2**, 2500 neurons complete 10-15% fewer tasks than 5000: ours -0.7 ± 2.3% "
+        f"(10 seeds): not reproduced; {OUTSIDE}.",
+        "- **Fig 3**, learning rate 1e-3: about 1400 steps per task: ours diverged (test task "
+        f"807, step 1920 (3 diverged)): not measurable; {DIVERGES}.",
+    ]
+
+
+def test_table_1s_five_numbers_are_one_claim_reproduced_only_if_all_are():
+    every = summary_lines(pd.DataFrame(table1(["reproduced"] * 5)), CLAIMS)
+    assert every == [
+        "- **Table 1, 4 targets**: the paper mean test 757.3 and training 714.1 steps, t-test p "
+        ">0.05; ours test 702.9 ± 212.0 steps (3 seeds), training 702.9 ± 212.0 steps (3 "
+        "seeds): reproduced."
+    ]
+    four = summary_lines(pd.DataFrame(table1(["reproduced"] * 4 + ["not reproduced"])), CLAIMS)
+    assert four[0].endswith(
+        ": 4 of 5 numbers reproduced; the paper's values within what another draw of targets "
+        "and network gives."
+    )
+    outside = table1(["not reproduced"] * 5, prediction="outside (1-2, n=3)")
+    line = summary_lines(pd.DataFrame(outside), CLAIMS)[0]
+    assert line.endswith(
+        ": 0 of 5 numbers reproduced; the paper's mean test, mean training, test 95% CI, "
+        "training 95% CI, t-test p further from ours than another draw of targets and network "
+        "goes."
+    )
+
+
+def test_the_reading_line_says_when_the_input_was_the_clipped_one():
+    assert reading_line("best_fit", "gravity x4 / mid") == (
+        "Reading `best_fit` (gravity x4 / mid), input map sct, input scaling calibrate (the "
+        "clipped input, constant within a few tasks: see the input scaling below):\n"
+    )
+    assert reading_line("best_fit", "gravity x4 / tight / scaling joint_range / map tfww") == (
+        "Reading `best_fit` (gravity x4 / tight), input map tfww, input scaling joint_range:\n"
+    )
