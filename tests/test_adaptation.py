@@ -9,7 +9,8 @@ from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 
 
 def small(**kwargs):
-    params = {"n_input": 4, "n_output": 2, "n_neurons": 60, "n_ensembles": 2, "seed": 3}
+    params = {"n_input": 4, "n_output": 2, "n_neurons": 60, "n_ensembles": 2, "seed": 3,
+              "backend": "nengo"}  # fmt: skip
     return DynamicsAdaptation(**{**params, **kwargs})
 
 

@@ -109,7 +109,7 @@ def test_without_the_references_ensemble_the_output_differs():
     network = DynamicsAdaptation(
         10, 5, 400, n_ensembles=1, learning_rate=f["pes_learning_rate"].item(),
         seed=f["seed"].item(), radius=f["radius"].item(), intercepts=[f["intercepts"]],
-        encoders=[f["encoders"]],
+        encoders=[f["encoders"]], backend="nengo",
     )  # fmt: skip
     outputs = np.array(
         [network.step(x, t) for x, t in zip(f["learn_x"], f["learn_training"], strict=True)]

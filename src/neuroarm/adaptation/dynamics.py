@@ -105,7 +105,8 @@ class DynamicsAdaptation:
     tau_rc, tau_ref
         LIF membrane and refractory time constants [s].
     backend
-        Which simulator steps the network; see :data:`BACKENDS`.
+        Which simulator steps the network, :data:`BACKENDS`; no default: a run's comes
+        from its config (``adaptation.backend``), a script says which it means.
     adaptive_threads
         ``fused`` only: choose its thread count from its step times (1 or numba's).
     precision
@@ -138,7 +139,7 @@ class DynamicsAdaptation:
         pes_pre_synapse: float = 0.005,
         tau_rc: float = 0.02,
         tau_ref: float = 0.002,
-        backend: str = "nengo",
+        backend: str,
         adaptive_threads: bool = False,
         precision: int = 64,
     ) -> None:
