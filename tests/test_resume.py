@@ -20,6 +20,7 @@ from neuroarm.runs.records import (
     load_tasks,
     read_metadata,
     read_task_log,
+    task_lines,
 )
 from neuroarm.runs.runner import run
 from neuroarm.task.loop import ClosedLoop
@@ -57,15 +58,17 @@ def test_a_crashed_run_resumes_to_the_same_tasks(tiny_config, tmp_path, monkeypa
     assert checkpoint.load(run_dir) is None, "a finished run keeps no checkpoint"
 
 
-def crashed_run(tiny_config, results_root, monkeypatch, overrides=("checkpoint.every_tasks=10",)):
-    """A run killed in its fifth task (checkpoint after 3, 4 tasks in the log)."""
+def crashed_run(
+    tiny_config, results_root, monkeypatch, overrides=("checkpoint.every_tasks=10",), at=5
+):
+    """A run killed in its task ``at`` (the fifth: checkpoint after 3, 4 tasks in the log)."""
     cfg = tiny_config(*overrides, f"results_root={results_root}")
     reach = ClosedLoop.reach
     calls = {"n": 0}
 
     def crash_in_task_five(self, *args, **kwargs):
         calls["n"] += self.adapter is not None  # not the PD-only calibration reaches
-        if calls["n"] == 5:
+        if calls["n"] == at:
             raise RuntimeError("simulated crash")
         return reach(self, *args, **kwargs)
 
@@ -242,6 +245,26 @@ def test_a_deleted_task_log_is_refused_with_its_remedy(tiny_config, tmp_path, mo
     with pytest.raises(DamagedRecord, match=r"holds 0 finished tasks but the checkpoint 3; "
                        r"rerun with checkpoint.resume=false"):  # fmt: skip
         run(cfg)
+
+
+def test_a_deleted_checkpoint_is_refused_with_its_remedy(tiny_config, tmp_path, monkeypatch):
+    """Four tasks in the log, a checkpoint written after the third (the phase boundary),
+    then deleted: a silent start from task 0 would drop four finished tasks."""
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch)
+    (run_dir / checkpoint.CHECKPOINT_FILE).unlink()
+    with pytest.raises(DamagedRecord, match=r"4 finished tasks but no checkpoint \(one was "
+                       r"written after task 3\); rerun with checkpoint.resume=false"):  # fmt: skip
+        run(cfg)
+    assert len(load_tasks(run_dir)) == 4, "the finished tasks are kept"
+
+
+def test_a_run_killed_before_its_first_checkpoint_starts_over(tiny_config, tmp_path, monkeypatch):
+    """Just inside the rule: a task in the log, but none after which a checkpoint was due
+    (the first comes after task 3): the run starts over, as before."""
+    cfg, run_dir = crashed_run(tiny_config, tmp_path, monkeypatch, at=3)
+    assert len(task_lines(run_dir / TASKS_LOG)) == 2
+    assert checkpoint.load(run_dir) is None
+    assert len(load_tasks(run(cfg))) == 5
 
 
 def test_invalid_metadata_is_refused_unless_no_task_is_lost(tiny_config, tmp_path, monkeypatch):

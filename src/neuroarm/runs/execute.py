@@ -28,9 +28,12 @@ from neuroarm.runs.progress import RunProgress, wants_bar
 from neuroarm.runs.records import (
     STATUS_COMPLETE,
     STATUS_DIVERGED,
+    TASKS_LOG,
+    DamagedRecord,
     RunRecorder,
     TaskRecord,
     read_metadata,
+    task_lines,
 )
 from neuroarm.runs.saturation import saturation_words
 from neuroarm.runs.trajectories import TrajectoryRecorder, chosen_tasks
@@ -50,11 +53,27 @@ def resume_point(run: Run) -> Checkpoint | None:
         return None
     saved = checkpoint.load(run.run_dir)
     if saved is None:
+        _refuse_a_lost_checkpoint(run)
         return None
     run.loop.arm.set_state_from(saved.arm)
     run.network.set_state(saved.network)
     log.info("resuming %s after task %d of %d", run.run_dir, saved.tasks_done, len(run.tasks))
     return saved
+
+
+def _refuse_a_lost_checkpoint(run: Run) -> None:
+    """Raise :class:`DamagedRecord` if the task log holds a task after which a checkpoint
+    was written (every ``checkpoint.every_tasks`` tasks and at phase boundaries) but
+    there is none: it was deleted, and starting over would silently drop those tasks. A
+    run killed before its first checkpoint starts over, as it must."""
+    log_file = run.run_dir / TASKS_LOG
+    done = len(task_lines(log_file)) if log_file.exists() else 0
+    written = [k for k in range(1, min(done, len(run.tasks)) + 1) if wants_checkpoint(run, k)]
+    if written:
+        raise DamagedRecord(
+            f"{run.run_dir}: {done} finished tasks but no checkpoint (one was written after "
+            f"task {written[-1]}); rerun with checkpoint.resume=false to start this run over"
+        )
 
 
 def metadata_at_start(run: Run, resumed: Checkpoint | None) -> dict[str, Any]:
