@@ -13,7 +13,7 @@ import pytest
 from conftest import ROOT, TINY
 
 from neuroarm.runs import checkpoint
-from neuroarm.runs.lock import NotWritable, RunInProgress, run_lock
+from neuroarm.runs.lock import LOCK_FILE, NotWritable, RunInProgress, remove_if_free, run_lock
 from neuroarm.runs.records import (
     TASKS_LOG,
     DamagedRecord,
@@ -314,3 +314,14 @@ def test_a_resumed_run_counts_every_step_of_both_segments(tiny_config, tmp_path,
     meta = read_metadata(run_dir)
     assert meta["total_steps"] == int(tasks.steps.sum())
     assert meta["ms_per_step"] == pytest.approx(1000 * meta["wall_s"] / meta["total_steps"])
+
+
+def test_the_lock_file_is_removed_only_by_a_process_that_can_take_it(tmp_path):
+    """A refused run's clean-up leaves another process's lock (and its directory) alone,
+    and removes a lock no one holds."""
+    held = tmp_path / "held"
+    with run_lock(held):
+        assert remove_if_free(held) is False
+        assert (held / LOCK_FILE).exists()
+    assert remove_if_free(held) is True and not (held / LOCK_FILE).exists()
+    assert remove_if_free(tmp_path / "never") is True

@@ -55,3 +55,22 @@ def run_lock(run_dir: Path) -> Iterator[None]:
         lock.write(str(os.getpid()))
         lock.flush()
         yield
+
+
+def remove_if_free(run_dir: Path) -> bool:
+    """Remove ``<run_dir>/.lock`` only while holding it: True if it is gone (or was never
+    there), False if another process holds it (and so the run directory)."""
+    path = Path(run_dir) / LOCK_FILE
+    try:
+        lock = open(path, "r+", encoding="utf-8")
+    except FileNotFoundError:
+        return True
+    except OSError:
+        return False
+    with lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return False
+        path.unlink(missing_ok=True)  # released as the file closes
+    return True

@@ -23,7 +23,7 @@ from neuroarm.config.validation import ConfigError, validate
 from neuroarm.runs import checkpoint, provenance
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import AfterRun, execute
-from neuroarm.runs.lock import LOCK_FILE, run_lock
+from neuroarm.runs.lock import remove_if_free, run_lock
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
@@ -209,10 +209,12 @@ def _empty_run_dir(cfg: DictConfig) -> Path | None:
 
 
 def _remove_empty(run_dir: Path, results_root_text: str) -> None:
-    """Remove the lock file, then the run directory and every empty folder above it up to
+    """Remove the lock file (only while holding it: another process's run keeps its
+    directory), then the run directory and every empty folder above it up to
     ``results_root`` (an ``experiment_name`` of ``a/b`` made two), and an empty folder that
     a ``..`` in ``results_root`` stepped out of (``x/../y`` made ``x`` to leave it)."""
-    (run_dir / LOCK_FILE).unlink(missing_ok=True)
+    if not remove_if_free(run_dir):
+        return
     if not results_root_text.strip():  # a blank root (refused) put <experiment>/<run> at
         # "/" (Hydra's "${results_root}/...") or under a folder named by the blanks
         for directory in (run_dir, run_dir.parent, run_dir.parent.parent):
