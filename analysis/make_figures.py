@@ -17,7 +17,8 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import hydra
 from omegaconf import DictConfig
 
-from neuroarm.cli import run_app
+from neuroarm.cli import EXIT_DAMAGED_RECORD, run_app
+from neuroarm.runs.damage import damage_line, damaged_records
 from neuroarm.studies.common.experiments import DuplicateRuns
 from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.controllers.energy import EnergyConstants
@@ -48,6 +49,13 @@ def main(cfg: DictConfig) -> None:
         )
     except ValueError as error:
         sys.exit(f"neuroarm: invalid analysis config: {error}")
+    roots = dict.fromkeys(
+        [settings.results_root, settings.readings_root, settings.controllers_root]
+    )
+    damaged = [found for root in roots for found in damaged_records(root)]
+    if damaged and not cfg.skip_damaged:
+        print(f"neuroarm: {damage_line(damaged)}", file=sys.stderr)
+        sys.exit(EXIT_DAMAGED_RECORD)
     try:
         written = build(settings)
     except (NoRuns, DuplicateRuns) as error:

@@ -20,6 +20,7 @@ outputs: [paper, readings, controllers, precision, learning, input_map, input_sc
                           # the pre-training strategies (pretraining.md); target_sets: what
                           # makes a target set learn faster (target_sets.md)
 replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
+skip_damaged: false       # true: leave damaged run records out (each logged); false: refuse, status 4
 
 # the readings the paper's outputs are made for (issue 15), each by its name in the
 # readings study; a run counts for the reading its stored config is under. The first

@@ -240,3 +240,68 @@ def test_an_empty_results_root_is_refused(tmp_path, root):
     assert done.returncode == 2 and "results_root" in done.stderr, done.stderr
     assert list(tmp_path.iterdir()) == []
     assert not Path("/default").exists()  # Hydra's "${results_root}/default/..." at "/"
+
+
+def _copy_record(run_dir: Path, root: Path) -> Path:
+    """The committed layout of ``run_dir`` (its three small files) under ``root``."""
+    copy = root / run_dir.parent.name / run_dir.name
+    copy.mkdir(parents=True)
+    for name in (CONFIG_FILE, "metadata.json", TASKS_TABLE):
+        (copy / name).write_bytes((run_dir / name).read_bytes())
+    return copy
+
+
+@pytest.mark.parametrize(
+    ("damage", "why"),
+    [
+        (None, None),
+        (lambda d: (d / "metadata.json").write_text("<<<<<<< HEAD\n"), "cannot be read"),
+        (lambda d: (d / "metadata.json").write_text("[]"), "holds no run status"),
+        (lambda d: (d / "metadata.json").unlink(), "tasks.parquet without metadata.json"),
+        (lambda d: (d / CONFIG_FILE).write_text(""), "empty or missing config.yaml"),
+        (lambda d: (d / TASKS_TABLE).unlink(), "without its tasks.parquet"),
+        (lambda d: (d / TASKS_TABLE).write_bytes(b"PAR1 not a table"), "cannot be read"),
+    ],
+)
+def test_every_damage_of_a_committed_record_is_named(finished, tmp_path, damage, why):
+    from neuroarm.runs.damage import damaged_records
+
+    record = _copy_record(finished[1], tmp_path / "root")
+    if damage is not None:
+        damage(record)
+    found = damaged_records(tmp_path / "root")
+    assert [w for _, w in found if why in w] == ([] if why is None else [found[0][1]])
+    assert len(found) == (0 if why is None else 1)
+
+
+def test_an_unfinished_run_is_not_damaged(finished, tmp_path):
+    import json
+
+    from neuroarm.runs.damage import damaged_records
+
+    record = _copy_record(finished[1], tmp_path / "root")
+    meta = json.loads((record / "metadata.json").read_text())
+    (record / "metadata.json").write_text(json.dumps({**meta, "status": "running"}))
+    (record / TASKS_TABLE).unlink()
+    assert damaged_records(tmp_path / "root") == []
+
+
+def test_the_report_refuses_a_damaged_record_unless_told_to_skip(finished, tmp_path):
+    """make figures over a root with a damaged record: one line naming it and status 4
+    before anything is written; skip_damaged=true writes the report without it."""
+    from conftest import ROOT
+
+    root = tmp_path / "root"
+    record = _copy_record(finished[1], root)
+    (record / "metadata.json").write_text("<<<<<<< HEAD\n")
+    args = [sys.executable, str(ROOT / "analysis/make_figures.py"), f"results_root={root}",
+            f"readings.results_root={root}", f"controllers.results_root={root}",
+            f"out_dir={tmp_path / 'out'}", "outputs=[precision]"]  # fmt: skip
+    refused = subprocess.run(args, capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert refused.returncode == 4, refused.stderr
+    assert refused.stderr.strip().count("\n") == 0
+    assert f"damaged run record {record}: metadata.json cannot be read" in refused.stderr
+    assert not any((tmp_path / "out").rglob("*.*")), "nothing written"
+    skipped = subprocess.run([*args, "skip_damaged=true"], capture_output=True, text=True,
+                             cwd=tmp_path, timeout=300)  # fmt: skip
+    assert skipped.returncode == 0, skipped.stderr

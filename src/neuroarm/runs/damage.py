@@ -1,0 +1,65 @@
+"""Which run records under a results root cannot be read as written, so that a report
+never passes over one in silence (``analysis/make_figures.py`` refuses to write while
+there is one, unless ``skip_damaged=true``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pyarrow.parquet as pq
+
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, TASKS_TABLE
+
+RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
+
+
+def damage_of(run_dir: Path) -> str | None:
+    """Why the record in ``run_dir`` cannot be read as written, or None if it can.
+
+    Damaged: a ``metadata.json`` that is not a JSON object with a ``status``; a finished
+    record (complete or diverged) without a readable ``tasks.parquet`` or with an empty
+    or missing ``config.yaml``; a ``tasks.parquet`` without ``metadata.json``. An
+    unfinished run (``running``) is not damaged: it is not in any report yet.
+    """
+    meta_path, table = run_dir / METADATA_FILE, run_dir / TASKS_TABLE
+    if not meta_path.exists():
+        return f"{TASKS_TABLE} without {METADATA_FILE}" if table.exists() else None
+    try:
+        meta = json.loads(meta_path.read_text())
+    except (OSError, ValueError) as error:
+        return f"{METADATA_FILE} cannot be read ({type(error).__name__})"
+    if not isinstance(meta, dict) or "status" not in meta:
+        return f"{METADATA_FILE} holds no run status"
+    if meta["status"] not in FINAL_STATUSES:
+        return None
+    config = run_dir / CONFIG_FILE
+    if not config.exists() or not config.read_text().strip():
+        return f"a finished record with an empty or missing {CONFIG_FILE}"
+    if not table.exists():
+        return f"a finished record without its {TASKS_TABLE}"
+    try:
+        pq.ParquetFile(table)
+    except (OSError, ValueError) as error:  # ArrowInvalid is a ValueError
+        return f"{TASKS_TABLE} cannot be read ({type(error).__name__})"
+    return None
+
+
+def damaged_records(results_root: Path) -> list[tuple[Path, str]]:
+    """(run directory, why) for every damaged record under ``results_root``
+    (``<experiment>/<run>/``), in path order."""
+    found = []
+    for run_dir in sorted(p for p in Path(results_root).glob("*/*") if p.is_dir()):
+        if any((run_dir / name).exists() for name in RECORD_FILES):
+            why = damage_of(run_dir)
+            if why is not None:
+                found.append((run_dir, why))
+    return found
+
+
+def damage_line(damaged: list[tuple[Path, str]]) -> str:
+    """One line naming the first damaged record, how many more there are, and the remedy."""
+    (first, why), more = damaged[0], len(damaged) - 1
+    others = f" (and {more} more)" if more else ""
+    return (f"damaged run record {first}: {why}{others}; repair or remove it, or "
+            "skip_damaged=true leaves damaged records out of the report")  # fmt: skip
