@@ -23,7 +23,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
-from neuroarm.studies.common.staging import STAGING, move, remove_dead_staging
+from neuroarm.studies.common.staging import STAGING, publish, remove_dead_staging
 from neuroarm.studies.controllers import report as controllers_report
 from neuroarm.studies.default_reading import report as default_reading_report
 from neuroarm.studies.input_map import report as input_map_report
@@ -59,8 +59,9 @@ def build(settings: AnalysisSettings) -> list[Path]:
     """Write each study of ``settings.outputs``, in the registry's order.
 
     All or nothing: every file is written into a staging folder inside ``out_dir`` first
-    and moved into place (each move atomic) only once all of them are written, so an
-    error leaves the stored outputs as they were, never old and new mixed.
+    and published only once all of them are written, in one atomic exchange of the whole
+    folder (:func:`~neuroarm.studies.common.staging.publish`), so an error or a kill
+    leaves the stored outputs as they were, never old and new mixed.
     """
     figures.set_style()
     settings.out_dir.mkdir(parents=True, exist_ok=True)
@@ -71,6 +72,6 @@ def build(settings: AnalysisSettings) -> list[Path]:
         for output, write in STUDIES.items():
             if output in settings.outputs:
                 staged += write(settings, staging)
-        return [move(path, settings.out_dir / path.relative_to(staging)) for path in staged]
+        return publish(settings.out_dir, staging, staged)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
