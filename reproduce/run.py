@@ -20,7 +20,7 @@ import hydra
 from omegaconf import DictConfig
 
 from neuroarm.api import write_plots
-from neuroarm.cli import SKIPPED, exit_on_config_error, run_app
+from neuroarm.cli import SKIPPED, exit_on_config_error, note_skipped, run_app
 from neuroarm.runs.lock import RunInProgress
 from neuroarm.runs.runner import run
 from neuroarm.sweep import multirun, task_overrides
@@ -35,7 +35,8 @@ def main(cfg: DictConfig) -> str | None:
             if not multirun():
                 raise  # one run: one line and status 3
             print(f"neuroarm: skipped: {error}", file=sys.stderr, flush=True)
-            return SKIPPED  # a sweep goes on with its other points
+            note_skipped(task_overrides())
+            return SKIPPED  # a sweep goes on with its other points, then exits 3
     return None
 
 

@@ -124,10 +124,27 @@ def test_a_sweep_skips_a_point_another_process_holds_and_goes_on(tmp_path, compo
     held = compose_config(*TINY, "n_neurons=30", f"results_root={results}", "experiment_name=sweep")
     with run_lock(Path(held.results_root) / "sweep" / held.run_name):
         result = run_cli("-m", "n_neurons=30,40", *TINY[1:], "experiment_name=sweep", cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
+    assert result.returncode == 3, result.stderr  # its own status, once the rest is done
     assert sorted(find_runs(results, "sweep").n_neurons) == [40]
     assert "neuroarm: skipped: " in result.stderr
     assert "the sweep skipped 1 point(s) another process holds" in result.stderr
+
+
+def test_a_parallel_sweep_that_skipped_a_point_exits_3(tmp_path, compose_config):
+    """Under joblib the jobs run in worker processes; the sweep still knows what they
+    skipped. A sweep that skipped nothing exits 0 (just outside the rule)."""
+    results = tmp_path / "results"
+    held = compose_config(*TINY, "n_neurons=30", f"results_root={results}", "experiment_name=par")
+    parallel = ("hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "adaptation.threads=1")
+    with run_lock(Path(held.results_root) / "par" / held.run_name):
+        result = run_cli("-m", "n_neurons=30,40", *TINY[1:], "experiment_name=par", *parallel,
+                         cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 3, result.stderr
+    assert "the sweep skipped 1 point(s) another process holds (rerun" in result.stderr
+    again = run_cli("-m", "n_neurons=30,40", *TINY[1:], "experiment_name=par", *parallel,
+                    cwd=tmp_path)  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    assert sorted(find_runs(results, "par").n_neurons) == [30, 40]
 
 
 def test_a_refused_run_under_a_dotted_results_root_leaves_no_folder(tiny_config, tmp_path):

@@ -12,8 +12,12 @@ import contextlib
 import dataclasses
 import errno
 import os
+import shutil
 import sys
+import tempfile
+import time
 from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import Any
 
 from hydra.errors import HydraException
@@ -90,25 +94,38 @@ def exit_on_config_error() -> Iterator[None]:
 
 
 SKIPPED = "skipped"  # what a sweep's job returns for a point another process holds
+# a folder where each skipped job of this sweep leaves a file, in whichever process (the
+# basic launcher's jobs run in the main process, joblib's in workers that inherit it)
+SKIPPED_DIR = "NEUROARM_SWEEP_SKIPPED"
+_sweep_skipped: list[str] = []  # the points the last sweep of this process skipped
+
+
+def note_skipped(overrides: list[str]) -> None:
+    """Leave a file naming a point this sweep skipped, for :class:`SweepSummary`."""
+    where = os.environ.get(SKIPPED_DIR)
+    if where and Path(where).is_dir():
+        Path(where, f"{os.getpid()}-{time.monotonic_ns()}").write_text(" ".join(overrides))
 
 
 class SweepSummary(Callback):
     """At a sweep's end, one line naming the points it skipped because another process
-    held them (Hydra callback; with the basic launcher, whose jobs run in this process;
-    other launchers' jobs print their own line as they skip)."""
+    held them (Hydra callback; each skipped job also prints its own line as it skips),
+    and the sweep's exit status is then 3 (:func:`run_app`)."""
 
-    def __init__(self) -> None:
-        self.skipped: list[str] = []
-
-    def on_job_end(self, config: Any, job_return: Any, **kwargs: Any) -> None:
-        if getattr(job_return, "_return_value", None) == SKIPPED:
-            self.skipped.append(" ".join(job_return.overrides))
+    def on_multirun_start(self, config: Any, **kwargs: Any) -> None:
+        _sweep_skipped.clear()
+        os.environ[SKIPPED_DIR] = tempfile.mkdtemp(prefix="neuroarm-skipped-")
 
     def on_multirun_end(self, config: Any, **kwargs: Any) -> None:
-        if self.skipped:
+        where = Path(os.environ.pop(SKIPPED_DIR, ""))
+        if not where.name or not where.is_dir():
+            return
+        _sweep_skipped.extend(p.read_text() for p in sorted(where.iterdir()))
+        shutil.rmtree(where, ignore_errors=True)
+        if _sweep_skipped:
             print(
-                f"neuroarm: the sweep skipped {len(self.skipped)} point(s) another process "
-                "holds (rerun the same command once it is done): " + "; ".join(self.skipped),
+                f"neuroarm: the sweep skipped {len(_sweep_skipped)} point(s) another process "
+                "holds (rerun the same command once it is done): " + "; ".join(_sweep_skipped),
                 file=sys.stderr,
                 flush=True,
             )
@@ -130,7 +147,8 @@ class CtrlCStopsRuns(Callback):
 def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
     """Run a ``@hydra.main`` function; a config error becomes one line and status 2, a
     place that cannot be written one line and status 5 (naming ``writes``, the key that
-    chooses it), an interrupt (Ctrl-C, or SIGTERM) one line and status 130 (143)."""
+    chooses it), an interrupt (Ctrl-C, or SIGTERM) one line and status 130 (143), a sweep
+    that skipped points another process held status 3 once its other points are done."""
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
     try:
         app()
@@ -154,4 +172,4 @@ def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
             raise
         print(f"neuroarm: {NotWritable.line(error, writes)}", file=sys.stderr)
         return EXIT_NOT_WRITABLE
-    return 0
+    return EXIT_RUN_IN_PROGRESS if _sweep_skipped else 0
