@@ -87,8 +87,8 @@ def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     # R^2 over Table 1's runs, whose conditions differ in nothing but their targets
     table1 = frame[frame.experiment == "fig4_target_count"]
     r2 = {column: explained(table1, column) for column in ("train_mean", "test_mean")}
-    frame = frame.assign(reading=frame.reading.map(with_map))
-    figure = figures.steps_against_distance(frame, r2)
+    # the figure's legend names every map; the CSV keeps the readings' own names
+    figure = figures.steps_against_distance(frame.assign(reading=frame.reading.map(with_map)), r2)
     written = figures.save(figure, out, "steps_vs_distance", formats=("png",))
     return [*written, write_text(out / "steps_vs_distance.csv", frame.to_csv(index=False))]
 
