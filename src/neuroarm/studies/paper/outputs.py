@@ -17,6 +17,7 @@ from neuroarm.studies.common.experiments import (
     published,
 )
 from neuroarm.studies.common.settings import AnalysisSettings
+from neuroarm.studies.paper import against
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.geometry import distance_frame, explained
 from neuroarm.studies.paper.report import comparison_markdown, write_table1
@@ -130,6 +131,8 @@ def _outputs_of(
     rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
     rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
     markdown_text = comparison_markdown(rows, study, comparison, other_readings)
+    against_us = against.figure(against.points(rows), label)
+    written += figures.save(against_us, out, "paper_vs_us", formats=("png",))
     written += [
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),
