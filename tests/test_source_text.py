@@ -6,7 +6,8 @@ import re
 import pytest
 from conftest import ROOT
 
-ISSUE = re.compile(r"\bissues? #?\d+\b|(?<![\w&])#\d+\b", re.I)
+# an issue number: "issue 14", "#41" (up to four digits: "#999999" is a colour)
+ISSUE = re.compile(r"\bissues? #?\d+\b|(?<![\w&])#\d{1,4}\b", re.I)
 # a word of 7-40 hex digits with at least one digit and one letter, not a 0x literal
 HASH = re.compile(r"(?<![\w.])(?=[0-9a-f]*\d)(?=[0-9a-f]*[a-f])[0-9a-f]{7,40}\b")
 SOURCES = sorted((ROOT / "src" / "neuroarm").rglob("*.py"))
@@ -24,6 +25,7 @@ def history_in(text: str) -> list[str]:
         ("see #41 for the lock", ["#41"]),
         ("a mask 0xdeadbeef1 and 1.5e-05 and a run digest d0270b0e", ["d0270b0e"]),
         ("shape (3, 11), dt 0.001, 1234567 steps, tissues 12", []),
+        ('the colours "#999999" and "#009E73"', []),
     ],
 )
 def test_history_is_found_by_hand(text, found):
