@@ -393,6 +393,7 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
         assert {f"{stem}.png", f"{stem}.pdf"} <= names
         image = matplotlib.image.imread(out / f"{stem}.png")
         assert image.shape[0] > 200 and image.std() > 0.01, f"{stem}.png is not blank"
+    assert "paper_vs_us.png" in names
     table = pd.read_csv(out / "table1.csv")
     assert list(table.targets) == [4, 5, 6, 7, 8, 9]
     assert not np.isnan(table.loc[0, "mean test (ours)"])
@@ -410,7 +411,9 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
 @pytest.mark.reports
 def test_build_with_no_runs_at_all(tmp_path):
     written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
-    assert len(written) == 27
+    # Figs 1-5, load sensitivity and 5 learning-curve sets (png + pdf: 22), Table 1 (3),
+    # comparison.md and .csv (2), paper_vs_us.png (1)
+    assert len(written) == 28
     assert set(pd.read_csv(tmp_path / "out" / "comparison.csv").verdict) == {NOT_RUN}
 
 
@@ -497,7 +500,7 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, 
     assert 5 not in study["fig4_target_count"] and 4 in study["fig4_target_count"]
     assert "skipping" in caplog.text and "t5" in caplog.text
     written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
-    assert len(written) == 27
+    assert len(written) == 28  # as with no runs at all: every file is written
 
 
 @pytest.mark.reports
