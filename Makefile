@@ -23,9 +23,9 @@ QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 MAP_SEEDS ?= 0 1 2
 
 # the claims study's runs (src/neuroarm/data/default_reading_rule.md, prediction_rule.md,
-# variance_rule.md), both readings; resumable, finished runs skipped. The rules' runs were
-# made with the calibrated scaling; CLAIM_SCALING=joint_range makes them on the default.
-CLAIM_SCALING ?= calibrate
+# variance_rule.md), both readings; resumable, finished runs skipped. They are made on the
+# default input (joint_range); CLAIM_SCALING=calibrate makes the earlier, clipped ones.
+CLAIM_SCALING ?= joint_range
 CLAIM_RUN = $(PYTHON) reproduce/run.py -m results_root=$(RESULTS) record.plots=false arm.input_scaling.mode=$(CLAIM_SCALING) $(ARGS)
 
 .PHONY: lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \

@@ -57,6 +57,29 @@ def test_the_rules_runs(compose_config, overrides, counts):
 
 
 @pytest.mark.parametrize(
+    ("scaling", "expected"),
+    [
+        ("joint_range", {"best_fit": "gravity x4 / mid / scaling joint_range",
+                         "spec": "gravity x4 / spec / scaling joint_range"}),
+        ("calibrate", {"best_fit": "gravity x4 / mid", "spec": "gravity x4 / spec"}),
+    ],
+)  # fmt: skip
+def test_the_readings_compared_under_each_scaling(compose_config, scaling, expected):
+    assert dr.readings(scaling) == expected
+    for key, name in expected.items():
+        cfg = compose_config("seed=3", f"reading={key}", f"arm.input_scaling.mode={scaling}")
+        assert under_reading(name)(cfg)
+        other = "calibrate" if scaling == "joint_range" else "joint_range"
+        cfg = compose_config("seed=3", f"reading={key}", f"arm.input_scaling.mode={other}")
+        assert not under_reading(name)(cfg)
+
+
+def test_a_scaling_the_rule_was_not_applied_under_is_refused():
+    with pytest.raises(ValueError, match="not 'fixed'"):
+        dr.readings("fixed")
+
+
+@pytest.mark.parametrize(
     ("best", "spec", "finished", "expected"),
     [
         (5, 5, 56, dr.BEST_FIT_STAYS),  # a tie keeps the best fit
@@ -87,16 +110,18 @@ PAPER_LIKE = {
 FLAT = {key: (spread(700, len(train)), spread(700, 50)) for key, (train, _) in PAPER_LIKE.items()}
 
 
-def write_runs(compose_config, root, reading, outcomes, seeds, status="complete"):
+def write_runs(
+    compose_config, root, reading, outcomes, seeds, status="complete", scaling="joint_range"
+):
     for experiment, override in CONDITIONS:
         base = compose_config(
             f"+experiment={experiment}", override, f"reading={reading}",
-            "arm.input_scaling.mode=calibrate",  # the rule's runs' scaling
+            f"arm.input_scaling.mode={scaling}",
         )  # fmt: skip
         train, test = outcomes[override]
         for seed in seeds:
             cfg = OmegaConf.merge(base, {"seed": seed})
-            run_dir = root / experiment / f"{reading}_{override}_s{seed}"
+            run_dir = root / experiment / f"{scaling}_{reading}_{override}_s{seed}"
             run_dir.mkdir(parents=True)
             tasks = task_table(train, test)
             if status == "diverged":
@@ -120,7 +145,9 @@ def test_seeds_3_to_9_decide_and_earlier_seeds_do_not_enter(compose_config, tmp_
     write_runs(compose_config, tmp_path, "spec", PAPER_LIKE, new)
     # seeds 0-2 of the best fit as published: they must change nothing
     write_runs(compose_config, tmp_path, "best_fit", PAPER_LIKE, range(3))
-    best, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN)
+    # the other scaling's records, the other way round: they must change nothing either
+    write_runs(compose_config, tmp_path, "best_fit", PAPER_LIKE, new, scaling="calibrate")
+    best, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN, "joint_range")
     assert (best.key, spec.key) == ("best_fit", "spec")
     assert best.finished == spec.finished == 28
     assert best.diverged == spec.diverged == []
@@ -134,12 +161,16 @@ def test_seeds_3_to_9_decide_and_earlier_seeds_do_not_enter(compose_config, tmp_
     assert spec.score > best.score
     outcome = dr.decision({"best_fit": best.score, "spec": spec.score}, 13, 56)
     assert outcome.startswith(dr.SPEC_BECOMES)
+    # under the calibrated scaling only the best fit's 28 runs exist, as published
+    best, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN, "calibrate")
+    assert (best.finished, spec.finished) == (28, 0)
+    assert by_id(best)["table1_5_mean_test"] == v.REPRODUCED
 
 
 def test_a_diverged_run_is_finished_named_and_not_reproduced(compose_config, tmp_path):
     write_runs(compose_config, tmp_path, "spec", PAPER_LIKE, range(3, 9))
     write_runs(compose_config, tmp_path, "spec", PAPER_LIKE, [9], status="diverged")
-    _, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN)
+    _, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN, "joint_range")
     assert spec.finished == 28
     assert len(spec.diverged) == 4 and all(name.endswith("_s9") for name in spec.diverged)
     assert by_id(spec)["table1_5_mean_test"] == v.DIVERGED
@@ -154,50 +185,56 @@ def test_a_pooled_match_that_four_of_seven_seeds_miss_is_seeds_disagree(compose_
         shifted = {**PAPER_LIKE, "n_targets=5": (PAPER_LIKE["n_targets=5"][0],
                                                  PAPER_LIKE["n_targets=5"][1] + shift)}  # fmt: skip
         write_runs(compose_config, tmp_path, "spec", shifted, seeds)
-    _, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN)
+    _, spec = dr.judge(tmp_path, published(), N_RESAMPLES, 0, v.DEFAULT_MARGIN, "joint_range")
     row = next(r for r in spec.rows if r.id == "table1_5_mean_test")
     assert row.ours == "1207.4" and row.seeds.startswith("3/7 reproduced")
     assert row.verdict == v.SEEDS_DISAGREE
 
 
-def test_the_readme_block_gives_both_scores_and_the_decision(tmp_path):
+def test_the_readme_block_gives_both_scores_and_the_decision_per_scaling(tmp_path):
     from neuroarm.studies.common.blocks import BLOCKS
 
     assert BLOCKS["default-reading"](tmp_path) == "Seeds 3-9: not run yet.\n"
     (tmp_path / "paper_figures").mkdir()
     pd.DataFrame(
-        {"reading": ["best_fit", "spec"], "score": [4, 6], "numbers": [13, 13],
-         "finished": [28, 27], "runs": [28, 28], "decision": ["not decided yet: 55 of 56"] * 2}
+        {"scaling": ["joint_range", "joint_range", "calibrate", "calibrate"],
+         "reading": ["best_fit", "spec"] * 2, "score": [4, 6, 6, 3], "numbers": [13] * 4,
+         "finished": [28, 27, 28, 28], "runs": [28] * 4,
+         "decision": ["not decided yet: 55 of 56"] * 2 + ["the best fit stays"] * 2}
     ).to_csv(tmp_path / "paper_figures" / "default_reading.csv", index=False)  # fmt: skip
     assert BLOCKS["default-reading"](tmp_path) == (
-        "Seeds 3-9: `best_fit` 4 of 13 (28 of 28 runs), `spec` 6 of 13 (27 of 28 runs); "
-        "not decided yet: 55 of 56.\n"
+        "- `joint_range`, seeds 3-9: `best_fit` 4 of 13 (28 of 28 runs), `spec` 6 of 13 "
+        "(27 of 28 runs); not decided yet: 55 of 56.\n"
+        "- `calibrate`, seeds 3-9: `best_fit` 6 of 13 (28 of 28 runs), `spec` 3 of 13 "
+        "(28 of 28 runs); the best fit stays.\n"
     )
 
 
-def claims_commands(reading: str) -> list[list[str]]:
+def claims_commands(reading: str, scaling: str = "joint_range") -> list[list[str]]:
     """The arguments of each ``$(CLAIM_RUN)`` line of the Makefile's ``claims`` recipe, for
-    one reading, as the shell would pass them."""
+    one reading and ``CLAIM_SCALING``, as the shell would pass them."""
     makefile = (ROOT / "Makefile").read_text()
-    # CLAIM_RUN gives every line the scaling, calibrate by default (the rules' runs')
-    assert "CLAIM_SCALING ?= calibrate\n" in makefile
+    # CLAIM_RUN gives every line the scaling, the default input's unless told
+    assert "CLAIM_SCALING ?= joint_range\n" in makefile
     assert "arm.input_scaling.mode=$(CLAIM_SCALING)" in makefile.split("\nCLAIM_RUN =")[1]
     recipe = makefile.split("\nclaims:")[1].split("\n\n")[0]
     return [
         [*line.split("$(CLAIM_RUN)")[1].split("||")[0].replace("$$reading", reading).split(),
-         "arm.input_scaling.mode=calibrate"]
+         f"arm.input_scaling.mode={scaling}"]
         for line in recipe.splitlines()
         if "$(CLAIM_RUN)" in line
     ]  # fmt: skip
 
 
-@pytest.mark.parametrize("reading", sorted(dr.READINGS))
-def test_make_claims_runs_the_rules_28_runs_of_each_reading(sweep_configs, reading):
+@pytest.mark.parametrize("scaling", dr.SCALINGS)
+@pytest.mark.parametrize("reading", dr.KEYS)
+def test_make_claims_runs_the_rules_28_runs_of_each_reading(sweep_configs, reading, scaling):
     """The recipe's first two lines are the default-reading rule's runs: each of the four
     conditions at each new seed once, under the reading, all counted by ``in_rule``."""
-    configs = [cfg for command in claims_commands(reading)[:2] for cfg in sweep_configs(*command)]
+    commands = claims_commands(reading, scaling)[:2]
+    configs = [cfg for command in commands for cfg in sweep_configs(*command)]
     assert all(dr.in_rule(cfg) for cfg in configs)
-    assert all(under_reading(dr.READINGS[reading])(cfg) for cfg in configs)
+    assert all(under_reading(dr.readings(scaling)[reading])(cfg) for cfg in configs)
     found = sorted((cfg.experiment_name, int(cfg.n_neurons), int(cfg.n_targets), int(cfg.seed))
                    for cfg in configs)  # fmt: skip
     conditions = [("fig2_ensemble_size", 2500, 3), ("fig2_ensemble_size", 5000, 3),
@@ -205,7 +242,7 @@ def test_make_claims_runs_the_rules_28_runs_of_each_reading(sweep_configs, readi
     assert found == sorted((*c, seed) for c in conditions for seed in range(3, 10))
 
 
-@pytest.mark.parametrize("reading", sorted(dr.READINGS))
+@pytest.mark.parametrize("reading", dr.KEYS)
 def test_make_claims_runs_the_variance_rules_two_designs(sweep_configs, reading):
     """The recipe's last two lines (variance_rule.md): ten network seeds on target set 0,
     ten target sets with network seed 0, at 5000 neurons, 3 targets, 64 bits."""
@@ -214,7 +251,9 @@ def test_make_claims_runs_the_variance_rules_two_designs(sweep_configs, reading)
     lines = claims_commands(reading)[-2:]
     network, targets = (sweep_configs(*command) for command in lines)
     for cfg in network + targets:
-        assert cfg.experiment_name == EXPERIMENT and under_reading(dr.READINGS[reading])(cfg)
+        assert cfg.experiment_name == EXPERIMENT and under_reading(
+            dr.readings("joint_range")[reading]
+        )(cfg)
         assert (int(cfg.n_neurons), int(cfg.n_targets), int(cfg.adaptation.precision)) == (
             5000, 3, 64,
         )  # fmt: skip

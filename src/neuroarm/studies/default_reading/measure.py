@@ -9,6 +9,11 @@ pooled, with the comparison's seeds rule: a pooled ``reproduced`` that 4 or more
 the 13 are ``reproduced`` (a diverged run's numbers are not). Once all 56 runs have
 finished, the best fit stays the default if its score is at least the spec reading's;
 otherwise the spec reading becomes the default.
+
+The rule is applied once per input scaling (``arm.input_scaling.mode``), each on its own
+records: first under the calibrated, clipped scaling, whose input became a constant
+within a few tasks; then, as ``readings_rescreen_rule.md`` says, under ``joint_range``,
+between the best fit that study chose again (gravity x4 / mid) and the spec reading.
 """
 
 from __future__ import annotations
@@ -23,12 +28,19 @@ from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns, collect
 from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.readings.holdout import holdout_numbers
-from neuroarm.studies.readings.measure import spec_reading, under_reading
+from neuroarm.studies.readings.measure import (
+    SPEC_LEVELS,
+    reading_name,
+    spec_reading,
+    under_reading,
+)
 
 NEW_SEEDS = tuple(range(3, 10))
 PRECISION = 64  # bits
-# config key -> the reading name it is judged under (both on the reference's map)
-READINGS = {"best_fit": "gravity x4 / mid", "spec": spec_reading()}
+# the input scalings the rule was applied under, the one that decides the default first
+SCALINGS = ("joint_range", "calibrate")
+# the best fit's levels under every scaling: the readings study chose them under both
+BEST_FIT_LEVELS = {"load": "gravity x4", "geometry": "mid"}
 # (experiment, the run key it varies, value): the hold-out's four conditions
 CONDITIONS = (
     ("fig2_ensemble_size", "n_neurons", 5000),
@@ -37,9 +49,19 @@ CONDITIONS = (
     ("fig4_target_count", "n_targets", 9),
 )
 HOLDOUT_TARGETS = (5, 9)
-EXPECTED_RUNS = len(READINGS) * len(CONDITIONS) * len(NEW_SEEDS)  # 56
+KEYS = ("best_fit", "spec")  # the two config keys (conf/reading/) the rule compares
+EXPECTED_RUNS = len(KEYS) * len(CONDITIONS) * len(NEW_SEEDS)  # 56
 BEST_FIT_STAYS = "the best fit stays the default"
 SPEC_BECOMES = "the spec reading becomes the default"
+
+
+def readings(scaling: str) -> dict[str, str]:
+    """Config key -> the reading name it is judged under, on the reference's map and
+    under the input ``scaling``."""
+    if scaling not in SCALINGS:
+        raise ValueError(f"the rule was applied under {', '.join(SCALINGS)}, not {scaling!r}")
+    best_fit = reading_name({**SPEC_LEVELS, **BEST_FIT_LEVELS, "scaling": scaling})
+    return {"best_fit": best_fit, "spec": spec_reading(scaling=scaling)}
 
 
 def in_rule(cfg: Any) -> bool:
@@ -67,8 +89,9 @@ def study_of(results_root: Path, reading: str) -> dict[str, dict[Any, ConditionR
 
 @dataclass(frozen=True)
 class Judged:
-    """One reading's part in the decision."""
+    """One reading's part in the decision under one input scaling."""
 
+    scaling: str
     key: str
     rows: list[Row]
     finished: int  # of the reading's 28 runs, complete or diverged
@@ -80,11 +103,17 @@ class Judged:
 
 
 def judge(
-    results_root: Path, published: dict, n_resamples: int, seed: int, margin: float
+    results_root: Path,
+    published: dict,
+    n_resamples: int,
+    seed: int,
+    margin: float,
+    scaling: str,
 ) -> list[Judged]:
-    """Both readings' 13 numbers on seeds 3-9 pooled, their finished and diverged runs."""
+    """Both readings' 13 numbers on seeds 3-9 pooled under the input ``scaling``, their
+    finished and diverged runs."""
     found = []
-    for key, name in READINGS.items():
+    for key, name in readings(scaling).items():
         study = study_of(results_root, name)
         conditions = [study[e].get(value) for e, _, value in CONDITIONS]
         finished = sum(done for c in conditions if c is not None for done in c.complete.values())
@@ -97,7 +126,7 @@ def judge(
         ]
         comparison = Comparison(study, published, n_resamples, seed, margin, True)
         rows = holdout_numbers(comparison, published, HOLDOUT_TARGETS)
-        found.append(Judged(key, rows, int(finished), sorted(diverged)))
+        found.append(Judged(scaling, key, rows, int(finished), sorted(diverged)))
     return found
 
 

@@ -142,17 +142,20 @@ def holdout(root: Path) -> str:
 
 
 def default_reading(root: Path) -> str:
-    """The default-reading rule on seeds 3-9: each reading's score and the decision
-    (from default_reading.csv)."""
+    """The default-reading rule on seeds 3-9 under each input scaling: each reading's
+    score and the decision (from default_reading.csv)."""
     path = root / "paper_figures" / "default_reading.csv"
     if not path.exists():
         return "Seeds 3-9: not run yet.\n"
     frame = pd.read_csv(path)
-    scores = ", ".join(
-        f"`{row.reading}` {row.score} of {row.numbers} ({row.finished} of {row.runs} runs)"
-        for row in frame.itertuples()
-    )
-    return f"Seeds 3-9: {scores}; {frame.decision.iloc[0]}.\n"
+    lines = []
+    for scaling, rows in frame.groupby("scaling", sort=False):
+        scores = ", ".join(
+            f"`{row.reading}` {row.score} of {row.numbers} ({row.finished} of {row.runs} runs)"
+            for row in rows.itertuples()
+        )
+        lines.append(f"- `{scaling}`, seeds 3-9: {scores}; {rows.decision.iloc[0]}.")
+    return "\n".join(lines) + "\n"
 
 
 def prediction(root: Path) -> str:
