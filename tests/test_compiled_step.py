@@ -184,3 +184,39 @@ def test_compiling_first_changes_no_number_and_leaves_nothing_to_compile():
     assert reach_all(warmed) == reach_all(cold)
     assert_same(warmed, cold)
     assert len(_control_step.signatures) == signatures, "the reaches compiled nothing more"
+
+
+WARM_START = """
+import time, numpy as np
+from neuroarm.adaptation import DynamicsAdaptation
+from neuroarm.adaptation.scaling import SCT, InputScaling
+from neuroarm.control.osc import OSC
+from neuroarm.plant.arm import Arm
+from neuroarm.plant.loads import ExtraGravity
+from neuroarm.task.compiled_step import _control_step
+from neuroarm.task.loop import Adapter, ClosedLoop
+arm = Arm.load("jaco2")
+network = DynamicsAdaptation(10, 5, 200, 2, learning_rate=1e-3, seed=3, backend="fused")
+scaling = InputScaling(np.full(10, 0.5), np.ones(10), SCT)
+loop = ClosedLoop(arm, OSC(arm), ExtraGravity(4.0), Adapter(network, np.arange(5), scaling),
+                  compiled=True)
+loop.compiled_step.compile()
+print(sum(_control_step.stats.cache_misses.values()), sum(_control_step.stats.cache_hits.values()))
+"""
+
+
+def test_a_second_process_loads_the_control_step_from_the_disk_cache(tmp_path):
+    """The control step (with the sct map's betaincinv passed in, not named) is cached
+    on disk: in a fresh cache directory the first process compiles it (one miss), the
+    second loads it (one hit, no miss)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    counts = []
+    for _ in range(2):
+        done = subprocess.run([sys.executable, "-c", WARM_START], env=env, check=True,
+                              capture_output=True, text=True)  # fmt: skip
+        counts.append(tuple(int(n) for n in done.stdout.split()[-2:]))
+    assert counts == [(1, 0), (0, 1)]

@@ -92,8 +92,9 @@ SCT, TFWW = "sct", "tfww"
 INPUT_MAPS = (SCT, TFWW)
 INPUT_MAP = one_of(INPUT_MAPS)
 # scipy's betaincinv(a, b, y) for doubles, as compiled code can call it; the last argument
-# is Cython's skip-dispatch flag
-_BETAINCINV = ctypes.CFUNCTYPE(
+# is Cython's skip-dispatch flag. Compiled code takes it as an argument: its address
+# differs per process, so a function that named it would not be cacheable on disk.
+BETAINCINV = ctypes.CFUNCTYPE(
     ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int
 )(get_cython_function_address("scipy.special.cython_special", "__pyx_fuse_0betaincinv"))
 
@@ -170,7 +171,7 @@ class InputScaling:
         cube = self.to_unit_cube(q, dq, clips)
         sphere = np.empty(self.n_input + 1)
         if self.input_map == SCT:
-            _sct(cube, sphere)
+            _sct(cube, sphere, BETAINCINV)
             return sphere
         powers = np.power(cube[: len(self._exponents)], self._exponents)
         _tfww_odd(cube, powers, sphere)
@@ -270,17 +271,18 @@ def _unit_cube(q, dq, means, variances, periodic, cube, clips):
         clips[ANGLE_CLIPPED] += 1
 
 
-@numba.njit
-def _sct(cube, sphere):
+@numba.njit(cache=True)
+def _sct(cube, sphere, betaincinv):
     """nengo's ``spherical_transform_sct`` of one point (see the module docstring): the
-    inverse-transform coordinates, then the spherical coordinate transform. Not cached
-    on disk: it calls scipy's betaincinv at an address fixed per process."""
+    inverse-transform coordinates, then the spherical coordinate transform.
+    ``betaincinv``: :data:`BETAINCINV`, passed in so that the compiled code is cached on
+    disk (its address is an argument, not a constant of the code)."""
     d = len(cube)
     sines = 1.0
     for j in range(d):
         c = cube[j]
         reflected = c if c < 0.5 else 1.0 - c
-        z = _BETAINCINV((d - j) / 2.0, 0.5, 2.0 * reflected, 0)
+        z = betaincinv((d - j) / 2.0, 0.5, 2.0 * reflected, 0)
         t = math.asin(math.sqrt(z)) / math.pi
         if c >= 0.5:
             t = 1.0 - t

@@ -36,27 +36,28 @@ import numpy as np
 
 from neuroarm.adaptation.dynamics import DynamicsAdaptation
 from neuroarm.adaptation.fused import _fused_step
-from neuroarm.adaptation.scaling import SCT, _sct, _unit_cube
+from neuroarm.adaptation.scaling import BETAINCINV, SCT, _sct, _unit_cube
 from neuroarm.control.osc import _osc_law
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass
 
 NO_CLIP = -1.0  # the clip argument when the loop clips nothing
 
 
-@numba.njit
+@numba.njit(cache=True)
 def _control_step(
     jac, mass, qpos, qvel, ee_position, target, qfrc_bias, kp, kv, vmax, null_kd,
     torque, training_signal, joints, clip, means, variances, periodic, cube, clips, sphere,
-    enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
-    rare, partial_weighted, lif, synapses, error_state, output_state, x,
+    betaincinv, enc, bias, voltage, refractory, pre, weights, alpha_error, input_state,
+    spikes, rare, partial_weighted, lif, synapses, error_state, output_state, x,
     minus_training, gain, alpha, output, spike_count, extra_gravity, load_factor, ctrl,
 ):  # fmt: skip
     """One control step up to MuJoCo's: writes the torques [N m] into ``ctrl``.
 
     ``extra_gravity``: whether the load adds ``load_factor`` * g to the torques;
     ``clip``: the training signal's clip [N m], :data:`NO_CLIP` for none; ``clips``: the
-    input's clipping counters (:func:`~neuroarm.adaptation.scaling._unit_cube`). Not cached on
-    disk, as ``_sct`` (it calls scipy's betaincinv at an address fixed per process).
+    input's clipping counters (:func:`~neuroarm.adaptation.scaling._unit_cube`);
+    ``betaincinv``: scipy's, passed on to ``_sct``
+    (:data:`~neuroarm.adaptation.scaling.BETAINCINV`), so this is cached on disk too.
     """
     _osc_law(
         jac, mass, qvel, ee_position - target, qfrc_bias, kp, kv, vmax, null_kd,
@@ -76,7 +77,7 @@ def _control_step(
                 train = -clip
         minus_training[i] = -train  # cast to the network's precision, as numpy's copy
     _unit_cube(q, dq, means, variances, periodic, cube, clips)
-    _sct(cube, sphere)
+    _sct(cube, sphere, betaincinv)
     for i in range(len(sphere)):
         x[i] = sphere[i]
     _fused_step(
@@ -161,7 +162,7 @@ class CompiledStep:
             data.qpos, data.qvel, ee_position, target, data.qfrc_bias,
             osc.kp, osc.kv, osc.vmax, osc.null_kd, self._torque, osc.training_signal,
             self._joints, self._clip, self._means, self._variances, self._periodic,
-            self._cube, self.loop.input_clips, self._sphere,
+            self._cube, self.loop.input_clips, self._sphere, BETAINCINV,
             sim.enc, sim.bias, sim.voltage, sim.refractory, sim.pre, sim.decoders,
             sim.alpha_error, sim.input_state, sim.spiked, sim._rare, sim._partial_weighted,
             sim.lif, sim.synapses, sim.error_state, sim.output_state, sim._x,
