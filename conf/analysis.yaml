@@ -22,16 +22,19 @@ outputs: [paper, readings, controllers, precision, learning, input_map, input_sc
 replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
 skip_damaged: false       # true: leave damaged run records out (each logged); false: refuse, status 4
 
-# the readings the paper's outputs are made for (issue 15), each by its name in the
-# readings study; a run counts for the reading its stored config is under. The first
-# writes paper_figures/ itself, each other paper_figures/reading_<key>/.
-# A reading's name carries its input map when it is not the reference's (sct): the
-# records made before the map was corrected are the readings "... / map tfww".
+# the readings the paper's outputs are made for, each by its name in the readings study;
+# a run counts for the reading its stored config is under. The first writes
+# paper_figures/ itself, each other paper_figures/reading_<key>/.
+# A reading's name carries every factor where it differs from the default: the records
+# of the calibrated, clipped input are "... / scaling calibrate", and those made before
+# the input map was corrected to the reference's (sct) are also "... / map tfww".
 paper_readings:
   best_fit: gravity x4 / mid
   spec: gravity x4 / spec
-  best_fit_tfww: gravity x4 / mid / map tfww
-  spec_tfww: gravity x4 / spec / map tfww
+  best_fit_calibrate: gravity x4 / mid / scaling calibrate
+  spec_calibrate: gravity x4 / spec / scaling calibrate
+  best_fit_tfww: gravity x4 / mid / scaling calibrate / map tfww
+  spec_tfww: gravity x4 / spec / scaling calibrate / map tfww
 
 hydra:
   callbacks:

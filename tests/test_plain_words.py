@@ -100,10 +100,32 @@ def test_table_1s_five_numbers_are_one_claim_reproduced_only_if_all_are():
 
 
 def test_the_reading_line_says_when_the_input_was_the_clipped_one():
-    assert reading_line("best_fit", "gravity x4 / mid") == (
+    assert reading_line("best_fit", "gravity x4 / mid / scaling calibrate") == (
         "Reading `best_fit` (gravity x4 / mid), input map sct, input scaling calibrate (the "
         "clipped input, constant within a few tasks: see the input scaling below):\n"
     )
     assert reading_line("best_fit", "gravity x4 / tight / scaling joint_range / map tfww") == (
         "Reading `best_fit` (gravity x4 / tight), input map tfww, input scaling joint_range:\n"
+    )
+    # a name without a scaling part is under the default one, joint_range
+    assert reading_line("spec", "gravity x4 / spec") == (
+        "Reading `spec` (gravity x4 / spec), input map sct, input scaling joint_range:\n"
+    )
+
+
+def test_a_line_says_what_the_clipped_input_gave_where_it_differs():
+    now = pd.DataFrame(table1(["reproduced"] * 5))
+    lines = summary_lines(now, CLAIMS, earlier=pd.DataFrame(table1(["not reproduced"] * 5)))
+    assert lines[0].endswith(": reproduced. Under the clipped input: 0 of 5 numbers reproduced.")
+    # judged alike on both inputs: nothing added
+    same = summary_lines(now, CLAIMS, earlier=pd.DataFrame(table1(["reproduced"] * 5)))
+    assert same == summary_lines(now, CLAIMS)
+    # numbers the earlier input has not judged (another id): nothing added
+    other = pd.DataFrame(table1(["not reproduced"] * 5)).assign(id=lambda f: f.id + "_x")
+    assert summary_lines(now, CLAIMS, earlier=other) == summary_lines(now, CLAIMS)
+    one = pd.DataFrame([row("lr_1e-3_steps", "Fig 3", "steps [steps]", "1400", "900",
+                            "not reproduced")])  # fmt: skip
+    before = one.assign(verdict="diverged")
+    assert summary_lines(one, CLAIMS, earlier=before)[0].endswith(
+        ": not reproduced. Under the clipped input: not measurable."
     )

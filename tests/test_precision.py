@@ -110,6 +110,7 @@ def test_the_precision_report_has_both_scales(tmp_path):
     import pandas as pd
 
     from neuroarm.studies.precision import measure as precision
+    from neuroarm.studies.precision import report
 
     def record(experiment, bits, seed, steps):
         run_dir = tmp_path / "runs" / experiment / f"b{bits}s{seed}"
@@ -126,10 +127,55 @@ def test_the_precision_report_has_both_scales(tmp_path):
             record(precision.EXPERIMENT, bits, seed, steps)
         record(precision.PAPER_SCALE, bits, 0, steps if bits == 64 else steps[::-1])
     settings = SimpleNamespace(results_root=tmp_path / "runs", n_resamples=200, seed=0)
-    written = precision.write(settings, tmp_path / "out")
+    written = report.write(settings, tmp_path / "out")
     text = (tmp_path / "out" / "precision.md").read_text()
     assert "At the paper's scale" in text
     table = pd.read_csv(tmp_path / "out" / "precision.csv")
     assert set(table.scale) == {"quick", "paper"} and len(written) == 2
     quick_all = table[(table.scale == "quick") & (table.phase == "all")].iloc[0]
     assert quick_all["32 - 64 [steps]"] == 0 and quick_all["tasks with equal steps"] == 40
+
+
+def test_records_of_two_inputs_are_never_paired(compose_config, tmp_path):
+    """A 64-bit run under one input scaling and a 32-bit run under the other share a seed
+    but not a reading: nothing is compared; with both precisions under each, two
+    sections, the default reading's first."""
+    import json
+    from types import SimpleNamespace
+
+    import pandas as pd
+    from omegaconf import OmegaConf
+
+    from neuroarm.studies.precision import measure as precision
+    from neuroarm.studies.precision import report
+
+    def record(scaling, bits):
+        cfg = compose_config(f"arm.input_scaling.mode={scaling}", f"adaptation.precision={bits}")
+        run_dir = tmp_path / "runs" / precision.EXPERIMENT / f"{scaling}{bits}"
+        run_dir.mkdir(parents=True)
+        steps = list(range(300, 2100, 90))
+        phases = ["train"] * 5 + ["test"] * (len(steps) - 5)
+        tasks = pd.DataFrame({"phase": phases, "steps": steps, "reached": np.array(steps) < 2000})
+        tasks.to_parquet(run_dir / "tasks.parquet")
+        (run_dir / "metadata.json").write_text(json.dumps({"status": "complete", "seed": 0}))
+        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
+
+    record("joint_range", 64)
+    record("calibrate", 32)
+    found = precision.runs_by_precision(tmp_path / "runs")
+    assert {name: sorted(runs) for name, runs in found.items()} == {
+        "gravity x4 / mid": [64], "gravity x4 / mid / scaling calibrate": [32],
+    }  # fmt: skip
+    readings = (("best_fit", "gravity x4 / mid"),)
+    settings = SimpleNamespace(results_root=tmp_path / "runs", n_resamples=200, seed=0,
+                               paper_readings=readings)  # fmt: skip
+    report.write(settings, tmp_path / "out")
+    assert "Not run yet" in (tmp_path / "out" / "precision.md").read_text()
+    record("joint_range", 32)
+    record("calibrate", 64)
+    report.write(settings, tmp_path / "out")
+    text = (tmp_path / "out" / "precision.md").read_text()
+    default = text.index("## gravity x4 / mid / map sct (the default reading)")
+    assert default < text.index("## gravity x4 / mid / scaling calibrate / map sct")
+    table = pd.read_csv(tmp_path / "out" / "precision.csv")
+    assert set(table.reading) == {"gravity x4 / mid", "gravity x4 / mid / scaling calibrate"}

@@ -72,7 +72,7 @@ def config(
         "load": {"name": "extra_gravity", "factor": factor},
         "arm": {
             "targets": {"perturbation": perturbation, "min_separation": 0.15},
-            "input_scaling": {"mode": "calibrate", "calibration_load": "run"},
+            "input_scaling": {"mode": "joint_range", "calibration_load": "run"},
         },
         "controller": {"kv": None, "vmax": 0.5},
         "adaptation": {"n_ensembles": 5, "radius": None, "input_map": "sct"},
@@ -136,7 +136,7 @@ NO_TIMEOUTS = {
     "fig5b_frozen_test": (spread(700, 16), spread(700, 50)),
     "fig3b_lr1e-5": (spread(700, 16), spread(700, 50)),
 }
-# the scaling of every committed record the analysis names by the spec's levels
+# the scaling of the records made before joint_range became the default
 CALIBRATED = "arm.input_scaling.mode=calibrate"
 
 
@@ -376,33 +376,28 @@ def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
         AnalysisSettings(tmp_path / "runs", tmp_path / "out", n_resamples=200, outputs=("paper",))
     )
     report = (tmp_path / "out" / "comparison.md").read_text()
-    assert "Runs under the reading(s): **gravity x4 / spec** (1 runs)" in report
+    assert "Runs under the reading(s): **gravity x4 / spec / scaling calibrate** (1 runs)" in report
     assert (
         "Input scaling of these runs: calibrate (fitted to a PD visit, then clipped), 1 runs "
         "(1 unmeasured)." in report
     )
-    assert "reading gravity x4 / spec]" in report
+    assert "reading gravity x4 / spec / scaling calibrate]" in report
 
 
 def test_the_load_sensitivity_counts_for_the_reading_of_its_other_factors(compose_config):
     """Its point_mass runs sit beside the reading's own load, so they count for the
     reading of everything but the load; a point_mass run of another figure does not."""
     best_fit, spec = under_reading("gravity x4 / mid"), under_reading("gravity x4 / spec")
-    sensitivity = compose_config("+experiment=load_sensitivity", "load=point_mass", CALIBRATED)
+    sensitivity = compose_config("+experiment=load_sensitivity", "load=point_mass")
     assert best_fit(sensitivity) and not spec(sensitivity)
-    assert spec(
-        compose_config(
-            "+experiment=load_sensitivity", "load=point_mass", "reading=spec", CALIBRATED
-        )
-    )
-    assert best_fit(compose_config("+experiment=load_sensitivity", CALIBRATED))
-    assert not best_fit(
-        compose_config("+experiment=fig3_learning_rate", "load=point_mass", CALIBRATED)
-    )
-    # under joint_range the same configs are another reading, named by their scaling
-    joint_range = under_reading("gravity x4 / mid / scaling joint_range")
-    assert joint_range(compose_config("+experiment=load_sensitivity", "load=point_mass"))
-    assert not best_fit(compose_config("+experiment=load_sensitivity"))
+    assert spec(compose_config("+experiment=load_sensitivity", "load=point_mass", "reading=spec"))
+    assert best_fit(compose_config("+experiment=load_sensitivity"))
+    assert not best_fit(compose_config("+experiment=fig3_learning_rate", "load=point_mass"))
+    # under the calibrated scaling the same configs are another reading, named by it
+    calibrated = under_reading("gravity x4 / mid / scaling calibrate")
+    point_mass = compose_config("+experiment=load_sensitivity", "load=point_mass", CALIBRATED)
+    assert calibrated(point_mass) and not best_fit(point_mass)
+    assert not best_fit(compose_config("+experiment=load_sensitivity", CALIBRATED))
 
 
 def test_an_unreadable_run_is_left_out_of_its_reading(tmp_path):
@@ -545,8 +540,8 @@ def test_an_adaptive_term_without_an_input_is_named_without_a_scaling(compose_co
         for mode in ("calibrate", "joint_range"):
             cfg = compose_config(f"adaptation={term}", f"arm.input_scaling.mode={mode}")
             assert reading_of(cfg) == "gravity x4 / mid"
-    network = compose_config("arm.input_scaling.mode=joint_range")
-    assert reading_of(network) == "gravity x4 / mid / scaling joint_range"
+    network = compose_config("arm.input_scaling.mode=calibrate")
+    assert reading_of(network) == "gravity x4 / mid / scaling calibrate"
 
 
 def _ranked(*rows: tuple[str, str, dict]) -> pd.DataFrame:
@@ -563,22 +558,21 @@ def test_each_reading_joins_the_study_one_factor_from_its_cell():
     the fixed scaling around the joint_range cell (tight) is one factor from that cell and
     two from the calibrate cell (mid), so it joins joint_range; kv 10 around the calibrate
     cell joins calibrate; a reading two factors from every cell keeps its own input."""
-    jr = {"geometry": "tight", "scaling": "joint_range"}
+    jr, cal = {"geometry": "tight"}, {"scaling": "calibrate"}
     frame = _ranked(
-        ("screen", "gravity x4 / tight / scaling joint_range", jr),
-        ("screen", "gravity x4 / mid", {}),
-        ("screen", "gravity x4 / mid / map tfww", {"map": "tfww"}),
-        ("screen", "gravity x2 / mid", {"load": "gravity x2"}),  # not its study's choice
+        ("screen", "gravity x4 / tight", jr),
+        ("screen", "gravity x4 / mid / scaling calibrate", cal),
+        ("screen", "gravity x4 / mid / scaling calibrate / map tfww", {**cal, "map": "tfww"}),
+        ("screen", "gravity x2 / mid / scaling calibrate", {**cal, "load": "gravity x2"}),
         ("ofat", "gravity x4 / tight / scaling fixed", {"geometry": "tight", "scaling": "fixed"}),
         ("ofat", "gravity x4 / mid / scaling fixed", {"scaling": "fixed"}),
-        ("ofat", "gravity x4 / mid / kv 10.0", {"kv": 10.0}),
-        ("ofat", "gravity x4 / tight / scaling joint_range / dwell 50", {**jr, "dwell": 50}),
-        ("ofat", "gravity x1 / spec / kv 10.0", {"load": "gravity x1", "geometry": "spec",
-                                                 "kv": 10.0}),
+        ("ofat", "gravity x4 / mid / kv 10.0 / scaling calibrate", {**cal, "kv": 10.0}),
+        ("ofat", "gravity x4 / tight / dwell 50", {**jr, "dwell": 50}),
+        ("ofat", "gravity x1 / spec / kv 10.0 / scaling calibrate",
+         {**cal, "load": "gravity x1", "geometry": "spec", "kv": 10.0}),
         ("confirm", "gravity x4 / tight / scaling fixed", {"geometry": "tight",
                                                            "scaling": "fixed"}),
-        ("confirm", "gravity x4 / spec / scaling joint_range", {"geometry": "spec",
-                                                                "scaling": "joint_range"}),
+        ("confirm", "gravity x4 / spec", {"geometry": "spec"}),
     )  # fmt: skip
     assigned = assign_studies(frame)
     studies = list(zip(assigned["study map"], assigned["study scaling"], strict=True))

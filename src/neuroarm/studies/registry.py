@@ -30,7 +30,7 @@ from neuroarm.studies.input_map import report as input_map_report
 from neuroarm.studies.input_scaling import report as input_scaling_report
 from neuroarm.studies.learning import report as learning_report
 from neuroarm.studies.paper import outputs as paper_outputs
-from neuroarm.studies.precision import measure as precision
+from neuroarm.studies.precision import report as precision
 from neuroarm.studies.pretraining import report as pretraining_report
 from neuroarm.studies.readings import report as readings_report
 from neuroarm.studies.target_sets import report as target_sets_report

@@ -28,7 +28,7 @@ from neuroarm.runs.records import (
     read_metadata,
 )
 from neuroarm.studies.common.stats import CONFIDENCE
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.measure import SPEC_LEVELS, reading_name, reading_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 # the rule's runs: experiment -> the key and values it is run at (lr 5e-5 throughout)
@@ -37,7 +37,13 @@ RULE_RUNS = {
     "fig4_target_count": ("n_targets", (5, 9)),
 }
 RULE_SEEDS = (0, 1, 2)
-READINGS = {"gravity x4 / mid": "best_fit", "gravity x4 / spec": "spec"}
+# the rule's readings by name -> config key; its runs were all made under the calibrated
+# scaling (later sct runs under another scaling are not its runs)
+READINGS = {
+    reading_name({**SPEC_LEVELS, "load": "gravity x4", "geometry": geometry,
+                  "scaling": "calibrate"}): key
+    for geometry, key in (("mid", "best_fit"), ("spec", "spec"))
+}  # fmt: skip
 # number -> (kind, threshold of "the map matters"): relative for means, points for rates
 NUMBERS = {
     "test_mean": ("relative", 0.10),

@@ -14,19 +14,24 @@ reproduced, the clause the records give for it, by the method's 95% prediction i
 
 A claim with several numbers (Table 1 at one target count: its means, CIs and p; the
 ~15% speed-up at 5, 6 and 9 targets) is one line, reproduced only if all its numbers are.
+
+Where the same reading was also judged on the calibrated, clipped input (the paper
+reading named like the default plus ``/ scaling calibrate``), a line whose verdict was
+different there says what it was (:func:`then_and_now`).
 """
 
 from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 from omegaconf import OmegaConf
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
-from neuroarm.studies.readings.measure import SPEC_LEVELS, map_of_reading
+from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading
 
 OUTSIDE = "the paper's value is further from ours than another draw of targets and network goes"
 INSIDE = "the paper's value is within what another draw of targets and network gives"
@@ -101,6 +106,27 @@ def _judged(rows: pd.DataFrame) -> str:
     return text
 
 
+def verdict_in_short(rows: pd.DataFrame) -> str:
+    """A claim's verdict without its reasons: one row's in words, else "reproduced" or
+    how many of its numbers are."""
+    if len(rows) == 1:
+        return IN_WORDS.get(rows.verdict.iloc[0], rows.verdict.iloc[0])
+    done = int((rows.verdict == v.REPRODUCED).sum())
+    return "reproduced" if done == len(rows) else f"{done} of {len(rows)} numbers reproduced"
+
+
+def then_and_now(rows: pd.DataFrame, earlier: pd.DataFrame | None) -> str:
+    """ " Under the clipped input: <its verdict>." where the same numbers (by id) were
+    judged otherwise on the earlier input; '' where they were judged alike or not."""
+    if earlier is None:
+        return ""
+    before = earlier[earlier.id.isin(rows.id)]
+    if len(before) != len(rows):
+        return ""
+    then = verdict_in_short(before.set_index("id").loc[rows.id].reset_index())
+    return "" if then == verdict_in_short(rows) else f" Under the clipped input: {then}."
+
+
 def table1_line(rows: pd.DataFrame) -> str:
     """Table 1 at one target count: its means, its p, ours, the verdict."""
     by = {q.split(" [")[0]: r for q, r in zip(rows.quantity, rows.itertuples(), strict=True)}
@@ -124,26 +150,26 @@ def claim_line(rows: pd.DataFrame, text: str) -> str:
     return f"- **{where}**, {text}: ours {mine}: {_judged(rows)}."
 
 
-def summary_lines(comparison: pd.DataFrame, claims: dict[str, str]) -> list[str]:
-    """Every claim's line, in the comparison's order. ``claims``: id -> its words."""
+def summary_lines(
+    comparison: pd.DataFrame, claims: dict[str, str], earlier: pd.DataFrame | None = None
+) -> list[str]:
+    """Every claim's line, in the comparison's order. ``claims``: id -> its words;
+    ``earlier``: the same reading's comparison on the clipped input, if any."""
     lines = []
     table1 = comparison["where"].str.startswith("Table 1")
     for _, rows in comparison[table1].groupby("where", sort=False):
-        lines.append(table1_line(rows))
+        lines.append(table1_line(rows) + then_and_now(rows, earlier))
     rest = comparison[~table1]
     claim_of = [next((c for c in claims if i == c or i.startswith(f"{c}_")), i) for i in rest.id]
     for claim, rows in rest.groupby(claim_of, sort=False):
-        lines.append(claim_line(rows, claims.get(claim, claim)))
+        lines.append(claim_line(rows, claims.get(claim, claim)) + then_and_now(rows, earlier))
     return lines
 
 
 def reading_line(key: str, name: str) -> str:
     """Which reading and which input the lines are about, from the reading's name."""
     parts = name.split(" / ")
-    scaling = next(
-        (p.removeprefix("scaling ") for p in parts if p.startswith("scaling ")),
-        SPEC_LEVELS["scaling"],
-    )
+    scaling = scaling_of_reading(name)
     shown = " / ".join(p for p in parts if not p.startswith(("scaling ", "map ")))
     line = (f"Reading `{key}` ({shown}), input map {map_of_reading(name)}, input scaling "
             f"{scaling}")  # fmt: skip
@@ -158,7 +184,20 @@ def plain_words(root: Path) -> str:
     path = root / "paper_figures" / "comparison.csv"
     if not path.exists():
         return "No comparison yet: `make figures` writes it.\n"
-    key, name = next(iter(OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings.items()))
+    readings = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
+    key, name = next(iter(readings.items()))
     claims = {c["id"]: c["text"] for c in published()["claims"]}
-    lines = summary_lines(pd.read_csv(path), claims)
+    lines = summary_lines(pd.read_csv(path), claims, earlier_comparison(root, readings, name))
     return reading_line(key, name) + "\n" + "\n".join(lines) + "\n"
+
+
+def earlier_comparison(root: Path, readings: Any, name: str) -> pd.DataFrame | None:
+    """The comparison of the reading ``name`` on the calibrated, clipped input, where a
+    paper reading is that (``paper_figures/reading_<key>/comparison.csv``)."""
+    if scaling_of_reading(name) == "calibrate":
+        return None
+    for key, other in readings.items():
+        if other == f"{name} / scaling calibrate":
+            path = root / "paper_figures" / f"reading_{key}" / "comparison.csv"
+            return pd.read_csv(path) if path.exists() else None
+    return None

@@ -18,9 +18,10 @@ import pandas as pd
 from omegaconf import OmegaConf
 from scipy import stats
 
-from neuroarm.runs.records import load_tasks, write_text
+from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.stats import CONFIDENCE
+from neuroarm.studies.readings.measure import reading_of
 
 EXPERIMENT = "precision"  # quick scale, seeds 0-2
 PAPER_SCALE = "precision_paper"  # the default run at paper scale, seed 0, both precisions
@@ -29,13 +30,20 @@ PHASES = ("train", "test", "all")
 
 def runs_by_precision(
     results_root: Path, experiment: str = EXPERIMENT
-) -> dict[int, dict[int, pd.DataFrame]]:
-    """precision -> seed -> the tasks of its finished run."""
-    found: dict[int, dict[int, pd.DataFrame]] = {}
+) -> dict[str, dict[int, dict[int, pd.DataFrame]]]:
+    """reading -> precision -> seed -> the tasks of its finished run: records of
+    different readings (another input map or input scaling) are never paired."""
+    found: dict[str, dict[int, dict[int, pd.DataFrame]]] = {}
     for row, cfg in finished_runs(results_root, experiment):
         bits = int(OmegaConf.select(cfg, "adaptation.precision", default=64))
-        found.setdefault(bits, {})[int(cfg.seed)] = load_tasks(row.run_dir)
+        reading = found.setdefault(reading_of(cfg), {})
+        reading.setdefault(bits, {})[int(cfg.seed)] = load_tasks(row.run_dir)
     return found
+
+
+def paired(runs: dict[int, dict[int, pd.DataFrame]]) -> bool:
+    """Whether one reading's runs hold both precisions at a common seed."""
+    return {64, 32} <= set(runs) and bool(set(runs[64]) & set(runs[32]))
 
 
 def equivalence(
@@ -86,42 +94,3 @@ def equivalence(
             }
         )
     return pd.DataFrame(rows)
-
-
-def write(settings, out: Path) -> list[Path]:
-    """precision.md and precision.csv from the runs under ``settings.results_root``."""
-    from neuroarm.studies.common.tables import markdown
-
-    runs = runs_by_precision(settings.results_root)
-    lines = [
-        "# 32 bits against 64: the same science? (`+experiment=precision`)",
-        "",
-        "The default run's conditions at quick scale, the same seeds at both precisions "
-        "(`adaptation.precision`), seeds pooled; a timeout counts as 2000 steps.",
-        "",
-    ]
-    if not ({64, 32} <= set(runs)) or not (set(runs[64]) & set(runs[32])):
-        lines.append("Not run yet: `python reproduce/run.py -m +experiment=precision`.")
-        return [write_text(out / "precision.md", "\n".join(lines) + "\n")]
-    table = equivalence(runs, settings.n_resamples, settings.seed)
-    lines += [markdown(table), ""]
-    paper = runs_by_precision(settings.results_root, PAPER_SCALE)
-    if {64, 32} <= set(paper) and set(paper[64]) & set(paper[32]):
-        at_scale = equivalence(paper, settings.n_resamples, settings.seed)
-        lines += [
-            "## At the paper's scale (the default run, one seed)",
-            "",
-            "`python reproduce/run.py -m experiment_name=precision_paper "
-            "adaptation.precision=64,32`. One run per precision: the tasks of a run are "
-            "not independent (they share one learning network), so the KS p here "
-            "overstates the evidence; set the difference beside the seed-to-seed spread "
-            "of the same condition (`table1.md`, `comparison.md`).",
-            "",
-            markdown(at_scale),
-            "",
-        ]
-        table = pd.concat([table.assign(scale="quick"), at_scale.assign(scale="paper")])
-    return [
-        write_text(out / "precision.md", "\n".join(lines) + "\n"),
-        write_text(out / "precision.csv", table.to_csv(index=False)),
-    ]

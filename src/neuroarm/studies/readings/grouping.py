@@ -15,8 +15,8 @@ def study_scaling(scaling: str) -> str:
 
 
 def study_label(input_map: str, scaling: str) -> str:
-    """How the report names a study: its input map, and its scaling if not calibrate."""
-    return f"input map {input_map}" + ("" if scaling == "calibrate" else f", scaling {scaling}")
+    """How the report names a study: its input map and its input scaling."""
+    return f"input map {input_map}, scaling {scaling}"
 
 
 def assign_studies(frame: pd.DataFrame) -> pd.DataFrame:

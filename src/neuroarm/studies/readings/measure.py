@@ -74,13 +74,15 @@ CONDITIONS = {
 }  # fmt: skip
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
 GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
-# the spec's value of each factor beyond load and geometry (conf/ defaults)
+# the spec's value of each factor beyond load and geometry (conf/ defaults): a reading's
+# name lists the factors where it differs, so "/ scaling calibrate" marks the records of
+# the calibrated, clipped input that every study used before joint_range became the default
 SPEC_LEVELS = {
     "kv": "sqrt(2 kp)",
     "vmax": 0.5,
     "ensembles": 5,
     "radius": "sqrt(d)",
-    "scaling": "calibrate",
+    "scaling": "joint_range",
     "threshold": 0.02,
     "dwell": 0,
     "map": "sct",
@@ -140,6 +142,15 @@ def scaling_of(cfg: Any) -> str:
     if cfg.adaptation.get("name", "network") != "network":
         return SPEC_LEVELS["scaling"]
     return str(cfg.arm.input_scaling.mode)
+
+
+def scaling_of_reading(name: str) -> str:
+    """The input scaling a reading's name says (``... / scaling calibrate``), else the
+    spec's."""
+    for part in name.split(" / "):
+        if part.startswith("scaling "):
+            return part.removeprefix("scaling ")
+    return SPEC_LEVELS["scaling"]
 
 
 def map_of_reading(name: str) -> str:
