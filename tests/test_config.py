@@ -16,7 +16,7 @@ from neuroarm.runs.build import build
 
 EXPERIMENTS = {
     "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},
-    "fig3_learning_rate": {"learning_rate": "1.0e-3,1.0e-4,5.0e-5,1.0e-5"},
+    "fig3_learning_rate": {"learning_rate": "1.0e-3,1.0e-5,1.0e-4,5.0e-5"},  # the paper's A-D
     "fig4_target_count": {"n_targets": "range(4,10)"},
     "fig5_training_variants": {"task": "no_learning,frozen_test,test_only,paper"},
 }
@@ -389,12 +389,13 @@ def test_test_targets_lie_between_two_and_n_targets(tiny_config, value, allowed)
 
 def test_the_reports_grids_are_the_experiment_files_sweeps():
     """The analysis reads each figure's grid from its experiment file: the paper's values
-    (its Figs 2-5, and the load sensitivity's two loads x five rates), by hand."""
+    in its panels' order (its Figs 2-5: Fig 3 is A 1e-3, B 1e-5, C 1e-4, D 5e-5; and the
+    load sensitivity's two loads x five rates), by hand."""
     from neuroarm.studies.common.experiments import EXPERIMENTS
 
     grids = {exp.name: exp.values for exp in EXPERIMENTS}
     assert grids["fig2_ensemble_size"] == (2500, 5000, 10000)
-    assert grids["fig3_learning_rate"] == (1e-3, 1e-4, 5e-5, 1e-5)
+    assert grids["fig3_learning_rate"] == (1e-3, 1e-5, 1e-4, 5e-5)
     assert grids["fig4_target_count"] == (4, 5, 6, 7, 8, 9)
     assert grids["fig5_training_variants"] == ("no_learning", "frozen_test", "test_only", "paper")
     rates = (1e-3, 1e-4, 5e-5, 1e-5, 0.0)

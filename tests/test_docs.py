@@ -198,3 +198,12 @@ def test_the_variance_block_judges_complete_readings_and_counts_the_others(tmp_p
     ]
     (figures / "variance.csv").write_text("")
     assert blocks.BLOCKS["variance"](tmp_path) == "Variance components: not run yet.\n"
+
+
+def test_every_figure_make_figures_writes_is_shown_on_the_site():
+    """Each PNG in paper_figures/ (its top level: the default reading's) is embedded by
+    some docs page, as ../figures/<name>.png."""
+    pages = "\n".join(p.read_text() for p in (ROOT / "docs").rglob("*.md"))
+    shown = set(re.findall(r"\.\./figures/([a-z0-9_]+\.png)", pages))
+    written = {p.name for p in (ROOT / "paper_figures").glob("*.png")}
+    assert written - shown == set()

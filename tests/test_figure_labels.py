@@ -180,9 +180,9 @@ def test_the_target_set_title_is_read_from_its_runs():
 
 @pytest.mark.parametrize(
     ("seeds", "expected"),
-    [([0], "seed 0 only"), ([2, 0, 1], "seed 0 of seeds 0-2"), ([1, 3], "seed 1 of seeds 1, 3")],
+    [([0], "seed 0 only"), ([2, 0, 1], "seeds 0-2 pooled"), ([1, 3], "seeds 1, 3 pooled")],
 )
-def test_a_panel_says_which_seed_it_shows_of_which(seeds, expected):
+def test_a_panel_says_which_seeds_it_pools(seeds, expected):
     assert figures.shown_of(seeds) == expected
 
 

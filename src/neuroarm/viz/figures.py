@@ -1,10 +1,13 @@
 """The paper's figures, drawn from run records with seaborn and matplotlib.
 
-- Figs 2-5 (and the load sensitivity): time-to-target histograms, one panel per
-  condition, training phase blue and test phase red; a missing run's panel says so.
+- Figs 2-5 (and the load sensitivity): time-to-target histograms, one lettered panel per
+  condition (the paper's order), training phase blue and test phase orange (seaborn's
+  colour-blind-safe palette), every seed of a condition pooled; a missing run's panel
+  says so.
 - Learning curves: time to target against task number with a rolling mean, the
   training phase shaded, one panel per condition: the paper's claim is about learning
-  over time, which histograms hide.
+  over time, which histograms hide. With several seeds, every seed's tasks are drawn
+  and the line is the rolling mean of the seeds' mean at each task.
 
 Every figure is written as PNG and PDF; the functions return the matplotlib Figure so
 tests can check its panels and axes.
@@ -12,6 +15,7 @@ tests can check its panels and axes.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -24,10 +28,12 @@ import seaborn as sns
 from neuroarm.runs.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 
-PHASE_COLORS = {TRAIN: "tab:blue", TEST: "tab:red"}
+# seaborn's colour-blind-safe palette: blue and orange for the two phases
+PALETTE = sns.color_palette("colorblind")
+PHASE_COLORS = {TRAIN: PALETTE[0], TEST: PALETTE[1]}
 PHASE_NAMES = {TRAIN: "training", TEST: "test"}
 STEPS_LABEL = "time to target [steps of 1 ms]"
-DIVERGED_COLOR = "tab:purple"  # apart from both phase colours
+DIVERGED_COLOR = PALETTE[4]  # apart from both phase colours
 TASKS_LABEL = "tasks [% of the phase]"
 NOT_RUN = "not run yet"  # an empty panel (the studies' verdict for a condition not run)
 
@@ -46,12 +52,37 @@ def seeds_label(seeds: Sequence[int] | pd.Series) -> str:
 
 
 def shown_of(seeds: Sequence[int]) -> str:
-    """Which seed a one-run panel shows, of the seeds its condition has: "seed 0 only",
-    or "seed 0 of seeds 0-2" (the lowest; :func:`seeds_label` names them)."""
-    lowest = min(seeds)
+    """Which seeds a panel pools: "seed 0 only", or "seeds 0-2 pooled"
+    (:func:`seeds_label` names them)."""
     if len(set(seeds)) == 1:
-        return f"seed {lowest} only"
-    return f"seed {lowest} of {seeds_label(seeds)}"
+        return f"seed {min(seeds)} only"
+    return f"{seeds_label(seeds)} pooled"
+
+
+def panel_letter(index: int) -> str:
+    """The letter of the ``index``-th panel (0: "A"), as the paper letters its panels."""
+    if not 0 <= index < 26:
+        raise ValueError(f"panel letters run A-Z: no letter for panel {index}")
+    return chr(ord("A") + index)
+
+
+def _letter(ax: plt.Axes, index: int) -> None:
+    """The panel's letter, bold, as its left-hand title (clear of the axis labels)."""
+    ax.set_title(panel_letter(index), loc="left", fontweight="bold", fontsize="large")
+
+
+def phase_counts(tasks: pd.DataFrame) -> str:
+    """A panel's task counts, for its title: "training n=60, test n=1000" (the timed
+    tasks of each phase), with the diverged ones named where there are any."""
+    diverged = diverged_mask(tasks)
+    parts = []
+    for phase in (TRAIN, TEST):
+        in_phase = tasks.phase == phase
+        n, n_diverged = int((in_phase & ~diverged).sum()), int((in_phase & diverged).sum())
+        if n or n_diverged:
+            parts.append(f"{PHASE_NAMES[phase]} n={n}"
+                         + (f" ({n_diverged} diverged)" if n_diverged else ""))  # fmt: skip
+    return ", ".join(parts)
 
 
 def values_label(name: str, values: Iterable[Any]) -> str:
@@ -60,6 +91,12 @@ def values_label(name: str, values: Iterable[Any]) -> str:
     runs, so a title read from the records names every value in them."""
     unique = sorted({str(value) for value in values})
     return f"{name} {' | '.join(unique) if unique else 'none'}"
+
+
+def wrapped(text: str, width: int = 100) -> str:
+    """``text`` broken into lines of at most ``width`` characters at spaces, keeping its
+    own line breaks: a long title stays inside its figure."""
+    return "\n".join(textwrap.fill(line, width) for line in text.split("\n"))
 
 
 def set_style() -> None:
@@ -101,38 +138,40 @@ def histograms(
     max_steps: int = 2000,
     bin_width: int = 100,
 ) -> plt.Figure:
-    """One histogram panel per (label, tasks); tasks None marks a condition not run."""
+    """One lettered histogram panel per (label, tasks), in the given order; tasks None
+    marks a condition not run. Each phase is a percentage of its own tasks (60 training
+    against 1000 test), its counts in the panel's title; one legend, below the panels."""
     figure, axes = _panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)
-    for ax, (label, tasks) in zip(axes, panels, strict=True):
+    for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
         if tasks is None or tasks.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         else:
-            diverged = diverged_mask(tasks)
-            timed = tasks[~diverged]
+            timed = tasks[~diverged_mask(tasks)]
             for phase in (TRAIN, TEST):
                 steps = timed.loc[timed.phase == phase, "steps"]
-                n_diverged = int((diverged & (tasks.phase == phase)).sum())
                 if len(steps):
-                    sns.histplot(
-                        x=steps,
-                        bins=bins,
-                        stat="percent",  # of the phase's tasks: 60 training vs 1000 test
-                        ax=ax,
-                        color=PHASE_COLORS[phase],
-                        alpha=0.5,
-                        label=f"{PHASE_NAMES[phase]} (n={len(steps)})"
-                        + (f", {n_diverged} diverged" if n_diverged else ""),
-                    )
-            ax.legend(loc="upper center", fontsize="small")
+                    sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, alpha=0.5,
+                                 color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
+            label = f"{label}\n{phase_counts(tasks)}"
         # after seaborn, which sets its own labels
         ax.set_title(label)
         ax.set_xlabel(STEPS_LABEL)
         ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
+        if len(panels) > 1:
+            _letter(ax, index)
     figure.suptitle(title)
     figure.tight_layout()
+    _phase_legend(figure)
     return figure
+
+
+def _phase_legend(figure: plt.Figure) -> None:
+    """One legend for the whole figure, below its panels, outside every panel's data."""
+    handles = [plt.Rectangle((0, 0), 1, 1, color=PHASE_COLORS[p], alpha=0.5) for p in (TRAIN, TEST)]
+    figure.legend(handles, [PHASE_NAMES[p] for p in (TRAIN, TEST)], loc="upper center",
+                  ncol=2, frameon=False, bbox_to_anchor=(0.5, 0.0))  # fmt: skip
 
 
 def learning_curves(
@@ -142,13 +181,18 @@ def learning_curves(
     max_steps: int = 2000,
     width: float = 4.2,
 ) -> plt.Figure:
-    """Time to target against task number, with a rolling mean; training shaded."""
+    """Time to target against task number, with a rolling mean; training shaded; one
+    lettered panel per (label, tasks). Tasks with a ``seed`` column are several runs of
+    one schedule: each is drawn at its own task number, the line is the seeds' mean."""
     figure, axes = _panel_grid(len(panels), width=width, height=3.2)
-    for ax, (label, tasks) in zip(axes, panels, strict=True):
+    for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
         ax.set_title(label)
         _learning_curve(ax, tasks, window, max_steps)
+        if len(panels) > 1:
+            _letter(ax, index)
     figure.suptitle(title)
     figure.tight_layout()
+    _figure_legend(figure, axes)
     return figure
 
 
@@ -173,14 +217,23 @@ def learning_curve_with_activity(
     bottom.set_ylabel("spikes per step (task mean)")
     bottom.set_xlabel("task (training, then test)")
     bottom.set_ylim(bottom=0)
-    bottom.legend(loc="lower right", fontsize="small", framealpha=0.9)
     figure.suptitle(title)
     figure.tight_layout()
+    _figure_legend(figure, [top])
     return figure
 
 
+def task_numbers(tasks: pd.DataFrame) -> np.ndarray:
+    """Each task's number in its run (0, 1, ...): its row within its seed's rows when
+    ``tasks`` holds several seeds (a ``seed`` column), else its row."""
+    if "seed" in tasks:
+        return tasks.groupby("seed", sort=False).cumcount().to_numpy()
+    return np.arange(len(tasks))
+
+
 def _shade_training(ax: plt.Axes, tasks: pd.DataFrame) -> None:
-    n_train = int((tasks.phase == TRAIN).sum())
+    train = tasks.phase == TRAIN
+    n_train = int(train.sum() if "seed" not in tasks else train.groupby(tasks.seed).sum().max())
     if n_train:
         ax.axvspan(-0.5, n_train - 0.5, color=PHASE_COLORS[TRAIN], alpha=0.08)
 
@@ -194,19 +247,35 @@ def _learning_curve(
     if tasks is None or tasks.empty:
         ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         return
-    order = np.arange(len(tasks))
+    order = task_numbers(tasks)
+    n_seeds = tasks.seed.nunique() if "seed" in tasks else 1
     _shade_training(ax, tasks)
     diverged = diverged_mask(tasks).to_numpy()
     for phase in (TRAIN, TEST):
         mask = (tasks.phase == phase).to_numpy() & ~diverged
         ax.scatter(order[mask], tasks.steps[mask], s=4, color=PHASE_COLORS[phase],
-                   alpha=0.3, label=PHASE_NAMES[phase])  # fmt: skip
+                   alpha=0.3 / n_seeds ** 0.5, label=PHASE_NAMES[phase])  # fmt: skip
     if diverged.any():
         ax.scatter(order[diverged], tasks.steps[diverged], s=30, marker="x",
                    color=DIVERGED_COLOR, label="diverged (at its step)")  # fmt: skip
-    rolling = tasks.steps.where(~diverged).rolling(window, min_periods=1).mean()
-    ax.plot(order, rolling, color="black", linewidth=1.2, label=f"mean of last {window}")
-    ax.legend(loc="lower right", fontsize="small", framealpha=0.9)
+    # the seeds' mean at each task number, then its rolling mean over the last tasks
+    mean = tasks.steps.where(~diverged).groupby(order).mean()
+    rolling = mean.rolling(window, min_periods=1).mean()
+    what = f"mean of the last {window} tasks (of the seeds' mean)"
+    ax.plot(rolling.index, rolling.to_numpy(), color="black", linewidth=1.2, label=what)
+
+
+def _figure_legend(figure: plt.Figure, axes: Iterable[plt.Axes]) -> None:
+    """One legend below the panels with every label any panel draws (each once)."""
+    found: dict[str, Any] = {}
+    for ax in axes:
+        for handle, name in zip(*ax.get_legend_handles_labels(), strict=True):
+            found.setdefault(name, handle)
+    if found:
+        figure.legend(
+            list(found.values()), list(found), loc="upper center", markerscale=3,
+            frameon=False, ncol=min(len(found), 4), bbox_to_anchor=(0.5, 0.0),
+        )  # fmt: skip
 
 
 def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Figure:

@@ -30,6 +30,15 @@ NOT_JUDGED = "not judged yet"  # a study's verdict before all its rule's runs ar
 DIVERGED = "diverged"
 SEEDS_DISAGREE = "seeds disagree"  # pooled reproduced, but not in most seeds
 DEFAULT_MARGIN = 0.15
+# each verdict's colour in every figure: the Okabe-Ito colour-blind-safe palette
+COLOURS = {
+    REPRODUCED: "#009E73",
+    SEEDS_DISAGREE: "#56B4E9",
+    DIRECTION: "#E69F00",
+    NOT_REPRODUCED: "#D55E00",
+    DIVERGED: "#CC79A7",
+    NOT_RUN: "#999999",
+}
 
 
 @dataclass(frozen=True)

@@ -8,12 +8,14 @@ joined to the curve by a dotted line, so the eye compares it with late training.
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.studies.common.experiments import EXPERIMENTS
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.viz.figures import STEPS_LABEL
+from neuroarm.viz.figures import PALETTE, STEPS_LABEL
 
 Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
 
@@ -42,30 +44,23 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
         len(readings), len(experiments), figsize=(4.2 * len(experiments), 3.4 * len(readings)),
         sharey=True, squeeze=False,
     )  # fmt: skip
-    for row, reading in enumerate(readings):
-        for column, experiment in enumerate(experiments):
+    for column, experiment in enumerate(experiments):
+        # one colour per condition in every reading's panel, so one legend serves the column
+        conditions = list(dict.fromkeys(curves.condition[curves.experiment == experiment]))
+        colors = dict(zip(conditions, itertools.cycle(PALETTE)))
+        for row, reading in enumerate(readings):
             axis = axes[row][column]
             mine = curves[(curves.reading == reading) & (curves.experiment == experiment)]
-            for condition, lines in mine.groupby("condition", sort=False):
-                n = int(lines.seeds.iloc[0])
-                label = f"{condition} ({n} seed{'' if n == 1 else 's'})"
-                line = axis.plot(lines.cycle, lines["mean"], label=label)[0]
-                axis.fill_between(lines.cycle, lines.low, lines.high, alpha=0.2,
-                                  color=line.get_color(), linewidth=0)  # fmt: skip
-                after = lines.cycle.max() + 1.5
-                axis.plot([lines.cycle.max(), after], [lines["mean"].iloc[-1],
-                          lines.test_mean.iloc[0]], ":", color=line.get_color())  # fmt: skip
-                axis.plot([after], [lines.test_mean.iloc[0]], "s", color=line.get_color())
+            _panel(axis, mine, colors)
             scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
             axis.set_title(
                 f"{experiment}\n{with_map(reading)} ({seed_counts(mine.seeds)}{scale})", fontsize=9
             )
-            axis.set_xlabel("training cycle (square: test phase)")
-            axis.set_ylim(*Y_LIMITS)
             if column == 0:
                 axis.set_ylabel(f"mean {STEPS_LABEL}")
-            if not mine.empty:
-                axis.legend(fontsize=7, loc="upper right", framealpha=0.8)
+        handles = [plt.Line2D([], [], color=colors[c]) for c in conditions]
+        axes[-1][column].legend(handles, conditions, fontsize=7, ncol=2, frameon=False,
+                                loc="upper center", bbox_to_anchor=(0.5, -0.22))  # fmt: skip
     figure.suptitle(
         "Learning curves per training cycle: mean over seeds, 95% t interval across seeds "
         "(cut at the axes), and the test phase's level (square)",
@@ -73,3 +68,21 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
     )
     figure.tight_layout()
     return figure
+
+
+def _panel(axis: plt.Axes, mine: pd.DataFrame, colors: dict[str, object]) -> None:
+    """One experiment's curves under one reading; "not run yet" where it has none."""
+    axis.set_xlabel("training cycle (square: test phase)")
+    axis.set_ylim(*Y_LIMITS)
+    if mine.empty:
+        axis.text(0.5, 0.5, "not run yet", ha="center", va="center", transform=axis.transAxes)
+        axis.set_xticks([])
+        return
+    for condition, lines in mine.groupby("condition", sort=False):
+        color = colors[condition]
+        axis.plot(lines.cycle, lines["mean"], color=color)
+        axis.fill_between(lines.cycle, lines.low, lines.high, alpha=0.2, color=color, linewidth=0)
+        after = lines.cycle.max() + 1.5
+        axis.plot([lines.cycle.max(), after], [lines["mean"].iloc[-1],
+                  lines.test_mean.iloc[0]], ":", color=color)  # fmt: skip
+        axis.plot([after], [lines.test_mean.iloc[0]], "s", color=color)

@@ -23,14 +23,6 @@ SPREAD = re.compile(rf"^({NUMBER}) ± ({NUMBER})$")
 PREDICTION = re.compile(rf"\(({NUMBER})-({NUMBER}), n=")
 # the published claims in words that set a level of the timeout rate [%]
 WORDS = {"every task at 2000": (99.0, ">"), "not completed, peak at 2000": (50.0, ">")}
-COLOURS = {
-    v.REPRODUCED: "#009E73",
-    v.SEEDS_DISAGREE: "#56B4E9",
-    v.DIRECTION: "#E69F00",
-    v.NOT_REPRODUCED: "#D55E00",
-    v.DIVERGED: "#CC79A7",
-    v.NOT_RUN: "#999999",
-}
 PANELS = ("steps", "%", "p")
 
 
@@ -115,7 +107,7 @@ def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
             elif row.published_kind != "none":
                 marker = {"point": "|", "above": ">", "below": "<"}[row.published_kind]
                 ax.plot(row.published_low, yi, marker=marker, color="k", ms=10, mew=2, zorder=2)
-            colour = COLOURS.get(row.verdict, "#999999")
+            colour = v.COLOURS.get(row.verdict, "#999999")
             if np.isfinite(row.ours):
                 ax.errorbar(row.ours, yi, xerr=row.ours_sd, fmt="o", color=colour, ms=6,
                             capsize=2, zorder=3)  # fmt: skip
@@ -131,8 +123,8 @@ def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
             ax.axvline(0.05, color="k", ls=":", lw=1)
         ax.set_xlabel({"steps": "time to target [steps of 1 ms]", "%": "[%]",
                        "p": "t-test p (log; dotted: 0.05)"}[panel])  # fmt: skip
-    shown = [k for k in COLOURS if (frame.verdict == k).any()]
-    handles = [plt.Line2D([], [], color=COLOURS[k], marker="o", ls="", label=k) for k in shown]
+    shown = [k for k in v.COLOURS if (frame.verdict == k).any()]
+    handles = [plt.Line2D([], [], color=v.COLOURS[k], marker="o", ls="", label=k) for k in shown]
     paper = plt.Line2D([], [], color="k", marker="|", ls="", ms=10, mew=2, label="the paper")
     band = plt.Line2D([], [], color="0.85", lw=7, label="95% prediction interval")
     handles += [paper, band]

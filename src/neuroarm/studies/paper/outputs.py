@@ -23,7 +23,7 @@ from neuroarm.studies.paper.geometry import distance_frame, explained
 from neuroarm.studies.paper.report import comparison_markdown, write_table1
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.studies.readings.measure import map_of_reading, under_reading
+from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading, under_reading
 from neuroarm.viz import block_diagram, figures
 
 log = logging.getLogger(__name__)
@@ -77,9 +77,19 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
 
 
 def _label(reading: str) -> str:
-    """A figure's line naming its reading and input map."""
-    factors = " / ".join(p for p in reading.split(" / ") if not p.startswith("map "))
-    return f"reading {factors}, input map {map_of_reading(reading)}"
+    """A figure's line naming its reading, input map and input scaling."""
+    parts = reading.split(" / ")
+    factors = " / ".join(p for p in parts if not p.startswith(("map ", "scaling ")))
+    return (f"reading {factors}, input map {map_of_reading(reading)}, "
+            f"input scaling {scaling_of_reading(reading)}")  # fmt: skip
+
+
+def own_load_left_out(label: str) -> str:
+    """A figure's reading line (:func:`_label`) without the reading's load, for a figure
+    whose panels vary the load: "reading gravity x4 / mid, ..." -> "reading (load per
+    panel) / mid, ..."."""
+    head, _, rest = label.partition(" / ")
+    return f"reading (load per panel) / {rest}" if head.startswith("reading ") else label
 
 
 def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
@@ -118,11 +128,13 @@ def _outputs_of(
     for exp in EXPERIMENTS:
         panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
         ran = any(study[exp.name].values())
-        shown = "one run per panel (its condition's seeds in brackets)" if ran else "not run yet"
-        title = f"{exp.figure}: time to target by {exp.label}\n{label}\n{shown}"
+        shown = "each panel: every seed of its condition pooled" if ran else "not run yet"
+        # an experiment that varies the load shows it per panel, not the reading's own
+        named = own_load_left_out(label) if "load" in exp.keys else label
+        title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
         curves = figures.learning_curves(
-            f"{exp.figure}: learning over time\n{label}\n{shown}",
+            f"{exp.figure}: learning over time\n{named}\n{shown}",
             panels,
             window=settings.rolling_window,
         )
@@ -141,8 +153,12 @@ def _outputs_of(
 
 
 def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFrame | None]:
-    tasks = condition.tasks(condition.seeds[0]) if condition else None
-    label = condition_label(exp, value)
-    if condition:
-        label += f"\n[{figures.shown_of(condition.seeds)}, {condition.profile} scale]"
+    """One condition's panel: its label, and every seed's tasks (a ``seed`` column)."""
+    if not condition:
+        return condition_label(exp, value), None
+    tasks = pd.concat(
+        [condition.tasks(seed).assign(seed=seed) for seed in condition.seeds], ignore_index=True
+    )
+    label = f"{condition_label(exp, value)} [{figures.shown_of(condition.seeds)}, " \
+            f"{condition.profile} scale]"  # fmt: skip
     return label, tasks

@@ -24,7 +24,7 @@ from neuroarm.studies.pretraining.measure import (
 )
 from neuroarm.studies.readings.labels import runs_label
 from neuroarm.studies.readings.measure import rule_text
-from neuroarm.viz.figures import seeds_label
+from neuroarm.viz.figures import seeds_label, wrapped
 
 UNITS = {"test_mean": "steps", "test_reach": "points"}
 
@@ -82,8 +82,8 @@ def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
         axis.axhline(0.0, color="grey", linewidth=0.8)
         axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
         axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
-    fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
-                 f"interval; {protocol}",
+    fig.suptitle(wrapped("Pre-training strategies against cyclic training: paired "
+                         f"by seed, 95% t interval; {protocol}", 120),
                  fontsize=9)  # fmt: skip
     fig.tight_layout()
     return fig

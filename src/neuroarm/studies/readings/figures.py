@@ -12,13 +12,12 @@ from scipy import stats
 from neuroarm.studies.common import verdicts as v
 from neuroarm.viz.figures import seeds_label
 
+# each verdict's code in the heatmap and its colour (the verdicts' colour-blind-safe one)
 VERDICT_CODES = {
-    v.REPRODUCED: (0, "tab:green"),
-    v.DIRECTION: (1, "gold"),
-    v.NOT_REPRODUCED: (2, "tab:red"),
-    v.DIVERGED: (3, "tab:purple"),
-    v.NOT_RUN: (4, "lightgrey"),
-}
+    verdict: (code, v.COLOURS[verdict])
+    for code, verdict in enumerate((v.REPRODUCED, v.DIRECTION, v.NOT_REPRODUCED, v.DIVERGED,
+                                    v.NOT_RUN))
+}  # fmt: skip
 
 
 def verdict_heatmap(ranking: pd.DataFrame, claim_ids: list[str]) -> plt.Figure:

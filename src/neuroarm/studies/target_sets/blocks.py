@@ -10,11 +10,9 @@ import pandas as pd
 
 from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.target_sets.measure import NOTHING_MATTERS
+from neuroarm.studies.target_sets.measure import OUTCOME_LABELS as TARGET_SET_OUTCOMES
 
 MACHINE_RULE = "src/neuroarm/data/machine_check_rule.md"
-TARGET_SET_OUTCOMES = {"test_mean": "test mean [steps]", "late_mean": "late-training mean [steps]",
-                       "paper_speedup": "paper-style speed-up [%]",
-                       "matched_speedup": "matched speed-up [%]"}  # fmt: skip
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
 
 

@@ -27,6 +27,18 @@ from neuroarm.task import targets as target_sampling
 
 FEATURES = ("cycle_distance", "pair_distance", "distance_ratio", "spread", "height_range",
             "load_torque_mean", "load_torque_range", "start_distance", "limit_margin")  # fmt: skip
+# each feature in words, with its unit, for a figure's axis
+FEATURE_LABELS = {
+    "cycle_distance": "mean distance round the cycle [m]",
+    "pair_distance": "mean distance between targets [m]",
+    "distance_ratio": "cycle / pair distance [1]",
+    "spread": "spread sqrt(det cov) [m^3]",
+    "height_range": "height range [m]",
+    "load_torque_mean": "mean load torque [N m]",
+    "load_torque_range": "load torque range [N m]",
+    "start_distance": "mean distance from home [m]",
+    "limit_margin": "smallest joint-limit margin [rad]",
+}
 
 
 def drawn_targets(cfg: DictConfig, arm: Arm) -> tuple[np.ndarray, np.ndarray]:

@@ -37,6 +37,10 @@ N_SETS = 150
 SPLIT_SEED, PERMUTATION_SEED = 2026, 2027
 PERMUTATIONS = {"linear": 1000, "forest": 200}
 OUTCOMES = ("test_mean", "late_mean", "paper_speedup", "matched_speedup")
+# each outcome in words, with its unit
+OUTCOME_LABELS = {"test_mean": "test mean [steps]", "late_mean": "late-training mean [steps]",
+                  "paper_speedup": "paper-style speed-up [%]",
+                  "matched_speedup": "matched speed-up [%]"}  # fmt: skip
 NOTHING_MATTERS = "nothing measured"  # what matters for an outcome where no feature does
 
 

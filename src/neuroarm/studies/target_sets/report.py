@@ -10,14 +10,17 @@ from typing import Any
 
 import matplotlib.pyplot as plt
 import pandas as pd
+import seaborn as sns
 
 from neuroarm.runs.records import write_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
 from neuroarm.studies.readings.measure import rule_text
+from neuroarm.studies.target_sets.features import FEATURE_LABELS
 from neuroarm.studies.target_sets.measure import (
     N_SETS,
     NOTHING_MATTERS,
+    OUTCOME_LABELS,
     OUTCOMES,
     all_in,
     effects,
@@ -26,6 +29,7 @@ from neuroarm.studies.target_sets.measure import (
     matters,
     study_frame,
 )
+from neuroarm.viz.figures import wrapped
 
 PROTOCOL = {"reading": "reading", "precision": "precision", "n_targets": "targets per set",
             "network_seed": "network seed", "train_cycles": "training cycles",
@@ -38,23 +42,45 @@ def protocol_label(frame: pd.DataFrame) -> str:
     return runs_label(frame, PROTOCOL)
 
 
-def figure(frame: pd.DataFrame, effect_rows: pd.DataFrame) -> plt.Figure:
-    """Each outcome against its strongest feature (largest |standardized coefficient|);
-    the title says what the runs ran under (:func:`protocol_label`)."""
-    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(4 * len(OUTCOMES), 3.4))
+def shown_feature(mine: pd.DataFrame, kept: list[str]) -> tuple[str, str]:
+    """The feature an outcome's panel plots, and why: of the features the rule keeps, the
+    one with the largest |standardized coefficient|; where it keeps none, the largest of
+    all, said to be shown to matter by nothing."""
+    pool = mine[mine.feature.isin(kept)] if kept else mine
+    row = pool.loc[pool.coefficient.abs().idxmax()]
+    if kept:
+        return row.feature, "kept by the rule: " + ", ".join(kept)
+    return (
+        row.feature,
+        f"nothing shown to matter (largest |coefficient|, Holm p = {row['p (Holm)']:.2g})",
+    )
+
+
+def figure(
+    frame: pd.DataFrame, effect_rows: pd.DataFrame, chosen: dict[str, list[str]]
+) -> plt.Figure:
+    """Each outcome against the feature :func:`shown_feature` picks, in words and units,
+    with a least-squares line; the title says what the runs ran under
+    (:func:`protocol_label`)."""
+    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(4 * len(OUTCOMES), 3.8))
     for axis, outcome in zip(axes, OUTCOMES, strict=True):
         mine = effect_rows[effect_rows.outcome == outcome] if not effect_rows.empty else effect_rows
-        if mine.empty:
-            axis.text(0.5, 0.5, "not run yet", ha="center", va="center", transform=axis.transAxes)
+        axis.set_ylabel(OUTCOME_LABELS[outcome])
+        if mine.empty or outcome not in chosen:
+            axis.text(
+                0.5, 0.5, "not judged yet", ha="center", va="center", transform=axis.transAxes
+            )
             continue
-        strongest = mine.loc[mine.coefficient.abs().idxmax(), "feature"]
-        axis.scatter(frame[strongest], frame[outcome], s=10)
-        axis.set(xlabel=strongest, ylabel=outcome)
+        feature, why = shown_feature(mine, chosen[outcome])
+        sns.regplot(x=frame[feature], y=frame[outcome], ax=axis, ci=None,
+                    scatter_kws={"s": 10}, line_kws={"color": "black", "linewidth": 1})  # fmt: skip
+        axis.set(xlabel=FEATURE_LABELS[feature], ylabel=OUTCOME_LABELS[outcome])
+        axis.set_title(wrapped(why, 40), fontsize=8)
     fig.suptitle(
-        f"Target sets ({len(frame)} of {N_SETS}): each outcome against its "
-        f"strongest feature; {protocol_label(frame)}",
+        wrapped(f"Target sets ({len(frame)} of {N_SETS}): each outcome against the feature "
+                f"the rule keeps (else the strongest); {protocol_label(frame)}", 150),
         fontsize=9,
-    )
+    )  # fmt: skip
     fig.tight_layout()
     return fig
 
@@ -71,7 +97,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     if left_out:
         parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
     effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
-    summary = pd.DataFrame(columns=SUMMARY_COLUMNS)
+    summary, chosen = pd.DataFrame(columns=SUMMARY_COLUMNS), {}
     if not all_in(frame, left_out):
         parts.append(" Not complete: nothing is judged before every run is in.\n")
     elif not frame.empty:
@@ -99,7 +125,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         write_text(out / "target_sets_summary.csv", summary.to_csv(index=False)),
         write_text(out / "target_sets_effects.csv", effect_rows.to_csv(index=False)),
     ]
-    fig = figure(frame, effect_rows)
+    fig = figure(frame, effect_rows, chosen)
     fig.savefig(out / "target_sets.png", dpi=120)
     plt.close(fig)
     return [*written, out / "target_sets.png"]
