@@ -8,7 +8,6 @@ python analysis/make_figures.py outputs=[controllers]        # the controller co
 
 import logging
 import sys
-from pathlib import Path
 
 from neuroarm.startup import leave_at_ctrl_c
 
@@ -21,7 +20,6 @@ from neuroarm.cli import EXIT_DAMAGED_RECORD, run_app
 from neuroarm.runs.damage import damage_line, damaged_records
 from neuroarm.studies.common.experiments import DuplicateRuns
 from neuroarm.studies.common.settings import AnalysisSettings
-from neuroarm.studies.controllers.energy import EnergyConstants
 from neuroarm.studies.paper.outputs import NoRuns
 from neuroarm.studies.registry import build
 
@@ -31,22 +29,7 @@ log = logging.getLogger(__name__)
 @hydra.main(version_base="1.3", config_path="../conf", config_name="analysis")
 def main(cfg: DictConfig) -> None:
     try:
-        settings = AnalysisSettings(
-            results_root=Path(cfg.results_root),
-            out_dir=Path(cfg.out_dir),
-            n_resamples=cfg.n_resamples,
-            seed=cfg.seed,
-            rolling_window=cfg.rolling_window,
-            margin=cfg.margin,
-            readings_root=Path(cfg.readings.results_root),
-            readings_fit=tuple(cfg.readings.fit),
-            readings_holdout_targets=tuple(cfg.readings.holdout_targets),
-            outputs=tuple(cfg.outputs),
-            replace_with_empty=cfg.replace_with_empty,
-            controllers_root=Path(cfg.controllers.results_root),
-            energy=EnergyConstants(**cfg.energy),
-            paper_readings=tuple(cfg.paper_readings.items()),
-        )
+        settings = AnalysisSettings.from_config(cfg)
     except ValueError as error:
         sys.exit(f"neuroarm: invalid analysis config: {error}")
     roots = dict.fromkeys(

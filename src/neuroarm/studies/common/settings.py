@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from neuroarm.studies.common.verdicts import DEFAULT_MARGIN
 from neuroarm.studies.controllers.energy import EnergyConstants
@@ -43,6 +44,27 @@ class AnalysisSettings:
     # (key, reading name) of each reading the paper's outputs are made for: the first
     # writes out_dir itself, each other out_dir/reading_<key>/; () counts every run
     paper_readings: tuple[tuple[str, str], ...] = ()
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> AnalysisSettings:
+        """The settings of a composed ``conf/analysis.yaml`` (each of its keys but
+        ``skip_damaged``, which the entry point reads, and Hydra's own)."""
+        return cls(
+            results_root=Path(cfg.results_root),
+            out_dir=Path(cfg.out_dir),
+            n_resamples=cfg.n_resamples,
+            seed=cfg.seed,
+            rolling_window=cfg.rolling_window,
+            margin=cfg.margin,
+            readings_root=Path(cfg.readings.results_root),
+            readings_fit=tuple(cfg.readings.fit),
+            readings_holdout_targets=tuple(cfg.readings.holdout_targets),
+            outputs=tuple(cfg.outputs),
+            replace_with_empty=cfg.replace_with_empty,
+            controllers_root=Path(cfg.controllers.results_root),
+            energy=EnergyConstants(**cfg.energy),
+            paper_readings=tuple(cfg.paper_readings.items()),
+        )
 
     def __post_init__(self) -> None:
         if self.n_resamples < 100:
