@@ -34,7 +34,7 @@ from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.outputs import NoRuns
 from neuroarm.studies.paper.table1 import table1_frame
 from neuroarm.studies.registry import build
-from neuroarm.viz import figures
+from neuroarm.viz import curves, figures
 
 N_RESAMPLES = 999
 
@@ -397,8 +397,8 @@ def test_a_learning_curve_of_several_seeds_is_their_mean_at_each_task():
     tasks = pd.DataFrame({"phase": ["train", "train", "test", "test"] * 2,
                           "steps": [100, 200, 300, 400, 200, 300, 400, 500],
                           "seed": [0] * 4 + [1] * 4})  # fmt: skip
-    assert list(figures.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
-    ax = figures.learning_curves("two seeds", [("run", tasks)], window=2).axes[0]
+    assert list(curves.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
+    ax = curves.learning_curves("two seeds", [("run", tasks)], window=2).axes[0]
     (line,) = ax.get_lines()
     assert list(line.get_xdata()) == [0, 1, 2, 3]
     assert list(line.get_ydata()) == [150.0, 200.0, 300.0, 400.0]
@@ -550,7 +550,7 @@ def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
     written = []
     for folder in ("a", "b"):
         time.sleep(1.1)  # a creation date (seconds) would differ
-        figure = figures.learning_curves("same", [("run", None)], window=5)
+        figure = curves.learning_curves("same", [("run", None)], window=5)
         (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
         written.append(pdf.read_bytes())
     assert written[0] == written[1]

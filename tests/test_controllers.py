@@ -129,11 +129,11 @@ def test_pd_only_reaches_exactly_as_the_network_at_learning_rate_zero(tiny_confi
 
 
 def test_the_run_plot_shows_spikes_per_task_below_the_learning_curve(tiny_config):
-    from neuroarm.viz import figures
+    from neuroarm.viz import curves
 
     network = load_tasks(run(tiny_config()))
     pd_only = load_tasks(run(tiny_config("adaptation=none")))
-    with_activity = figures.learning_curve_with_activity("run", network)
+    with_activity = curves.learning_curve_with_activity("run", network)
     assert len(with_activity.axes) == 2
     assert "spikes per step" in with_activity.axes[1].get_ylabel()
-    assert len(figures.learning_curve_with_activity("run", pd_only).axes) == 1
+    assert len(curves.learning_curve_with_activity("run", pd_only).axes) == 1

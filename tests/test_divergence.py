@@ -15,7 +15,7 @@ from neuroarm.studies.common.summary import summarize_runs
 from neuroarm.studies.common.verdicts import DIVERGED
 from neuroarm.studies.common.verdicts import diverged as _diverged
 from neuroarm.task.loop import Adapter, ClosedLoop
-from neuroarm.viz.figures import learning_curves
+from neuroarm.viz.curves import learning_curves
 
 # learning rate 0.1 with 2 x 50 neurons diverges in the second training task (with the
 # sct input map and the calibrated scaling; the third with tfww)

@@ -4,10 +4,9 @@
   condition (the paper's order), training phase blue and test phase orange (seaborn's
   colour-blind-safe palette), every seed of a condition pooled; a missing run's panel
   says so.
-- Learning curves: time to target against task number with a rolling mean, the
-  training phase shaded, one panel per condition: the paper's claim is about learning
-  over time, which histograms hide. With several seeds, every seed's tasks are drawn
-  and the line is the rolling mean of the seeds' mean at each task.
+- Steps against the targets' geometry (one point per run).
+
+The learning curves are :mod:`neuroarm.viz.curves`; both share the helpers here.
 
 Every figure is written as PNG and PDF; the functions return the matplotlib Figure so
 tests can check its panels and axes.
@@ -66,7 +65,7 @@ def panel_letter(index: int) -> str:
     return chr(ord("A") + index)
 
 
-def _letter(ax: plt.Axes, index: int) -> None:
+def letter_panel(ax: plt.Axes, index: int) -> None:
     """The panel's letter, bold, as its left-hand title (clear of the axis labels)."""
     ax.set_title(panel_letter(index), loc="left", fontweight="bold", fontsize="large")
 
@@ -121,7 +120,7 @@ def save(
     return paths
 
 
-def _panel_grid(n: int, width: float = 3.6, height: float = 2.8):
+def panel_grid(n: int, width: float = 3.6, height: float = 2.8):
     columns = 2 if n == 4 else min(n, 3)  # four panels (Fig 5) as 2 x 2, none left empty
     rows = -(-n // columns)
     figure, axes = plt.subplots(
@@ -141,7 +140,7 @@ def histograms(
     """One lettered histogram panel per (label, tasks), in the given order; tasks None
     marks a condition not run. Each phase is a percentage of its own tasks (60 training
     against 1000 test), its counts in the panel's title; one legend, below the panels."""
-    figure, axes = _panel_grid(len(panels))
+    figure, axes = panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
         if tasks is None or tasks.empty:
@@ -160,7 +159,7 @@ def histograms(
         ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
         if len(panels) > 1:
-            _letter(ax, index)
+            letter_panel(ax, index)
     figure.suptitle(title)
     figure.tight_layout()
     _phase_legend(figure)
@@ -172,110 +171,6 @@ def _phase_legend(figure: plt.Figure) -> None:
     handles = [plt.Rectangle((0, 0), 1, 1, color=PHASE_COLORS[p], alpha=0.5) for p in (TRAIN, TEST)]
     figure.legend(handles, [PHASE_NAMES[p] for p in (TRAIN, TEST)], loc="upper center",
                   ncol=2, frameon=False, bbox_to_anchor=(0.5, 0.0))  # fmt: skip
-
-
-def learning_curves(
-    title: str,
-    panels: Sequence[tuple[str, pd.DataFrame | None]],
-    window: int = 20,
-    max_steps: int = 2000,
-    width: float = 4.2,
-) -> plt.Figure:
-    """Time to target against task number, with a rolling mean; training shaded; one
-    lettered panel per (label, tasks). Tasks with a ``seed`` column are several runs of
-    one schedule: each is drawn at its own task number, the line is the seeds' mean."""
-    figure, axes = _panel_grid(len(panels), width=width, height=3.2)
-    for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
-        ax.set_title(label)
-        _learning_curve(ax, tasks, window, max_steps)
-        if len(panels) > 1:
-            _letter(ax, index)
-    figure.suptitle(title)
-    figure.tight_layout()
-    _figure_legend(figure, axes)
-    return figure
-
-
-def learning_curve_with_activity(
-    title: str, tasks: pd.DataFrame, window: int = 20, width: float = 9.0
-) -> plt.Figure:
-    """A run's learning curve and, below it when the run counted them, the network's
-    spikes per step of each task (``neuroarm.adaptation.activity``)."""
-    has_activity = "spikes_per_step" in tasks and tasks.spikes_per_step.notna().any()
-    if not has_activity:
-        return learning_curves(title, [("learning curve", tasks)], window=window, width=width)
-    figure, (top, bottom) = plt.subplots(2, 1, figsize=(width, 6.0), sharex=True)
-    top.set_title("learning curve")
-    _learning_curve(top, tasks, window)
-    top.set_xlabel("")
-    _shade_training(bottom, tasks)
-    order = np.arange(len(tasks))
-    for phase in (TRAIN, TEST):
-        mask = (tasks.phase == phase).to_numpy()
-        bottom.scatter(order[mask], tasks.spikes_per_step[mask], s=4,
-                       color=PHASE_COLORS[phase], alpha=0.5, label=PHASE_NAMES[phase])  # fmt: skip
-    bottom.set_ylabel("spikes per step (task mean)")
-    bottom.set_xlabel("task (training, then test)")
-    bottom.set_ylim(bottom=0)
-    figure.suptitle(title)
-    figure.tight_layout()
-    _figure_legend(figure, [top])
-    return figure
-
-
-def task_numbers(tasks: pd.DataFrame) -> np.ndarray:
-    """Each task's number in its run (0, 1, ...): its row within its seed's rows when
-    ``tasks`` holds several seeds (a ``seed`` column), else its row."""
-    if "seed" in tasks:
-        return tasks.groupby("seed", sort=False).cumcount().to_numpy()
-    return np.arange(len(tasks))
-
-
-def _shade_training(ax: plt.Axes, tasks: pd.DataFrame) -> None:
-    train = tasks.phase == TRAIN
-    n_train = int(train.sum() if "seed" not in tasks else train.groupby(tasks.seed).sum().max())
-    if n_train:
-        ax.axvspan(-0.5, n_train - 0.5, color=PHASE_COLORS[TRAIN], alpha=0.08)
-
-
-def _learning_curve(
-    ax: plt.Axes, tasks: pd.DataFrame | None, window: int, max_steps: int = 2000
-) -> None:
-    ax.set_xlabel("task (training, then test)")
-    ax.set_ylabel(STEPS_LABEL)
-    ax.set_ylim(0, max_steps * 1.05)
-    if tasks is None or tasks.empty:
-        ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
-        return
-    order = task_numbers(tasks)
-    n_seeds = tasks.seed.nunique() if "seed" in tasks else 1
-    _shade_training(ax, tasks)
-    diverged = diverged_mask(tasks).to_numpy()
-    for phase in (TRAIN, TEST):
-        mask = (tasks.phase == phase).to_numpy() & ~diverged
-        ax.scatter(order[mask], tasks.steps[mask], s=4, color=PHASE_COLORS[phase],
-                   alpha=0.3 / n_seeds ** 0.5, label=PHASE_NAMES[phase])  # fmt: skip
-    if diverged.any():
-        ax.scatter(order[diverged], tasks.steps[diverged], s=30, marker="x",
-                   color=DIVERGED_COLOR, label="diverged (at its step)")  # fmt: skip
-    # the seeds' mean at each task number, then its rolling mean over the last tasks
-    mean = tasks.steps.where(~diverged).groupby(order).mean()
-    rolling = mean.rolling(window, min_periods=1).mean()
-    what = f"mean of the last {window} tasks (of the seeds' mean)"
-    ax.plot(rolling.index, rolling.to_numpy(), color="black", linewidth=1.2, label=what)
-
-
-def _figure_legend(figure: plt.Figure, axes: Iterable[plt.Axes]) -> None:
-    """One legend below the panels with every label any panel draws (each once)."""
-    found: dict[str, Any] = {}
-    for ax in axes:
-        for handle, name in zip(*ax.get_legend_handles_labels(), strict=True):
-            found.setdefault(name, handle)
-    if found:
-        figure.legend(
-            list(found.values()), list(found), loc="upper center", markerscale=3,
-            frameon=False, ncol=min(len(found), 4), bbox_to_anchor=(0.5, 0.0),
-        )  # fmt: skip
 
 
 def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Figure:

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.runs.trajectories import load as load_trajectories
-from neuroarm.viz import figures
+from neuroarm.viz import curves, figures
 
 
 def plot_finished_run(run_dir: Path, tasks: pd.DataFrame, targets: np.ndarray) -> list[Path]:
@@ -30,7 +30,7 @@ def write_run_plots(
     targets: np.ndarray,
 ) -> list[Path]:
     figures.set_style()
-    curve = figures.learning_curve_with_activity(Path(run_dir).name, tasks)
+    curve = curves.learning_curve_with_activity(Path(run_dir).name, tasks)
     written = [Path(run_dir) / "learning_curve.png"]
     curve.savefig(written[0], dpi=120, bbox_inches="tight")
     plt.close(curve)

@@ -24,7 +24,7 @@ from neuroarm.studies.paper.report import comparison_markdown, write_table1
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
 from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading, under_reading
-from neuroarm.viz import block_diagram, figures
+from neuroarm.viz import block_diagram, curves, figures
 
 log = logging.getLogger(__name__)
 
@@ -133,12 +133,12 @@ def _outputs_of(
         named = own_load_left_out(label) if "load" in exp.keys else label
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
-        curves = figures.learning_curves(
+        learning = curves.learning_curves(
             f"{exp.figure}: learning over time\n{named}\n{shown}",
             panels,
             window=settings.rolling_window,
         )
-        written += figures.save(curves, out, f"learning_curves_{exp.name}")
+        written += figures.save(learning, out, f"learning_curves_{exp.name}")
     written += write_table1(comparison, out)
     rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
     rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
