@@ -207,3 +207,17 @@ def test_every_figure_make_figures_writes_is_shown_on_the_site():
     shown = set(re.findall(r"\.\./figures/([a-z0-9_]+\.png)", pages))
     written = {p.name for p in (ROOT / "paper_figures").glob("*.png")}
     assert written - shown == set()
+
+
+def test_the_learning_block_shows_the_reference_maps_readings_only(tmp_path):
+    (tmp_path / "paper_figures").mkdir()
+    cells = {"paper-style speed-up [%]": "1.0 [0, 2]", "matched speed-up [%]": "2.0 [1, 3]",
+             "split: rest [%]": "3.0 [2, 4]"}  # fmt: skip
+    pd.DataFrame(
+        [{"experiment": "fig4_target_count", "reading": name, "runs": 3, **cells}
+         for name in ("gravity x4 / mid", "gravity x4 / mid / scaling calibrate / map tfww")]
+        + [{"experiment": "fig2_ensemble_size", "reading": "gravity x4 / spec", "runs": 3, **cells}]
+    ).to_csv(tmp_path / "paper_figures" / "learning.csv", index=False)  # fmt: skip
+    assert blocks.BLOCKS["learning"](tmp_path).splitlines()[2:] == [
+        "| gravity x4 / mid | 3 | 1.0 [0, 2] | 2.0 [1, 3] | 3.0 [2, 4] |"
+    ]

@@ -129,3 +129,27 @@ def test_a_line_says_what_the_clipped_input_gave_where_it_differs():
     assert summary_lines(one, CLAIMS, earlier=before)[0].endswith(
         ": not reproduced. Under the clipped input: not measurable."
     )
+
+
+def test_a_claim_not_run_yet_says_so_in_words():
+    lines = summary_lines(pd.DataFrame(table1(["not run yet"] * 5)), CLAIMS)
+    assert lines[0] == (
+        "- **Table 1, 4 targets**: the paper mean test 757.3 and training 714.1 steps, "
+        "t-test p >0.05; ours not run yet."
+    )
+    one = pd.DataFrame([row("lr_1e-3_steps", "Fig 3", "steps [steps]", "1400", "nan",
+                            "not run yet")])  # fmt: skip
+    assert summary_lines(one, CLAIMS)[0] == (
+        "- **Fig 3**, learning rate 1e-3: about 1400 steps per task: ours not run yet."
+    )
+    # one speed-up count not run: its number says so, the claim is judged on the rest
+    speedups = pd.DataFrame([
+        row("speedup_5_6_9_5", "Fig 4 / Table 1", "speed-up [%], 5 targets", "~15", "20",
+            "reproduced", "3/3 reproduced; s0: r", "20.0 ± 1.0"),
+        row("speedup_5_6_9_6", "Fig 4 / Table 1", "speed-up [%], 6 targets", "~15", "nan",
+            "not run yet"),
+    ])  # fmt: skip
+    assert summary_lines(speedups, CLAIMS)[0] == (
+        "- **Fig 4 / Table 1**, tasks complete ~15% faster in test: ours 5 targets 20.0 ± "
+        "1.0% (3 seeds), 6 targets not run yet: 1 of 2 numbers reproduced."
+    )

@@ -72,6 +72,8 @@ def reason(row: pd.Series) -> str:
 
 def ours(row: pd.Series) -> str:
     """Our number: the seeds' mean ± sd with its unit, or the run's value as recorded."""
+    if row.verdict == v.NOT_RUN:
+        return IN_WORDS[v.NOT_RUN]
     n = seed_count(row.seeds)
     unit = UNIT.search(row.quantity)
     unit = f" {unit[1]}" if unit and unit[1] != "%" else ("%" if unit else "")
@@ -92,6 +94,8 @@ def _judged(rows: pd.DataFrame) -> str:
     done = int((rows.verdict == v.REPRODUCED).sum())
     if done == len(rows):
         return "reproduced"
+    if (rows.verdict == v.NOT_RUN).all():
+        return IN_WORDS[v.NOT_RUN]
     whys = [reason(row) for _, row in rows.iterrows()]
     outside = [
         q.split(" [")[0] for q, why in zip(rows.quantity, whys, strict=True) if why == OUTSIDE
@@ -112,6 +116,8 @@ def verdict_in_short(rows: pd.DataFrame) -> str:
     if len(rows) == 1:
         return IN_WORDS.get(rows.verdict.iloc[0], rows.verdict.iloc[0])
     done = int((rows.verdict == v.REPRODUCED).sum())
+    if (rows.verdict == v.NOT_RUN).all():
+        return IN_WORDS[v.NOT_RUN]
     return "reproduced" if done == len(rows) else f"{done} of {len(rows)} numbers reproduced"
 
 
@@ -133,6 +139,8 @@ def table1_line(rows: pd.DataFrame) -> str:
     test, train, p = by["mean test"], by["mean training"], by["t-test p"]
     paper = (f"mean test {test.published} and training {train.published} steps, "
              f"t-test p {p.published}")  # fmt: skip
+    if (rows.verdict == v.NOT_RUN).all():
+        return f"- **{rows['where'].iloc[0]}**: the paper {paper}; ours not run yet."
     mine = f"test {ours(rows.loc[test.Index])}, training {ours(rows.loc[train.Index])}"
     return f"- **{rows['where'].iloc[0]}**: the paper {paper}; ours {mine}: {_judged(rows)}."
 
@@ -140,6 +148,8 @@ def table1_line(rows: pd.DataFrame) -> str:
 def claim_line(rows: pd.DataFrame, text: str) -> str:
     """One published claim (``text``, its own words) with its rows."""
     where = rows["where"].iloc[0].removeprefix("text on ")
+    if (rows.verdict == v.NOT_RUN).all():
+        return f"- **{where}**, {text}: ours not run yet."
     if len(rows) == 1:
         mine = ours(rows.iloc[0])
     else:  # the speed-up's target counts
@@ -160,7 +170,10 @@ def summary_lines(
     for _, rows in comparison[table1].groupby("where", sort=False):
         lines.append(table1_line(rows) + then_and_now(rows, earlier))
     rest = comparison[~table1]
-    claim_of = [next((c for c in claims if i == c or i.startswith(f"{c}_")), i) for i in rest.id]
+    claim_of = pd.Series(
+        [next((c for c in claims if i == c or i.startswith(f"{c}_")), i) for i in rest.id],
+        index=rest.index,
+    )  # a Series, not a list: a one-element list would be read as a column name
     for claim, rows in rest.groupby(claim_of, sort=False):
         lines.append(claim_line(rows, claims.get(claim, claim)) + then_and_now(rows, earlier))
     return lines
