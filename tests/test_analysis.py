@@ -429,7 +429,15 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     assert "\\toprule" in (out / "table1.tex").read_text()
     report = (out / "comparison.md").read_text()
     assert report.startswith("# Does the paper hold?")
-    assert "Verdicts" in report and NOT_RUN in report and "fig4_target_count / 4 targets" in report
+    assert "Verdicts" in report and NOT_RUN in report
+    # the run list is a file of its own, which the report names with its count
+    runs = (out / "comparison_runs.md").read_text()
+    assert "fig4_target_count / 4 targets" in runs and "fig4_target_count /" not in report
+    n_runs = runs.count("\n- ")
+    assert (
+        f"{n_runs} runs, one line each with its numbers and directory: `comparison_runs.md`"
+        in report
+    )
     assert "load: extra_gravity, factor=4.0" in report
     comparison = pd.read_csv(out / "comparison.csv")
     assert set(comparison.verdict) <= {REPRODUCED, NOT_REPRODUCED, DIRECTION, NOT_RUN}
@@ -440,8 +448,8 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
 def test_build_with_no_runs_at_all(tmp_path):
     written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
     # Figs 1-5, load sensitivity and 5 learning-curve sets (png + pdf: 22), Table 1 (3),
-    # comparison.md and .csv (2), paper_vs_us.png (1)
-    assert len(written) == 28
+    # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1)
+    assert len(written) == 29
     assert set(pd.read_csv(tmp_path / "out" / "comparison.csv").verdict) == {NOT_RUN}
 
 

@@ -381,7 +381,8 @@ def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
         "Input scaling of these runs: calibrate (fitted to a PD visit, then clipped), 1 runs "
         "(1 unmeasured)." in report
     )
-    assert "reading gravity x4 / spec / scaling calibrate]" in report
+    runs = (tmp_path / "out" / "comparison_runs.md").read_text()
+    assert "reading gravity x4 / spec / scaling calibrate]" in runs
 
 
 def test_the_load_sensitivity_counts_for_the_reading_of_its_other_factors(compose_config):

@@ -20,7 +20,12 @@ from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.paper import against
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.geometry import distance_frame, explained
-from neuroarm.studies.paper.report import comparison_markdown, write_table1
+from neuroarm.studies.paper.report import (
+    RUNS_FILE,
+    comparison_markdown,
+    runs_markdown,
+    write_table1,
+)
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
 from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading, under_reading
@@ -148,6 +153,7 @@ def _outputs_of(
     written += [
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),
+        write_text(out / RUNS_FILE, runs_markdown(study)),
     ]
     return written, rows
 

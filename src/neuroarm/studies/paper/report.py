@@ -79,6 +79,17 @@ def load_sensitivity_markdown(study, comparison: Comparison) -> str:
     return markdown(pd.DataFrame(records))
 
 
+RUNS_FILE = "comparison_runs.md"  # the run list, beside comparison.md
+
+
+def runs_markdown(study) -> str:
+    """comparison_runs.md: every run the comparison used, one line each (experiment,
+    condition, seed, scale, status, its numbers, reading and directory)."""
+    lines = _runs_used(study)
+    body = "\n".join(lines) + "\n" if lines else "No runs stored yet.\n"
+    return f"# The runs behind comparison.md\n\n{len(lines)} runs.\n\n{body}"
+
+
 def _runs_used(study) -> list[str]:
     lines = []
     for exp in EXPERIMENTS:
@@ -145,7 +156,7 @@ def comparison_markdown(
 ) -> str:
     counts = rows.verdict.value_counts().to_dict()
     summary = ", ".join(f"{v}: {counts[v]}" for v in sorted(counts))
-    run_lines = _runs_used(study)
+    n_runs = len(_runs_used(study))
     parts = [
         "# Does the paper hold? Published numbers beside ours\n",
         f"{len(rows)} published numbers and claims; {summary}.\n",
@@ -171,7 +182,7 @@ def comparison_markdown(
         "\n## Numbers\n",
         markdown(rows),
         "\n## Runs used\n",
-        "\n".join(run_lines) + "\n" if run_lines else "No runs stored yet.\n",
+        f"{n_runs} runs, one line each with its numbers and directory: `{RUNS_FILE}`.\n",
         "\n## Load sensitivity (no published numbers: our runs side by side)\n",
         load_sensitivity_markdown(study, comparison),
         "\n## Choices the runs depend on (docs/explanation/the-paper.md)\n",
