@@ -59,9 +59,9 @@ def test_the_rules_runs(compose_config, overrides, counts):
 @pytest.mark.parametrize(
     ("scaling", "expected"),
     [
-        ("joint_range", {"best_fit": "gravity x4 / mid / scaling joint_range",
-                         "spec": "gravity x4 / spec / scaling joint_range"}),
-        ("calibrate", {"best_fit": "gravity x4 / mid", "spec": "gravity x4 / spec"}),
+        ("joint_range", {"best_fit": "gravity x4 / mid", "spec": "gravity x4 / spec"}),
+        ("calibrate", {"best_fit": "gravity x4 / mid / scaling calibrate",
+                       "spec": "gravity x4 / spec / scaling calibrate"}),
     ],
 )  # fmt: skip
 def test_the_readings_compared_under_each_scaling(compose_config, scaling, expected):
