@@ -17,6 +17,10 @@ table gives the fused 32-bit network's ratio to nengo at 64 and 32 bits.
 Each cell is the median over ``--processes`` fresh processes (5 by default), and the
 tables are written to ``benchmarks/results/step_time.md`` with the machine's facts.
 
+``--scaling calibrate`` times the closed loop under another input scaling
+(``arm.input_scaling.mode``; the network alone is fed the same stream either way) and
+writes ``step_time_<mode>.md``, so a scaling's cost is measured beside the default's.
+
 ``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
 silent and nengo's filter states decay into subnormals, as inside a real run.
 Run it on an otherwise idle machine: two processes on two cores share caches.
@@ -111,6 +115,7 @@ def closed_loop_times(
                     f"adaptation.n_ensembles={n_ensembles}",
                     f"adaptation.backend={backend}",
                     f"adaptation.precision={precision}",
+                    *([f"arm.input_scaling.mode={args.scaling}"] if args.scaling else []),
                 ],
             )
         prepared = build(cfg)
@@ -146,6 +151,7 @@ def in_processes(args: argparse.Namespace) -> list[dict[str, dict[str, float]]]:
     child += ["--steps", str(args.steps), "--repeats", str(args.repeats)]
     child += ["--warmup", str(args.warmup), "--aged-steps", str(args.aged_steps)]
     child += ["--aged"] * args.aged + ["--no-closed-loop"] * args.no_closed_loop
+    child += ["--scaling", args.scaling] if args.scaling else []
     results = []
     for _ in range(args.processes):
         done = subprocess.run(child, capture_output=True, text=True, check=True)
@@ -165,12 +171,14 @@ def main() -> None:
     parser.add_argument("--precisions", nargs="+", type=int, default=[64], choices=[64, 32])
     parser.add_argument("--processes", type=int, default=5, help="medians over processes")
     parser.add_argument("--host", help="suffix of the results file, for another machine")
+    parser.add_argument("--scaling", help="the closed loop's input scaling, if not the default")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         print(json.dumps(measure(args)))
         return
-    recorder = Recorder("step_time", "python benchmarks/step_time.py " + " ".join(sys.argv[1:]))
+    name = f"step_time_{args.scaling}" if args.scaling else "step_time"
+    recorder = Recorder(name, "python benchmarks/step_time.py " + " ".join(sys.argv[1:]))
     runs = in_processes(args)
     median = {
         cell: {key: statistics.median(run[cell][key] for run in runs) for key in runs[0][cell]}
