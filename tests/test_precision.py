@@ -126,7 +126,9 @@ def test_the_precision_report_has_both_scales(tmp_path):
         for seed in (0, 1):
             record(precision.EXPERIMENT, bits, seed, steps)
         record(precision.PAPER_SCALE, bits, 0, steps if bits == 64 else steps[::-1])
-    settings = SimpleNamespace(results_root=tmp_path / "runs", n_resamples=200, seed=0)
+    settings = SimpleNamespace(
+        results_root=tmp_path / "runs", n_resamples=200, seed=0, paper_readings=()
+    )
     written = report.write(settings, tmp_path / "out")
     text = (tmp_path / "out" / "precision.md").read_text()
     assert "At the paper's scale" in text
