@@ -28,7 +28,12 @@ from neuroarm.studies.paper.report import (
 )
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading, under_reading
+from neuroarm.studies.readings.measure import (
+    factors_of_reading,
+    map_of_reading,
+    scaling_of_reading,
+    under_reading,
+)
 from neuroarm.viz import block_diagram, curves, figures
 
 log = logging.getLogger(__name__)
@@ -83,9 +88,7 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
 
 def _label(reading: str) -> str:
     """A figure's line naming its reading, input map and input scaling."""
-    parts = reading.split(" / ")
-    factors = " / ".join(p for p in parts if not p.startswith(("map ", "scaling ")))
-    return (f"reading {factors}, input map {map_of_reading(reading)}, "
+    return (f"reading {factors_of_reading(reading)}, input map {map_of_reading(reading)}, "
             f"input scaling {scaling_of_reading(reading)}")  # fmt: skip
 
 

@@ -31,7 +31,11 @@ from omegaconf import OmegaConf
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
-from neuroarm.studies.readings.measure import map_of_reading, scaling_of_reading
+from neuroarm.studies.readings.measure import (
+    factors_of_reading,
+    map_of_reading,
+    scaling_of_reading,
+)
 
 OUTSIDE = "the paper's value is further from ours than another draw of targets and network goes"
 INSIDE = "the paper's value is within what another draw of targets and network gives"
@@ -181,11 +185,9 @@ def summary_lines(
 
 def reading_line(key: str, name: str) -> str:
     """Which reading and which input the lines are about, from the reading's name."""
-    parts = name.split(" / ")
     scaling = scaling_of_reading(name)
-    shown = " / ".join(p for p in parts if not p.startswith(("scaling ", "map ")))
-    line = (f"Reading `{key}` ({shown}), input map {map_of_reading(name)}, input scaling "
-            f"{scaling}")  # fmt: skip
+    line = (f"Reading `{key}` ({factors_of_reading(name)}), input map "
+            f"{map_of_reading(name)}, input scaling {scaling}")  # fmt: skip
     if scaling == "calibrate":
         line += " (the clipped input, constant within a few tasks: see the input scaling below)"
     return line + ":\n"

@@ -144,6 +144,13 @@ def scaling_of(cfg: Any) -> str:
     return str(cfg.arm.input_scaling.mode)
 
 
+def factors_of_reading(name: str) -> str:
+    """A reading's name without its input parts (``map ...``, ``scaling ...``), for a
+    label that names the input apart: "gravity x4 / mid / scaling calibrate" ->
+    "gravity x4 / mid"."""
+    return " / ".join(p for p in name.split(" / ") if not p.startswith(("map ", "scaling ")))
+
+
 def scaling_of_reading(name: str) -> str:
     """The input scaling a reading's name says (``... / scaling calibrate``), else the
     spec's."""
