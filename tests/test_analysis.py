@@ -536,7 +536,8 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, 
     assert 5 not in study["fig4_target_count"] and 4 in study["fig4_target_count"]
     assert "skipping" in caplog.text and "t5" in caplog.text
     written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
-    assert len(written) == 28  # as with no runs at all: every file is written
+    no_runs = build(AnalysisSettings(tmp_path / "none", tmp_path / "empty", n_resamples=200))
+    assert sorted(p.name for p in written) == sorted(p.name for p in no_runs)  # every file
 
 
 @pytest.mark.reports
