@@ -1,11 +1,16 @@
 """The names a researcher imports from ``neuroarm`` itself, and that importing it stays
 light (the entry scripts load ``neuroarm.startup`` before anything heavy)."""
 
+import os
+import shutil
 import subprocess
 import sys
+import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 import neuroarm
 
@@ -39,3 +44,58 @@ def test_the_objects_compose_a_closed_loop_from_the_top_level():
     target = arm.ee_position + np.array([0.03, 0.0, 0.0])  # in the arm's x-z plane
     reach = ClosedLoop(arm, OSC(arm), NoLoad()).reach(target, 1000, 0.01)
     assert reach.reached
+
+
+def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(tmp_path):
+    """Built as pip builds it, unpacked outside the checkout and imported from there: the
+    public names and the default config, whose ``conf/`` files travel as package data."""
+    checkout = Path(__file__).resolve().parents[1]
+    source = tmp_path / "source"
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(checkout / name, source / name)
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+    shutil.copytree(checkout / "src", source / "src", symlinks=True, ignore=ignore)
+    shutil.copytree(checkout / "conf", source / "conf")
+    wheels = tmp_path / "wheels"
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            "--wheel-dir",
+            str(wheels),
+            str(source),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    (wheel,) = wheels.glob("neuroarm-*.whl")
+    installed = tmp_path / "installed"
+    zipfile.ZipFile(wheel).extractall(installed)
+    code = (
+        "import neuroarm\n"
+        "from neuroarm import Arm, OSC, ClosedLoop, DynamicsAdaptation\n"
+        "from neuroarm.config.compose import CONF, compose\n"
+        "print(neuroarm.__file__)\n"
+        "print(CONF)\n"
+        "print(compose().n_neurons)\n"
+    )
+    away = tmp_path / "elsewhere"
+    away.mkdir()
+    env = {**os.environ, "PYTHONPATH": str(installed)}
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=away, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    package_file, conf, n_neurons = done.stdout.split()
+    assert Path(package_file).is_relative_to(installed)
+    assert Path(conf).is_relative_to(installed) and (Path(conf) / "config.yaml").is_file()
+    assert (
+        int(n_neurons)
+        == yaml.safe_load((checkout / "conf" / "config.yaml").read_text())["n_neurons"]
+    )

@@ -1,8 +1,14 @@
 """A run config from Hydra overrides, composed from ``conf/`` as ``reproduce/run.py``
-composes it."""
+composes it.
+
+``conf/`` is found inside the package: ``src/neuroarm/conf`` links to the checkout's
+top-level ``conf/``, and a built wheel carries its files as package data
+(``pyproject.toml``), so an installed neuroarm composes the same configs.
+"""
 
 from __future__ import annotations
 
+from importlib import resources
 from pathlib import Path
 
 from hydra import compose as hydra_compose
@@ -11,7 +17,7 @@ from omegaconf import DictConfig
 
 from neuroarm.config import digest, schema  # noqa: F401  (the schemas, the run_name resolvers)
 
-CONF = Path(__file__).resolve().parents[3] / "conf"
+CONF = Path(str(resources.files("neuroarm") / "conf")).resolve()
 
 
 def compose(*overrides: str, results_root: str | Path = "results") -> DictConfig:
