@@ -143,7 +143,7 @@ def main() -> None:
         cfg = compose("config", overrides=args.overrides)
     run = build(cfg)
     loop, target = run.loop, run.targets[0]
-    arm, osc, adapter = loop.arm, loop.osc, loop.adapter
+    arm, osc, adapter = loop.arm, loop.controller, loop.adapter
     # the parts are timed in the Python step; the compiled step, where it applies, after
     compiled, loop.compiled_step = loop.compiled_step, None
     loop.reach(target, 300, 0.0)

@@ -52,7 +52,7 @@ def assert_same(fast, slow):
     assert fast_activity.weight_updates == slow_activity.weight_updates
     np.testing.assert_array_equal(fast_activity.spikes_per_neuron, slow_activity.spikes_per_neuron)
     np.testing.assert_array_equal(fast.last_adapt, slow.last_adapt)
-    np.testing.assert_array_equal(fast.osc.training_signal, slow.osc.training_signal)
+    np.testing.assert_array_equal(fast.controller.training_signal, slow.controller.training_signal)
 
 
 @pytest.mark.parametrize(
@@ -220,3 +220,34 @@ def test_a_second_process_loads_the_control_step_from_the_disk_cache(tmp_path):
                               capture_output=True, text=True)  # fmt: skip
         counts.append(tuple(int(n) for n in done.stdout.split()[-2:]))
     assert counts == [(1, 0), (0, 1)]
+
+
+class DelegatingController:
+    """A Controller that is not an OSC: it delegates to one and counts its calls."""
+
+    def __init__(self, osc: OSC) -> None:
+        self.osc, self.calls = osc, 0
+
+    @property
+    def training_signal(self) -> np.ndarray:
+        return self.osc.training_signal
+
+    def generate(self, target: np.ndarray) -> np.ndarray:
+        self.calls += 1
+        return self.osc.generate(target)
+
+
+def test_another_controller_drives_the_loop_through_the_python_step():
+    osc_loop = make_loop(ExtraGravity(factor=2.0), compiled=True)
+    arm = Arm.load("jaco2")
+    network = DynamicsAdaptation(
+        10, 5, 200, 2, learning_rate=1e-3, seed=3, backend="fused", precision=64
+    )
+    controller = DelegatingController(OSC(arm))
+    adapter = Adapter(network, JOINTS, InputScaling(MEANS, VARIANCES, SCT))
+    other = ClosedLoop(arm, controller, ExtraGravity(factor=2.0), adapter)
+    assert osc_loop.compiled_step is not None and other.compiled_step is None
+    reaches = reach_all(other)
+    assert reaches == reach_all(osc_loop)
+    assert controller.calls == sum(r.steps for r in reaches), "one generate call per step"
+    assert_same(other, osc_loop)

@@ -131,7 +131,7 @@ def test_training_signal_clip_bounds_what_the_network_learns_from():
         loop.step(arm.ee_position + 0.3)
     seen = np.array(seen)
     assert np.abs(seen).max() == pytest.approx(0.5), "the OSC's signal exceeds 0.5 here"
-    assert np.abs(loop.osc.training_signal).max() > 0.5, "the OSC itself is not clipped"
+    assert np.abs(loop.controller.training_signal).max() > 0.5, "the OSC itself is not clipped"
 
 
 def test_torque_limits_clamp_the_motors():

@@ -361,3 +361,10 @@ def test_force_leaves_no_trajectory_of_the_earlier_run(tiny_config):
     run(tiny_config("record.plots=false", *again))
     after = {p.name for p in (run_dir / "trajectories").glob("*.parquet")}
     assert after == {"train_00000.parquet", "test_00000.parquet"} < before, (before, after)
+
+
+def test_every_adaptive_term_the_config_allows_has_a_builder():
+    from neuroarm.config.validation import ADAPTIVE_TERMS
+    from neuroarm.runs.build import TERM_BUILDERS
+
+    assert sorted(TERM_BUILDERS) == sorted(ADAPTIVE_TERMS)

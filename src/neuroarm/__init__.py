@@ -31,6 +31,7 @@ _PUBLIC = {
     "PointMass": "neuroarm.plant.loads",
     "NoLoad": "neuroarm.plant.loads",
     "OSC": "neuroarm.control.osc",
+    "Controller": "neuroarm.control.controller",
     "DynamicsAdaptation": "neuroarm.adaptation.dynamics",
     "IntegralTerm": "neuroarm.adaptation.integral",
     "InputScaling": "neuroarm.adaptation.scaling",

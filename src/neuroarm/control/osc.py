@@ -40,7 +40,9 @@ PINV_RCOND = 1e-4
 
 
 class OSC:
-    """Operational space controller with velocity limiting and null-space damping.
+    """Operational space controller with velocity limiting and null-space damping: a
+    :class:`~neuroarm.control.controller.Controller` that reads the arm through
+    :class:`~neuroarm.plant.arm.Arm`'s accessors.
 
     Parameters
     ----------
@@ -71,10 +73,6 @@ class OSC:
         self.vmax = float(vmax)
         self.null_kd = float(null_kd)
         self.training_signal = np.zeros(arm.n_joints)
-        # views of MuJoCo's buffers, current after every Arm.step
-        self._dq = arm.data.qvel
-        self._bias = arm.data.qfrc_bias
-        self._ee_position = arm.data.xpos[arm.ee_body_id]
 
     def generate(self, target: np.ndarray) -> np.ndarray:
         """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
@@ -83,9 +81,9 @@ class OSC:
         _osc_law(
             arm.jacobian(),
             arm.inertia(),
-            self._dq,
-            self._ee_position - np.asarray(target, dtype=float),
-            self._bias,
+            arm.dq,
+            arm.ee_position - np.asarray(target, dtype=float),
+            -arm.gravity(),  # qfrc_bias (the negation is exact)
             self.kp,
             self.kv,
             self.vmax,

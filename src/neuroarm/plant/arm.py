@@ -172,6 +172,16 @@ class Arm:
         mujoco.mj_step1(self.model, self.data)
 
     @property
+    def q(self) -> np.ndarray:
+        """Joint angles [rad]."""
+        return self.data.qpos.copy()
+
+    @property
+    def dq(self) -> np.ndarray:
+        """Joint velocities [rad/s]."""
+        return self.data.qvel.copy()
+
+    @property
     def ee_position(self) -> np.ndarray:
         """End-effector point in world coordinates [m]."""
         return self.data.xpos[self.ee_body_id].copy()

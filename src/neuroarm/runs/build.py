@@ -43,6 +43,12 @@ from neuroarm.task.calibration import calibrate_scaling
 from neuroarm.task.loop import ClosedLoop
 from neuroarm.task.schedule import TEST, TRAIN, ScheduledTask, schedule
 
+AdaptiveTerm = DynamicsAdaptation | IntegralTerm | NoAdaptiveTerm
+# what a builder of the integral branch returns: the term, the loop's adapter for it, the
+# input scaling's record (only the network has an input to scale), the build time [s]
+BuiltTerm = tuple[AdaptiveTerm, Adapter | None, dict[str, Any], float]
+TermBuilder = Callable[[DictConfig, Arm, Load, np.ndarray, np.ndarray, float], BuiltTerm]
+
 
 @dataclass
 class Run:
@@ -51,7 +57,7 @@ class Run:
     cfg: DictConfig
     run_dir: Path
     loop: ClosedLoop
-    network: DynamicsAdaptation | IntegralTerm | NoAdaptiveTerm  # adaptation.name
+    network: AdaptiveTerm  # adaptation.name
     targets: np.ndarray
     tasks: list[ScheduledTask]
     phase_learning_rates: dict[str, float]
@@ -158,26 +164,47 @@ def network_of(cfg: DictConfig, n_joints: int, dt: float, learning_rate: float):
     )
 
 
-def adaptive_term_of(
+def pd_only(
     cfg: DictConfig, arm: Arm, load: Load, targets: np.ndarray, joints: np.ndarray, rate: float
-) -> tuple[
-    DynamicsAdaptation | IntegralTerm | NoAdaptiveTerm, Adapter | None, dict[str, Any], float
-]:
-    """What adds the integral branch (``adaptation.name``), the loop's adapter for it,
-    the input scaling's record (only the network has an input to scale) and the
-    network's build time [s]."""
-    name = cfg.adaptation.name
-    if name == "none":
-        return NoAdaptiveTerm(), None, {"mode": "none"}, 0.0
-    if name == "integral":
-        gains = cfg.adaptation.integral
-        term = IntegralTerm(len(joints), gains.ki, gains.limit, arm.dt, learning_rate=rate)
-        return term, Adapter(term, joints, None), {"mode": "none"}, 0.0
+) -> BuiltTerm:
+    """``adaptation.name=none``: no integral branch, the OSC alone."""
+    return NoAdaptiveTerm(), None, {"mode": "none"}, 0.0
+
+
+def integral_term(
+    cfg: DictConfig, arm: Arm, load: Load, targets: np.ndarray, joints: np.ndarray, rate: float
+) -> BuiltTerm:
+    """``adaptation.name=integral``: a classical integral term on the training signal."""
+    gains = cfg.adaptation.integral
+    term = IntegralTerm(len(joints), gains.ki, gains.limit, arm.dt, learning_rate=rate)
+    return term, Adapter(term, joints, None), {"mode": "none"}, 0.0
+
+
+def spiking_network(
+    cfg: DictConfig, arm: Arm, load: Load, targets: np.ndarray, joints: np.ndarray, rate: float
+) -> BuiltTerm:
+    """``adaptation.name=network``: the paper's network on the scaled joint state."""
     scaling, calibration = scaling_of(cfg, arm, load, targets, joints)
     started = time.perf_counter()
     network = network_of(cfg, len(joints), arm.dt, rate)
     build_s = time.perf_counter() - started
     return network, Adapter(network, joints, scaling), calibration, build_s
+
+
+# adaptation.name -> the builder of its integral branch (the names
+# config.validation.ADAPTIVE_TERMS allows; a test keeps the two equal)
+TERM_BUILDERS: dict[str, TermBuilder] = {
+    "network": spiking_network,
+    "integral": integral_term,
+    "none": pd_only,
+}
+
+
+def adaptive_term_of(
+    cfg: DictConfig, arm: Arm, load: Load, targets: np.ndarray, joints: np.ndarray, rate: float
+) -> BuiltTerm:
+    """The integral branch ``adaptation.name`` names, built by its :data:`TERM_BUILDERS`."""
+    return TERM_BUILDERS[cfg.adaptation.name](cfg, arm, load, targets, joints, rate)
 
 
 def build(cfg: DictConfig) -> Run:
@@ -221,7 +248,7 @@ def run_metadata(
     rates: dict[str, float],
     built_rate: float,
     targets: np.ndarray,
-    network: DynamicsAdaptation | IntegralTerm | NoAdaptiveTerm,
+    network: AdaptiveTerm,
 ) -> dict[str, Any]:
     """What ``metadata.json`` records of a run's config and build; the code that ran it
     (its provenance) is added per segment when it starts (:mod:`neuroarm.runs.execute`)."""

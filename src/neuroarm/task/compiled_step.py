@@ -20,7 +20,7 @@ them. So every number is the Python step's, bit for bit (``tests/test_compiled_s
 compares both over whole reaches, at 64 and 32 bits, with each load and with the
 clip); only the time differs.
 
-It applies where that equality is tested: the fused backend with the sct map, and a
+It applies where that equality is tested: the OSC, the fused backend with the sct map, and a
 load that is none, extra gravity or a point mass, with no per-step observer.
 Everything else (the nengo backend, the tfww map, the integral term, PD only, another
 load, recording trajectories) takes the Python step.
@@ -37,7 +37,7 @@ import numpy as np
 from neuroarm.adaptation.dynamics import DynamicsAdaptation
 from neuroarm.adaptation.fused import _fused_step
 from neuroarm.adaptation.scaling import BETAINCINV, SCT, _sct, _unit_cube
-from neuroarm.control.osc import _osc_law
+from neuroarm.control.osc import OSC, _osc_law
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass
 
 NO_CLIP = -1.0  # the clip argument when the loop clips nothing
@@ -128,7 +128,8 @@ class CompiledStep:
         """Whether this loop's step is one :func:`_control_step` computes exactly."""
         adapter = loop.adapter
         return (
-            adapter is not None
+            type(loop.controller) is OSC
+            and adapter is not None
             and isinstance(adapter.network, DynamicsAdaptation)
             and adapter.network.backend == "fused"
             and adapter.scaling is not None
@@ -154,7 +155,7 @@ class CompiledStep:
 
     def _arguments(self, target: np.ndarray) -> tuple:
         """The arguments of :func:`_control_step` after the Jacobian and mass matrix."""
-        arm, osc, sim = self.loop.arm, self.loop.osc, self.simulator
+        arm, osc, sim = self.loop.arm, self.loop.controller, self.simulator
         data = arm.data
         ee_position = data.xpos[arm.ee_body_id]
         gain = sim.dtype.type(sim.io.learning_gain)

@@ -1,7 +1,7 @@
 """The closed loop: one control step in the order of the-paper.md#control-step, and one reach.
 
 1. read q, dq                       (kept current by Arm.step)
-2. u = OSC(target); u_train = the OSC's training signal
+2. u = controller.generate(target) (the OSC's law); u_train = its training signal
 3. u[adapted] += network.step(scale(q, dq)[adapted], u_train[adapted])
    (or the integral term's output; nothing for PD only)
 4. the load acts (extra torque, or the force it keeps on the end-effector)
@@ -26,7 +26,7 @@ import numpy as np
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import ANGLE_CLIPPED, ANY_CLIPPED, N_CLIP_COUNTERS
 from neuroarm.checks import Rule, check_all, number_above, optional
-from neuroarm.control.osc import OSC
+from neuroarm.control.controller import Controller
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load
 from neuroarm.task.compiled_step import CompiledStep
@@ -62,10 +62,13 @@ class Reach:
 
 
 class ClosedLoop:
-    """Arm + OSC + load, and optionally the adaptive network adding its torques.
+    """Arm + controller + load, and optionally the adaptive network adding its torques.
 
     Parameters
     ----------
+    controller
+        Torques towards the target and the training signal (:class:`Controller`; the
+        paper's is :class:`~neuroarm.control.osc.OSC`).
     max_joint_speed
         A task diverges when any joint speed exceeds this [rad/s].
     training_signal_clip
@@ -79,7 +82,7 @@ class ClosedLoop:
     def __init__(
         self,
         arm: Arm,
-        osc: OSC,
+        controller: Controller,
         load: Load,
         adapter: Adapter | None = None,
         *,
@@ -94,7 +97,7 @@ class ClosedLoop:
             training_signal_clip=training_signal_clip,
         )
         self.arm = arm
-        self.osc = osc
+        self.controller = controller
         self.load = load
         self.adapter = adapter
         self.max_joint_speed = float(max_joint_speed)
@@ -115,7 +118,7 @@ class ClosedLoop:
     def step(self, target: np.ndarray) -> None:
         """Advance the arm one time step towards ``target`` [m]."""
         arm = self.arm
-        u = self.osc.generate(target)
+        u = self.controller.generate(target)
         if self.adapter is not None:
             joints = self.adapter.joints
             scaling = self.adapter.scaling
@@ -124,7 +127,7 @@ class ClosedLoop:
                 if scaling is None
                 else scaling(arm.data.qpos[joints], arm.data.qvel[joints], self.input_clips)
             )
-            training = self.osc.training_signal[joints]
+            training = self.controller.training_signal[joints]
             if self.training_signal_clip is not None:
                 np.clip(training, -self.training_signal_clip, self.training_signal_clip, training)
             self.last_adapt = self.adapter.network.step(x, training)
