@@ -21,7 +21,7 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import numpy as np
 
 from neuroarm.api import compose
-from neuroarm.config.validation import checked_arm
+from neuroarm.config.arm_checks import checked_arm
 from neuroarm.runs.build import controller_factory, load_of
 from neuroarm.task.loop import ClosedLoop
 

@@ -5,7 +5,7 @@
 
 The roofline (``benchmarks/roofline.py``) gives the whole kernel's achieved fraction of
 its bound. This splits it. The kernel's parallel loop does four passes per block of
-neurons, in order (``neuroarm.adaptation.fused``): the encoding ``_encode``, the PES
+neurons, in order (``neuroarm.adaptation.fused_kernel``): the encoding ``_encode``, the PES
 update ``_pes_update``, the LIF update of the common neurons with the pre-synapse
 ``_lif_common``, and the rare neurons (spikes, the end of refractoriness mid-step)
 ``_lif_rare``; around the loop, a serial head (output, gate, error synapse) and tail
@@ -41,14 +41,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 from roofline import footprint, network_parts, network_step_time, triad_bandwidth
 
-from neuroarm.adaptation.fused import (
+from neuroarm.adaptation.fused_kernel import (
     SPLIT,
     _block_bounds,
     _encode,
-    _fused_step,
     _lif_common,
     _lif_rare,
     _pes_update,
+    fused_step,
 )
 
 PASSES = ("encoding", "PES update", "LIF, common neurons", "LIF, rare neurons")
@@ -63,7 +63,7 @@ PARTS_OF = {
 
 def _first_passes_kernel(passes: int):
     """A compiled copy of the kernel's parallel loop doing only its first ``passes``
-    passes per block (its blocks, slices and calls as ``_fused_step`` makes them).
+    passes per block (its blocks, slices and calls as ``fused_step`` makes them).
     ``passes`` is a compile-time constant of each copy, so that no copy tests it at run
     time (a branch on an argument made the four-pass loop slower than the kernel)."""
 
@@ -115,7 +115,7 @@ def pass_times(simulator, threads: int, calls: int, repeats: int) -> dict[str, f
     kernel_arguments = simulator.kernel_arguments()
     prefix = prefix_arguments(simulator)
     ways = {k: (lambda k=k: FIRST_PASSES[k](*prefix)) for k in FIRST_PASSES}
-    ways["kernel"] = lambda: _fused_step(*kernel_arguments)
+    ways["kernel"] = lambda: fused_step(*kernel_arguments)
     numba.set_num_threads(threads)
     times: dict = {name: [] for name in ways}
     for run in ways.values():  # compile or load, untimed

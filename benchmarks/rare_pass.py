@@ -3,7 +3,7 @@
     python benchmarks/rare_pass.py               # writes benchmarks/results/rare_pass.md
     python benchmarks/rare_pass.py --host mybox  # writes rare_pass.mybox.md beside it
 
-``kernel_passes.md`` finds the rare pass (``neuroarm.adaptation.fused._lif_rare``: the
+``kernel_passes.md`` finds the rare pass (``neuroarm.adaptation.fused_kernel._lif_rare``: the
 neurons whose refractory period ends mid-step, and the spikes) the slowest pass against
 its bytes: it reads a few cache lines per spike, yet takes as long as the encoding. This
 says where its time goes. From one network state (5 x 5000 neurons after a warm-up on
@@ -46,7 +46,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 from roofline import network_step_time
 
-from neuroarm.adaptation.fused import (
+from neuroarm.adaptation.fused_kernel import (
     SPLIT,
     _block_bounds,
     _encode,

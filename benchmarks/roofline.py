@@ -123,7 +123,7 @@ def overheads(simulator, network, inputs, steps: int, repeats: int) -> dict[str,
     times (medians), on the same cycled input stream, so that a drift of the network's
     state (its activity sets the decoding's work) falls on all of them alike.
     """
-    from neuroarm.adaptation.fused import _fused_step
+    from neuroarm.adaptation.fused_kernel import fused_step
 
     arguments = simulator.kernel_arguments()
     stream = itertools.cycle(inputs)
@@ -135,7 +135,7 @@ def overheads(simulator, network, inputs, steps: int, repeats: int) -> dict[str,
         x, u = next(stream)
         simulator._x[:] = x  # what the step copies in, at the kernel's precision
         np.negative(u, out=simulator._minus_training)
-        _fused_step(*arguments)
+        fused_step(*arguments)
 
     threads = numba.get_num_threads()
     ways = {
@@ -213,7 +213,7 @@ class Part:
 
 
 def network_parts(simulator, spikes_per_step: float, learning: bool = True) -> list[Part]:
-    """Traffic and flops of one ``_fused_step`` call, counted from its arrays and loops.
+    """Traffic and flops of one ``fused_step`` call, counted from its arrays and loops.
 
     Bytes are the compulsory traffic of the persistent arrays: each read once per
     step, each changed one written once (``b`` = itemsize, N = all neurons, d = input

@@ -25,12 +25,6 @@ FLOORS = [
     {"api", "cli", "sweep", "startup"},
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
-# the modules longer than the 300 lines a module should keep under, as they stand; a new
-# one fails, and one brought under the limit must leave this list
-LONG_MODULES = {
-    "adaptation/dynamics.py", "adaptation/scaling.py", "adaptation/fused.py",
-    "runs/records.py", "config/validation.py", "studies/readings/measure.py",
-}  # fmt: skip
 
 
 def package_of(module: str) -> str:
@@ -105,4 +99,4 @@ def test_a_lazy_import_between_packages_says_why():
 def test_modules_stay_short(limit):
     long = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
             if len(p.read_text().splitlines()) > limit}  # fmt: skip
-    assert long == LONG_MODULES
+    assert long == set(), f"modules over {limit} lines"

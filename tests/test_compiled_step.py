@@ -11,7 +11,8 @@ import pytest
 
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.integral import IntegralTerm
-from neuroarm.adaptation.scaling import SCT, TFWW, InputScaling, joint_range_scaling
+from neuroarm.adaptation.scaling import InputScaling, joint_range_scaling
+from neuroarm.adaptation.sphere_maps import SCT, TFWW
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass
@@ -189,7 +190,8 @@ def test_compiling_first_changes_no_number_and_leaves_nothing_to_compile():
 WARM_START = """
 import time, numpy as np
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.adaptation.scaling import SCT, InputScaling
+from neuroarm.adaptation.scaling import InputScaling
+from neuroarm.adaptation.sphere_maps import SCT
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import ExtraGravity

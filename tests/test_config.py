@@ -351,7 +351,7 @@ def test_integral_gains_without_the_integral_term_are_refused(tiny_config):
 def test_the_targets_can_have_their_own_seed(tiny_config):
     """task.target_seed draws the targets alone: a run with seed 1 and target_seed 0 has
     seed 0's targets; null (the default) and target_seed == seed are one run."""
-    from neuroarm.config.validation import checked_arm
+    from neuroarm.config.arm_checks import checked_arm
 
     seed0 = checked_arm(tiny_config("seed=0")).targets
     seed1 = checked_arm(tiny_config("seed=1")).targets

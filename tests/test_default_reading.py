@@ -15,7 +15,7 @@ from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.default_reading import measure as dr
-from neuroarm.studies.readings.measure import under_reading
+from neuroarm.studies.readings.names import under_reading
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -18,8 +18,8 @@ from neuroarm.runs.saturation import (
     saturation_label,
     saturation_words,
 )
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.input_scaling import measure as scaling
-from neuroarm.studies.readings.measure import rule_text
 
 
 def test_the_rule_states_the_codes_thresholds():

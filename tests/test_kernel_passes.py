@@ -9,7 +9,7 @@ import pytest
 from test_fused import inputs
 
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.adaptation.fused import _fused_step
+from neuroarm.adaptation.fused_kernel import fused_step
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from kernel_passes import FIRST_PASSES, prefix_arguments, split
@@ -31,7 +31,7 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
     for _ in range(50):
         saved = simulator.state()
         count = simulator.spike_count.copy()
-        _fused_step(*kernel)
+        fused_step(*kernel)
         after_kernel = {key: getattr(simulator, key).copy() for key in LOOP_STATE}
         weighted = simulator._partial_weighted.copy()
         simulator.set_state(saved)
@@ -44,7 +44,7 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
         spiking += int(simulator.spiked.sum())
         simulator.set_state(saved)
         simulator.spike_count[:] = count
-        _fused_step(*kernel)  # the network goes on as the kernel takes it
+        fused_step(*kernel)  # the network goes on as the kernel takes it
     assert spiking > 100, "the test must exercise the rare pass"
 
 

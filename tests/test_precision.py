@@ -17,7 +17,7 @@ def test_32_bit_fused_equals_nengo_at_32_bits(seed, n_neurons, learning_rate):
     from 2500); the same weights bit for bit except those below 1e-25, where the fused
     kernel's flush of pre-synaptic activities below 1e-20 (fused.PRE_TINY) leaves 0 for
     nengo's ~1e-30; outputs to float32 rounding: nengo sums J = enc @ x and W @ s with
-    BLAS in another order (see fused.py's docstring).
+    BLAS in another order (see fused_kernel.py's docstring).
 
     At 32 bits that order can decide a spike: a voltage that lands on the threshold in
     one sum and a float32 step above it in the other (seen here at step 1080 of seed 1

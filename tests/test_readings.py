@@ -17,19 +17,21 @@ from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.common.verdicts import NOT_RUN, REPRODUCED
 from neuroarm.studies.readings.grouping import assign_studies
 from neuroarm.studies.readings.measure import (
-    SPEC_LEVELS,
     Reading,
     collect_readings,
     consecutive_distance,
-    factor_levels,
-    input_map_of,
     is_measured,
-    load_level,
-    map_of_reading,
     ranking,
-    reading_of,
     score,
     tie_break,
+)
+from neuroarm.studies.readings.names import (
+    SPEC_LEVELS,
+    factor_levels,
+    input_map_of,
+    load_level,
+    map_of_reading,
+    reading_of,
     under_reading,
 )
 from neuroarm.studies.readings.report import write

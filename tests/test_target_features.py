@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from neuroarm.config.validation import checked_arm
+from neuroarm.config.arm_checks import checked_arm
 from neuroarm.plant.arm import Arm
 from neuroarm.studies.target_sets.features import drawn_targets, features, load_torques
 

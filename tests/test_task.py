@@ -95,7 +95,7 @@ def test_the_cyclic_default_is_the_schedule_it_always_was():
 
 
 def test_the_first_targets_of_a_larger_draw_are_the_smaller_draw(tiny_config):
-    from neuroarm.config.validation import checked_arm
+    from neuroarm.config.arm_checks import checked_arm
 
     three = checked_arm(tiny_config("n_targets=3")).targets
     six = checked_arm(tiny_config("n_targets=6")).targets

@@ -19,7 +19,7 @@ from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error
-from neuroarm.config.validation import checked_arm
+from neuroarm.config.arm_checks import checked_arm
 from neuroarm.runs.runner import FINISHED, REUSED, TO_RUN, planned
 from neuroarm.runs.size import refuse_huge
 
@@ -41,7 +41,7 @@ class CheckSweep(Callback):
     inside each job, so a bad value in the last point of a sweep would show only after
     the others ran. This callback expands the sweep as Hydra's basic sweeper does
     (``hydra.sweeper.params`` then the command line), composes every point and checks
-    it with :func:`neuroarm.config.validation.checked_arm`. The first broken rule ends the sweep
+    it with :func:`neuroarm.config.arm_checks.checked_arm`. The first broken rule ends the sweep
     with one line and exit status 2 (by ``SystemExit``: Hydra turns exceptions raised in
     callbacks into warnings). Sweepers other than the basic one are left to their jobs'
     own checks.

@@ -31,6 +31,7 @@ from neuroarm.adaptation.network import (
     build_network,
     draw_encoders,
     draw_intercepts,
+    per_ensemble,
 )
 from neuroarm.adaptation.precision import PRECISIONS, nengo_precision
 from neuroarm.adaptation.reference import ReferenceSimulator
@@ -230,24 +231,7 @@ class DynamicsAdaptation:
     def _per_ensemble(
         self, arrays: Sequence[np.ndarray] | None, shape: tuple[int, ...], name: str
     ) -> list[np.ndarray] | None:
-        """One array of ``shape`` per ensemble, checked; None stays None."""
-        if arrays is None:
-            return None
-        if len(arrays) != self.n_ensembles:
-            raise ValueError(
-                f"DynamicsAdaptation: {name} needs one array per ensemble "
-                f"({self.n_ensembles}), got {len(arrays)}"
-            )
-        return [self._checked(array, shape, name) for array in arrays]
-
-    def _checked(self, array: np.ndarray, shape: tuple[int, ...], name: str) -> np.ndarray:
-        array = np.asarray(array, dtype=float)
-        if array.shape != shape:
-            raise ValueError(
-                f"DynamicsAdaptation: {name} per ensemble must have shape {shape}, "
-                f"got {array.shape}"
-            )
-        return array
+        return per_ensemble(arrays, self.n_ensembles, shape, f"DynamicsAdaptation: {name}")
 
     def set_learning_rate(self, learning_rate: float) -> None:
         """Learn at ``learning_rate`` from the next step on (via the learning gate).

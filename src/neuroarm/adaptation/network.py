@@ -26,6 +26,7 @@ element the result is bit-for-bit reproducible.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import nengo
@@ -166,3 +167,19 @@ def build_network(
     return AdaptationNetwork(
         network, ensembles, learned, input_node, training_node, gate_node, output_node
     )
+
+
+def per_ensemble(
+    arrays: Sequence[np.ndarray] | None, n_ensembles: int, shape: tuple[int, ...], name: str
+) -> list[np.ndarray] | None:
+    """One float array of ``shape`` per ensemble, checked (one error line naming ``name``
+    otherwise); None stays None."""
+    if arrays is None:
+        return None
+    if len(arrays) != n_ensembles:
+        raise ValueError(f"{name} needs one array per ensemble ({n_ensembles}), got {len(arrays)}")
+    checked = [np.asarray(array, dtype=float) for array in arrays]
+    for array in checked:
+        if array.shape != shape:
+            raise ValueError(f"{name} per ensemble must have shape {shape}, got {array.shape}")
+    return checked

@@ -7,8 +7,8 @@ the network's, the target region's, ...): :data:`KEYED_RULES` only says which co
 key feeds which of them, so each rule is stated once. The rules only a config has
 (profile, seed, record, checkpoint, ...) are stated here. Each broken rule is one
 :class:`ConfigError` whose message is one line naming the key, the value and what is
-allowed. :func:`checked_arm` adds the rules that need the arm model (loaded, not
-simulated); the sweep check runs it for every point of a sweep.
+allowed. :func:`neuroarm.config.arm_checks.checked_arm` adds the rules that need the arm
+model (loaded, not simulated); the sweep check runs it for every point of a sweep.
 """
 
 from __future__ import annotations
@@ -18,19 +18,12 @@ import os
 from typing import Any
 
 import numba
-import numpy as np
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from neuroarm.adaptation import dynamics, integral
 from neuroarm.adaptation.network import InterceptTriangle
-from neuroarm.adaptation.scaling import (
-    FIT_RULES,
-    INPUT_MAP,
-    MEANS,
-    RANGE_MARGIN,
-    VARIANCES,
-    VELOCITY_BOUNDS,
-)
+from neuroarm.adaptation.scaling import FIT_RULES, RANGE_MARGIN
+from neuroarm.adaptation.sphere_maps import INPUT_MAP
 from neuroarm.checks import (
     Rule,
     boolean,
@@ -42,7 +35,6 @@ from neuroarm.checks import (
     optional,
 )
 from neuroarm.control import osc
-from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import LOAD_NAME, LOADS
 from neuroarm.task import loop, targets
 from neuroarm.task.schedule import TEST_PHASE_TARGETS, TRAIN_ORDERS
@@ -139,13 +131,13 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _require(ok: bool, key: str, value: Any, rule: str) -> None:
+def require(ok: bool, key: str, value: Any, rule: str) -> None:
     if not ok:
         raise ConfigError(f"{key}={_plain(value)!r} is not allowed: {rule}")
 
 
 def check_key(key: str, value: Any, rule: Rule) -> None:
-    _require(rule.holds(_plain(value)), key, value, rule.allowed)
+    require(rule.holds(_plain(value)), key, value, rule.allowed)
 
 
 def _unknown_keys(node: DictConfig, prefix: str = "") -> None:
@@ -156,7 +148,7 @@ def _unknown_keys(node: DictConfig, prefix: str = "") -> None:
         for key in node:
             if key == "hydra" and not prefix:
                 continue  # Hydra's own config, present when composed with it
-            _require(
+            require(
                 key in declared,
                 f"{prefix}{key}",
                 node[key],
@@ -185,7 +177,7 @@ def validate(cfg: DictConfig) -> None:
     if cfg.adaptation.name == "network":
         _check_memory(cfg)
     t = cfg.task
-    _require(
+    require(
         training_cycles(cfg) + t.n_test_tasks > 0,
         "task.n_test_tasks",
         t.n_test_tasks,
@@ -195,13 +187,13 @@ def validate(cfg: DictConfig) -> None:
         check_key("n_targets", cfg.n_targets, TEST_PHASE_TARGETS)
     test_targets = t.get("test_targets")
     if test_targets is not None:
-        _require(
+        require(
             is_int(test_targets) and 2 <= test_targets <= cfg.n_targets,
             "task.test_targets",
             test_targets,
             f"null or an integer from 2 to n_targets ({cfg.n_targets})",
         )
-    _require(
+    require(
         cfg.n_targets <= cfg.arm.targets.max_draws,
         "n_targets",
         cfg.n_targets,
@@ -214,14 +206,14 @@ def _check_integral(cfg: DictConfig) -> None:
     """The integral term's gains exist exactly when it runs, and follow its rules."""
     gains = cfg.adaptation.integral
     if cfg.adaptation.name != "integral":
-        _require(
+        require(
             gains is None,
             "adaptation.integral",
             gains,
             "only with adaptation=integral (null otherwise)",
         )
         return
-    _require(gains is not None, "adaptation.integral", gains, "ki and limit (adaptation=integral)")
+    require(gains is not None, "adaptation.integral", gains, "ki and limit (adaptation=integral)")
     for key in ("ki", "limit"):
         check_key(f"adaptation.integral.{key}", gains[key], integral.RULES[key])
 
@@ -230,109 +222,10 @@ def _check_memory(cfg: DictConfig) -> None:
     """Refuse a network that cannot fit in this machine's memory, before building it."""
     needed = cfg.n_neurons * cfg.adaptation.n_ensembles * BYTES_PER_NEURON
     total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    _require(
+    require(
         needed < total,
         "n_neurons",
         cfg.n_neurons,
         f"{cfg.adaptation.n_ensembles} ensembles of it need about {needed / 2**30:.0f} GiB, "
         f"more than this machine's {total / 2**30:.0f} GiB",
     )
-
-
-def validate_against_arm(cfg: DictConfig, arm: Arm) -> np.ndarray:
-    """Check the keys that depend on the arm model; return the adapted joint indices."""
-    joints = list(cfg.arm.adapted_joints)
-    _require(
-        len(joints) >= 1
-        and len(set(joints)) == len(joints)
-        and all(is_int(j) and 0 <= j < arm.n_joints for j in joints),
-        "arm.adapted_joints",
-        joints,
-        f"distinct joint indices in 0..{arm.n_joints - 1}",
-    )
-    perturbed = list(cfg.arm.targets.perturbed_joints)
-    _require(
-        all(is_int(j) and 0 <= j < arm.n_joints for j in perturbed),
-        "arm.targets.perturbed_joints",
-        perturbed,
-        f"joint indices in 0..{arm.n_joints - 1}",
-    )
-    if cfg.guards.torque_limits:
-        limits = None if cfg.arm.torque_limits is None else list(cfg.arm.torque_limits)
-        _require(
-            limits is not None
-            and len(limits) == arm.n_joints
-            and all(number_above(0).holds(v) for v in limits),
-            "arm.torque_limits",
-            limits,
-            f"{arm.n_joints} torques > 0 [N m], one per joint, with guards.torque_limits=true",
-        )
-    s = cfg.arm.input_scaling
-    if s.mode == "joint_range":
-        bounds = None if s.velocity_bounds is None else list(s.velocity_bounds)
-        _require(
-            bounds is not None and len(bounds) == len(joints),
-            "arm.input_scaling.velocity_bounds",
-            bounds,
-            f"{len(joints)} bounds [rad/s], one per adapted joint, with mode=joint_range",
-        )
-        check_key("arm.input_scaling.velocity_bounds", bounds, VELOCITY_BOUNDS)
-    if s.mode == "fixed":
-        for key, rule in (("means", MEANS), ("variances", VARIANCES)):
-            values = None if s[key] is None else list(s[key])
-            _require(
-                values is not None and len(values) == 2 * len(joints),
-                f"arm.input_scaling.{key}",
-                values,
-                f"{2 * len(joints)} numbers ([q..., dq...] of the adapted joints) with mode=fixed",
-            )
-            check_key(f"arm.input_scaling.{key}", values, rule)
-    return np.array(joints, dtype=int)
-
-
-@dataclasses.dataclass(frozen=True)
-class CheckedRun:
-    """What the pre-check loaded or drew to check a config: the arm, its adapted
-    joints, and the run's targets [m] (drawn from the run's seed, so the run uses them)."""
-
-    arm: Arm
-    joints: np.ndarray
-    targets: np.ndarray
-
-
-def checked_arm(cfg: DictConfig) -> CheckedRun:
-    """Every rule a run can be held to without simulating: :func:`validate`, then the
-    rules that need the arm model (loaded, not simulated), then whether the target region
-    holds ``n_targets`` targets (drawn as the run draws them)."""
-    validate(cfg)
-    try:
-        arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
-    except ValueError as error:
-        raise ConfigError(f"arm.model={cfg.arm.model!r} is not allowed: {error}") from error
-    joints = validate_against_arm(cfg, arm)
-    return CheckedRun(arm, joints, targets_of(cfg, arm))
-
-
-def seed_streams(seed: int) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:
-    """A run's two independent random streams from its seed: (targets, schedule)."""
-    targets_stream, schedule_stream = np.random.SeedSequence(seed).spawn(2)
-    return targets_stream, schedule_stream
-
-
-def targets_seed_of(cfg: DictConfig) -> int:
-    """The seed of a run's targets: ``task.target_seed``, or the run's ``seed`` if null."""
-    chosen = cfg.task.get("target_seed")
-    return int(cfg.seed if chosen is None else chosen)
-
-
-def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
-    """(n_targets, 3) targets [m] in the arm's target region, from ``targets_seed_of``."""
-    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
-    region["perturbed_joints"] = tuple(region["perturbed_joints"])
-    target_seed = seed_streams(targets_seed_of(cfg))[0]
-    try:
-        return targets.sample_targets(
-            arm, cfg.n_targets, targets.TargetRegion(**region), np.random.default_rng(target_seed)
-        )
-    except RuntimeError as error:
-        raise ConfigError(f"n_targets={cfg.n_targets} is not allowed: {error}") from error

@@ -78,7 +78,7 @@ class OSC:
         """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
         arm = self.arm
         u = np.empty(arm.n_joints)
-        _osc_law(
+        osc_law(
             arm.jacobian(),
             arm.inertia(),
             arm.dq,
@@ -95,7 +95,7 @@ class OSC:
 
 
 @numba.njit(cache=True)
-def _osc_law(jac, mass, dq, error, bias, kp, kv, vmax, kd, u, training):
+def osc_law(jac, mass, dq, error, bias, kp, kv, vmax, kd, u, training):
     """The control law of the module docstring, compiled (one call per control step).
 
     ``error`` = x - x_target [m]; ``bias`` = qfrc_bias = -g. Writes the torques into

@@ -27,15 +27,9 @@ from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.integral import IntegralTerm
 from neuroarm.adaptation.none import NoAdaptiveTerm
 from neuroarm.adaptation.scaling import InputScaling, joint_range_scaling
+from neuroarm.config.arm_checks import CheckedRun, checked_arm, seed_streams
 from neuroarm.config.digest import outcome_digest
-from neuroarm.config.validation import (
-    MAX_THREADS,
-    CheckedRun,
-    ConfigError,
-    checked_arm,
-    seed_streams,
-    training_cycles,
-)
+from neuroarm.config.validation import MAX_THREADS, ConfigError, training_cycles
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load, NoLoad, make_load

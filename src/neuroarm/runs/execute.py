@@ -25,12 +25,12 @@ from neuroarm.runs import checkpoint, provenance
 from neuroarm.runs.build import Run
 from neuroarm.runs.checkpoint import Checkpoint
 from neuroarm.runs.progress import RunProgress, wants_bar
+from neuroarm.runs.recorder import RunRecorder
 from neuroarm.runs.records import (
     STATUS_COMPLETE,
     STATUS_DIVERGED,
     TASKS_LOG,
     DamagedRecord,
-    RunRecorder,
     TaskRecord,
     read_metadata,
     task_lines,

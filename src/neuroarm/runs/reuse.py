@@ -20,14 +20,14 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config.digest import outcome_digest
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.recorder import write_metadata
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     METADATA_FILE,
     TASKS_TABLE,
     read_metadata,
-    write_metadata,
-    write_text,
 )
 
 OUTCOME_KEY = "outcome_digest"  # in metadata.json since runs record it

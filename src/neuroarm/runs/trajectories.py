@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.plant.arm import Arm
-from neuroarm.runs.records import write_parquet
+from neuroarm.runs.atomic_files import write_parquet
 from neuroarm.task.schedule import ScheduledTask
 
 DIRECTORY = "trajectories"

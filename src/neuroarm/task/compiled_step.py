@@ -13,8 +13,8 @@ neurons that calling costs about as much as the work of everything but the netwo
                                            extra-gravity load, ctrl = u
     mj_step2, mj_step1                     MuJoCo (C)
 
-calling the very compiled functions the Python step calls (``_osc_law``, ``_unit_cube``,
-``_sct``, ``_fused_step``) on the same arrays, and doing the few operations between them
+calling the very compiled functions the Python step calls (``osc_law``, ``fill_unit_cube``,
+``sct_map``, ``fused_step``) on the same arrays, and doing the few operations between them
 (indexing, negation, the clip, the sums) element by element in the order numpy does
 them. So every number is the Python step's, bit for bit (``tests/test_compiled_step.py``
 compares both over whole reaches, at 64 and 32 bits, with each load and with the
@@ -35,9 +35,10 @@ import numba
 import numpy as np
 
 from neuroarm.adaptation.dynamics import DynamicsAdaptation
-from neuroarm.adaptation.fused import _fused_step
-from neuroarm.adaptation.scaling import BETAINCINV, SCT, _sct, _unit_cube
-from neuroarm.control.osc import OSC, _osc_law
+from neuroarm.adaptation.fused_kernel import fused_step
+from neuroarm.adaptation.scaling import fill_unit_cube
+from neuroarm.adaptation.sphere_maps import BETAINCINV, SCT, sct_map
+from neuroarm.control.osc import OSC, osc_law
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass
 
 NO_CLIP = -1.0  # the clip argument when the loop clips nothing
@@ -55,11 +56,11 @@ def _control_step(
 
     ``extra_gravity``: whether the load adds ``load_factor`` * g to the torques;
     ``clip``: the training signal's clip [N m], :data:`NO_CLIP` for none; ``clips``: the
-    input's clipping counters (:func:`~neuroarm.adaptation.scaling._unit_cube`);
-    ``betaincinv``: scipy's, passed on to ``_sct``
-    (:data:`~neuroarm.adaptation.scaling.BETAINCINV`), so this is cached on disk too.
+    input's clipping counters (:func:`~neuroarm.adaptation.scaling.fill_unit_cube`);
+    ``betaincinv``: scipy's, passed on to ``sct_map``
+    (:data:`~neuroarm.adaptation.sphere_maps.BETAINCINV`), so this is cached on disk too.
     """
-    _osc_law(
+    osc_law(
         jac, mass, qvel, ee_position - target, qfrc_bias, kp, kv, vmax, null_kd,
         torque, training_signal,
     )  # fmt: skip
@@ -76,11 +77,11 @@ def _control_step(
             elif train < -clip:
                 train = -clip
         minus_training[i] = -train  # cast to the network's precision, as numpy's copy
-    _unit_cube(q, dq, means, variances, periodic, cube, clips)
-    _sct(cube, sphere, betaincinv)
+    fill_unit_cube(q, dq, means, variances, periodic, cube, clips)
+    sct_map(cube, sphere, betaincinv)
     for i in range(len(sphere)):
         x[i] = sphere[i]
-    _fused_step(
+    fused_step(
         enc, bias, voltage, refractory, pre, weights, alpha_error, input_state, spikes,
         rare, partial_weighted, lif, synapses, error_state, output_state, x,
         minus_training, gain, alpha, output, spike_count,

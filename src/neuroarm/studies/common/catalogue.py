@@ -18,7 +18,7 @@ from omegaconf import OmegaConf
 from neuroarm.runs.provenance import cpus_of
 from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
 from neuroarm.runs.saturation import UNMEASURED
-from neuroarm.studies.readings.measure import input_map_of, reading_of, scaling_of
+from neuroarm.studies.readings.names import input_map_of, reading_of, scaling_of
 
 INDEX_FILE = "index.csv"
 COLUMNS = ("experiment", "run_name", "reading", "input_map", "input_scaling", "seed",

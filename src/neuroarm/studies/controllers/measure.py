@@ -28,7 +28,7 @@ from neuroarm.studies.controllers.energy import (
     dense_uj_per_step,
     neuromorphic_uj_per_step,
 )
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.names import reading_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "controllers"

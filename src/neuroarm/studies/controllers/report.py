@@ -8,7 +8,7 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.controllers.measure import (
     CONTROLLERS,

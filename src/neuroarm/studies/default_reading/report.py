@@ -9,8 +9,9 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.default_reading.measure import (
     EXPECTED_RUNS,
@@ -20,7 +21,6 @@ from neuroarm.studies.default_reading.measure import (
     judge,
     readings,
 )
-from neuroarm.studies.readings.measure import rule_text
 
 # how each scaling's section is introduced
 SCALING_TITLES = {

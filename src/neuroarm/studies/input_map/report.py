@@ -12,10 +12,10 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.input_map.measure import NUMBERS, RULE_SEEDS, judgements, pairs
-from neuroarm.studies.readings.measure import rule_text
 
 EXPECTED_PAIRS = 2 * 3 * len(RULE_SEEDS)  # readings x conditions x seeds
 

@@ -35,7 +35,7 @@ from neuroarm.studies.input_map.measure import (
     judge_differences,
     phase_numbers,
 )
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.names import reading_of
 
 NEW, OLD = "joint_range", "calibrate"
 # the rule's conditions: name -> (experiment, key, value); 3 targets, 5000 neurons and

@@ -13,7 +13,9 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.records import FINAL_STATUSES, write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.records import FINAL_STATUSES
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.input_map.report import shown_judgement
 from neuroarm.studies.input_scaling.measure import (
@@ -29,7 +31,6 @@ from neuroarm.studies.input_scaling.measure import (
     size_pairs,
     size_verdict,
 )
-from neuroarm.studies.readings.measure import rule_text
 
 
 def _size_section(sizes: pd.DataFrame) -> list[str]:

@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import read_metadata, write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.records import read_metadata
 from neuroarm.studies.common.experiments import EXPERIMENTS, collect, condition_label
 from neuroarm.studies.common.stats import Estimate
 from neuroarm.studies.common.tables import markdown
@@ -36,7 +37,7 @@ from neuroarm.studies.common.transitions import (
 )
 from neuroarm.studies.common.verdicts import fmt
 from neuroarm.studies.learning.measure import PARTS, across_runs, phase_split
-from neuroarm.studies.readings.measure import map_of_reading, under_reading
+from neuroarm.studies.readings.names import map_of_reading, under_reading
 from neuroarm.task.schedule import TEST, TRAIN
 
 

@@ -13,7 +13,7 @@ from omegaconf import OmegaConf
 
 from neuroarm.config.compose import compose
 from neuroarm.studies.common import verdicts as v
-from neuroarm.studies.readings.measure import SPEC_LEVELS, map_of_reading
+from neuroarm.studies.readings.names import SPEC_LEVELS, map_of_reading
 from neuroarm.studies.variance.measure import NETWORK, TARGETS, components, paper_half_width
 from neuroarm.studies.variance.report import EXPECTED, complete_readings, design_counts
 

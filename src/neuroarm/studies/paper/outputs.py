@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.runs.records import find_runs, write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.records import find_runs
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     ConditionRuns,
@@ -28,7 +29,7 @@ from neuroarm.studies.paper.report import (
 )
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.studies.readings.measure import (
+from neuroarm.studies.readings.names import (
     factors_of_reading,
     map_of_reading,
     scaling_of_reading,

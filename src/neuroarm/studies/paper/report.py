@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.saturation import input_line
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
@@ -17,12 +17,13 @@ from neuroarm.studies.common.experiments import (
     experiment,
     run_choices,
 )
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import booktabs, markdown
 from neuroarm.studies.common.verdicts import NOT_RUN, rules_text
 from neuroarm.studies.input_scaling.measure import saturation_of
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.table1 import FLAG_NOTE, interval, seed_spread, table1_frame
-from neuroarm.studies.readings.measure import reading_of, rule_text
+from neuroarm.studies.readings.names import reading_of
 
 
 def write_table1(comparison: Comparison, out: Path) -> list[Path]:

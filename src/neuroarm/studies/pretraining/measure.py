@@ -23,7 +23,7 @@ from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.stats import CONFIDENCE
 from neuroarm.studies.common.verdicts import NOT_JUDGED
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.names import reading_of
 from neuroarm.task.schedule import RANDOM, TEST
 
 EXPERIMENT = "pretraining"

@@ -9,7 +9,8 @@ from typing import Any
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.machine_check import measure as machine_check
 from neuroarm.studies.pretraining.measure import (
@@ -23,7 +24,6 @@ from neuroarm.studies.pretraining.measure import (
     outcomes,
 )
 from neuroarm.studies.readings.labels import runs_label
-from neuroarm.studies.readings.measure import rule_text
 from neuroarm.viz.figures import seeds_label, wrapped
 
 UNITS = {"test_mean": "steps", "test_reach": "points"}

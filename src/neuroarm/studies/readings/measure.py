@@ -12,21 +12,19 @@ broken by the mean |log(ours / published)| over the fit-set means.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
-from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
 from neuroarm.studies.common import verdicts as v
-from neuroarm.studies.common.experiments import EXPERIMENTS, ConditionRuns
+from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.paper.comparison import Comparison
+from neuroarm.studies.readings.names import factor_levels, reading_name
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
 # the hold-out's runs (src/neuroarm/data/readings_holdout_rule.md) join the stage 3
@@ -73,135 +71,11 @@ CONDITIONS = {
     "table1_t9": Condition("paper", 5e-5, (("fig4_target_count", 9),), n_targets=9),
 }  # fmt: skip
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
-GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
-# the spec's value of each factor beyond load and geometry (conf/ defaults): a reading's
-# name lists the factors where it differs, so "/ scaling calibrate" marks the records of
-# the calibrated, clipped input that every study used before joint_range became the default
-SPEC_LEVELS = {
-    "kv": "sqrt(2 kp)",
-    "vmax": 0.5,
-    "ensembles": 5,
-    "radius": "sqrt(d)",
-    "scaling": "joint_range",
-    "threshold": 0.02,
-    "dwell": 0,
-    "map": "sct",
-}
-# the input map of the records made before adaptation.input_map existed
-EARLIER_MAP = "tfww"
-
-
-def rule_text(name: str = "readings_rule.md") -> str:
-    """The selection rule (or the hold-out's: ``readings_holdout_rule.md``), as committed
-    before the runs it judges."""
-    return resources.files("neuroarm.data").joinpath(name).read_text()
 
 
 def is_measured(verdict: str) -> bool:
     """A verdict on data (not ``not run yet`` nor ``partial: ...``)."""
     return verdict != v.NOT_RUN and not verdict.startswith("partial")
-
-
-def load_level(cfg: Any) -> str:
-    if cfg.load.name == "extra_gravity":
-        return f"gravity x{cfg.load.factor:g}"
-    if cfg.load.name == "point_mass":
-        return f"point mass {cfg.load.mass_kg:g} kg"
-    return cfg.load.name
-
-
-def factor_levels(cfg: Any) -> dict[str, Any]:
-    """The reading a run's config is under: one value per factor of the study."""
-    region = (float(cfg.arm.targets.perturbation), float(cfg.arm.targets.min_separation))
-    c, a = cfg.controller, cfg.adaptation
-    return {
-        "load": load_level(cfg),
-        "geometry": GEOMETRIES.get(region, f"±{region[0]:g} rad, >= {region[1]:g} m"),
-        "kv": "sqrt(2 kp)" if c.kv is None else float(c.kv),
-        "vmax": float(c.vmax),
-        "ensembles": int(a.n_ensembles),
-        "radius": "sqrt(d)" if a.radius is None else float(a.radius),
-        "scaling": scaling_of(cfg),
-        "threshold": float(cfg.task.threshold),
-        "dwell": int(cfg.task.get("dwell_steps", 0)),  # the records before the key: 0
-        "map": input_map_of(cfg),
-    }
-
-
-def input_map_of(cfg: Any) -> str:
-    """The network's input map of a stored config (``tfww`` for the records made before
-    the key existed); the spec's level for the other adaptive terms, which have none."""
-    if cfg.adaptation.get("name", "network") != "network":
-        return SPEC_LEVELS["map"]
-    return str(cfg.adaptation.get("input_map", EARLIER_MAP))
-
-
-def scaling_of(cfg: Any) -> str:
-    """The network's input scaling mode of a stored config; the spec's level for the
-    other adaptive terms, which scale no input (their records' mode is not theirs)."""
-    if cfg.adaptation.get("name", "network") != "network":
-        return SPEC_LEVELS["scaling"]
-    return str(cfg.arm.input_scaling.mode)
-
-
-def factors_of_reading(name: str) -> str:
-    """A reading's name without its input parts (``map ...``, ``scaling ...``), for a
-    label that names the input apart: "gravity x4 / mid / scaling calibrate" ->
-    "gravity x4 / mid"."""
-    return " / ".join(p for p in name.split(" / ") if not p.startswith(("map ", "scaling ")))
-
-
-def scaling_of_reading(name: str) -> str:
-    """The input scaling a reading's name says (``... / scaling calibrate``), else the
-    spec's."""
-    for part in name.split(" / "):
-        if part.startswith("scaling "):
-            return part.removeprefix("scaling ")
-    return SPEC_LEVELS["scaling"]
-
-
-def map_of_reading(name: str) -> str:
-    """The input map a reading's name says (``... / map tfww``), else the spec's."""
-    for part in name.split(" / "):
-        if part.startswith("map "):
-            return part.removeprefix("map ")
-    return SPEC_LEVELS["map"]
-
-
-def spec_reading(input_map: str = SPEC_LEVELS["map"], scaling: str = SPEC_LEVELS["scaling"]) -> str:
-    """The spec reading's name with the input map ``input_map`` and input ``scaling``."""
-    levels = {**SPEC_LEVELS, "load": "gravity x4", "geometry": "spec"}
-    return reading_name({**levels, "map": input_map, "scaling": scaling})
-
-
-def reading_name(levels: dict[str, Any]) -> str:
-    """``load / geometry`` plus every other factor that differs from the spec."""
-    changed = [f"{k} {levels[k]}" for k, spec in SPEC_LEVELS.items() if levels[k] != spec]
-    return " / ".join([levels["load"], levels["geometry"], *changed])
-
-
-def reading_of(cfg: Any, load: str | None = None) -> str:
-    """The reading name of a stored config, or "not recorded" if it lacks a factor's key;
-    with ``load``, the name it would have with that load level in place of its own."""
-    try:
-        levels = factor_levels(cfg)
-    except OmegaConfBaseException:
-        return "not recorded"
-    return reading_name(levels if load is None else {**levels, "load": load})
-
-
-def under_reading(name: str) -> Callable[[Any], bool]:
-    """Whether a stored config counts for the reading ``name``: it is under that reading,
-    or it belongs to an experiment whose own factor is the load (the load sensitivity,
-    point_mass beside the reading's load) and is under the reading in everything else."""
-    reading_load = name.split(" / ")[0]  # reading_name puts the load first
-    varies_load = {e.name for e in EXPERIMENTS if "load" in e.keys}
-
-    def counts(cfg: Any) -> bool:
-        own_factor = cfg.get("experiment_name") in varies_load
-        return reading_of(cfg, reading_load if own_factor else None) == name
-
-    return counts
 
 
 def condition_of(cfg: Any) -> str | None:

@@ -15,24 +15,18 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.verdicts import REPRODUCED, rules_text
 from neuroarm.studies.readings import figures as readings_figures
 from neuroarm.studies.readings.grouping import assign_studies, study_label
 from neuroarm.studies.readings.holdout import holdout_frame
 from neuroarm.studies.readings.holdout_report import holdout_section
-from neuroarm.studies.readings.measure import (
-    STAGES,
-    Reading,
-    collect_readings,
-    rule_text,
-    spec_reading,
-)
-from neuroarm.studies.readings.measure import (
-    ranking as rank_readings,
-)
+from neuroarm.studies.readings.measure import STAGES, Reading, collect_readings
+from neuroarm.studies.readings.measure import ranking as rank_readings
+from neuroarm.studies.readings.names import spec_reading
 from neuroarm.task.schedule import TEST
 from neuroarm.viz import figures
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.config.validation import seed_streams, targets_seed_of
+from neuroarm.config.arm_checks import seed_streams, targets_seed_of
 from neuroarm.plant.arm import Arm
 from neuroarm.task import targets as target_sampling
 

@@ -23,12 +23,12 @@ from sklearn.linear_model import LinearRegression
 from sklearn.metrics import r2_score
 from statsmodels.stats.multitest import multipletests
 
-from neuroarm.config.validation import targets_seed_of
+from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.transitions import matched_speedup, paper_speedup, transitions
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.names import reading_of
 from neuroarm.studies.target_sets.features import FEATURES, drawn_targets, features
 from neuroarm.task.schedule import TEST
 

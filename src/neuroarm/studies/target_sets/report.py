@@ -12,10 +12,10 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import seaborn as sns
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
-from neuroarm.studies.readings.measure import rule_text
 from neuroarm.studies.target_sets.features import FEATURE_LABELS
 from neuroarm.studies.target_sets.measure import (
     N_SETS,

@@ -17,11 +17,11 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from neuroarm.config.validation import targets_seed_of
+from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs, published
 from neuroarm.studies.common.stats import CONFIDENCE, Estimate
-from neuroarm.studies.readings.measure import reading_of
+from neuroarm.studies.readings.names import reading_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "variance_components"

@@ -8,10 +8,10 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.records import write_text
+from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.verdicts import NOT_JUDGED
-from neuroarm.studies.readings.measure import rule_text
 from neuroarm.studies.variance.measure import (
     NETWORK,
     TARGETS,
