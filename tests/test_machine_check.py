@@ -58,8 +58,9 @@ def test_the_readme_sentence():
          "sd": [13.3, 0.3], "p": [0.22, 1e-9], "verdict": [mc.NONE, mc.DIFFER],
          "records' CPU": ["Xeon"] * 2, "reruns' CPU": ["AMD"] * 2}
     )  # fmt: skip
-    assert machine_check_sentence(check) == (
-        "- The machines' part (`src/neuroarm/data/machine_check_rule.md`): cyclic training "
+    assert machine_check_sentence(check, "on input A") == (
+        "- The machines' part (`src/neuroarm/data/machine_check_rule.md`), on input A: "
+        "cyclic training "
         "again on AMD against its records on Xeon: test mean [steps] +5.5 [-4.0, +15.0], "
         "sd 13.3 (10 seeds, no machine difference detected); test reach rate [points] +1.5 "
         "[+1.2, +1.7], sd 0.3 (10 seeds, the machines differ)."

@@ -141,13 +141,14 @@ def test_the_readme_sentence_per_outcome():
          "low": [-70.0, -5.0, 200.0], "high": [-10.0, 29.0, 400.0],
          "verdict": [HELPS, NONE, HURTS]}
     )  # fmt: skip
-    assert pretraining_sentence("test_mean", rows) == (
-        "- Pre-training against cyclic training, test mean [steps]: random -40.0 [-70.0, -10.0] "
-        "(10 seeds); double +12.0 [-5.0, +29.0] (10 seeds); none +300.0 [+200.0, +400.0] "
+    assert pretraining_sentence("test_mean", rows, "on input A") == (
+        "- Pre-training against cyclic training, on input A, test mean [steps]: random -40.0 "
+        "[-70.0, -10.0] (10 seeds); double +12.0 [-5.0, +29.0] (10 seeds); none +300.0 "
+        "[+200.0, +400.0] "
         "(9 seeds). By the rule, helps: random; hurts: none; no difference detected: double."
     )
     waiting = rows.assign(verdict=NOT_JUDGED).iloc[:1]
-    assert pretraining_sentence("test_mean", waiting).endswith(
+    assert pretraining_sentence("test_mean", waiting, "on input A").endswith(
         "By the rule, not judged yet (the rule judges once all 50 runs are in)."
     )
 
@@ -180,3 +181,41 @@ def test_the_cpus_a_record_ran_on(segments, expected):
     from neuroarm.runs.provenance import cpus_of
 
     assert cpus_of({} if segments is None else {"segments": segments}) == expected
+
+
+def test_each_input_scaling_is_compared_on_its_own_runs(compose_config, tmp_path):
+    """Cyclic and random runs on both inputs, random 100 steps faster on the default and
+    300 slower on the calibrated one: each input's pairs are its own three seeds, never
+    six pooled, and the report has a section per input."""
+    import json
+
+    from omegaconf import OmegaConf
+    from synthetic import task_table
+
+    from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+    from neuroarm.studies.pretraining import report
+
+    shift = {"joint_range": -100.0, "calibrate": 300.0}
+    for scaling, delta in shift.items():
+        for strategy in ("cyclic", "random"):
+            base = compose_config("+experiment=pretraining", f"+strategy={strategy}",
+                                  f"arm.input_scaling.mode={scaling}")  # fmt: skip
+            for seed in range(3):
+                run_dir = tmp_path / "pretraining" / f"{scaling}_{strategy}_{seed}"
+                run_dir.mkdir(parents=True)
+                test = [800.0 + 10 * seed + (delta if strategy == "random" else 0.0)] * 4
+                task_table([900.0] * 3, test).to_parquet(run_dir / TASKS_TABLE)
+                cfg = OmegaConf.merge(base, {"seed": seed})
+                (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(cfg))
+                (run_dir / METADATA_FILE).write_text(json.dumps(
+                    {"experiment_name": "pretraining", "seed": seed, "status": "complete"}
+                ))  # fmt: skip
+    settings = type("Settings", (), {"results_root": tmp_path})()
+    report.write(settings, tmp_path)
+    results = pd.read_csv(tmp_path / "pretraining.csv")
+    means = results[results.outcome == "test_mean"].set_index("scaling")
+    assert means.loc["joint_range", "mean difference"] == pytest.approx(-100.0)
+    assert means.loc["calibrate", "mean difference"] == pytest.approx(300.0)
+    assert set(means.seeds) == {3}
+    text = (tmp_path / "pretraining.md").read_text()
+    assert text.index("Under the joint_range scaling") < text.index("Under the calibrated")

@@ -98,14 +98,15 @@ def test_the_readme_sentence_per_outcome():
     row = pd.Series({"outcome": "test_mean", "held_out_r2": 0.214, "baseline_p": 0.0009,
                      "forest_r2": -0.05, "forest_p": 0.61,
                      "matters": "cycle_distance, height_range"})  # fmt: skip
-    assert target_set_sentence(row, effects) == (
-        "- Target sets, test mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), "
+    assert target_set_sentence(row, effects, "on input A") == (
+        "- Target sets, on input A, test mean [steps]: held-out R^2 0.21 (linear, "
+        "permutation p 0.001), "
         "-0.05 (forest, p 0.610); by the rule, what matters (per sd of the feature): "
         "cycle_distance +25.0 [+10.0, +40.0]; height_range -12.0 [-20.0, -4.0]."
     )
     nothing = row.copy()
     nothing["outcome"], nothing["matters"] = "late_mean", "nothing measured"
-    assert target_set_sentence(nothing, effects).endswith(
+    assert target_set_sentence(nothing, effects, "on input A").endswith(
         "late-training mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), -0.05 "
         "(forest, p 0.610); by the rule, no measured feature was shown to matter."
     )
@@ -130,17 +131,18 @@ def test_the_readme_lead_sentence_worked_by_hand():
     ])  # fmt: skip
     none = pd.DataFrame({"outcome": ["test_mean"] * 2, "strategy": ["random", "double"],
                          "verdict": ["no difference detected"] * 2})  # fmt: skip
-    assert in_short(summary, none) == (
-        "- In short: the test mean and late-training mean are predicted out of sample by a "
+    assert in_short(summary, none, "on input A") == (
+        "- In short, on input A: the test mean and late-training mean are predicted out of "
+        "sample by a "
         "set's features (held-out R^2 0.73 and 0.52), the rule keeping a, b and c; the "
         "paper-style speed-up and matched speed-up are not (held-out R^2 -0.01 and -0.29). "
         "No pre-training strategy differs from cyclic training on either outcome."
     )
     helps = none.assign(verdict=["helps", "no difference detected"])
-    assert in_short(summary, helps).endswith(
+    assert in_short(summary, helps, "on input A").endswith(
         " Against cyclic training: random helps (test mean [steps]); the others show no difference."
     )
-    assert in_short(summary, none.assign(verdict="not judged yet")).endswith(
+    assert in_short(summary, none.assign(verdict="not judged yet"), "on input A").endswith(
         "Pre-training: not judged yet."
     )
 
@@ -152,8 +154,8 @@ def test_the_readme_lead_sentence_worked_by_hand():
 def test_predicted_out_of_sample_at_its_thresholds(r2, p, predicted):
     from neuroarm.studies.target_sets.blocks import in_short
 
-    text = in_short(_summary([("test_mean", r2, p, 0.0, 1.0, "a")]), pd.DataFrame())
-    assert text.startswith("- In short: the test mean is predicted") == predicted
+    text = in_short(_summary([("test_mean", r2, p, 0.0, 1.0, "a")]), pd.DataFrame(), "on A")
+    assert text.startswith("- In short, on A: the test mean is predicted") == predicted
     assert ("the test mean is not" in text) == (not predicted)
 
 
@@ -164,8 +166,45 @@ def test_a_kept_feature_without_out_of_sample_skill_is_flagged():
                             "coefficient": [4.5], "low": [2.1], "high": [7.0]})  # fmt: skip
     row = pd.Series({"outcome": "paper_speedup", "held_out_r2": 0.0, "baseline_p": 0.017,
                      "forest_r2": -0.09, "forest_p": 0.07, "matters": "a"})  # fmt: skip
-    assert target_set_sentence(row, effects).endswith(
+    assert target_set_sentence(row, effects, "on A").endswith(
         "a +4.5 [+2.1, +7.0]; its held-out R^2 is not above 0 (the model predicts the judging "
         "half no better than its mean): the rule keeps these by the permutation baseline alone."
     )
-    assert "not above 0" not in target_set_sentence(row.copy().replace({0.0: 0.01}), effects)
+    assert "not above 0" not in target_set_sentence(
+        row.copy().replace({0.0: 0.01}), effects, "on A"
+    )
+
+
+def test_each_input_is_judged_on_its_own_runs_and_said_apart(tmp_path):
+    """The README block has a section per input, the default first even before its runs,
+    and reads each input's rows only: a summary row of the calibrated input never enters
+    the default input's lines."""
+    from neuroarm.studies.target_sets.blocks import follow_on
+
+    figures = tmp_path / "paper_figures"
+    figures.mkdir()
+    summary = _summary([("test_mean", 0.731, 0.001, 0.6, 0.01, "nothing measured")])
+    summary.assign(scaling="calibrate").to_csv(figures / "target_sets_summary.csv", index=False)
+    pd.DataFrame(columns=["outcome", "feature", "scaling"]).to_csv(
+        figures / "target_sets_effects.csv", index=False
+    )
+    lines = follow_on(tmp_path).splitlines()
+    assert lines[0] == (
+        "- Target sets, on the default input (joint_range): not judged yet (the study judges "
+        "once all its runs are in)."
+    )
+    assert lines[1] == "- Pre-training, on the default input (joint_range): not run yet."
+    assert lines[2].startswith(
+        "- In short, on the calibrated, clipped input (earlier records): the test mean is "
+        "predicted out of sample"
+    )
+    assert sum("held-out R^2 0.73" in line for line in lines) == 2  # in short, and its line
+
+
+def test_an_input_no_report_names_is_refused():
+    from neuroarm.studies.common.inputs import reported_scalings
+
+    assert reported_scalings(pd.Series([], dtype=str)) == ["joint_range"]
+    assert reported_scalings(pd.Series(["calibrate"])) == ["joint_range", "calibrate"]
+    with pytest.raises(ValueError, match="records on an input no report names: fixed"):
+        reported_scalings(pd.Series(["fixed", "calibrate"]))

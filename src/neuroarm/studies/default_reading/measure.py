@@ -26,6 +26,7 @@ from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns, collect
+from neuroarm.studies.common.inputs import INPUT_SCALINGS
 from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.readings.holdout import holdout_numbers
 from neuroarm.studies.readings.names import SPEC_LEVELS, reading_name, spec_reading, under_reading
@@ -33,7 +34,7 @@ from neuroarm.studies.readings.names import SPEC_LEVELS, reading_name, spec_read
 NEW_SEEDS = tuple(range(3, 10))
 PRECISION = 64  # bits
 # the input scalings the rule was applied under, the one that decides the default first
-SCALINGS = ("joint_range", "calibrate")
+SCALINGS = INPUT_SCALINGS
 # the best fit's levels under every scaling: the readings study chose them under both
 BEST_FIT_LEVELS = {"load": "gravity x4", "geometry": "mid"}
 # (experiment, the run key it varies, value): the hold-out's four conditions

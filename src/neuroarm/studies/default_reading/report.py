@@ -11,6 +11,7 @@ import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.inputs import SCALING_TITLES
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.default_reading.measure import (
@@ -21,13 +22,6 @@ from neuroarm.studies.default_reading.measure import (
     judge,
     readings,
 )
-
-# how each scaling's section is introduced
-SCALING_TITLES = {
-    "joint_range": "Under the joint_range scaling (the default input)",
-    "calibrate": "Under the calibrated, clipped scaling (earlier records; the network's "
-    "input became a constant within a few tasks)",
-}
 
 
 def numbers_table(judged: list[Judged]) -> pd.DataFrame:

@@ -57,10 +57,16 @@ def reruns_only(reruns: pd.DataFrame) -> pd.DataFrame:
     return reruns[reruns.reused_from.isna()]
 
 
-def check(results_root: Path, records: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The rule's table and the diverged reruns (strategy, seed, run_name), against the
-    study's ``records`` (:func:`~neuroarm.studies.pretraining.measure.outcomes`' frame)."""
+def check(
+    results_root: Path, records: pd.DataFrame, scaling: str
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The rule's table and the diverged reruns (strategy, seed, scaling, run_name) on the
+    input ``scaling``, against the study's ``records`` on it
+    (:func:`~neuroarm.studies.pretraining.measure.outcomes`' frame)."""
     found = pretraining.outcomes(results_root, EXPERIMENT)
     reruns, diverged = reruns_only(found.frame), found.diverged
+    if not reruns.empty:
+        reruns = reruns[reruns.scaling == scaling]
+    diverged = diverged[diverged.scaling == scaling]
     finished = finished_seeds(reruns, diverged)[REFERENCE]
     return compare_machines(records, reruns, finished), diverged

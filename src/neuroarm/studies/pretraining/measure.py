@@ -23,7 +23,7 @@ from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.stats import CONFIDENCE
 from neuroarm.studies.common.verdicts import NOT_JUDGED
-from neuroarm.studies.readings.names import reading_of
+from neuroarm.studies.readings.names import reading_of, scaling_of
 from neuroarm.task.schedule import RANDOM, TEST
 
 EXPERIMENT = "pretraining"
@@ -65,10 +65,10 @@ def strategy_of(cfg) -> str | None:
 @dataclass(frozen=True)
 class Outcomes:
     """A study's finished runs (:func:`outcomes`): ``frame``, one row per complete run
-    (strategy, seed, what it ran under: reading, precision [bits], task scale, the CPU
-    model(s) it ran on; both outcomes); ``diverged``, one per diverged run (strategy,
-    seed, run_name); ``off_design``, the run names whose design the rule does not name
-    (:func:`strategy_of`), left out."""
+    (strategy, seed, what it ran under: input scaling, reading, precision [bits], task
+    scale, the CPU model(s) it ran on; both outcomes); ``diverged``, one per diverged run
+    (strategy, seed, input scaling, run_name); ``off_design``, the run names whose design
+    the rule does not name (:func:`strategy_of`), left out."""
 
     frame: pd.DataFrame
     diverged: pd.DataFrame
@@ -84,7 +84,8 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
             off_design.append(row.run_name)
             continue
         if row.status != "complete":
-            diverged.append({"strategy": strategy, "seed": int(cfg.seed), "run_name": row.run_name})
+            diverged.append({"strategy": strategy, "seed": int(cfg.seed),
+                             "scaling": scaling_of(cfg), "run_name": row.run_name})  # fmt: skip
             continue
         tasks = load_tasks(row.run_dir)
         test = tasks[tasks.phase == TEST]
@@ -93,6 +94,7 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
             {
                 "strategy": strategy,
                 "seed": int(cfg.seed),
+                "scaling": scaling_of(cfg),
                 "reading": reading_of(cfg),
                 "precision": int(cfg.adaptation.precision),
                 "scale": str(cfg.task.name),
@@ -102,7 +104,7 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
                 "test_reach": 100.0 * float(test.reached.mean()),
             }
         )
-    diverged_frame = pd.DataFrame(diverged, columns=["strategy", "seed", "run_name"])
+    diverged_frame = pd.DataFrame(diverged, columns=["strategy", "seed", "scaling", "run_name"])
     return Outcomes(pd.DataFrame(rows), diverged_frame, sorted(off_design))
 
 

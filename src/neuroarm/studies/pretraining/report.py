@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.machine_check import measure as machine_check
@@ -69,57 +70,83 @@ def machine_check_section(table: pd.DataFrame, diverged: pd.DataFrame) -> list[s
     return [*parts, markdown(table)]
 
 
-def figure(results: pd.DataFrame, protocol: str) -> plt.Figure:
-    """Each strategy's paired difference from cyclic training per outcome; ``protocol``:
-    what the runs ran under, for the title (:func:`protocol_label`)."""
-    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(10, 3.6))
-    for axis, outcome in zip(axes, OUTCOMES, strict=True):
-        mine = results[results.outcome == outcome] if not results.empty else results
-        for i, (_, row) in enumerate(mine.iterrows()):
-            mean = row["mean difference"]
-            axis.errorbar([i], [mean], yerr=[[mean - row.low], [row.high - mean]],
-                          fmt="o", capsize=4)  # fmt: skip
-        axis.axhline(0.0, color="grey", linewidth=0.8)
-        axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
-        axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
-    fig.suptitle(wrapped("Pre-training strategies against cyclic training: paired "
-                         f"by seed, 95% t interval; {protocol}", 120),
-                 fontsize=9)  # fmt: skip
+def figure(panels: list[tuple[str, pd.DataFrame, str]]) -> plt.Figure:
+    """One row per input scaling (``panels``: scaling, :func:`compare`'s rows, what the
+    runs ran under, :func:`protocol_label`): each strategy's paired difference from
+    cyclic training per outcome."""
+    fig, grid = plt.subplots(len(panels), len(OUTCOMES), squeeze=False,
+                             figsize=(10, 3.6 * len(panels)))  # fmt: skip
+    for axes, (scaling, results, protocol) in zip(grid, panels, strict=True):
+        for axis, outcome in zip(axes, OUTCOMES, strict=True):
+            mine = results[results.outcome == outcome] if not results.empty else results
+            for i, (_, row) in enumerate(mine.iterrows()):
+                mean = row["mean difference"]
+                axis.errorbar([i], [mean], yerr=[[mean - row.low], [row.high - mean]],
+                              fmt="o", capsize=4)  # fmt: skip
+            axis.axhline(0.0, color="grey", linewidth=0.8)
+            axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
+            axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
+        axes[0].annotate(wrapped(f"{SCALING_TITLES[scaling]}; {protocol}", 110), (0.0, 1.15),
+                         xycoords="axes fraction", fontsize=8, va="bottom")  # fmt: skip
+    fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
+                 "interval, one row per input", fontsize=9)  # fmt: skip
     fig.tight_layout()
     return fig
 
 
-def write(settings: Any, out: Path) -> list[Path]:
-    found = outcomes(settings.results_root)
-    frame, diverged = found.frame, found.diverged
-    checked, check_diverged = machine_check.check(settings.results_root, frame)
+def section(
+    scaling: str, frame: pd.DataFrame, diverged: pd.DataFrame, results: pd.DataFrame,
+    checked: pd.DataFrame, check_diverged: pd.DataFrame,
+) -> list[str]:  # fmt: skip
+    """One input scaling's comparison, machines and machine check, in markdown."""
     finished = finished_seeds(frame, diverged)
-    results = judged(compare(frame), finished)
     missing = [f"{s}: {n}" for s, n in finished.items() if n < EXPECTED_SEEDS]
-    parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md")]
+    parts = [f"\n## {SCALING_TITLES[scaling]}\n"]
     if missing:
         counts = "; ".join(missing)
-        parts.append(f"\nNot complete (seeds finished, of {EXPECTED_SEEDS}): {counts}. "
+        parts.append(f"Not complete (seeds finished, of {EXPECTED_SEEDS}): {counts}. "
                      "Nothing is judged before every run is in.\n")  # fmt: skip
     if not diverged.empty:
         parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
-    if found.off_design:
-        parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")
-    parts += [
-        "\n## Paired differences\n",
+    return [
+        *parts,
+        "\n### Paired differences\n",
         markdown(results) if not results.empty else "Not run yet.\n",
-        "\n## Machines\n",
+        "\n### Machines\n",
         MACHINES,
         markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
-        "\n## Machine check\n",
+        "\n### Machine check\n",
         *machine_check_section(checked, check_diverged),
     ]
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    found = outcomes(settings.results_root)
+    scalings = reported_scalings(
+        pd.Series([*found.frame.get("scaling", []), *found.diverged.scaling])
+    )
+    parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md"),
+             "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
+    if found.off_design:
+        parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")
+    all_results, all_checked, panels = [], [], []
+    for scaling in scalings:
+        frame = (
+            found.frame[found.frame.scaling == scaling] if not found.frame.empty else found.frame
+        )
+        diverged = found.diverged[found.diverged.scaling == scaling]
+        results = judged(compare(frame), finished_seeds(frame, diverged))
+        checked, check_diverged = machine_check.check(settings.results_root, frame, scaling)
+        parts += section(scaling, frame, diverged, results, checked, check_diverged)
+        all_results.append(results.assign(scaling=scaling) if not results.empty else results)
+        all_checked.append(checked.assign(scaling=scaling) if not checked.empty else checked)
+        panels.append((scaling, results, protocol_label(frame)))
     written = [
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
-        write_text(out / "pretraining.csv", results.to_csv(index=False)),
-        write_text(out / "machine_check.csv", checked.to_csv(index=False)),
+        write_text(out / "pretraining.csv", pd.concat(all_results).to_csv(index=False)),
+        write_text(out / "machine_check.csv", pd.concat(all_checked).to_csv(index=False)),
     ]
-    fig = figure(results, protocol_label(frame))
+    fig = figure(panels)
     fig.savefig(out / "pretraining.png", dpi=120)
     plt.close(fig)
     return [*written, out / "pretraining.png"]

@@ -1,6 +1,7 @@
 """The README's generated block on the follow-on study: what the target-set study found,
-which pre-training helps, and the machines' part of the pre-training comparison (from
-paper_figures/target_sets_summary.csv, pretraining.csv and machine_check.csv)."""
+which pre-training helps, and the machines' part of the pre-training comparison, per input
+scaling (from paper_figures/target_sets_summary.csv, pretraining.csv and
+machine_check.csv)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from neuroarm.studies.common.inputs import SCALING_PHRASES, reported_scalings
 from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.target_sets.measure import NOTHING_MATTERS
 from neuroarm.studies.target_sets.measure import OUTCOME_LABELS as TARGET_SET_OUTCOMES
@@ -16,32 +18,54 @@ MACHINE_RULE = "src/neuroarm/data/machine_check_rule.md"
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
 
 
+def _csv(path: Path) -> pd.DataFrame:
+    return pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+
+
+def _on(frame: pd.DataFrame, scaling: str) -> pd.DataFrame:
+    return frame[frame.scaling == scaling] if not frame.empty else frame
+
+
 def follow_on(root: Path) -> str:
-    """The follow-on study's answers: what matters for a target set, which pre-training
-    helps (from target_sets_summary.csv and pretraining.csv)."""
+    """The follow-on study's answers, per input scaling (the default first, then the
+    earlier records'): what matters for a target set, which pre-training helps, and the
+    machines' part (from target_sets_summary.csv, pretraining.csv, machine_check.csv)."""
     figures = root / "paper_figures"
+    summary = _csv(figures / "target_sets_summary.csv")
+    effects = _csv(figures / "target_sets_effects.csv")
+    pre, check = _csv(figures / "pretraining.csv"), _csv(figures / "machine_check.csv")
+    scalings = reported_scalings(
+        pd.Series([*summary.get("scaling", []), *pre.get("scaling", []), *check.get("scaling", [])])
+    )
     lines = []
-    summary = figures / "target_sets_summary.csv"
-    frame = pd.read_csv(summary) if summary.exists() else pd.DataFrame()
-    path = figures / "pretraining.csv"
-    pre = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
-    if frame.empty:
-        lines.append("- Target sets: not judged yet (the study judges once all its runs are in).")
-    else:
-        effects = pd.read_csv(figures / "target_sets_effects.csv")
-        lines.append(in_short(frame, pre))
-        lines += [target_set_sentence(row, effects) for _, row in frame.iterrows()]
-    if pre.empty:
-        lines.append("- Pre-training: not run yet.")
-    for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
-        lines.append(pretraining_sentence(outcome, rows))
-    path = figures / "machine_check.csv"
-    check = pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
-    if not check.empty:
-        lines.append(machine_check_sentence(check))
-    elif not pre.empty:
-        lines.append(f"- The machines' part (`{MACHINE_RULE}`): not run yet.")
+    for scaling in scalings:
+        lines += answers(scaling, _on(summary, scaling), _on(effects, scaling),
+                         _on(pre, scaling), _on(check, scaling))  # fmt: skip
     return "\n".join(lines) + "\n"
+
+
+def answers(
+    scaling: str, summary: pd.DataFrame, effects: pd.DataFrame, pre: pd.DataFrame,
+    check: pd.DataFrame,
+) -> list[str]:  # fmt: skip
+    """One input scaling's lines of :func:`follow_on`, each saying which input it is on."""
+    on = SCALING_PHRASES[scaling]
+    lines = []
+    if summary.empty:
+        lines.append(f"- Target sets, {on}: not judged yet (the study judges once all its "
+                     "runs are in).")  # fmt: skip
+    else:
+        lines.append(in_short(summary, pre, on))
+        lines += [target_set_sentence(row, effects, on) for _, row in summary.iterrows()]
+    if pre.empty:
+        lines.append(f"- Pre-training, {on}: not run yet.")
+    for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
+        lines.append(pretraining_sentence(outcome, rows, on))
+    if not check.empty:
+        lines.append(machine_check_sentence(check, on))
+    elif not pre.empty:
+        lines.append(f"- The machines' part (`{MACHINE_RULE}`), {on}: not run yet.")
+    return lines
 
 
 def features_named(matters: str) -> list[str]:
@@ -58,7 +82,7 @@ def _and(words: list[str]) -> str:
     return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
 
 
-def in_short(summary: pd.DataFrame, pre: pd.DataFrame) -> str:
+def in_short(summary: pd.DataFrame, pre: pd.DataFrame, on: str) -> str:
     """The two answers in a sentence each: which outcomes a set's features predict out of
     sample (held-out R^2 above 0 and above the permutation baseline) and the features
     the rule keeps for them; which do not; then what the pre-training rule found."""
@@ -76,7 +100,7 @@ def in_short(summary: pd.DataFrame, pre: pd.DataFrame) -> str:
         r2 = _and([f"{r:.2f}" for r in others.held_out_r2])
         parts.append(f"the {_and([_short(o) for o in others.outcome])} "
                      f"{'is' if len(others) == 1 else 'are'} not (held-out R^2 {r2})")  # fmt: skip
-    text = "- In short: " + "; ".join(parts) + "."
+    text = f"- In short, {on}: " + "; ".join(parts) + "."
     if pre.empty or (pre.verdict == pretraining.NOT_JUDGED).any():
         return text + " Pre-training: not judged yet."
     found = pre[pre.verdict != pretraining.NONE]
@@ -87,7 +111,7 @@ def in_short(summary: pd.DataFrame, pre: pd.DataFrame) -> str:
     return text + f" Against cyclic training: {said}; the others show no difference."
 
 
-def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
+def target_set_sentence(row: pd.Series, effects: pd.DataFrame, on: str) -> str:
     """One outcome of target_sets_summary.csv in a sentence: both models' held-out R^2
     with their permutation p, then the features that matter by the rule, each with its
     standardized effect (the outcome's change per sd of the feature) and 95% CI."""
@@ -95,7 +119,7 @@ def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
     scores = (f"held-out R^2 {row.held_out_r2:.2f} (linear, permutation p {row.baseline_p:.3f}), "
               f"{row.forest_r2:.2f} (forest, p {row.forest_p:.3f})")  # fmt: skip
     names = features_named(row.matters)
-    start = f"- Target sets, {label}: {scores}; by the rule,"
+    start = f"- Target sets, {on}, {label}: {scores}; by the rule,"
     if not names:
         return f"{start} no measured feature was shown to matter."
     mine = effects[effects.outcome == row.outcome].set_index("feature")
@@ -109,7 +133,7 @@ def target_set_sentence(row: pd.Series, effects: pd.DataFrame) -> str:
     return f"{start} what matters (per sd of the feature): {found}{caveat}."
 
 
-def machine_check_sentence(check: pd.DataFrame) -> str:
+def machine_check_sentence(check: pd.DataFrame, on: str) -> str:
     """machine_check.csv in a sentence: the cyclic reruns against the records per outcome."""
     reruns, records = check["reruns' CPU"].iloc[0], check["records' CPU"].iloc[0]
     parts = "; ".join(
@@ -117,11 +141,11 @@ def machine_check_sentence(check: pd.DataFrame) -> str:
         f"[{r.low:+.1f}, {r.high:+.1f}], sd {r.sd:.1f} ({r.seeds} seeds, {r.verdict})"
         for _, r in check.iterrows()
     )
-    return (f"- The machines' part (`{MACHINE_RULE}`): cyclic "
+    return (f"- The machines' part (`{MACHINE_RULE}`), {on}: cyclic "
             f"training again on {reruns} against its records on {records}: {parts}.")  # fmt: skip
 
 
-def pretraining_sentence(outcome: str, rows: pd.DataFrame) -> str:
+def pretraining_sentence(outcome: str, rows: pd.DataFrame, on: str) -> str:
     """One outcome of pretraining.csv in a sentence: each strategy's paired difference
     from cyclic training with its 95% CI and seeds, then what the rule says of them."""
     differences = "; ".join(
@@ -135,4 +159,5 @@ def pretraining_sentence(outcome: str, rows: pd.DataFrame) -> str:
         groups = rows.groupby("verdict", sort=True).strategy.agg(", ".join)
         judged = "; ".join(f"{verdict}: {names}" for verdict, names in groups.items())
     label = PRETRAINING_OUTCOMES.get(outcome, outcome)
-    return f"- Pre-training against cyclic training, {label}: {differences}. By the rule, {judged}."
+    return (f"- Pre-training against cyclic training, {on}, {label}: {differences}. "
+            f"By the rule, {judged}.")  # fmt: skip

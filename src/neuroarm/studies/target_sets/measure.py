@@ -28,7 +28,7 @@ from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.transitions import matched_speedup, paper_speedup, transitions
-from neuroarm.studies.readings.names import reading_of
+from neuroarm.studies.readings.names import reading_of, scaling_of
 from neuroarm.studies.target_sets.features import FEATURES, drawn_targets, features
 from neuroarm.task.schedule import TEST
 
@@ -48,15 +48,16 @@ def forest() -> RandomForestRegressor:
     return RandomForestRegressor(n_estimators=200, min_samples_leaf=5, random_state=0)
 
 
-def study_frame(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
-    """One row per finished run: its target seed, what it ran under (reading, precision
-    [bits], targets per set, network seed, training cycles, test tasks), nine features
-    and four outcomes; and the names of the runs left out (diverged)."""
-    rows, left_out = [], []
+def study_frame(results_root: Path) -> tuple[pd.DataFrame, dict[str, list[str]]]:
+    """One row per finished run: its target seed, what it ran under (input scaling,
+    reading, precision [bits], targets per set, network seed, training cycles, test
+    tasks), nine features and four outcomes; and per input scaling, the names of the runs
+    left out (diverged)."""
+    rows, left_out = [], {}
     arms: dict[str, Arm] = {}
     for row, cfg in finished_runs(results_root, EXPERIMENT):
         if row.status != "complete":
-            left_out.append(row.run_name)
+            left_out.setdefault(scaling_of(cfg), []).append(row.run_name)
             continue
         arm = arms.setdefault(cfg.arm.model, Arm.load(cfg.arm.model, cfg.arm.ee_body))
         xyz, angles = drawn_targets(cfg, arm)
@@ -65,6 +66,7 @@ def study_frame(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
         rows.append(
             {
                 "target_seed": targets_seed_of(cfg),
+                "scaling": scaling_of(cfg),
                 "reading": reading_of(cfg),
                 "precision": int(cfg.adaptation.precision),
                 "n_targets": int(cfg.n_targets),

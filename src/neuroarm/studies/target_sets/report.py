@@ -5,6 +5,7 @@ target_sets_effects.csv (the standardized effects)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ import pandas as pd
 import seaborn as sns
 
 from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
@@ -56,33 +58,19 @@ def shown_feature(mine: pd.DataFrame, kept: list[str]) -> tuple[str, str]:
     )
 
 
-def figure(
-    frame: pd.DataFrame, effect_rows: pd.DataFrame, chosen: dict[str, list[str]]
-) -> plt.Figure:
-    """Each outcome against the feature :func:`shown_feature` picks, in words and units,
-    with a least-squares line; the title says what the runs ran under
-    (:func:`protocol_label`)."""
-    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(4 * len(OUTCOMES), 3.8))
-    for axis, outcome in zip(axes, OUTCOMES, strict=True):
-        mine = effect_rows[effect_rows.outcome == outcome] if not effect_rows.empty else effect_rows
-        axis.set_ylabel(OUTCOME_LABELS[outcome])
-        if mine.empty or outcome not in chosen:
-            axis.text(
-                0.5, 0.5, "not judged yet", ha="center", va="center", transform=axis.transAxes
-            )
-            continue
-        feature, why = shown_feature(mine, chosen[outcome])
-        sns.regplot(x=frame[feature], y=frame[outcome], ax=axis, ci=None,
-                    scatter_kws={"s": 10}, line_kws={"color": "black", "linewidth": 1})  # fmt: skip
-        axis.set(xlabel=FEATURE_LABELS[feature], ylabel=OUTCOME_LABELS[outcome])
-        axis.set_title(wrapped(why, 40), fontsize=8)
-    fig.suptitle(
-        wrapped(f"Target sets ({len(frame)} of {N_SETS}): each outcome against the feature "
-                f"the rule keeps (else the strongest); {protocol_label(frame)}", 150),
-        fontsize=9,
-    )  # fmt: skip
-    fig.tight_layout()
-    return fig
+@dataclass(frozen=True)
+class Judged:
+    """The rule applied to one input scaling's runs: its rows (:func:`study_frame`), the
+    runs left out, and once every run is in, the held-out scores, the effects, what
+    matters per outcome and the summary (:data:`SUMMARY_COLUMNS`)."""
+
+    scaling: str
+    frame: pd.DataFrame
+    left_out: list[str]
+    scores: list = field(default_factory=list)
+    effects: pd.DataFrame = field(default_factory=pd.DataFrame)
+    chosen: dict[str, list[str]] = field(default_factory=dict)
+    summary: pd.DataFrame = field(default_factory=lambda: pd.DataFrame(columns=SUMMARY_COLUMNS))
 
 
 # per outcome: the linear model's held-out R^2 and permutation p, the forest's, and the
@@ -90,42 +78,106 @@ def figure(
 SUMMARY_COLUMNS = ["outcome", "held_out_r2", "baseline_p", "forest_r2", "forest_p", "matters"]
 
 
-def write(settings: Any, out: Path) -> list[Path]:
-    frame, left_out = study_frame(settings.results_root)
-    parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
-             f"\nRuns: {len(frame) + len(left_out)} of {N_SETS} finished."]  # fmt: skip
+def judge(scaling: str, frame: pd.DataFrame, left_out: list[str]) -> Judged:
+    """The rule on one input's runs; nothing judged before all ``N_SETS`` are in."""
+    effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
+    if not all_in(frame, left_out) or frame.empty:
+        return Judged(scaling, frame, left_out, effects=effect_rows)
+    found = held_out_scores(frame)
+    chosen = matters(found, effect_rows)
+    forests = {s.outcome: s for s in found if s.model == "forest"}
+    summary = pd.DataFrame(
+        [{"outcome": s.outcome, "held_out_r2": s.r2, "baseline_p": s.p,
+          "forest_r2": forests[s.outcome].r2, "forest_p": forests[s.outcome].p,
+          "matters": ", ".join(chosen.get(s.outcome, [])) or NOTHING_MATTERS}
+         for s in found if s.model == "linear"],
+        columns=SUMMARY_COLUMNS,
+    )  # fmt: skip
+    return Judged(scaling, frame, left_out, found, effect_rows, chosen, summary)
+
+
+def section(judged: Judged) -> list[str]:
+    """One input's runs, scores, effects and what matters, in markdown."""
+    frame, left_out = judged.frame, judged.left_out
+    parts = [f"\n## {SCALING_TITLES[judged.scaling]}\n",
+             f"Runs: {len(frame) + len(left_out)} of {N_SETS} finished."]  # fmt: skip
     if left_out:
         parts.append("Left out (diverged): " + ", ".join(left_out) + ".")
-    effect_rows = effects(frame) if len(frame) > 10 else pd.DataFrame()
-    summary, chosen = pd.DataFrame(columns=SUMMARY_COLUMNS), {}
-    if not all_in(frame, left_out):
-        parts.append(" Not complete: nothing is judged before every run is in.\n")
-    elif not frame.empty:
-        found = held_out_scores(frame)
-        scores = pd.DataFrame([s.__dict__ for s in found])
-        chosen = matters(found, effect_rows)
-        forests = {s.outcome: s for s in found if s.model == "forest"}
-        summary = pd.DataFrame(
-            [{"outcome": s.outcome, "held_out_r2": s.r2, "baseline_p": s.p,
-              "forest_r2": forests[s.outcome].r2, "forest_p": forests[s.outcome].p,
-              "matters": ", ".join(chosen.get(s.outcome, [])) or NOTHING_MATTERS}
-             for s in found if s.model == "linear"],
-            columns=SUMMARY_COLUMNS,
+    if not judged.scores:
+        return [*parts, " Not complete: nothing is judged before every run is in.\n"]
+    scores = pd.DataFrame([s.__dict__ for s in judged.scores])
+    parts += ["\n### Held-out R^2 against the permutation baseline\n", markdown(scores),
+              "\n### Effects (standardized, all runs, HC3)\n", markdown(judged.effects),
+              "\n### The forest's permutation importance (judging half)\n",
+              markdown(importances(frame)), "\n### What matters, by the rule\n"]  # fmt: skip
+    for outcome in OUTCOMES:
+        names = judged.chosen.get(outcome, [])
+        parts.append(f"- {outcome}: " + (", ".join(names) if names else NOTHING_MATTERS))
+    return parts
+
+
+def figure(sections: list[Judged]) -> plt.Figure:
+    """One row per input scaling: each outcome against the feature :func:`shown_feature`
+    picks, in words and units, with a least-squares line; each row's first title says
+    what its runs ran under (:func:`protocol_label`)."""
+    fig, grid = plt.subplots(len(sections), len(OUTCOMES), squeeze=False,
+                             figsize=(4 * len(OUTCOMES), 3.8 * len(sections)))  # fmt: skip
+    for axes, judged in zip(grid, sections, strict=True):
+        frame, effect_rows = judged.frame, judged.effects
+        for axis, outcome in zip(axes, OUTCOMES, strict=True):
+            mine = (
+                effect_rows[effect_rows.outcome == outcome]
+                if not effect_rows.empty
+                else effect_rows
+            )
+            axis.set_ylabel(OUTCOME_LABELS[outcome])
+            if mine.empty or outcome not in judged.chosen:
+                axis.text(0.5, 0.5, "not judged yet", ha="center", va="center",
+                          transform=axis.transAxes)  # fmt: skip
+                continue
+            feature, why = shown_feature(mine, judged.chosen[outcome])
+            line = {"color": "black", "linewidth": 1}
+            sns.regplot(x=frame[feature], y=frame[outcome], ax=axis, ci=None,
+                        scatter_kws={"s": 10}, line_kws=line)  # fmt: skip
+            axis.set(xlabel=FEATURE_LABELS[feature], ylabel=OUTCOME_LABELS[outcome])
+            axis.set_title(wrapped(why, 40), fontsize=8)
+        axes[0].annotate(
+            wrapped(f"{SCALING_TITLES[judged.scaling]}: {len(frame)} of {N_SETS} sets; "
+                    f"{protocol_label(frame)}", 90),
+            (0.0, 1.22), xycoords="axes fraction", fontsize=8, va="bottom",
         )  # fmt: skip
-        parts += ["\n## Held-out R^2 against the permutation baseline\n", markdown(scores),
-                  "\n## Effects (standardized, all runs, HC3)\n", markdown(effect_rows),
-                  "\n## The forest's permutation importance (judging half)\n",
-                  markdown(importances(frame)), "\n## What matters, by the rule\n"]  # fmt: skip
-        for outcome in OUTCOMES:
-            names = chosen.get(outcome, [])
-            parts.append(f"- {outcome}: " + (", ".join(names) if names else NOTHING_MATTERS))
+    fig.suptitle("Target sets: each outcome against the feature the rule keeps (else the "
+                 "strongest), one row per input", fontsize=9)  # fmt: skip
+    fig.tight_layout()
+    return fig
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    frame, left_out = study_frame(settings.results_root)
+    scalings = reported_scalings(pd.Series(list(frame.get("scaling", [])) + list(left_out)))
+    sections = [
+        judge(s, frame[frame.scaling == s] if not frame.empty else frame, left_out.get(s, []))
+        for s in scalings
+    ]
+    parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
+             "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
+    for judged in sections:
+        parts += section(judged)
+    summary = pd.concat(
+        [j.summary.assign(scaling=j.scaling) for j in sections if not j.summary.empty]
+        or [pd.DataFrame(columns=["scaling", *SUMMARY_COLUMNS])]
+    )
+    effect_rows = pd.concat(
+        [j.effects.assign(scaling=j.scaling) for j in sections if not j.effects.empty]
+        or [pd.DataFrame()]
+    )
     written = [
         write_text(out / "target_sets.md", "\n".join(parts) + "\n"),
         write_text(out / "target_sets.csv", frame.to_csv(index=False)),
         write_text(out / "target_sets_summary.csv", summary.to_csv(index=False)),
         write_text(out / "target_sets_effects.csv", effect_rows.to_csv(index=False)),
     ]
-    fig = figure(frame, effect_rows, chosen)
+    fig = figure(sections)
     fig.savefig(out / "target_sets.png", dpi=120)
     plt.close(fig)
     return [*written, out / "target_sets.png"]
