@@ -176,9 +176,9 @@ def test_a_kept_feature_without_out_of_sample_skill_is_flagged():
 
 
 def test_each_input_is_judged_on_its_own_runs_and_said_apart(tmp_path):
-    """The README block has a section per input, the default first even before its runs,
-    and reads each input's rows only: a summary row of the calibrated input never enters
-    the default input's lines."""
+    """The README block has lines per input, the default first even before its runs, and
+    reads each input's rows only: a summary row of the calibrated input never enters the
+    default input's lines; an earlier input gets its one-line summary."""
     from neuroarm.studies.target_sets.blocks import follow_on
 
     figures = tmp_path / "paper_figures"
@@ -190,15 +190,20 @@ def test_each_input_is_judged_on_its_own_runs_and_said_apart(tmp_path):
     )
     lines = follow_on(tmp_path).splitlines()
     assert lines[0] == (
-        "- Target sets, on the default input (joint_range): not judged yet (the study judges "
-        "once all its runs are in)."
+        "- Target sets and pre-training, on the default input (joint_range): not judged yet "
+        "(each study judges once all its runs are in)."
     )
-    assert lines[1] == "- Pre-training, on the default input (joint_range): not run yet."
-    assert lines[2].startswith(
+    assert lines[1].startswith(
         "- In short, on the calibrated, clipped input (earlier records): the test mean is "
-        "predicted out of sample"
+        "predicted out of sample by a set's features (held-out R^2 0.73)"
     )
-    assert sum("held-out R^2 0.73" in line for line in lines) == 2  # in short, and its line
+    assert len(lines) == 2
+    summary.assign(scaling="joint_range").to_csv(figures / "target_sets_summary.csv", index=False)
+    lines = follow_on(tmp_path).splitlines()
+    assert lines[0].startswith("- In short, on the default input (joint_range): the test mean")
+    assert lines[1].startswith("- Target sets, on the default input (joint_range), test mean")
+    assert lines[2] == "- Pre-training, on the default input (joint_range): not run yet."
+    assert len(lines) == 3
 
 
 def test_an_input_no_report_names_is_refused():

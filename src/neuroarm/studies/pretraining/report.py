@@ -74,23 +74,25 @@ def figure(panels: list[tuple[str, pd.DataFrame, str]]) -> plt.Figure:
     """One row per input scaling (``panels``: scaling, :func:`compare`'s rows, what the
     runs ran under, :func:`protocol_label`): each strategy's paired difference from
     cyclic training per outcome."""
-    fig, grid = plt.subplots(len(panels), len(OUTCOMES), squeeze=False,
-                             figsize=(10, 3.6 * len(panels)))  # fmt: skip
-    for axes, (scaling, results, protocol) in zip(grid, panels, strict=True):
-        for axis, outcome in zip(axes, OUTCOMES, strict=True):
+    fig = plt.figure(figsize=(10, 3.8 * len(panels)), layout="constrained")
+    rows = fig.subfigures(len(panels), 1, squeeze=False)[:, 0]
+    for row, (scaling, results, protocol) in zip(rows, panels, strict=True):
+        row.suptitle(wrapped(f"{SCALING_TITLES[scaling]}; {protocol}", 120), fontsize=9)
+        for axis, outcome in zip(row.subplots(1, len(OUTCOMES)), OUTCOMES, strict=True):
             mine = results[results.outcome == outcome] if not results.empty else results
-            for i, (_, row) in enumerate(mine.iterrows()):
-                mean = row["mean difference"]
-                axis.errorbar([i], [mean], yerr=[[mean - row.low], [row.high - mean]],
+            for i, (_, r) in enumerate(mine.iterrows()):
+                mean = r["mean difference"]
+                axis.errorbar([i], [mean], yerr=[[mean - r.low], [r.high - mean]],
                               fmt="o", capsize=4)  # fmt: skip
             axis.axhline(0.0, color="grey", linewidth=0.8)
             axis.set_xticks(range(len(mine)), list(mine.strategy) if not mine.empty else [])
             axis.set_title(f"{outcome}: strategy - {REFERENCE} [{UNITS[outcome]}]", fontsize=9)
-        axes[0].annotate(wrapped(f"{SCALING_TITLES[scaling]}; {protocol}", 110), (0.0, 1.15),
-                         xycoords="axes fraction", fontsize=8, va="bottom")  # fmt: skip
+            if mine.empty:
+                axis.set(yticks=[])
+                axis.text(0.5, 0.5, "not run yet", ha="center", va="center",
+                          transform=axis.transAxes)  # fmt: skip
     fig.suptitle("Pre-training strategies against cyclic training: paired by seed, 95% t "
-                 "interval, one row per input", fontsize=9)  # fmt: skip
-    fig.tight_layout()
+                 "interval, one row per input", fontsize=10)  # fmt: skip
     return fig
 
 

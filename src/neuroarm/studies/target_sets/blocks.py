@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.studies.common.inputs import SCALING_PHRASES, reported_scalings
+from neuroarm.studies.common.inputs import DEFAULT_SCALING, SCALING_PHRASES, reported_scalings
 from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.target_sets.measure import NOTHING_MATTERS
 from neuroarm.studies.target_sets.measure import OUTCOME_LABELS as TARGET_SET_OUTCOMES
@@ -27,9 +27,10 @@ def _on(frame: pd.DataFrame, scaling: str) -> pd.DataFrame:
 
 
 def follow_on(root: Path) -> str:
-    """The follow-on study's answers, per input scaling (the default first, then the
-    earlier records'): what matters for a target set, which pre-training helps, and the
-    machines' part (from target_sets_summary.csv, pretraining.csv, machine_check.csv)."""
+    """The follow-on study's answers, per input scaling: on the default input every
+    outcome's line; on an earlier input (its records are the calibrated, clipped input's)
+    the one-line summary, whose detail is in the reports (from target_sets_summary.csv,
+    pretraining.csv and machine_check.csv)."""
     figures = root / "paper_figures"
     summary = _csv(figures / "target_sets_summary.csv")
     effects = _csv(figures / "target_sets_effects.csv")
@@ -39,8 +40,8 @@ def follow_on(root: Path) -> str:
     )
     lines = []
     for scaling in scalings:
-        lines += answers(scaling, _on(summary, scaling), _on(effects, scaling),
-                         _on(pre, scaling), _on(check, scaling))  # fmt: skip
+        mine = [_on(frame, scaling) for frame in (summary, effects, pre, check)]
+        lines += answers(scaling, *mine) if scaling == DEFAULT_SCALING else earlier(scaling, *mine)
     return "\n".join(lines) + "\n"
 
 
@@ -50,6 +51,9 @@ def answers(
 ) -> list[str]:  # fmt: skip
     """One input scaling's lines of :func:`follow_on`, each saying which input it is on."""
     on = SCALING_PHRASES[scaling]
+    if summary.empty and pre.empty:
+        return [f"- Target sets and pre-training, {on}: not judged yet (each study judges "
+                "once all its runs are in)."]  # fmt: skip
     lines = []
     if summary.empty:
         lines.append(f"- Target sets, {on}: not judged yet (the study judges once all its "
@@ -66,6 +70,18 @@ def answers(
     elif not pre.empty:
         lines.append(f"- The machines' part (`{MACHINE_RULE}`), {on}: not run yet.")
     return lines
+
+
+def earlier(
+    scaling: str, summary: pd.DataFrame, effects: pd.DataFrame, pre: pd.DataFrame,
+    check: pd.DataFrame,
+) -> list[str]:  # fmt: skip
+    """An earlier input's line of :func:`follow_on`: its one-line summary, pointing to the
+    reports for each outcome's numbers."""
+    if summary.empty:
+        return []
+    where = "`paper_figures/target_sets.md`, `pretraining.md`"
+    return [in_short(summary, pre, SCALING_PHRASES[scaling]) + f" Each outcome: {where}."]
 
 
 def features_named(matters: str) -> list[str]:

@@ -118,20 +118,19 @@ def section(judged: Judged) -> list[str]:
 
 def figure(sections: list[Judged]) -> plt.Figure:
     """One row per input scaling: each outcome against the feature :func:`shown_feature`
-    picks, in words and units, with a least-squares line; each row's first title says
-    what its runs ran under (:func:`protocol_label`)."""
-    fig, grid = plt.subplots(len(sections), len(OUTCOMES), squeeze=False,
-                             figsize=(4 * len(OUTCOMES), 3.8 * len(sections)))  # fmt: skip
-    for axes, judged in zip(grid, sections, strict=True):
+    picks, in words and units, with a least-squares line; each row's title says which
+    input and what its runs ran under (:func:`protocol_label`)."""
+    fig = plt.figure(figsize=(4 * len(OUTCOMES), 4.2 * len(sections)), layout="constrained")
+    rows = fig.subfigures(len(sections), 1, squeeze=False)[:, 0]
+    for row, judged in zip(rows, sections, strict=True):
         frame, effect_rows = judged.frame, judged.effects
-        for axis, outcome in zip(axes, OUTCOMES, strict=True):
-            mine = (
-                effect_rows[effect_rows.outcome == outcome]
-                if not effect_rows.empty
-                else effect_rows
-            )
+        row.suptitle(wrapped(f"{SCALING_TITLES[judged.scaling]}: {len(frame)} of {N_SETS} "
+                             f"sets; {protocol_label(frame)}", 160), fontsize=9)  # fmt: skip
+        for axis, outcome in zip(row.subplots(1, len(OUTCOMES)), OUTCOMES, strict=True):
+            mine = effect_rows[effect_rows.outcome == outcome] if len(effect_rows) else effect_rows
             axis.set_ylabel(OUTCOME_LABELS[outcome])
             if mine.empty or outcome not in judged.chosen:
+                axis.set(xticks=[], yticks=[])
                 axis.text(0.5, 0.5, "not judged yet", ha="center", va="center",
                           transform=axis.transAxes)  # fmt: skip
                 continue
@@ -141,14 +140,8 @@ def figure(sections: list[Judged]) -> plt.Figure:
                         scatter_kws={"s": 10}, line_kws=line)  # fmt: skip
             axis.set(xlabel=FEATURE_LABELS[feature], ylabel=OUTCOME_LABELS[outcome])
             axis.set_title(wrapped(why, 40), fontsize=8)
-        axes[0].annotate(
-            wrapped(f"{SCALING_TITLES[judged.scaling]}: {len(frame)} of {N_SETS} sets; "
-                    f"{protocol_label(frame)}", 90),
-            (0.0, 1.22), xycoords="axes fraction", fontsize=8, va="bottom",
-        )  # fmt: skip
     fig.suptitle("Target sets: each outcome against the feature the rule keeps (else the "
-                 "strongest), one row per input", fontsize=9)  # fmt: skip
-    fig.tight_layout()
+                 "strongest), one row per input", fontsize=10)  # fmt: skip
     return fig
 
 
