@@ -28,7 +28,7 @@ from neuroarm.config.validation import ConfigError
 from neuroarm.runs.lock import NotWritable, RunInProgress
 from neuroarm.runs.provenance import CodeChanged
 from neuroarm.runs.records import DamagedRecord
-from neuroarm.startup import interrupt_at_ctrl_c, interrupted_status, was_interrupted
+from neuroarm.startup import interrupt_at_ctrl_c, interrupted_status, leave_now, was_interrupted
 
 EXIT_INVALID_CONFIG = 2
 EXIT_RUN_IN_PROGRESS = 3
@@ -147,8 +147,10 @@ class CtrlCStopsRuns(Callback):
 def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
     """Run a ``@hydra.main`` function; a config error becomes one line and status 2, a
     place that cannot be written one line and status 5 (naming ``writes``, the key that
-    chooses it), an interrupt (Ctrl-C, or SIGTERM) one line and status 130 (143), a sweep
-    that skipped points another process held status 3 once its other points are done."""
+    chooses it), an interrupt (Ctrl-C, or SIGTERM) one line and status 130 (143), left at
+    once without the interpreter's finalizers (:func:`~neuroarm.startup.leave_now`), a
+    sweep that skipped points another process held status 3 once its other points are
+    done."""
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises; we print config errors ourselves
     try:
         app()
@@ -160,7 +162,7 @@ def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
             "from the last checkpoint",
             file=sys.stderr,
         )
-        return interrupted_status()
+        leave_now(interrupted_status())  # no finalizers after an interrupt (startup.leave_now)
     except (ConfigError, HydraException, OmegaConfBaseException) as error:
         line = describe(error)
         if line is None:

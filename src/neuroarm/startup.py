@@ -78,6 +78,26 @@ def interrupt_at_ctrl_c() -> None:
     sys.unraisablehook = _quiet_after_interrupt
 
 
+def leave_now(status: int) -> None:
+    """End the process with ``status`` without the interpreter's finalizers, once what it
+    wrote is flushed (the standard streams and logging's handlers).
+
+    An interrupt can land while numba compiles (a run's first step) or while a library
+    holds native state; the objects it leaves half-built are finalized at exit, and a
+    finalizer that crashes turns a clean interrupt into SIGSEGV. Every record file was
+    already written whole and fsynced by the time an interrupt reaches the entry point,
+    so nothing is lost by skipping them."""
+    import logging  # the standard library's; only when leaving
+
+    logging.shutdown()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed or broken stream: nothing left to flush
+            pass
+    os._exit(status)
+
+
 def was_interrupted(error: BaseException | None) -> bool:
     """Whether ``error`` is a Ctrl-C, or was raised while handling one: an extension
     module interrupted mid-import (numba's, imported lazily during a run) raises

@@ -49,6 +49,7 @@ TRACKED_PACKAGES = (
 )
 PACKAGE_DIR = Path(__file__).resolve().parents[1]  # src/neuroarm
 SOURCE_SUFFIXES = (".py", ".xml", ".yaml", ".md")
+CONF_DIR = "conf"  # the package data of the configs (src/neuroarm/conf links to conf/)
 
 
 def package_versions() -> dict[str, str]:
@@ -149,12 +150,18 @@ def git_dirty(path: Path) -> bool | None:
 
 
 def source_digest(package_dir: Path) -> str:
-    """SHA-256 over the package's source files: each relative path, then its bytes."""
+    """SHA-256 over the package's source files: each relative path, then its bytes.
+
+    ``conf/`` is left out, whether it is the checkout's link or a wheel's copy: a run's
+    own config is in its record, and the digest names the code."""
     digest = hashlib.sha256()
     files = sorted(
         p
         for p in package_dir.rglob("*")
-        if p.suffix in SOURCE_SUFFIXES and p.is_file() and "__pycache__" not in p.parts
+        if p.suffix in SOURCE_SUFFIXES
+        and p.is_file()
+        and "__pycache__" not in p.parts
+        and p.relative_to(package_dir).parts[0] != CONF_DIR
     )
     for path in files:
         digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0")
