@@ -35,19 +35,31 @@ def compose_config() -> Callable[..., DictConfig]:
 
 
 @pytest.fixture
-def sweep_configs(compose_config) -> Callable[..., list[DictConfig]]:
-    """Every run of ``reproduce/run.py -m <arguments>`` composed as Hydra's basic sweeper
-    composes it: the experiment's own sweep params first, then the command line."""
+def sweep_overrides(compose_config) -> Callable[..., list[list[str]]]:
+    """Every point of ``reproduce/run.py -m <arguments>`` as Hydra's basic sweeper expands
+    it, each a list of overrides: the experiment's own sweep params first, then the
+    command line."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
     from neuroarm.sweep import sweep_points
 
-    def _sweep(*arguments: str) -> list[DictConfig]:
+    def _points(*arguments: str) -> list[list[str]]:
         experiment = next(a for a in arguments if a.startswith("+experiment="))
         hydra = compose_config(experiment, return_hydra_config=True).hydra
         sweep = [f"{k}={v}" for k, v in hydra.sweeper.params.items()]
         parsed = OverridesParser.create().parse_overrides([*sweep, *arguments])
-        return [compose_config(*point) for point in sweep_points(parsed)]
+        return list(sweep_points(parsed))
+
+    return _points
+
+
+@pytest.fixture
+def sweep_configs(compose_config, sweep_overrides) -> Callable[..., list[DictConfig]]:
+    """Every run of ``reproduce/run.py -m <arguments>`` composed as Hydra's basic sweeper
+    composes it (:func:`sweep_overrides`)."""
+
+    def _sweep(*arguments: str) -> list[DictConfig]:
+        return [compose_config(*point) for point in sweep_overrides(*arguments)]
 
     return _sweep
 

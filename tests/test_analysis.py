@@ -444,13 +444,21 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     assert len(comparison) == 30 + 13
 
 
+@pytest.fixture(scope="module")
+def no_runs_build(tmp_path_factory):
+    """What a build over a results root with no runs writes: (out folder, files)."""
+    root = tmp_path_factory.mktemp("no_runs")
+    written = build(AnalysisSettings(root / "none", root / "out", n_resamples=200))
+    return root / "out", written
+
+
 @pytest.mark.reports
-def test_build_with_no_runs_at_all(tmp_path):
-    written = build(AnalysisSettings(tmp_path / "none", tmp_path / "out", n_resamples=200))
+def test_build_with_no_runs_at_all(no_runs_build):
+    out, written = no_runs_build
     # Figs 1-5, load sensitivity and 5 learning-curve sets (png + pdf: 22), Table 1 (3),
     # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1)
     assert len(written) == 29
-    assert set(pd.read_csv(tmp_path / "out" / "comparison.csv").verdict) == {NOT_RUN}
+    assert set(pd.read_csv(out / "comparison.csv").verdict) == {NOT_RUN}
 
 
 def test_means_are_printed_as_steps_and_p_values_as_p(fig4_root):
@@ -529,15 +537,16 @@ def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
 
 
 @pytest.mark.reports
-def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(fig4_root, tmp_path, caplog):
+def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(
+    fig4_root, tmp_path, caplog, no_runs_build
+):
     table = fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE
     table.write_bytes(table.read_bytes()[:100])
     study = collect(fig4_root)
     assert 5 not in study["fig4_target_count"] and 4 in study["fig4_target_count"]
     assert "skipping" in caplog.text and "t5" in caplog.text
     written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
-    no_runs = build(AnalysisSettings(tmp_path / "none", tmp_path / "empty", n_resamples=200))
-    assert sorted(p.name for p in written) == sorted(p.name for p in no_runs)  # every file
+    assert sorted(p.name for p in written) == sorted(p.name for p in no_runs_build[1])
 
 
 @pytest.mark.reports

@@ -63,10 +63,16 @@ def test_the_study_judges_once_every_run_has_finished_diverged_ones_included(
     assert all_in(frame, [f"run {i}" for i in range(diverged)]) is expected
 
 
-def test_the_sweep_runs_the_rules_150_target_sets(sweep_configs):
-    """Each run as target_sets_rule.md's "Runs" paragraph defines it, read key by key."""
-    configs = sweep_configs("+experiment=target_sets")
-    assert sorted(int(cfg.task.target_seed) for cfg in configs) == list(range(150))
+def test_the_sweep_runs_the_rules_150_target_sets(sweep_overrides, compose_config):
+    """Each run as target_sets_rule.md's "Runs" paragraph defines it, read key by key: the
+    150 points differ in the target seed alone, so the first and the last point composed
+    stand for every one."""
+    points = sweep_overrides("+experiment=target_sets")
+    seeds = [[o for o in point if o.startswith("task.target_seed=")] for point in points]
+    assert sorted(int(s.split("=")[1]) for (s,) in seeds) == list(range(150))
+    rest = {tuple(o for o in point if not o.startswith("task.target_seed=")) for point in points}
+    assert len(rest) == 1
+    configs = [compose_config(*points[0]), compose_config(*points[-1])]
     designs = {
         (
             int(cfg.seed), int(cfg.n_targets), cfg.load.name, float(cfg.load.factor),
