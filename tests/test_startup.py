@@ -33,3 +33,26 @@ def test_a_finalizer_fails_aloud_before_ctrl_c_and_quietly_after():
     assert result.returncode == 0, result.stderr
     assert "Exception ignored" in before and "_ptr" in before, "Python's own hook before"
     assert after == "KeyboardInterrupt\n", "silent after the interrupt"
+
+
+LEAVE = """
+import atexit, logging, sys
+from neuroarm import startup
+
+atexit.register(lambda: sys.stderr.write("finalized\\n"))
+logging.basicConfig(stream=sys.stderr, format="%(message)s")
+logging.getLogger("run").warning("logged before leaving")
+sys.stdout.write("written, not flushed")
+startup.leave_now(130)
+sys.stderr.write("after leave_now\\n")
+"""
+
+
+def test_leaving_after_an_interrupt_flushes_and_runs_no_finalizer():
+    """What the process wrote reaches its streams; no atexit handler (the interpreter's
+    finalization, where a half-built object can crash) runs; the status is the one given."""
+    result = subprocess.run([sys.executable, "-c", LEAVE], capture_output=True, text=True,
+                            timeout=60)  # fmt: skip
+    assert result.returncode == 130
+    assert result.stdout == "written, not flushed"
+    assert result.stderr == "logged before leaving\n"
