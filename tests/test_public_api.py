@@ -58,22 +58,12 @@ def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(
     shutil.copytree(checkout / "src", source / "src", symlinks=True, ignore=ignore)
     shutil.copytree(checkout / "conf", source / "conf")
     wheels = tmp_path / "wheels"
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "wheel",
-            "--quiet",
-            "--no-deps",
-            "--no-build-isolation",
-            "--wheel-dir",
-            str(wheels),
-            str(source),
-        ],
-        check=True,
-        capture_output=True,
-    )
+    built = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
+         "--no-index", "--wheel-dir", str(wheels), str(source)],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert built.returncode == 0, built.stderr  # the build backend is the lock's (dev set)
     (wheel,) = wheels.glob("neuroarm-*.whl")
     installed = tmp_path / "installed"
     zipfile.ZipFile(wheel).extractall(installed)
