@@ -36,3 +36,9 @@ def reported_scalings(scalings: pd.Series) -> list[str]:
     if unnamed:
         raise ValueError(f"records on an input no report names: {', '.join(sorted(unnamed))}")
     return [s for s in INPUT_SCALINGS if s == DEFAULT_SCALING or s in found]
+
+
+def rows_on(frame: pd.DataFrame, scaling: str) -> pd.DataFrame:
+    """The rows of ``frame`` (a ``scaling`` column) on the input ``scaling``; an empty
+    frame, which may have no columns, as it is."""
+    return frame[frame.scaling == scaling] if not frame.empty else frame

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from neuroarm.studies.common.inputs import rows_on
 from neuroarm.studies.common.verdicts import NOT_JUDGED
 from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.pretraining.measure import (
@@ -65,8 +66,6 @@ def check(
     (:func:`~neuroarm.studies.pretraining.measure.outcomes`' frame)."""
     found = pretraining.outcomes(results_root, EXPERIMENT)
     reruns, diverged = reruns_only(found.frame), found.diverged
-    if not reruns.empty:
-        reruns = reruns[reruns.scaling == scaling]
-    diverged = diverged[diverged.scaling == scaling]
+    reruns, diverged = rows_on(reruns, scaling), rows_on(diverged, scaling)
     finished = finished_seeds(reruns, diverged)[REFERENCE]
     return compare_machines(records, reruns, finished), diverged

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
-from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.machine_check import measure as machine_check
@@ -133,10 +133,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")
     all_results, all_checked, panels = [], [], []
     for scaling in scalings:
-        frame = (
-            found.frame[found.frame.scaling == scaling] if not found.frame.empty else found.frame
-        )
-        diverged = found.diverged[found.diverged.scaling == scaling]
+        frame, diverged = rows_on(found.frame, scaling), rows_on(found.diverged, scaling)
         results = judged(compare(frame), finished_seeds(frame, diverged))
         checked, check_diverged = machine_check.check(settings.results_root, frame, scaling)
         parts += section(scaling, frame, diverged, results, checked, check_diverged)

@@ -9,7 +9,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.studies.common.inputs import DEFAULT_SCALING, SCALING_PHRASES, reported_scalings
+from neuroarm.studies.common.inputs import (
+    DEFAULT_SCALING,
+    SCALING_PHRASES,
+    reported_scalings,
+    rows_on,
+)
 from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.target_sets.measure import NOTHING_MATTERS
 from neuroarm.studies.target_sets.measure import OUTCOME_LABELS as TARGET_SET_OUTCOMES
@@ -20,10 +25,6 @@ PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test re
 
 def _csv(path: Path) -> pd.DataFrame:
     return pd.read_csv(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
-
-
-def _on(frame: pd.DataFrame, scaling: str) -> pd.DataFrame:
-    return frame[frame.scaling == scaling] if not frame.empty else frame
 
 
 def follow_on(root: Path) -> str:
@@ -40,7 +41,7 @@ def follow_on(root: Path) -> str:
     )
     lines = []
     for scaling in scalings:
-        mine = [_on(frame, scaling) for frame in (summary, effects, pre, check)]
+        mine = [rows_on(frame, scaling) for frame in (summary, effects, pre, check)]
         lines += answers(scaling, *mine) if scaling == DEFAULT_SCALING else earlier(scaling, *mine)
     return "\n".join(lines) + "\n"
 

@@ -14,7 +14,7 @@ import pandas as pd
 import seaborn as sns
 
 from neuroarm.runs.atomic_files import write_text
-from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
@@ -148,10 +148,7 @@ def figure(sections: list[Judged]) -> plt.Figure:
 def write(settings: Any, out: Path) -> list[Path]:
     frame, left_out = study_frame(settings.results_root)
     scalings = reported_scalings(pd.Series(list(frame.get("scaling", [])) + list(left_out)))
-    sections = [
-        judge(s, frame[frame.scaling == s] if not frame.empty else frame, left_out.get(s, []))
-        for s in scalings
-    ]
+    sections = [judge(s, rows_on(frame, s), left_out.get(s, [])) for s in scalings]
     parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
              "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
     for judged in sections:
