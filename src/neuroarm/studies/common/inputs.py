@@ -42,3 +42,10 @@ def rows_on(frame: pd.DataFrame, scaling: str) -> pd.DataFrame:
     """The rows of ``frame`` (a ``scaling`` column) on the input ``scaling``; an empty
     frame, which may have no columns, as it is."""
     return frame[frame.scaling == scaling] if not frame.empty else frame
+
+
+def stacked(frames: list[tuple[str, pd.DataFrame]], empty: pd.DataFrame) -> pd.DataFrame:
+    """The non-empty frames of ``(scaling, frame)`` pairs, each with a ``scaling`` column,
+    one under the other; ``empty`` where every frame is empty."""
+    tagged = [frame.assign(scaling=scaling) for scaling, frame in frames if not frame.empty]
+    return pd.concat(tagged) if tagged else empty

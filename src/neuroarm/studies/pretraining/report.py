@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
-from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.machine_check import measure as machine_check
@@ -137,13 +137,17 @@ def write(settings: Any, out: Path) -> list[Path]:
         results = judged(compare(frame), finished_seeds(frame, diverged))
         checked, check_diverged = machine_check.check(settings.results_root, frame, scaling)
         parts += section(scaling, frame, diverged, results, checked, check_diverged)
-        all_results.append(results.assign(scaling=scaling) if not results.empty else results)
-        all_checked.append(checked.assign(scaling=scaling) if not checked.empty else checked)
+        all_results.append((scaling, results))
+        all_checked.append((scaling, checked))
         panels.append((scaling, results, protocol_label(frame)))
     written = [
         write_text(out / "pretraining.md", "\n".join(parts) + "\n"),
-        write_text(out / "pretraining.csv", pd.concat(all_results).to_csv(index=False)),
-        write_text(out / "machine_check.csv", pd.concat(all_checked).to_csv(index=False)),
+        write_text(
+            out / "pretraining.csv", stacked(all_results, pd.DataFrame()).to_csv(index=False)
+        ),
+        write_text(
+            out / "machine_check.csv", stacked(all_checked, pd.DataFrame()).to_csv(index=False)
+        ),
     ]
     fig = figure(panels)
     fig.savefig(out / "pretraining.png", dpi=120)

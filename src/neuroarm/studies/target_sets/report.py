@@ -14,7 +14,7 @@ import pandas as pd
 import seaborn as sns
 
 from neuroarm.runs.atomic_files import write_text
-from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on
+from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
@@ -153,14 +153,9 @@ def write(settings: Any, out: Path) -> list[Path]:
              "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
     for judged in sections:
         parts += section(judged)
-    summary = pd.concat(
-        [j.summary.assign(scaling=j.scaling) for j in sections if not j.summary.empty]
-        or [pd.DataFrame(columns=["scaling", *SUMMARY_COLUMNS])]
-    )
-    effect_rows = pd.concat(
-        [j.effects.assign(scaling=j.scaling) for j in sections if not j.effects.empty]
-        or [pd.DataFrame()]
-    )
+    summary = stacked([(j.scaling, j.summary) for j in sections],
+                      pd.DataFrame(columns=["scaling", *SUMMARY_COLUMNS]))  # fmt: skip
+    effect_rows = stacked([(j.scaling, j.effects) for j in sections], pd.DataFrame())
     written = [
         write_text(out / "target_sets.md", "\n".join(parts) + "\n"),
         write_text(out / "target_sets.csv", frame.to_csv(index=False)),
