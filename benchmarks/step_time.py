@@ -36,19 +36,14 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
-from hydra import compose, initialize_config_dir
 
-import neuroarm
-import neuroarm.config.digest
-import neuroarm.config.schema  # noqa: F401  (the schemas, for compose)
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.scaling import InputScaling
-from neuroarm.runs.build import build
+from neuroarm.benchmarking.closed_loop import closed_loop_ms
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 
-CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SCALING = InputScaling(np.zeros(10), np.ones(10))
 
 
@@ -102,32 +97,25 @@ def closed_loop_times(
     precision: int = 64,
     backends: tuple[str, ...] = ("nengo", "fused"),
 ) -> dict[str, float]:
-    """The default run's reach as a run steps it [ms per step], per backend: the median
-    over ``args.repeats`` reaches of ``args.steps`` steps after ``args.warmup``."""
+    """The default run's reach as a run steps it [ms per step], per backend
+    (:func:`neuroarm.benchmarking.closed_loop.closed_loop_ms`)."""
     n_ensembles, n_neurons = (int(v) for v in size.split("x"))
-    result = {}
-    for backend in backends:
-        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-            cfg = compose(
-                "config",
-                overrides=[
-                    f"n_neurons={n_neurons}",
-                    f"adaptation.n_ensembles={n_ensembles}",
-                    f"adaptation.backend={backend}",
-                    f"adaptation.precision={precision}",
-                    *([f"arm.input_scaling.mode={args.scaling}"] if args.scaling else []),
-                ],
-            )
-        prepared = build(cfg)
-        loop, target = prepared.loop, prepared.targets[0]
-        loop.reach(target, args.warmup, 0.0)  # threshold 0: never reached, every step taken
-        times = []
-        for _ in range(args.repeats):
-            started = time.perf_counter()
-            reach = loop.reach(target, args.steps, 0.0)
-            times.append((time.perf_counter() - started) / reach.steps * 1e3)
-        result[backend] = statistics.median(times)
-    return result
+    scaling = [f"arm.input_scaling.mode={args.scaling}"] if args.scaling else []
+    return {
+        backend: closed_loop_ms(
+            [
+                f"n_neurons={n_neurons}",
+                f"adaptation.n_ensembles={n_ensembles}",
+                f"adaptation.backend={backend}",
+                f"adaptation.precision={precision}",
+                *scaling,
+            ],
+            args.steps,
+            args.repeats,
+            args.warmup,
+        )
+        for backend in backends
+    }
 
 
 def measure(args: argparse.Namespace) -> dict[str, dict[str, float]]:

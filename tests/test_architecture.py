@@ -21,7 +21,7 @@ FLOORS = [
     {"config"},
     {"runs"},
     {"viz"},
-    {"studies"},
+    {"studies", "benchmarking"},
     {"api", "cli", "sweep", "startup"},
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}

@@ -3,18 +3,17 @@
 The kernel splits each step over its threads and waits for all of them at the step's
 end. On an idle machine two threads halve the step; beside one busy process on two
 cores, one of the two threads is often descheduled, and every step waits a scheduler
-time slice for it: measured here, 1.14 ms per step instead of 0.18 (idle, 2 threads)
-or 0.32 (1 thread, idle or busy). No fixed count is right on both machines, so
+time slice for it, several times the one-thread step (``benchmarks/results/
+busy_machine*.md`` has the measurements). No fixed count is right on both machines, so
 :class:`ThreadChooser` measures: it runs blocks of steps, keeps each count's mean time
 per step of its latest block, uses the faster count, and probes the other one short
 block at a time at intervals that double (from ``first_interval`` blocks) while the
 current choice keeps winning, up to ``max_interval`` blocks, so a steady machine pays
-little for the probing (a default run of 0.9 M steps probes ~10 of its 1800 blocks).
-A probe is short and can be lucky (beside a busy loop, two threads sometimes get both
-cores for a few ms), so a probe's win counts only once a second short block at the new
-count confirms it; an unconfirmed win doubles the interval like a loss. Without that, each
-lucky probe reset the interval and a full-length run beside a busy loop stepped 6%
-slower than one thread fixed. A machine that gets busy is noticed within a block (the
+little for the probing. A probe is short and can be lucky (beside a busy loop, two
+threads sometimes get both cores for a few ms), so a probe's win counts only once a
+second short block at the new count confirms it; an unconfirmed win doubles the interval
+like a loss. Without that, each lucky probe would reset the interval, and a run beside a
+busy loop would keep probing. A machine that gets busy is noticed within a block (the
 current count's own time rises), one that gets idle again at the next probe.
 
 The thread count never changes a number: the kernel's blocks and their summation order
