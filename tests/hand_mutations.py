@@ -23,10 +23,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-VERDICT_TESTS = ("tests/test_verdict_rules.py", "tests/test_comparison_rows.py")
-STATS_TESTS = ("tests/test_analysis.py", "tests/test_verdict_rules.py")
-READINGS_TESTS = ("tests/test_readings.py",)
-CONFIG_TESTS = ("tests/test_config.py",)
+VERDICT_TESTS = ("tests/studies/test_verdict_rules.py", "tests/studies/test_comparison_rows.py")
+STATS_TESTS = ("tests/studies/test_paper.py", "tests/studies/test_verdict_rules.py")
+READINGS_TESTS = ("tests/studies/test_readings.py",)
+CONFIG_TESTS = ("tests/config/test_compose.py",)
+FUSED_TESTS = ("tests/adaptation/test_fused.py",)
 
 
 @dataclass(frozen=True)
@@ -56,7 +57,7 @@ MUTATIONS = [
     Mutation("seeds-disagree <= -> <", C,
              "2 * n_reproduced <= n_seeds", "2 * n_reproduced < n_seeds", VERDICT_TESTS),
     Mutation("p printed with one decimal (fmt_p)", V,
-             'f"{p:.3g}"', 'f"{p:.1f}"', (*VERDICT_TESTS, "tests/test_analysis.py")),
+             'f"{p:.3g}"', 'f"{p:.1f}"', (*VERDICT_TESTS, "tests/studies/test_paper.py")),
     Mutation("welch: Student's t instead of Welch's", S,
              "test, equal_var=False)", "test, equal_var=True)", STATS_TESTS),
     Mutation("mean CI at 50%", S,
@@ -77,10 +78,10 @@ MUTATIONS = [
     Mutation("readings tie-break without abs", R,
              "abs(math.log(ours / pub))", "math.log(ours / pub)", READINGS_TESTS),
     Mutation("fused subnormal flush at 1e-200", "src/neuroarm/adaptation/fused.py",
-             "np.finfo(dtype).tiny, PRE_TINY", "1e-200, PRE_TINY", ("tests/test_fused.py",)),
+             "np.finfo(dtype).tiny, PRE_TINY", "1e-200, PRE_TINY", FUSED_TESTS),
     Mutation("total_steps restarts at 0 on resume", "src/neuroarm/runs/execute.py",
              "self.steps = resumed.total_steps if resumed else 0", "self.steps = 0",
-             ("tests/test_resume.py",)),
+             ("tests/runs/test_resume.py",)),
     Mutation("tau_input unchecked", "src/neuroarm/config/validation.py",
              '("tau_input", "tau_output", "tau_training")', '("tau_output", "tau_training")',
              CONFIG_TESTS),

@@ -7,6 +7,7 @@ function-local import between packages says on its line why it must be lazy.
 """
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -100,3 +101,25 @@ def test_modules_stay_short(limit):
     long = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
             if len(p.read_text().splitlines()) > limit}  # fmt: skip
     assert long == set(), f"modules over {limit} lines"
+
+
+def test_the_tests_mirror_the_package():
+    """Each folder of tests is one of the package's, and no two test files share a
+    basename (pytest imports them by it)."""
+    tests = ROOT / "tests"
+    folders = {
+        p.name for p in tests.iterdir() if p.is_dir() and p.name not in ("data", "__pycache__")
+    }
+    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    assert folders <= packages, f"test folders with no package: {sorted(folders - packages)}"
+    names = [p.name for p in tests.rglob("test_*.py")]
+    assert len(names) == len(set(names)), "two test files share a basename"
+
+
+def test_no_test_reaches_into_the_entry_scripts():
+    """What a test needs lives in the package: no test puts ``benchmarks/`` (or any other
+    folder) on ``sys.path``."""
+    edit = re.compile(r"sys\.path\.(insert|append)\(")
+    files = (ROOT / "tests").rglob("*.py")
+    reaching = [str(p.relative_to(ROOT)) for p in files if edit.search(p.read_text())]
+    assert reaching == []

@@ -16,7 +16,7 @@ This is PES with every neuron's activity a constant 1: PES changes a decoder by
 for all n neurons the output grows by ``kappa * dt * u_train`` per step, the update
 above with ki = kappa (and no clamp). Output first, then the update, as in nengo's
 simulator, where a step's output reads the weights before that step's PES delta
-(``tests/test_integral.py`` checks this against nengo with constant-rate neurons).
+(``tests/adaptation/test_integral.py`` checks this against nengo with constant-rate neurons).
 What the integral term cannot do is what the network is for: its output depends on
 nothing but time, not on the arm's state.
 """

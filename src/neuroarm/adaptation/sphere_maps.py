@@ -15,7 +15,7 @@
 
   :func:`sct_map` evaluates it in compiled code; I^-1 is scipy's own ``betaincinv``
   (called through ``scipy.special.cython_special``, so the values are scipy's to the
-  bit), sin, cos, arcsin and sqrt the C library's. ``tests/test_scaling.py`` checks it
+  bit), sin, cos, arcsin and sqrt the C library's. ``tests/adaptation/test_scaling.py`` checks it
   against nengo's function and against the reference's outputs
   (``tests/data/abr_control/scaling.npz``).
 - ``tfww``: nengo's ``spherical_transform_tfww`` (Fang and Wang, section 4.3), not the

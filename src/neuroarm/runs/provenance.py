@@ -21,7 +21,7 @@ Each segment also names the machine (:func:`machine`): the CPU model and the SIM
 extensions numpy dispatches to. The same code and versions on another CPU can differ in
 the last bit: numpy's ``exp`` has AVX512F and AVX2 kernels, and nengo computes the
 neurons' gains with it (measured: 13 of 400 gains of the abr_control reference ensemble
-off by 4.4e-15 relative on an AVX2 machine, ``tests/test_reference_abr_control.py``),
+off by 4.4e-15 relative on an AVX2 machine, ``tests/control/test_reference_abr_control.py``),
 so a run repeated elsewhere may take other steps. It is recorded, not refused.
 """
 

@@ -16,7 +16,7 @@ neurons that calling costs about as much as the work of everything but the netwo
 calling the very compiled functions the Python step calls (``osc_law``, ``fill_unit_cube``,
 ``sct_map``, ``fused_step``) on the same arrays, and doing the few operations between them
 (indexing, negation, the clip, the sums) element by element in the order numpy does
-them. So every number is the Python step's, bit for bit (``tests/test_compiled_step.py``
+them. So every number is the Python step's, bit for bit (``tests/task/test_compiled_step.py``
 compares both over whole reaches, at 64 and 32 bits, with each load and with the
 clip); only the time differs.
 

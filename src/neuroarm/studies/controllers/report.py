@@ -89,7 +89,7 @@ def report(table: pd.DataFrame, settings: Any, sweep: pd.DataFrame | None = None
         "PD only is no adaptive term at all. It is not Fig 5 A's learning rate 0: there "
         "the network runs, but its decoders stay at their initial zeros, so it adds "
         "exactly 0 N m. Its reaches are therefore identical to PD only's "
-        "(`tests/test_controllers.py`); the zero comes from the initial weights, not "
+        "(`tests/studies/test_controllers.py`); the zero comes from the initial weights, not "
         "from having no network.",
         "",
     ]

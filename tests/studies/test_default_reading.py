@@ -17,7 +17,7 @@ from neuroarm.studies.common.experiments import published
 from neuroarm.studies.default_reading import measure as dr
 from neuroarm.studies.readings.names import under_reading
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 N_RESAMPLES = 999
 # the rule's four conditions: (experiment override, its key's value)

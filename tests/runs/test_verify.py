@@ -23,7 +23,7 @@ from neuroarm.runs.verify import (
     stored_setting,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 RECORD = next((ROOT / "runs" / "verify").iterdir())
 VERIFY = ROOT / "analysis" / "verify.py"
 

@@ -1,6 +1,6 @@
 """Ctrl-C once a run has begun (neuroarm.startup.interrupt_at_ctrl_c): it raises
 KeyboardInterrupt, and the finalizers it leaves half-built stay quiet, deterministically
-(the end-to-end Ctrl-C tests in test_runs.py depend on where the signal lands)."""
+(the end-to-end Ctrl-C tests in test_runner.py depend on where the signal lands)."""
 
 import subprocess
 import sys

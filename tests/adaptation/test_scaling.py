@@ -10,7 +10,7 @@ from scipy.special import betaincinv
 
 from neuroarm.adaptation.scaling import InputScaling, fit_scaling
 
-REFERENCE = Path(__file__).parent / "data" / "abr_control" / "scaling.npz"
+REFERENCE = Path(__file__).parents[1] / "data" / "abr_control" / "scaling.npz"
 # worst difference measured against nengo's numpy evaluation (its SIMD sin/cos/arcsin
 # differ from the C library's in the last bit): 4.4e-16 on unit vectors
 SCT_TOLERANCE = 1e-15

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 from conftest import TINY
-from test_runs import run_cli
+from test_runner import run_cli
 
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs import runner

@@ -1,18 +1,13 @@
-"""benchmarks/rare_pass.py splits the kernel's rare pass: its loops must do the kernel's
+"""neuroarm.benchmarking.rare_pass splits the kernel's rare pass: its loops must do the kernel's
 passes, and the arguments it times expm1 and log1p on must be the calls the pass makes."""
-
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from test_fused import inputs
+from stand_ins import inputs
 
 from neuroarm.adaptation import DynamicsAdaptation
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from kernel_passes import FIRST_PASSES, prefix_arguments
-from rare_pass import _rare_blocks, first_three_passes, function_arguments
+from neuroarm.benchmarking.kernel_passes import FIRST_PASSES, prefix_arguments
+from neuroarm.benchmarking.rare_pass import _rare_blocks, first_three_passes, function_arguments
 
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
 

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from test_fused import inputs, twins
+from stand_ins import inputs, twins
 
 from neuroarm.adaptation.activity import COLUMNS, Activity
 from neuroarm.studies.controllers.energy import (

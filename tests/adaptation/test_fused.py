@@ -4,9 +4,9 @@ import numba
 import numpy as np
 import pytest
 from nengo.builder.learning_rules import SimPES
+from stand_ins import inputs, twins
 
 from neuroarm.adaptation import DynamicsAdaptation
-from neuroarm.adaptation.scaling import InputScaling
 
 # The backends are compared on one fixed stream of sphere points. At 32 bits nengo and
 # the fused kernel sum W @ s in different orders, so a neuron within float32 rounding of
@@ -14,32 +14,6 @@ from neuroarm.adaptation.scaling import InputScaling
 # the one measured without such a flip over 3000 steps, and the 32-bit tests
 # (test_precision.py) compare spike trains exactly. Through sct the same walk flips one
 # spike at step 1920 or 2521 of two of the three 32-bit cases.
-SCALING = InputScaling(np.zeros(10), np.ones(10), "tfww")
-
-
-def twins(**kwargs):
-    params = {"n_input": 10, "n_output": 5, "n_neurons": 120, "n_ensembles": 3, "seed": 0}
-    params.update(kwargs)
-    return (
-        DynamicsAdaptation(**params, backend="nengo"),
-        DynamicsAdaptation(**params, backend="fused"),
-    )
-
-
-def inputs(steps, seed=0, jump_at=None):
-    """A random walk of the joint state and a slowly varying training signal.
-
-    With ``jump_at``, the state jumps there to a far corner and stays, so that neurons
-    active before fall silent for the rest of the run.
-    """
-    rng = np.random.default_rng(seed)
-    q = rng.normal(size=5)
-    for step in range(steps):
-        q = q + 0.02 * rng.normal(size=5) if jump_at is None or step < jump_at else q
-        if step == jump_at:
-            q = np.full(5, 3.0)
-        training = 2.0 * np.sin(0.004 * step + np.arange(5)) + 0.3 * rng.normal(size=5)
-        yield SCALING(np.sin(q), np.cos(q)), training
 
 
 def assert_equivalent_over(reference, fused, steps, seed=0, jump_at=None, switch=None):

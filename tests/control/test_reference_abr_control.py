@@ -25,7 +25,7 @@ from neuroarm.adaptation import DynamicsAdaptation, InterceptTriangle
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 
-DATA = Path(__file__).parent / "data" / "abr_control"
+DATA = Path(__file__).parents[1] / "data" / "abr_control"
 NETWORK = np.load(DATA / "network.npz")
 
 

@@ -8,6 +8,7 @@ weights, voltages, filters and spike counts, its activity counters and the last 
 
 import numpy as np
 import pytest
+from stand_ins import StepLog
 
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.integral import IntegralTerm
@@ -145,8 +146,6 @@ def test_applies_names_the_default_loop():
 def test_the_compiled_steps_first_call_is_not_timed():
     """It compiles _control_step in the process (seconds): counted, not timed; every
     later step, in this reach and the next, is timed."""
-    from test_threads import StepLog
-
     loop = make_loop(ExtraGravity(4.0), True)
     log = StepLog()
     loop.adapter.network.simulator.chooser = log

@@ -1,18 +1,13 @@
-"""benchmarks/kernel_passes.py times the kernel's parallel loop pass by pass: its loop of
+"""neuroarm.benchmarking.kernel_passes times the kernel's parallel loop pass by pass: its loop of
 all four passes must be the kernel's loop, so that the passes' times add up to it."""
-
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from test_fused import inputs
+from stand_ins import inputs
 
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.adaptation.fused_kernel import fused_step
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from kernel_passes import FIRST_PASSES, prefix_arguments, split
+from neuroarm.benchmarking.kernel_passes import FIRST_PASSES, prefix_arguments, split
 
 # what the parallel loop changes; the serial head and tail change the synapse states
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")

@@ -3,7 +3,7 @@
 import numba
 import numpy as np
 import pytest
-from test_fused import inputs, twins
+from stand_ins import StepLog, inputs, twins
 
 from neuroarm.adaptation.threads import ThreadChooser
 
@@ -97,19 +97,6 @@ def test_switching_threads_every_block_changes_no_number(restore_threads):
     got = np.array([adaptive.step(x, t) for x, t in steps])
     np.testing.assert_array_equal(got, expected)
     assert len(chooser.step_s) == 2, "both counts were used"
-
-
-class StepLog:
-    """A chooser's stand-in: which steps were timed, which only counted."""
-
-    def __init__(self) -> None:
-        self.calls: list[str] = []
-
-    def record(self, seconds: float) -> None:
-        self.calls.append("timed")
-
-    def count_untimed(self) -> None:
-        self.calls.append("untimed")
 
 
 def test_an_untimed_step_is_counted_and_leaves_the_choice_alone():

@@ -3,7 +3,7 @@
 import nengo
 import numpy as np
 import pytest
-from test_fused import inputs, twins
+from stand_ins import inputs, twins
 
 from neuroarm.adaptation.precision import nengo_precision
 from neuroarm.config.digest import config_digest

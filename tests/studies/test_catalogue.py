@@ -9,7 +9,7 @@ from omegaconf import OmegaConf
 from neuroarm.api import compose
 from neuroarm.studies.common.catalogue import INDEX_FILE, catalogue
 
-RUNS = Path(__file__).resolve().parents[1] / "runs"
+RUNS = Path(__file__).resolve().parents[2] / "runs"
 
 
 def as_text(csv: str) -> pd.DataFrame:

@@ -1,14 +1,14 @@
-"""benchmarks/targets.py judges the speed targets from the committed results' tables:
+"""neuroarm.benchmarking.targets judges the speed targets from the committed results' tables:
 hand-written tables in the benchmarks' formats, each target just inside, at and just
 outside its threshold, and the committed targets files as their sources make them."""
 
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import targets
+from neuroarm.benchmarking import result_tables, targets
+
+RESULTS_DIR = Path(__file__).resolve().parents[2] / "benchmarks" / "results"
 
 HEADER = """- machine: Test CPU, 2 cores
 - date: 2026-01-01 00:00 UTC
@@ -93,7 +93,7 @@ and {test_tasks} test tasks (ms per step, median of 3 runs per cell, ratio to th
 def write(root: Path, **texts: str) -> dict:
     for name, text in texts.items():
         (root / f"{name}.md").write_text(text)
-    return targets.load(root, None)
+    return result_tables.load(root, None)
 
 
 def verdicts(found: dict) -> dict[str, str]:
@@ -102,16 +102,16 @@ def verdicts(found: dict) -> dict[str, str]:
 
 
 def test_a_header_and_grouped_columns_are_parsed():
-    result = targets.parse(step_time({64: 0.1, 32: 0.08}, {64: 0.17, 32: 0.12}, 13.0))
+    result = result_tables.parse(step_time({64: 0.1, 32: 0.08}, {64: 0.17, 32: 0.12}, 13.0))
     assert result.header["commit"] == "abc1234"
     row = result.table("Time per 1 ms step")[1]
     # the second "fused" is the closed loop's, not the network's
     assert row["network: fused"] == "0.0800"
     assert row["closed loop: fused"] == "0.1200"
-    assert targets.number("0.327 (0.69x)") == 0.327
-    assert targets.number("9.8x") == 9.8
+    assert result_tables.number("0.327 (0.69x)") == 0.327
+    assert result_tables.number("9.8x") == 9.8
     with pytest.raises(ValueError, match="no number"):
-        targets.number("n/a")
+        result_tables.number("n/a")
 
 
 # the non-network part is 15 us at 0.0850 - 0.0700 ms (a hand-worked difference)
@@ -247,10 +247,10 @@ def test_longer_runs_beside_a_busy_process_are_a_second_row(tmp_path):
     assert short[3].endswith("(busy_machine: runs of 1 training cycle and 10 test tasks)")
 
 
-@pytest.mark.parametrize("path", sorted(targets.RESULTS_DIR.glob("targets*.md")), ids=str)
+@pytest.mark.parametrize("path", sorted(RESULTS_DIR.glob("targets*.md")), ids=str)
 def test_the_committed_targets_are_their_sources(path):
     host = path.stem.partition(".")[2] or None
-    assert path.read_text() == targets.markdown(targets.load(targets.RESULTS_DIR, host)), (
+    assert path.read_text() == targets.markdown(result_tables.load(RESULTS_DIR, host)), (
         f"{path.name} is stale: run python benchmarks/targets.py"
         + (f" --host {host}" if host else "")
     )

@@ -1,9 +1,7 @@
-"""The analysis stage on synthetic run records whose distributions we know."""
+"""The paper's study (comparison, Table 1, the build of every output) on synthetic run
+records whose distributions we know."""
 
 import json
-import math
-import time
-import warnings
 
 import matplotlib.image
 import numpy as np
@@ -16,11 +14,7 @@ from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
 from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.common.stats import (
-    Estimate,
-    bootstrap_mean,
-    bootstrap_speedup,
     compare_phases,
-    welch_p,
 )
 from neuroarm.studies.common.verdicts import (
     DIRECTION,
@@ -34,7 +28,6 @@ from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.outputs import NoRuns
 from neuroarm.studies.paper.table1 import table1_frame
 from neuroarm.studies.registry import build
-from neuroarm.viz import curves, figures
 
 N_RESAMPLES = 999
 
@@ -108,7 +101,7 @@ def fig4_root(tmp_path):
 def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_root):
     """Means by numpy, the speed-up by hand, Welch's p from its formula (t and the
     Welch-Satterthwaite degrees of freedom); the CIs' levels and coverage are pinned by
-    tests/test_verdict_rules.py on data where a narrower or wider interval fails."""
+    tests/studies/test_verdict_rules.py on data where a narrower or wider interval fails."""
     tasks = pd.read_parquet(fig4_root / "fig4_target_count" / "t5" / TASKS_TABLE)
     result = compare_phases(tasks, N_RESAMPLES, seed=3)
     test = tasks[tasks.phase == "test"].steps.to_numpy(float)
@@ -125,121 +118,6 @@ def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_roo
     )
     assert result.speedup.low < result.speedup.value < result.speedup.high
     assert result.completion_test == 1.0
-
-
-def test_the_phase_counts_and_completion_of_a_hand_made_run():
-    """Five training tasks (three reached, one timed out, one diverged) and two test tasks
-    (one reached): completion counts every task of its phase, 3/5 and 1/2, while the
-    steps' statistics leave the diverged task out (4 training and 2 test tasks)."""
-    tasks = pd.DataFrame(
-        {"phase": ["train"] * 5 + ["test"] * 2,
-         "steps": [100, 200, 300, 2000, 50, 80, 2000],
-         "reached": [True, True, True, False, False, True, False],
-         "diverged": [False, False, False, False, True, False, False]}
-    )  # fmt: skip
-    result = compare_phases(tasks, 99, seed=0)
-    assert (result.completion_train, result.completion_test) == (0.6, 0.5)
-    assert (result.n_train, result.n_test, result.n_diverged) == (4, 2, 1)
-    assert result.train.value == 650.0 and result.test.value == 1040.0
-
-
-def test_welch_p_with_one_phase_all_timeouts_is_silent_and_by_formula():
-    """Training: 20 timeouts at 2000 steps (no spread); test: 500, 520, ... (s^2 = 100 *
-    20/19). Welch's t = 1490 / sqrt(s^2 / 20) with df = 19 (the zero-variance phase drops
-    out of Welch-Satterthwaite), and scipy's precision-loss warning stays inside."""
-    test = np.array([500.0, 520.0] * 10)
-    t = 1490.0 / np.sqrt(100.0 * 20 / 19 / 20)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        p = welch_p(np.full(20, 2000.0), test)
-    assert p == pytest.approx(2 * stats.t.sf(t, 19), rel=1e-9, abs=0)
-
-
-def test_the_phase_statistics_are_reproducible_from_their_seed():
-    """The same seed gives the same intervals; another seed other bootstrap intervals."""
-    rng = np.random.default_rng(1)
-    tasks = pd.DataFrame(
-        {"phase": ["train"] * 30 + ["test"] * 30,
-         "steps": np.r_[rng.normal(900, 80, 30), rng.normal(700, 80, 30)].round(),
-         "reached": True, "diverged": False}
-    )  # fmt: skip
-    first, again, other = (compare_phases(tasks, 199, seed=s) for s in (4, 4, 5))
-    for name in ("train", "test", "speedup"):
-        assert getattr(first, name) == getattr(again, name)
-        assert getattr(first, name).low != getattr(other, name).low
-
-
-def test_the_speed_up_at_its_edges_worked_by_hand():
-    """100 (m_train - m_test) / m_train. One task in a phase: no speed-up (nan). Two and
-    two (the fewest with an interval): 1000 against 500 is 50%, inside a finite CI. Both
-    phases without spread: 50% exactly, the interval collapsed onto it. Only training
-    without spread (every task a timeout at 2000; test 500, 700, ...): 70%, with an
-    interval around it, since the test tasks still vary."""
-    assert math.isnan(bootstrap_speedup(np.array([1000.0]), np.array([500.0, 600.0]), 99, 0).value)
-    assert math.isnan(bootstrap_speedup(np.array([900.0, 1100.0]), np.array([500.0]), 99, 0).value)
-    two = bootstrap_speedup(np.array([900.0, 1100.0]), np.array([400.0, 600.0]), 99, 0)
-    assert two.value == 50.0 and np.isfinite([two.low, two.high]).all() and two.contains(50.0)
-    flat = bootstrap_speedup(np.full(5, 1000.0), np.full(5, 500.0), 99, 0)
-    assert (flat.value, flat.low, flat.high) == (50.0, 50.0, 50.0)
-    timeouts = bootstrap_speedup(np.full(10, 2000.0), np.array([500.0, 700.0] * 5), 99, 0)
-    assert timeouts.value == 70.0 and timeouts.low < 70.0 < timeouts.high
-
-
-def test_the_mean_at_its_edges_worked_by_hand():
-    """No task: nan. One task, or tasks without spread: the mean with the interval
-    collapsed onto it. Two tasks (500, 700): 600, inside a finite interval of width > 0."""
-    assert math.isnan(bootstrap_mean(np.array([]), 99, 0).value)
-    one, flat = bootstrap_mean(np.array([640.0]), 99, 0), bootstrap_mean(np.full(4, 2000.0), 99, 0)
-    assert (one.value, one.low, one.high) == (640.0, 640.0, 640.0)
-    assert (flat.value, flat.low, flat.high) == (2000.0, 2000.0, 2000.0)
-    two = bootstrap_mean(np.array([500.0, 700.0]), 99, 0)
-    assert two.value == 600.0 and two.low < two.high and two.contains(600.0)
-
-
-def test_the_speed_up_ci_is_the_exact_percentile_interval_of_a_lattice():
-    """Training flat at 1000 steps, test five tasks at 400 and five at 600: a resample's
-    speed-up is 100 (1000 - m*) / 1000 = 60 - 2K, K ~ Binomial(10, 1/2) the resampled
-    600s. P(K <= 1) = 0.011 < 0.025 < P(K <= 2) = 0.055, so the percentile interval's
-    bounds are K = 8 and K = 2 exactly: [44, 56] (scipy.stats.binom, not the bootstrap)."""
-    k = stats.binom(10, 0.5)
-    low_k, high_k = k.ppf(0.025), k.ppf(0.975)
-    assert (low_k, high_k) == (2, 8)
-    estimate = bootstrap_speedup(np.full(10, 1000.0), np.array([400.0, 600.0] * 5), 9999, 0)
-    assert estimate.value == 50.0
-    assert (estimate.low, estimate.high) == pytest.approx((60 - 2 * high_k, 60 - 2 * low_k))
-
-
-def test_the_speed_up_ci_is_the_percentile_interval_on_skewed_tasks():
-    """Skewed phases (exponential steps): the interval is the percentile bootstrap's, as an
-    independent numpy resampling (40000 two-sample resamples, its own generator) gives it,
-    to within 1 point; BCa's low bound lies about 2.5 points above it on these tasks."""
-    rng = np.random.default_rng(3)
-    train = np.round(rng.exponential(1000, 20) + 200)
-    test = np.round(rng.exponential(300, 20) + 200)
-    draw = np.random.default_rng(11)
-    a, b = train[draw.integers(0, 20, (40000, 20))], test[draw.integers(0, 20, (40000, 20))]
-    resampled = 100 * (a.mean(axis=1) - b.mean(axis=1)) / a.mean(axis=1)
-    low, high = np.percentile(resampled, [2.5, 97.5])
-    estimate = bootstrap_speedup(train, test, 9999, 0)
-    assert estimate.low == pytest.approx(low, abs=1.0)
-    assert estimate.high == pytest.approx(high, abs=1.0)
-
-
-def test_an_interval_contains_both_its_bounds():
-    interval = Estimate(1.5, low=1.0, high=2.0)
-    assert interval.contains(1.0) and interval.contains(2.0) and interval.contains(1.5)
-    assert not interval.contains(0.999) and not interval.contains(2.001)
-
-
-def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
-    """120 samples: a 95% interval covers the true mean ~114 times (sd 2.4); the bounds
-    107-119 reject an 80% interval (~96) and an interval that is never wrong (120)."""
-    rng = np.random.default_rng(0)
-    hits = sum(
-        bootstrap_mean(rng.normal(800, 100, 200), N_RESAMPLES, seed).contains(800)
-        for seed in range(120)
-    )
-    assert 107 <= hits <= 119
 
 
 def test_table1_rows_follow_the_verdict_rule(fig4_root):
@@ -355,53 +233,6 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
     )
     chosen = collect(tmp_path)["fig4_target_count"][4]
     assert chosen.profile == "paper" and chosen.runs[0].name == "paper"
-
-
-def test_histogram_panels_axes_and_missing_runs():
-    tasks = pd.DataFrame(
-        {
-            "phase": ["train"] * 5 + ["test"] * 5,
-            "steps": [2000, 1500, 900, 800, 700, 650, 600, 2000, 500, 550],
-        }
-    )
-    tasks["diverged"] = [False] * 9 + [True]
-    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
-    first, second = figure.axes
-    # the counts under the label (the diverged test task is not timed), the letters left
-    assert first.get_title() == "2500 neurons\ntraining n=5, test n=4 (1 diverged)"
-    assert second.get_title() == "5000 neurons"
-    assert [ax.get_title(loc="left") for ax in (first, second)] == ["A", "B"]
-    assert first.get_xlabel() == figures.STEPS_LABEL
-    assert first.get_ylabel() == figures.TASKS_LABEL
-    # one legend for the figure, none on a panel's data
-    assert first.get_legend() is None
-    (legend,) = figure.legends
-    assert [t.get_text() for t in legend.get_texts()] == ["training", "test"]
-    colors = {p.get_facecolor()[:3] for p in first.patches}
-    assert len(colors) == 2, "blue training bars and orange test bars"
-    assert any(t.get_text() == figures.NOT_RUN for t in second.texts)
-
-
-def test_a_one_panel_figure_has_no_letter_and_letters_end_at_z():
-    tasks = pd.DataFrame({"phase": ["train", "test"], "steps": [900, 500]})
-    (only,) = figures.histograms("one", [("run", tasks)]).axes
-    assert only.get_title(loc="left") == ""
-    assert figures.panel_letter(0) == "A" and figures.panel_letter(25) == "Z"
-    with pytest.raises(ValueError, match="no letter for panel 26"):
-        figures.panel_letter(26)
-
-
-def test_a_learning_curve_of_several_seeds_is_their_mean_at_each_task():
-    # two seeds of a 4-task schedule; by hand, the seeds' mean at tasks 0-3 is
-    # 150, 250, 350, 450 and its rolling mean over 2 tasks 150, 200, 300, 400
-    tasks = pd.DataFrame({"phase": ["train", "train", "test", "test"] * 2,
-                          "steps": [100, 200, 300, 400, 200, 300, 400, 500],
-                          "seed": [0] * 4 + [1] * 4})  # fmt: skip
-    assert list(curves.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
-    ax = curves.learning_curves("two seeds", [("run", tasks)], window=2).axes[0]
-    (line,) = ax.get_lines()
-    assert list(line.get_xdata()) == [0, 1, 2, 3]
-    assert list(line.get_ydata()) == [150.0, 200.0, 300.0, 400.0]
 
 
 @pytest.mark.reports
@@ -562,16 +393,6 @@ def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_p
     with pytest.raises(RuntimeError, match="simulated failure"):
         build(AnalysisSettings(fig4_root, out, n_resamples=200, seed=1, outputs=("paper",)))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == stored, "no file replaced"
-
-
-def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
-    written = []
-    for folder in ("a", "b"):
-        time.sleep(1.1)  # a creation date (seconds) would differ
-        figure = curves.learning_curves("same", [("run", None)], window=5)
-        (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
-        written.append(pdf.read_bytes())
-    assert written[0] == written[1]
 
 
 def test_a_pooled_match_that_most_seeds_miss_is_seeds_disagree(tmp_path):

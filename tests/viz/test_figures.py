@@ -1,0 +1,65 @@
+"""The figures' panels, letters, legends and curves, and their bytes."""
+
+import time
+
+import pandas as pd
+import pytest
+
+from neuroarm.viz import curves, figures
+
+
+def test_histogram_panels_axes_and_missing_runs():
+    tasks = pd.DataFrame(
+        {
+            "phase": ["train"] * 5 + ["test"] * 5,
+            "steps": [2000, 1500, 900, 800, 700, 650, 600, 2000, 500, 550],
+        }
+    )
+    tasks["diverged"] = [False] * 9 + [True]
+    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
+    first, second = figure.axes
+    # the counts under the label (the diverged test task is not timed), the letters left
+    assert first.get_title() == "2500 neurons\ntraining n=5, test n=4 (1 diverged)"
+    assert second.get_title() == "5000 neurons"
+    assert [ax.get_title(loc="left") for ax in (first, second)] == ["A", "B"]
+    assert first.get_xlabel() == figures.STEPS_LABEL
+    assert first.get_ylabel() == figures.TASKS_LABEL
+    # one legend for the figure, none on a panel's data
+    assert first.get_legend() is None
+    (legend,) = figure.legends
+    assert [t.get_text() for t in legend.get_texts()] == ["training", "test"]
+    colors = {p.get_facecolor()[:3] for p in first.patches}
+    assert len(colors) == 2, "blue training bars and orange test bars"
+    assert any(t.get_text() == figures.NOT_RUN for t in second.texts)
+
+
+def test_a_one_panel_figure_has_no_letter_and_letters_end_at_z():
+    tasks = pd.DataFrame({"phase": ["train", "test"], "steps": [900, 500]})
+    (only,) = figures.histograms("one", [("run", tasks)]).axes
+    assert only.get_title(loc="left") == ""
+    assert figures.panel_letter(0) == "A" and figures.panel_letter(25) == "Z"
+    with pytest.raises(ValueError, match="no letter for panel 26"):
+        figures.panel_letter(26)
+
+
+def test_a_learning_curve_of_several_seeds_is_their_mean_at_each_task():
+    # two seeds of a 4-task schedule; by hand, the seeds' mean at tasks 0-3 is
+    # 150, 250, 350, 450 and its rolling mean over 2 tasks 150, 200, 300, 400
+    tasks = pd.DataFrame({"phase": ["train", "train", "test", "test"] * 2,
+                          "steps": [100, 200, 300, 400, 200, 300, 400, 500],
+                          "seed": [0] * 4 + [1] * 4})  # fmt: skip
+    assert list(curves.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
+    ax = curves.learning_curves("two seeds", [("run", tasks)], window=2).axes[0]
+    (line,) = ax.get_lines()
+    assert list(line.get_xdata()) == [0, 1, 2, 3]
+    assert list(line.get_ydata()) == [150.0, 200.0, 300.0, 400.0]
+
+
+def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
+    written = []
+    for folder in ("a", "b"):
+        time.sleep(1.1)  # a creation date (seconds) would differ
+        figure = curves.learning_curves("same", [("run", None)], window=5)
+        (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
+        written.append(pdf.read_bytes())
+    assert written[0] == written[1]
