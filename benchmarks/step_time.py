@@ -20,6 +20,10 @@ tables are written to ``benchmarks/results/step_time.md`` with the machine's fac
 ``--scaling calibrate`` times the closed loop under another input scaling
 (``arm.input_scaling.mode``; the network alone is fed the same stream either way) and
 writes ``step_time_<mode>.md``, so a scaling's cost is measured beside the default's.
+``--scalings joint_range calibrate`` times several in turns: process 1 of each scaling,
+then process 2 of each, and so on, so that a drift of the machine falls on all of them
+alike; it writes ``step_time_scalings.md``, one row per scaling. The network alone is
+fed the same stream under every scaling, so its column is the measurement's own spread.
 
 ``--aged`` first runs 6000 steps whose input jumps halfway, so that many neurons fall
 silent and nengo's filter states decay into subnormals, as inside a real run.
@@ -147,6 +151,36 @@ def in_processes(args: argparse.Namespace) -> list[dict[str, dict[str, float]]]:
     return results
 
 
+def scalings_table(args: argparse.Namespace) -> None:
+    """``--scalings``: each scaling's cells, their processes taken in turns."""
+    recorder = Recorder(
+        "step_time_scalings", "python benchmarks/step_time.py " + " ".join(sys.argv[1:])
+    )
+    processes, args.processes = args.processes, 1
+    runs: dict[str, list] = {scaling: [] for scaling in args.scalings}
+    for _ in range(processes):
+        for scaling in args.scalings:
+            args.scaling = scaling
+            runs[scaling] += in_processes(args)
+    lines = [
+        f"### Time per 1 ms step [ms] under each input scaling (medians of {processes} "
+        f"processes each, taken in turns, each the median of {args.repeats} x {args.steps} "
+        "steps)",
+        "",
+        "| size | precision | scaling | network: nengo | fused | closed loop: nengo | fused |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    keys = ("network nengo", "network fused", "loop nengo", "loop fused")
+    for cell in runs[args.scalings[0]][0]:
+        size, bits = cell.split()
+        for scaling, measured in runs.items():
+            medians = [statistics.median(run[cell][key] for run in measured) for key in keys]
+            cells = " | ".join(f"{value:.4f}" for value in medians)
+            lines.append(f"| {size} | {bits} bits | {scaling} | {cells} |")
+    recorder.add("\n".join(lines) + "\n")
+    recorder.write(args.host)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", nargs="+", default=["5x2500", "5x5000", "5x10000", "1x5000"])
@@ -160,10 +194,14 @@ def main() -> None:
     parser.add_argument("--processes", type=int, default=5, help="medians over processes")
     parser.add_argument("--host", help="suffix of the results file, for another machine")
     parser.add_argument("--scaling", help="the closed loop's input scaling, if not the default")
+    parser.add_argument("--scalings", nargs="+", help="several input scalings, timed in turns")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         print(json.dumps(measure(args)))
+        return
+    if args.scalings:
+        scalings_table(args)
         return
     name = f"step_time_{args.scaling}" if args.scaling else "step_time"
     recorder = Recorder(name, "python benchmarks/step_time.py " + " ".join(sys.argv[1:]))
