@@ -1,0 +1,131 @@
+"""Where the last bits of a run differ between CPU kinds, emulated on one machine (by hand).
+
+    python benchmarks/cpu_equality.py            # the first 100 tasks under each setting
+    python benchmarks/cpu_equality.py --tasks 40 # fewer tasks (a quicker look)
+
+A run's numbers can depend on the CPU through the code chosen for it at run time:
+
+- numba compiles every kernel for the host CPU (``NUMBA_CPU_NAME``/``NUMBA_CPU_FEATURES``
+  unset), so an AVX-512 machine runs other instructions than an AVX2 one;
+- numpy dispatches its loops to the widest instruction set the CPU has
+  (``NPY_DISABLE_CPU_FEATURES`` turns sets off);
+- OpenBLAS, which numpy and scipy ship and which the compiled OSC's ``inv`` and ``@``
+  call through scipy, picks its kernels by CPU (``OPENBLAS_CORETYPE`` forces a kind);
+- MuJoCo is one compiled binary per version, with no dispatch of its own.
+
+Each setting below runs the default config's first ``--tasks`` tasks (60 training tasks,
+then test tasks) in a fresh process, with its own numba cache, and compares its task
+table with the host's (every column but ``wall_s``,
+:func:`neuroarm.runs.records.task_differences`). A setting that emulates another CPU
+and changes a bit shows that the records of two such machines differ; a pinned setting
+that gives the same table wherever it runs is what makes records equal across CPUs.
+Beside it, the closed loop's step time under each setting
+(:func:`neuroarm.benchmarking.closed_loop.closed_loop_ms`, 1000 steps x 5, median of
+``--processes`` processes) gives what a setting costs. Writes
+``benchmarks/results/cpu_equality.md``. Run it on an otherwise idle machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import Recorder
+
+from neuroarm.runs.records import load_tasks, task_differences
+
+# numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
+# AVX2 machine runs
+NUMPY_V3 = "X86_V4 AVX512_ICL AVX512_SPR"
+SETTINGS = {
+    "host (no setting)": {},
+    "numba for haswell (AVX2)": {"NUMBA_CPU_NAME": "haswell"},
+    "numba generic": {"NUMBA_CPU_NAME": "generic"},
+    "numpy without AVX-512": {"NPY_DISABLE_CPU_FEATURES": NUMPY_V3},
+    "OpenBLAS's Haswell kernels": {"OPENBLAS_CORETYPE": "Haswell"},
+    "OpenBLAS's Zen kernels": {"OPENBLAS_CORETYPE": "Zen"},
+    "OpenBLAS's Sapphire Rapids kernels": {"OPENBLAS_CORETYPE": "SapphireRapids"},
+}
+RUN = (
+    "import sys\n"
+    "from neuroarm.api import run\n"
+    "print(run(*sys.argv[2:], results_root=sys.argv[1]))\n"
+)
+LOOP = (
+    "import json, sys\n"
+    "from neuroarm.benchmarking.closed_loop import closed_loop_ms\n"
+    "print(json.dumps(closed_loop_ms(sys.argv[1:], 1000, 5, 300)))\n"
+)
+
+
+def in_process(code: str, args: list[str], env: dict[str, str]) -> str:
+    """The last line ``code`` prints, run with ``args`` in a fresh process under ``env``."""
+    done = subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **env},
+        check=False,
+    )
+    if done.returncode != 0:
+        raise RuntimeError(f"{env}: {done.stderr[-2000:]}")
+    return done.stdout.strip().splitlines()[-1]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tasks", type=int, default=100, help="the default run's first tasks")
+    parser.add_argument("--processes", type=int, default=3, help="closed-loop timings each")
+    parser.add_argument("--host", help="suffix of the results file, for another machine")
+    args = parser.parse_args()
+    recorder = Recorder(
+        "cpu_equality", "python benchmarks/cpu_equality.py " + " ".join(sys.argv[1:])
+    )
+    overrides = [f"task.n_test_tasks={args.tasks - 60}", "record.plots=false", "progress=off"]
+    tables, times = {}, {}
+    with tempfile.TemporaryDirectory() as scratch:
+        for k, (name, env) in enumerate(SETTINGS.items()):
+            env = {**env, "NUMBA_CACHE_DIR": f"{scratch}/numba{k}"}
+            run_dir = in_process(RUN, [f"{scratch}/runs{k}", *overrides], env)
+            tables[name] = load_tasks(Path(run_dir))
+            loop = [float(in_process(LOOP, [], env)) for _ in range(args.processes)]
+            times[name] = statistics.median(loop)
+    host = next(iter(SETTINGS))
+    lines = [
+        f"### The default run's first {args.tasks} tasks under each setting",
+        "",
+        "| setting | environment | same task table as the host | first differing column "
+        "| the same table as | closed loop: ms per step | against the host |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for k, (name, env) in enumerate(SETTINGS.items()):
+        differences = task_differences(tables[host], tables[name])
+        words = " ".join(f"`{key}={value}`" for key, value in env.items()) or "none"
+        first = differences[0].split(" (")[0] if differences else "none"
+        twin = next(
+            other for other in list(SETTINGS)[: k + 1]
+            if not task_differences(tables[other], tables[name])
+        )  # fmt: skip
+        lines.append(
+            f"| {name} | {words} | {'yes' if not differences else 'no'} | {first} | "
+            f"{twin if twin != name else '(itself)'} | {times[name]:.4f} | "
+            f"{times[name] / times[host]:.3f}x |"
+        )
+    recorder.add("\n".join(lines) + "\n")
+    recorder.add(
+        "Task tables: "
+        + json.dumps({name: len(table) for name, table in tables.items()})
+        + " tasks each.\n"
+    )
+    recorder.write(args.host)
+
+
+if __name__ == "__main__":
+    main()
