@@ -2,6 +2,7 @@
 
     python benchmarks/real_run.py              # short runs cold and warm, the default run
     python benchmarks/real_run.py --no-default # only the short runs (a minute)
+    python benchmarks/real_run.py --steps      # only where a step's time goes
 
 Every run is a fresh process (:func:`neuroarm.benchmarking.run_parts.timed_process`)
 writing into a scratch results root, so no committed record is reused. It measures:
@@ -15,8 +16,13 @@ writing into a scratch results root, so no committed record is reused. It measur
 - **The gap**: each default run's ``ms_per_step`` against the closed loop alone at the
   same thread count (:func:`neuroarm.benchmarking.closed_loop.closed_loop_ms`, in its
   own process), and their ratio.
+- **Where a step's time goes**, at 1 thread: the default run again with each per-step
+  call timed (``per_step=True``) beside the closed loop's steps timed the same way
+  (:func:`~neuroarm.benchmarking.closed_loop.closed_loop_parts`), in microseconds per
+  step. Timing each call adds a few microseconds per step to both alike.
 
-Writes ``benchmarks/results/real_run.md``. Run it on an otherwise idle machine.
+Writes ``benchmarks/results/real_run.md`` (``real_run_steps.md`` with ``--steps``). Run
+it on an otherwise idle machine.
 """
 
 from __future__ import annotations
@@ -41,6 +47,11 @@ BEFORE_FIRST_STEP = (
     *("start", "imports", "compose", "build", "calibration", "network build"),
     *("provenance", "record start", "lock check", "resume point", "compile"),
 )
+CLOSED_LOOP_PARTS = (
+    "import json, sys\n"
+    "from neuroarm.benchmarking.closed_loop import closed_loop_parts\n"
+    "print(json.dumps(closed_loop_parts(sys.argv[1:], 1000, 5, 300)))\n"
+)
 CLOSED_LOOP = (
     "import json, sys\n"
     "from neuroarm.benchmarking.closed_loop import closed_loop_ms\n"
@@ -48,10 +59,10 @@ CLOSED_LOOP = (
 )
 
 
-def closed_loop_in_process(overrides: list[str], env: dict[str, str]) -> float:
-    """:func:`closed_loop_ms` of ``overrides`` in a fresh process [ms per step]."""
+def closed_loop_in_process(overrides: list[str], env: dict[str, str], code: str = CLOSED_LOOP):
+    """``code`` (:func:`closed_loop_ms` of ``overrides``) in a fresh process: its result."""
     done = subprocess.run(
-        [sys.executable, "-c", CLOSED_LOOP, *overrides],
+        [sys.executable, "-c", code, *overrides],
         capture_output=True,
         text=True,
         check=True,
@@ -115,18 +126,45 @@ def gap_table(timed: dict[str, dict], loops: dict[str, float]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def step_parts_table(run: dict, loop: dict[str, float]) -> str:
+    """Microseconds per step of each per-step call, in a real run and in the loop alone."""
+    steps = run["record"]["total_steps"]
+    names = [*loop]
+    lines = [
+        "### Where a step's time goes at 1 thread [us per step] (each call timed)",
+        "",
+        "| part | real run | closed loop alone | difference |",
+        "|---|---|---|---|",
+    ]
+    for name in names:
+        ours = 1e6 * run["parts"].get(name, 0.0) / steps
+        lines.append(f"| {name} | {ours:.2f} | {loop[name]:.2f} | {ours - loop[name]:+.2f} |")
+    ours = sum(1e6 * run["parts"].get(name, 0.0) / steps for name in names)
+    alone = sum(loop.values())
+    lines.append(f"| **a step** | {ours:.2f} | {alone:.2f} | {ours - alone:+.2f} |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-default", action="store_true", help="only the short runs")
+    parser.add_argument("--steps", action="store_true", help="only where a step's time goes")
     parser.add_argument("--host", help="suffix of the results file, for another machine")
     args = parser.parse_args()
-    recorder = Recorder("real_run", "python benchmarks/real_run.py " + " ".join(sys.argv[1:]))
+    name = "real_run_steps" if args.steps else "real_run"
+    recorder = Recorder(name, "python benchmarks/real_run.py " + " ".join(sys.argv[1:]))
     with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as scratch:
         env = {"NUMBA_CACHE_DIR": cache}
         cold = timed_process(SHORT, Path(scratch) / "cold", env)
-        warm = timed_process(SHORT, Path(scratch) / "warm", env)
-        recorder.add(first_step_table(cold, warm))
-        if not args.no_default:
+        if args.steps:
+            overrides = [*DEFAULT, "adaptation.threads=1"]
+            split = timed_process(overrides, Path(scratch) / "split", env, per_step=True)
+            alone = closed_loop_in_process(overrides, env, CLOSED_LOOP_PARTS)
+            recorder.add(step_parts_table(split, alone))
+        else:
+            warm = timed_process(SHORT, Path(scratch) / "warm", env)
+            recorder.add(first_step_table(cold, warm))
+        if not (args.no_default or args.steps):
             timed, loops = {}, {}
             for name, threads in THREADS.items():
                 overrides = [*DEFAULT, f"adaptation.threads={threads}"]

@@ -7,6 +7,7 @@ per step where the loop has one. It excludes ``warmup`` steps, then returns the 
 over ``repeats`` reaches of the mean wall time per step [ms]. No task, record or
 checkpoint is made: the gap between a real run's ``ms_per_step`` and this is what the
 run adds around its steps, plus what a learning network's activity costs.
+:func:`closed_loop_parts` splits the same steps into the calls each step makes.
 """
 
 from __future__ import annotations
@@ -14,8 +15,11 @@ from __future__ import annotations
 import statistics
 import time
 
+from neuroarm.benchmarking.run_parts import per_step_parts
+from neuroarm.benchmarking.stopwatch import Stopwatch
 from neuroarm.config.compose import compose
 from neuroarm.runs.build import build
+from neuroarm.task.loop import ClosedLoop
 
 
 def closed_loop_ms(overrides: list[str], steps: int, repeats: int, warmup: int) -> float:
@@ -30,3 +34,16 @@ def closed_loop_ms(overrides: list[str], steps: int, repeats: int, warmup: int) 
         reach = loop.reach(target, steps, 0.0)
         times.append((time.perf_counter() - started) / reach.steps * 1e3)
     return statistics.median(times)
+
+
+def closed_loop_parts(overrides: list[str], steps: int, repeats: int, warmup: int) -> dict:
+    """:func:`closed_loop_ms`'s reaches with each per-step call timed
+    (:func:`~neuroarm.benchmarking.run_parts.per_step_parts`, the reach's own loop as
+    ``reaches``): microseconds per step of each part, warm-up excluded."""
+    prepared = build(compose(*overrides))
+    loop, target = prepared.loop, prepared.targets[0]
+    loop.reach(target, warmup, 0.0)
+    stopwatch = Stopwatch({"reaches": (ClosedLoop, "reach"), **per_step_parts()})
+    with stopwatch.running():
+        taken = sum(loop.reach(target, steps, 0.0).steps for _ in range(repeats))
+    return {part: 1e6 * seconds / taken for part, seconds in stopwatch.seconds.items()}

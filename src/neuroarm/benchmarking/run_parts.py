@@ -13,6 +13,12 @@ results root, with the functions of :func:`stopwatch_parts` wrapped by a
   around the named parts: validation, the run lock, the task loop's own body);
 - ``exit``: from the child's last line to the parent seeing it end.
 
+With ``per_step=True`` the calls a reach makes every step are timed too
+(:func:`per_step_parts`: MuJoCo's four calls, the compiled control step, the thread
+chooser), so ``reaches`` keeps only the Python loop around them. That costs two clock
+reads and a Python call per timed call (a few microseconds per step), so its
+``ms_per_step`` is not the run's own: it says where a step's time goes, not how long.
+
 They add up to ``whole`` (the parent's wall time of the process) but for the child's
 few untimed lines; :func:`unaccounted` is that gap. The record's own ``ms_per_step``
 (the tasks' wall time over their steps, compile excluded) is returned beside them.
@@ -28,15 +34,18 @@ import time
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numba
 from numba.core.dispatcher import Dispatcher
 
+from neuroarm.adaptation.threads import ThreadChooser
 from neuroarm.benchmarking.stopwatch import Stopwatch
 from neuroarm.config.compose import compose
 from neuroarm.runs import build, checkpoint, execute, provenance, runner
 from neuroarm.runs.progress import RunProgress
 from neuroarm.runs.recorder import RunRecorder
 from neuroarm.runs.records import read_metadata
+from neuroarm.task import compiled_step
 from neuroarm.task.compiled_step import CompiledStep
 from neuroarm.task.loop import ClosedLoop
 
@@ -72,6 +81,20 @@ def stopwatch_parts() -> dict[str, tuple[Any, str]]:
     }
 
 
+def per_step_parts() -> dict[str, tuple[Any, str]]:
+    """The calls a compiled reach makes every step, as ``reach_steps`` finds them."""
+    return {
+        "MuJoCo mj_jac": (mujoco, "mj_jac"),
+        "MuJoCo mj_fullM": (mujoco, "mj_fullM"),
+        "MuJoCo mj_step2": (mujoco, "mj_step2"),
+        "MuJoCo mj_step1": (mujoco, "mj_step1"),
+        "control step (compiled)": (compiled_step, "_control_step"),
+        "thread chooser": (ThreadChooser, "record"),
+    }
+
+
+PER_STEP = "NEUROARM_TIME_EACH_STEP"  # set to 1: child_main times per_step_parts too
+
 # a calibration's PD-only reaches belong to the calibration, not to the run's reaches
 WHOLE_PARTS = ("calibration",)
 
@@ -81,7 +104,10 @@ def child_main(first: float, imports_s: float, overrides: list[str], results_roo
     started = time.perf_counter()
     cfg = compose(*overrides, results_root=results_root)
     compose_s = time.perf_counter() - started
-    stopwatch = Stopwatch(stopwatch_parts(), whole=WHOLE_PARTS)
+    timed = stopwatch_parts()
+    if os.environ.get(PER_STEP) == "1":
+        timed |= per_step_parts()
+    stopwatch = Stopwatch(timed, whole=WHOLE_PARTS)
     with stopwatch.running():
         run_dir = runner.run(cfg)
     metadata = read_metadata(run_dir)
@@ -116,11 +142,15 @@ def kernel_cache_counts() -> dict[str, int]:
 
 
 def timed_process(
-    overrides: list[str], results_root: Path, env: dict[str, str] | None = None
+    overrides: list[str],
+    results_root: Path,
+    env: dict[str, str] | None = None,
+    per_step: bool = False,
 ) -> dict[str, Any]:
     """One real run in a fresh process: ``parts`` [s] (with ``start`` and ``exit``),
-    ``whole`` [s], ``calls`` per part, and the record's ``record`` facts."""
-    environment = {**os.environ, **(env or {})}
+    ``whole`` [s], ``calls`` per part, and the record's ``record`` facts; ``per_step``:
+    the per-step calls timed too (:func:`per_step_parts`)."""
+    environment = {**os.environ, **(env or {}), PER_STEP: "1" if per_step else "0"}
     spawned = time.time()
     done = subprocess.run(
         [sys.executable, "-c", CHILD, *overrides, str(results_root)],
