@@ -16,6 +16,13 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
+from neuroarm.blas import use_kernels_of
+
+# the rerun runs the record's OpenBLAS kernels (verify_rule.md); OpenBLAS reads them when
+# numpy first loads, which the imports below do
+if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
+    use_kernels_of(Path(sys.argv[1]))
+
 from neuroarm.cli import EXIT_DAMAGED_RECORD
 from neuroarm.runs import provenance
 from neuroarm.runs.build import run_dir_of

@@ -44,14 +44,18 @@ from neuroarm.runs.records import load_tasks, task_differences
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
 # AVX2 machine runs
 NUMPY_V3 = "X86_V4 AVX512_ICL AVX512_SPR"
+# every setting but the last leaves OpenBLAS its own choice unless it names the kernels
+# (neuroarm.blas would otherwise pin them); the last is neuroarm's default
+OWN = {"NEUROARM_BLAS_PIN": "0"}
 SETTINGS = {
-    "host (no setting)": {},
-    "numba for haswell (AVX2)": {"NUMBA_CPU_NAME": "haswell"},
-    "numba generic": {"NUMBA_CPU_NAME": "generic"},
-    "numpy without AVX-512": {"NPY_DISABLE_CPU_FEATURES": NUMPY_V3},
+    "host (no setting)": OWN,
+    "numba for haswell (AVX2)": OWN | {"NUMBA_CPU_NAME": "haswell"},
+    "numba generic": OWN | {"NUMBA_CPU_NAME": "generic"},
+    "numpy without AVX-512": OWN | {"NPY_DISABLE_CPU_FEATURES": NUMPY_V3},
     "OpenBLAS's Haswell kernels": {"OPENBLAS_CORETYPE": "Haswell"},
     "OpenBLAS's Zen kernels": {"OPENBLAS_CORETYPE": "Zen"},
     "OpenBLAS's Sapphire Rapids kernels": {"OPENBLAS_CORETYPE": "SapphireRapids"},
+    "neuroarm's default (the pin)": {},
 }
 RUN = (
     "import sys\n"

@@ -15,7 +15,7 @@ from conftest import ROOT
 
 PACKAGE = ROOT / "src" / "neuroarm"
 FLOORS = [
-    {"checks", "data"},  # data: the rules and published numbers, no code
+    {"checks", "data", "blas"},  # data: the rules and published numbers, no code
     {"plant", "adaptation"},
     {"control"},
     {"task"},

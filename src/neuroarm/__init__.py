@@ -3,8 +3,8 @@ online with a Nengo spiking adaptive controller.
 
 Subpackages, in the order the data flows: ``plant`` (arm and load), ``control`` (the
 OSC), ``adaptation`` (the spiking network), ``task`` (targets, schedule, closed loop),
-``runs`` (a run from its config, on disk), ``config`` (schemas and rules), ``analysis``
-(statistics, verdicts, reports), ``viz`` (figures and video).
+``runs`` (a run from its config, on disk), ``config`` (schemas and rules), ``studies``
+(statistics, verdicts, reports), ``viz`` (figures and video), ``benchmarking``.
 
 The objects a researcher uses are importable from here (:data:`__all__`)::
 
@@ -16,6 +16,12 @@ Each is imported when first asked for, so ``import neuroarm`` (and the entry scr
 
 import importlib
 import os
+
+from neuroarm.blas import pin
+
+# The same OpenBLAS kernels on every x86-64 CPU with AVX2 (neuroarm.blas): OpenBLAS reads
+# the variable when numpy first loads it, so it has to be set here, before any numpy.
+pin()
 
 # Offscreen rendering on machines without a display: EGL. MuJoCo reads this when it is
 # first imported, so it has to be set here, before any subpackage imports mujoco.

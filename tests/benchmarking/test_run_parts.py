@@ -3,6 +3,7 @@ second process on the same numba cache compiles nothing."""
 
 import pytest
 
+from neuroarm.benchmarking.closed_loop import closed_loop_parts
 from neuroarm.benchmarking.run_parts import timed_process, unaccounted
 
 TINY = [
@@ -30,3 +31,21 @@ def test_the_parts_add_up_and_a_warm_process_compiles_nothing(tmp_path):
 def test_a_failed_run_is_an_error_with_its_message(tmp_path):
     with pytest.raises(RuntimeError, match="n_neurons"):
         timed_process(["n_neurons=0"], tmp_path)
+
+
+@pytest.mark.learning
+def test_each_step_is_split_into_its_calls(tmp_path):
+    """With per_step, MuJoCo's four calls and the compiled step are timed once per step,
+    and the run still adds up."""
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    timed = timed_process([*TINY, "adaptation.threads=1"], tmp_path / "split", env, per_step=True)
+    steps = timed["record"]["total_steps"]
+    for part in ("MuJoCo mj_jac", "MuJoCo mj_fullM", "MuJoCo mj_step2", "control step (compiled)"):
+        assert timed["calls"][part] >= steps
+    assert 0.0 <= unaccounted(timed) < 0.03
+
+
+def test_the_closed_loop_alone_is_split_per_step():
+    parts = closed_loop_parts(["n_neurons=100", "adaptation.n_ensembles=2"], 50, 2, 10)
+    assert {"reaches", "MuJoCo mj_step2", "control step (compiled)"} <= set(parts)
+    assert all(us > 0.0 for us in parts.values())

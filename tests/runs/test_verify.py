@@ -93,6 +93,18 @@ def test_the_setting_compares_versions_and_machine_but_not_neuroarms_version():
     assert "machine cpu unknown" in same_setting({"versions": now["versions"]}, now)
 
 
+def test_the_kernels_are_compared_where_the_record_names_them():
+    """Amendment: a record naming its OpenBLAS kernels is exact only with a rerun on the
+    same kernels; one made before they were recorded is compared as before."""
+    machine = {"cpu": "A", "isa_level": "x86-64-v4", "numpy_simd": ["AVX2"]}
+    now = {"versions": {}, "machine": {**machine, "blas_kernels": ["x.so: Haswell"]}}
+    assert same_setting({"versions": {}, "machine": dict(machine)}, now) == []
+    named = {"versions": {}, "machine": {**machine, "blas_kernels": ["x.so: SkylakeX"]}}
+    assert same_setting(named, now) == ["machine blas_kernels ['x.so: SkylakeX']"]
+    named["machine"]["blas_kernels"] = ["x.so: Haswell"]
+    assert same_setting(named, now) == []
+
+
 @pytest.mark.parametrize("metadata", ["[]", "{", '{"n_tasks": 8}', '{"status": "running"}'])
 def test_a_damaged_or_unfinished_record_is_refused(tmp_path, metadata):
     record = tmp_path / "r"

@@ -35,6 +35,7 @@ from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
 
+from neuroarm.blas import cpu_flags, kernels
 from neuroarm.runs.version_lock import lock_record
 
 TRACKED_PACKAGES = (
@@ -67,8 +68,9 @@ SIMD_FAMILIES = ("AVX", "FMA", "ASIMD", "NEON", "SVE")
 
 
 def machine() -> dict[str, Any]:
-    """The CPU model (``/proc/cpuinfo``, else ``platform.processor()``) and the SIMD
-    extensions this CPU offers numpy, by numpy's names (e.g. ``AVX2``, ``AVX512F``)."""
+    """The CPU model (``/proc/cpuinfo``, else ``platform.processor()``), the SIMD
+    extensions this CPU offers numpy, by numpy's names (e.g. ``AVX2``, ``AVX512F``), and
+    the kernels each loaded OpenBLAS chose (:func:`neuroarm.blas.kernels`)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as info:
@@ -84,7 +86,7 @@ def machine() -> dict[str, Any]:
         from numpy.core._multiarray_umath import __cpu_features__ as features
     simd = sorted(name for name, on in features.items() if on and name.startswith(SIMD_FAMILIES))
     return {"cpu": cpu, "isa_level": isa_level(cpu_flags()), "cores": os.cpu_count(),
-            "numpy_simd": simd}  # fmt: skip
+            "numpy_simd": simd, "blas_kernels": kernels()}  # fmt: skip
 
 
 # the x86-64 micro-architecture levels (the psABI's), each by the /proc/cpuinfo flags it
@@ -94,18 +96,6 @@ ISA_LEVELS = (
     ("x86-64-v3", {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"}),
     ("x86-64-v4", {"avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl"}),
 )
-
-
-def cpu_flags() -> set[str] | None:
-    """The CPU's feature flags from ``/proc/cpuinfo`` (None where it has none)."""
-    try:
-        with open("/proc/cpuinfo") as info:
-            for line in info:
-                if line.startswith("flags"):
-                    return set(line.partition(":")[2].split())
-    except OSError:
-        pass
-    return None
 
 
 def isa_level(flags: set[str] | None) -> str:

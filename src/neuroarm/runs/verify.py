@@ -37,7 +37,7 @@ AGREE, BEYOND, NOT_COMPARABLE = (
 EXIT_STATUS = {SAME: 0, AGREE: 0, DIFFER: 1, BEYOND: 1, NOT_COMPARABLE: 7}
 TOLERANCE_SDS = 3.0
 MIN_TEST_TASKS = 200
-MACHINE_KEYS = ("cpu", "isa_level", "numpy_simd")
+MACHINE_KEYS = ("cpu", "isa_level", "numpy_simd", "blas_kernels")
 # keys that a record made before them lacks and its scaling mode never reads
 KEYS_OF_OTHER_MODES = {"arm.input_scaling.velocity_bounds": None,
                        "arm.input_scaling.range_margin": 0.0}  # fmt: skip
@@ -59,14 +59,18 @@ class Verdict:
 
 def same_setting(stored: dict, now: dict) -> list[str]:
     """What differs between a record's last segment and this process: tracked versions
-    and the machine's CPU model, ISA level and SIMD extensions (empty: none)."""
+    and the machine's CPU model, ISA level, SIMD extensions and OpenBLAS kernels, the
+    kernels only where the record names them (empty: none)."""
     found = []
     before, after = stored.get("versions") or {}, now["versions"]
     for name in sorted(set(before) | set(after)):
         if name != "neuroarm" and before.get(name) != after.get(name):
             found.append(f"{name} {before.get(name)} -> {after.get(name)}")
     machine = stored.get("machine") or {}
-    for key in MACHINE_KEYS:
+    # a record made before its kernels were recorded ran OpenBLAS's own choice, which its
+    # rerun runs too (neuroarm.blas.use_kernels_of): its CPU model stands for them
+    keys = [k for k in MACHINE_KEYS if k != "blas_kernels" or "blas_kernels" in machine]
+    for key in keys:
         if machine.get(key) != now["machine"].get(key):
             found.append(f"machine {key} {machine.get(key, 'unknown')}")
     return found
