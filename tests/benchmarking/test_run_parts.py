@@ -35,10 +35,13 @@ def test_a_failed_run_is_an_error_with_its_message(tmp_path):
 
 @pytest.mark.learning
 def test_each_step_is_split_into_its_calls(tmp_path):
-    """With per_step, MuJoCo's four calls and the compiled step are timed once per step,
-    and the run still adds up."""
+    """With per_step, MuJoCo's four calls and the compiled step are timed once per step
+    (no trajectory is stored: a stored task takes the Python step), and the run still
+    adds up."""
     env = {"NUMBA_CACHE_DIR": str(tmp_path / "numba")}
-    timed = timed_process([*TINY, "adaptation.threads=1"], tmp_path / "split", env, per_step=True)
+    unstored = ["record.trajectories.first=0", "record.trajectories.last=0"]
+    overrides = [*TINY, *unstored, "adaptation.threads=1"]
+    timed = timed_process(overrides, tmp_path / "split", env, per_step=True)
     steps = timed["record"]["total_steps"]
     for part in ("MuJoCo mj_jac", "MuJoCo mj_fullM", "MuJoCo mj_step2", "control step (compiled)"):
         assert timed["calls"][part] >= steps
