@@ -12,7 +12,7 @@ READING ?= best_fit
 # where runs are written and read: runs/ is committed (tasks.parquet, config.yaml and
 # metadata.json of each run; .gitignore keeps the rest out), so finished runs are reused
 RESULTS ?= runs
-# the readings study's stages (issue 13), each one sweep; records go to runs/ (committed)
+# the readings study's stages, each one sweep; records go to runs/ (committed)
 READINGS_STAGES = readings_screen readings_ofat readings_confirm
 EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_training_variants
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run

@@ -46,7 +46,7 @@ hydra:
   job:
     chdir: false
 
-# The readings study (issue 13); its rule is src/neuroarm/data/readings_rule.md.
+# The readings study; its rule is src/neuroarm/data/readings_rule.md.
 readings:
   results_root: runs      # the committed run records of the study (small files only)
   fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
@@ -55,7 +55,7 @@ readings:
   # these target counts, and Fig 2's 2500 against 5000 neurons; it never chooses
   holdout_targets: [5, 9]
 
-# The controller comparison (issue 14): runs of +experiment=controllers under this root.
+# The controller comparison: runs of +experiment=controllers under this root.
 controllers:
   results_root: ${results_root}
 # Energy per control step: an ESTIMATE from the activity counts (neuroarm/studies/controllers/energy.py).

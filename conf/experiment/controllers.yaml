@@ -1,5 +1,5 @@
 # @package _global_
-# What the spiking network buys (issue 14): PD only, PD + integral term, PD + SNN, under
+# What the spiking network buys: PD only, PD + integral term, PD + SNN, under
 # the extra-gravity load, the same targets and seeds, under both readings:
 #   python reproduce/run.py -m +experiment=controllers seed=0                  # paper scale
 #   python reproduce/run.py -m +experiment=controllers seed=0,1,2 profile=quick \
@@ -9,7 +9,7 @@ experiment_name: controllers
 n_targets: 3
 n_neurons: 5000
 # the SNN runs again here rather than reusing an earlier record of the same config:
-# records made before issue 14 lack the activity counts the energy estimate needs
+# records made before the activity counts existed lack what the energy estimate needs
 reuse: false
 hydra:
   sweeper:

@@ -1,5 +1,5 @@
 # @package _global_
-# The integral term's gain ki (issue 14), chosen by a rule fixed before these runs:
+# The integral term's gain ki, chosen by a rule fixed before these runs:
 #   the ki with the highest reach rate over all tasks, ties broken by the lower mean
 #   steps over all tasks; quick scale (5 training cycles, 50 test tasks), seed 0, the
 #   default (best-fit) reading. Seeds 1 and 2 and the spec reading never choose.

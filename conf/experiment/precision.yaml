@@ -1,5 +1,5 @@
 # @package _global_
-# Is 32 bits the same science as 64? (issue 12) The default run's conditions at quick
+# Is 32 bits the same science as 64? The default run's conditions at quick
 # scale (5 training cycles, 50 test tasks), 3 seeds, at both precisions:
 #   python reproduce/run.py -m +experiment=precision results_root=runs
 # make figures compares their reach rates and time-to-target distributions (precision.md).

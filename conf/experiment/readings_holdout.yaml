@@ -1,5 +1,5 @@
 # @package _global_
-# Readings study, the hold-out (issue 13): never used to choose a reading, run only to
+# Readings study, the hold-out: never used to choose a reading, run only to
 # decide whether the chosen one may become the default (rule:
 # src/neuroarm/data/readings_holdout_rule.md, committed before these runs). Fig 2's
 # 2500 neurons and Table 1's 5 and 9 targets (the two ends of the ~15% speed-up claim's

@@ -1,5 +1,5 @@
 # @package _global_
-# Readings study, stage 1 (issue 13): the two strongest factors crossed, load x target
+# Readings study, stage 1: the two strongest factors crossed, load x target
 # geometry, each cell at the six conditions of the fit set (conf/condition/), 3 seeds,
 # quick scale (5 training cycles, 50 test tasks). Seeds are the outermost loop, so an
 # interrupted screen has whole seeds. 3 x 5 x 3 x 6 = 270 runs. The first study ran on the
