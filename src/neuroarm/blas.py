@@ -99,7 +99,7 @@ def use_kernels_of(run_dir: Path, environ: dict[str, str] | None = None) -> str 
 
 def kernels() -> list[str]:
     """Each OpenBLAS this process has loaded and the kernels it chose, e.g.
-    ``["libscipy_openblas64_-32a4b2a6.so: Haswell", ...]`` (threadpoolctl)."""
+    ``["libscipy_openblas64_.so: Haswell", ...]`` (file names shortened; threadpoolctl)."""
     return sorted(
         f"{Path(info['filepath']).name}: {info.get('architecture')}"
         for info in threadpool_info()
