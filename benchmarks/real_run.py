@@ -59,7 +59,9 @@ CLOSED_LOOP = (
 )
 
 
-def closed_loop_in_process(overrides: list[str], env: dict[str, str], code: str = CLOSED_LOOP):
+def closed_loop_in_process(
+    overrides: list[str], env: dict[str, str], code: str = CLOSED_LOOP
+) -> float | dict[str, float]:
     """``code`` (:func:`closed_loop_ms` of ``overrides``) in a fresh process: its result."""
     done = subprocess.run(
         [sys.executable, "-c", code, *overrides],
@@ -155,7 +157,7 @@ def main() -> None:
     recorder = Recorder(name, "python benchmarks/real_run.py " + " ".join(sys.argv[1:]))
     with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as scratch:
         env = {"NUMBA_CACHE_DIR": cache}
-        cold = timed_process(SHORT, Path(scratch) / "cold", env)
+        cold = timed_process(SHORT, Path(scratch) / "cold", env)  # also fills the cache
         if args.steps:
             overrides = [*DEFAULT, "adaptation.threads=1"]
             split = timed_process(overrides, Path(scratch) / "split", env, per_step=True)
