@@ -17,14 +17,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
+
+from neuroarm.benchmarking.run_parts import last_line
 
 KERNELS = {"OpenBLAS's own": {"NEUROARM_BLAS_PIN": "0"}, "pinned (Haswell)": {}}
 BLAS_THREADS = {"left alone": {}, "one": {"OPENBLAS_NUM_THREADS": "1"}}
@@ -37,16 +37,8 @@ LOOP = (
 
 def loop_ms(network_threads: int, env: dict[str, str]) -> float:
     """The closed loop's ms per step in a fresh process under ``env``."""
-    cleared = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE",
-               "OPENBLAS_NUM_THREADS", "NEUROARM_BLAS_PIN")}  # fmt: skip
-    done = subprocess.run(
-        [sys.executable, "-c", LOOP, f"adaptation.threads={network_threads}"],
-        capture_output=True,
-        text=True,
-        check=True,
-        env={**cleared, **env},
-    )
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    cleared = dict.fromkeys(("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS", "NEUROARM_BLAS_PIN"))
+    return json.loads(last_line(LOOP, [f"adaptation.threads={network_threads}"], cleared | env))
 
 
 def main() -> None:

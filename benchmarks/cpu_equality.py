@@ -29,9 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -39,6 +37,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 
+from neuroarm.benchmarking.run_parts import last_line
 from neuroarm.runs.records import load_tasks, task_differences
 
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
@@ -69,20 +68,6 @@ LOOP = (
 )
 
 
-def in_process(code: str, args: list[str], env: dict[str, str]) -> str:
-    """The last line ``code`` prints, run with ``args`` in a fresh process under ``env``."""
-    done = subprocess.run(
-        [sys.executable, "-c", code, *args],
-        capture_output=True,
-        text=True,
-        env={**os.environ, **env},
-        check=False,
-    )
-    if done.returncode != 0:
-        raise RuntimeError(f"{env}: {done.stderr[-2000:]}")
-    return done.stdout.strip().splitlines()[-1]
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tasks", type=int, default=100, help="the default run's first tasks")
@@ -97,9 +82,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as scratch:
         for k, (name, env) in enumerate(SETTINGS.items()):
             env = {**env, "NUMBA_CACHE_DIR": f"{scratch}/numba{k}"}
-            run_dir = in_process(RUN, [f"{scratch}/runs{k}", *overrides], env)
+            run_dir = last_line(RUN, [f"{scratch}/runs{k}", *overrides], env)
             tables[name] = load_tasks(Path(run_dir))
-            loop = [float(in_process(LOOP, [], env)) for _ in range(args.processes)]
+            loop = [float(last_line(LOOP, [], env)) for _ in range(args.processes)]
             times[name] = statistics.median(loop)
     host = next(iter(SETTINGS))
     lines = [

@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -38,7 +36,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 
-from neuroarm.benchmarking.run_parts import timed_process, unaccounted
+from neuroarm.benchmarking.run_parts import last_line, timed_process, unaccounted
 
 SHORT = ["task.train_cycles=2", "task.n_test_tasks=20", "record.plots=false", "progress=off"]
 DEFAULT = ["record.plots=false", "progress=off"]
@@ -63,14 +61,7 @@ def closed_loop_in_process(
     overrides: list[str], env: dict[str, str], code: str = CLOSED_LOOP
 ) -> float | dict[str, float]:
     """``code`` (:func:`closed_loop_ms` of ``overrides``) in a fresh process: its result."""
-    done = subprocess.run(
-        [sys.executable, "-c", code, *overrides],
-        capture_output=True,
-        text=True,
-        check=True,
-        env={**os.environ, **env},
-    )
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return json.loads(last_line(code, overrides, env))
 
 
 def first_step_table(cold: dict, warm: dict) -> str:

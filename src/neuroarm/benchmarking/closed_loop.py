@@ -22,12 +22,18 @@ from neuroarm.runs.build import build
 from neuroarm.task.loop import ClosedLoop
 
 
-def closed_loop_ms(overrides: list[str], steps: int, repeats: int, warmup: int) -> float:
-    """The median over ``repeats`` reaches of ``steps`` steps, after ``warmup`` steps of
-    the run ``overrides`` compose, of the wall time per step [ms]."""
+def warmed_loop(overrides: list[str], warmup: int):
+    """The built run's closed loop and its first target, after ``warmup`` steps."""
     prepared = build(compose(*overrides))
     loop, target = prepared.loop, prepared.targets[0]
     loop.reach(target, warmup, 0.0)  # threshold 0: never reached, every step taken
+    return loop, target
+
+
+def closed_loop_ms(overrides: list[str], steps: int, repeats: int, warmup: int) -> float:
+    """The median over ``repeats`` reaches of ``steps`` steps, after ``warmup`` steps of
+    the run ``overrides`` compose, of the wall time per step [ms]."""
+    loop, target = warmed_loop(overrides, warmup)
     times = []
     for _ in range(repeats):
         started = time.perf_counter()
@@ -40,9 +46,7 @@ def closed_loop_parts(overrides: list[str], steps: int, repeats: int, warmup: in
     """:func:`closed_loop_ms`'s reaches with each per-step call timed
     (:func:`~neuroarm.benchmarking.run_parts.per_step_parts`, the reach's own loop as
     ``reaches``): microseconds per step of each part, warm-up excluded."""
-    prepared = build(compose(*overrides))
-    loop, target = prepared.loop, prepared.targets[0]
-    loop.reach(target, warmup, 0.0)
+    loop, target = warmed_loop(overrides, warmup)
     stopwatch = Stopwatch({"reaches": (ClosedLoop, "reach"), **per_step_parts()})
     with stopwatch.running():
         taken = sum(loop.reach(target, steps, 0.0).steps for _ in range(repeats))

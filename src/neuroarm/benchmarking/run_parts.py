@@ -172,6 +172,20 @@ def timed_process(
     }
 
 
+def last_line(code: str, args: list[str], env: dict[str, str | None]) -> str:
+    """The last line ``python -c code args`` prints in a fresh process, under this
+    process's environment changed by ``env`` (a value of None unsets its variable);
+    RuntimeError with the process's last error lines if it fails."""
+    environment = {**os.environ, **env}
+    environment = {key: value for key, value in environment.items() if value is not None}
+    done = subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, env=environment
+    )
+    if done.returncode != 0:
+        raise RuntimeError(f"{code.splitlines()[-1]} failed: {done.stderr[-2000:]}")
+    return done.stdout.strip().splitlines()[-1]
+
+
 def unaccounted(timed: dict[str, Any]) -> float:
     """The fraction of the whole that no part holds."""
     return 1.0 - sum(timed["parts"].values()) / timed["whole"]
