@@ -23,6 +23,12 @@ Beside it, the closed loop's step time under each setting
 (:func:`neuroarm.benchmarking.closed_loop.closed_loop_ms`, 1000 steps x 5, median of
 ``--processes`` processes) gives what a setting costs. Writes
 ``benchmarks/results/cpu_equality.md``. Run it on an otherwise idle machine.
+
+Across machines: each row gives its table's digest
+(:func:`neuroarm.runs.records.tasks_digest`), so the pinned row's digest in two
+machines' files (``--host``) says whether two real CPU kinds computed the same tasks.
+A setting that needs AVX-512 is not run on a CPU without it (its row says so): OpenBLAS
+would run instructions the CPU does not have.
 """
 
 from __future__ import annotations
@@ -38,7 +44,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder
 
 from neuroarm.benchmarking.run_parts import last_line
-from neuroarm.runs.records import load_tasks, task_differences
+from neuroarm.blas import cpu_flags
+from neuroarm.runs.records import load_tasks, task_differences, tasks_digest
 
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
 # AVX2 machine runs
@@ -56,6 +63,7 @@ SETTINGS = {
     "OpenBLAS's Sapphire Rapids kernels": {"OPENBLAS_CORETYPE": "SapphireRapids"},
     "neuroarm's default (the pin)": {},
 }
+NEEDS_AVX512 = {"numpy without AVX-512", "OpenBLAS's Sapphire Rapids kernels"}
 RUN = (
     "import sys\n"
     "from neuroarm.api import run\n"
@@ -78,9 +86,12 @@ def main() -> None:
         "cpu_equality", "python benchmarks/cpu_equality.py " + " ".join(sys.argv[1:])
     )
     overrides = [f"task.n_test_tasks={args.tasks - 60}", "record.plots=false", "progress=off"]
+    settings = SETTINGS
+    if "avx512f" not in (cpu_flags() or set()):
+        settings = {name: env for name, env in SETTINGS.items() if name not in NEEDS_AVX512}
     tables, times = {}, {}
     with tempfile.TemporaryDirectory() as scratch:
-        for k, (name, env) in enumerate(SETTINGS.items()):
+        for k, (name, env) in enumerate(settings.items()):
             env = {**env, "NUMBA_CACHE_DIR": f"{scratch}/numba{k}"}
             run_dir = last_line(RUN, [f"{scratch}/runs{k}", *overrides], env)
             tables[name] = load_tasks(Path(run_dir))
@@ -91,22 +102,26 @@ def main() -> None:
         f"### The default run's first {args.tasks} tasks under each setting",
         "",
         "| setting | environment | same task table as the host | first differing column "
-        "| the same table as | closed loop: ms per step | against the host |",
-        "|---|---|---|---|---|---|---|",
+        "| the same table as | table digest (first 16) | closed loop: ms per step "
+        "| against the host |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for k, (name, env) in enumerate(SETTINGS.items()):
+    for k, (name, env) in enumerate(settings.items()):
         differences = task_differences(tables[host], tables[name])
         words = " ".join(f"`{key}={value}`" for key, value in env.items()) or "none"
         first = differences[0].split(" (")[0] if differences else "none"
         twin = next(
-            other for other in list(SETTINGS)[: k + 1]
+            other for other in list(settings)[: k + 1]
             if not task_differences(tables[other], tables[name])
         )  # fmt: skip
         lines.append(
             f"| {name} | {words} | {'yes' if not differences else 'no'} | {first} | "
-            f"{twin if twin != name else '(itself)'} | {times[name]:.4f} | "
+            f"{twin if twin != name else '(itself)'} | `{tasks_digest(tables[name])[:16]}` | "
+            f"{times[name]:.4f} | "
             f"{times[name] / times[host]:.3f}x |"
         )
+    for name in [name for name in SETTINGS if name not in settings]:
+        lines.append(f"| {name} | not run: this CPU has no AVX-512 | | | | | | |")
     recorder.add("\n".join(lines) + "\n")
     recorder.add(
         "Task tables: "
