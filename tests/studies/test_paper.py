@@ -474,3 +474,14 @@ def test_table1_marks_a_diverged_run_and_computes_nothing_from_it(tmp_path):
     assert four["note (ours)"] == "diverged (seed 0): not computed"
     assert np.isnan(four["mean training (ours)"]) and four["training 95% CI (ours)"] == ""
     assert five["note (ours)"] == "" and five["mean test (ours)"] == 800
+
+
+def test_a_figure_whose_panels_vary_the_load_does_not_name_the_readings_load():
+    reading = "gravity x4 / mid / scaling calibrate"
+    assert paper._label(reading) == (
+        "reading gravity x4 / mid, input map sct, input scaling calibrate"
+    )
+    assert paper._label(reading, load_per_panel=True) == (
+        "reading (load per panel) / mid, input map sct, input scaling calibrate"
+    )
+    assert paper._label(None) == paper._label(None, load_per_panel=True) == "every run"

@@ -71,7 +71,7 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     runs only), the first into ``out``, every other into ``out/reading_<key>/``; the first
     comparison.md also gives every reading's verdict counts."""
     if not settings.paper_readings:
-        return _outputs_of(settings, collect(settings.results_root), out, {}, "every run")[0]
+        return _outputs_of(settings, collect(settings.results_root), out, {}, None)[0]
     studies = {
         key: collect(settings.results_root, keep=under_reading(name))
         for key, name in settings.paper_readings
@@ -81,24 +81,24 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     for key, name in others:
         if any(studies[key][exp.name] for exp in EXPERIMENTS):
             where = out / f"reading_{key}"
-            files, counts[name] = _outputs_of(settings, studies[key], where, {}, _label(name))
+            files, counts[name] = _outputs_of(settings, studies[key], where, {}, name)
             written += files
     main_name = dict(settings.paper_readings)[main]
-    return written + _outputs_of(settings, studies[main], out, counts, _label(main_name))[0]
+    return written + _outputs_of(settings, studies[main], out, counts, main_name)[0]
 
 
-def _label(reading: str) -> str:
-    """A figure's line naming its reading, input map and input scaling."""
-    return (f"reading {factors_of_reading(reading)}, input map {map_of_reading(reading)}, "
+def _label(reading: str | None, load_per_panel: bool = False) -> str:
+    """A figure's line naming its reading, input map and input scaling ("every run"
+    where the runs are not split by reading). ``load_per_panel``: for a figure whose
+    panels vary the load, the reading's own load (its first factor) is left out:
+    "reading gravity x4 / mid, ..." -> "reading (load per panel) / mid, ..."."""
+    if reading is None:
+        return "every run"
+    factors = factors_of_reading(reading).split(" / ")
+    if load_per_panel:
+        factors[0] = "(load per panel)"
+    return (f"reading {' / '.join(factors)}, input map {map_of_reading(reading)}, "
             f"input scaling {scaling_of_reading(reading)}")  # fmt: skip
-
-
-def own_load_left_out(label: str) -> str:
-    """A figure's reading line (:func:`_label`) without the reading's load, for a figure
-    whose panels vary the load: "reading gravity x4 / mid, ..." -> "reading (load per
-    panel) / mid, ..."."""
-    head, _, rest = label.partition(" / ")
-    return f"reading (load per panel) / {rest}" if head.startswith("reading ") else label
 
 
 def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
@@ -126,10 +126,11 @@ def _outputs_of(
     study,
     out: Path,
     other_readings: dict[str, pd.DataFrame],
-    label: str,
+    reading: str | None,
 ) -> tuple[list[Path], pd.DataFrame]:
-    """The paper's outputs of one study into ``out``, and its comparison's rows; ``label``
-    names the reading and input map in every figure's title."""
+    """The paper's outputs of one study into ``out``, and its comparison's rows; every
+    figure's title names the ``reading`` (None: every run) and its input."""
+    label = _label(reading)
     comparison = Comparison(
         study, published(), settings.n_resamples, settings.seed, settings.margin
     )
@@ -139,7 +140,7 @@ def _outputs_of(
         ran = any(study[exp.name].values())
         shown = "each panel: every seed of its condition pooled" if ran else "not run yet"
         # an experiment that varies the load shows it per panel, not the reading's own
-        named = own_load_left_out(label) if "load" in exp.keys else label
+        named = _label(reading, load_per_panel="load" in exp.keys)
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
         written += figures.save(figures.histograms(title, panels), out, exp.name)
         learning = curves.learning_curves(
