@@ -53,11 +53,12 @@ ADDED_AT_DEFAULT = {
 # keys that change nothing unless the network adds the integral branch: left out of the
 # digest of the other adaptive terms (their records predate the keys)
 NETWORK_ONLY = ("adaptation.input_map",)
-# keys read by one input-scaling mode only: left out of the digest of the other modes
-# (the records of calibrate and fixed predate joint_range's key)
+# keys read by one input-scaling mode only: that mode, and the value a record made before
+# the key is rerun with (the records of calibrate and fixed predate joint_range's keys);
+# left out of the digest of the other modes
 SCALING_MODE_ONLY = {
-    "arm.input_scaling.velocity_bounds": "joint_range",
-    "arm.input_scaling.range_margin": "joint_range",
+    "arm.input_scaling.velocity_bounds": ("joint_range", None),
+    "arm.input_scaling.range_margin": ("joint_range", 0.0),
 }
 RESOLVER = "config_hash"
 LABEL_RESOLVER = "adapter_label"
@@ -79,7 +80,7 @@ def run_defining(root: DictConfig) -> dict[str, Any]:
         if scaling.get("mode") == "joint_range":  # no input to scale: the same run as the
             scaling["mode"] = "calibrate"  # records made before the mode, which kept theirs
     mode = scaling.get("mode")
-    for dotted, only_mode in SCALING_MODE_ONLY.items():
+    for dotted, (only_mode, _) in SCALING_MODE_ONLY.items():
         if mode != only_mode:
             _drop(content, dotted)
     _drop(content, "task.target_seed", only_if=content.get("seed"))  # the same as null

@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
-from neuroarm.config.digest import ADDED_AT_DEFAULT
+from neuroarm.config.digest import ADDED_AT_DEFAULT, SCALING_MODE_ONLY
 from neuroarm.runs import provenance
 from neuroarm.runs.records import (
     CONFIG_FILE,
@@ -39,8 +39,7 @@ TOLERANCE_SDS = 3.0
 MIN_TEST_TASKS = 200
 MACHINE_KEYS = ("cpu", "isa_level", "numpy_simd", "blas_kernels")
 # keys that a record made before them lacks and its scaling mode never reads
-KEYS_OF_OTHER_MODES = {"arm.input_scaling.velocity_bounds": None,
-                       "arm.input_scaling.range_margin": 0.0}  # fmt: skip
+KEYS_OF_OTHER_MODES = {dotted: earlier for dotted, (_, earlier) in SCALING_MODE_ONLY.items()}
 _MISSING = object()
 
 
