@@ -24,7 +24,10 @@ from neuroarm.runs.verify import (
 )
 
 ROOT = Path(__file__).resolve().parents[2]
-RECORD = next((ROOT / "runs" / "verify").iterdir())
+# one short record per machine setting it was made on (runs/verify/): the test reruns the
+# one made on this machine's setting, if there is one
+RECORDS = sorted((ROOT / "runs" / "verify").iterdir())
+RECORD = RECORDS[0]
 VERIFY = ROOT / "analysis" / "verify.py"
 
 
@@ -117,20 +120,29 @@ def test_a_damaged_or_unfinished_record_is_refused(tmp_path, metadata):
     assert done.returncode == 4 and done.stderr.count("\n") == 1, done.stderr
 
 
-def test_the_committed_short_record_reruns_exactly(tmp_path):
-    stored = json.loads((RECORD / "metadata.json").read_text())
+def _made_here() -> Path | None:
+    """The committed short record made on this machine's setting (versions and machine)."""
     now = {"versions": provenance.package_versions(), "machine": provenance.machine()}
-    differs = same_setting(provenance.last_segment(stored), now)
-    if differs:
-        pytest.skip(f"exact equality is promised on the record's setting only: {differs}")
+    for record in RECORDS:
+        stored = json.loads((record / "metadata.json").read_text())
+        if not same_setting(provenance.last_segment(stored), now):
+            return record
+    return None
+
+
+def test_the_committed_short_record_reruns_exactly(tmp_path):
+    record = _made_here()
+    if record is None:
+        pytest.skip("exact equality is promised on a record's setting only, and no record "
+                    f"of {[r.name for r in RECORDS]} was made on this one")  # fmt: skip
     done = subprocess.run(
-        [sys.executable, str(VERIFY), str(RECORD), "--scratch", str(tmp_path)],
+        [sys.executable, str(VERIFY), str(record), "--scratch", str(tmp_path)],
         capture_output=True, text=True, check=False,
     )  # fmt: skip
-    assert done.returncode == 0 and f"{RECORD}: {SAME}" in done.stdout, done.stdout + done.stderr
+    assert done.returncode == 0 and f"{record}: {SAME}" in done.stdout, done.stdout + done.stderr
     # the same record edited by hand is refused
     edited = tmp_path / "edited"
-    shutil.copytree(RECORD, edited)
+    shutil.copytree(record, edited)
     tasks = pd.read_parquet(edited / "tasks.parquet")
     tasks.loc[3, "final_error"] += 1e-12
     tasks.to_parquet(edited / "tasks.parquet", index=False)
