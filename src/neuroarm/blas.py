@@ -98,8 +98,12 @@ def use_kernels_of(run_dir: Path, environ: dict[str, str] | None = None) -> str 
 
 
 def kernels() -> list[str]:
-    """Each OpenBLAS this process has loaded and the kernels it chose, e.g.
-    ``["libscipy_openblas64_.so: Haswell", ...]`` (file names shortened; threadpoolctl)."""
+    """Each OpenBLAS a run loads (numpy's and scipy's) and the kernels it chose, e.g.
+    ``["libscipy_openblas64_.so: Haswell", ...]`` (file names shortened; threadpoolctl).
+    scipy.linalg, whose OpenBLAS the compiled OSC calls, is loaded first, so the list is
+    the same whatever the caller had imported."""
+    import scipy.linalg  # noqa: F401  (loads scipy's OpenBLAS)
+
     return sorted(
         f"{Path(info['filepath']).name}: {info.get('architecture')}"
         for info in threadpool_info()

@@ -24,9 +24,9 @@ from neuroarm.runs.verify import (
 )
 
 ROOT = Path(__file__).resolve().parents[2]
-# one short record per machine setting it was made on (runs/verify/): the test reruns the
-# one made on this machine's setting, if there is one
-RECORDS = sorted((ROOT / "runs" / "verify").iterdir())
+# one short record per machine setting it was made on (runs/verify*/: verify, the first,
+# on x86-64-v4; verify_x86-64-v3): the test reruns the one made on this machine's setting
+RECORDS = sorted(run for folder in (ROOT / "runs").glob("verify*") for run in folder.iterdir())
 RECORD = RECORDS[0]
 VERIFY = ROOT / "analysis" / "verify.py"
 
