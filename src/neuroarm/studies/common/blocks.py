@@ -18,10 +18,16 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+from neuroarm.studies.default_reading import blocks as default_reading_blocks
+from neuroarm.studies.input_map import blocks as input_map_blocks
 from neuroarm.studies.input_scaling import report as input_scaling_report
-from neuroarm.studies.paper import blocks as claims_blocks
+from neuroarm.studies.learning import blocks as learning_blocks
+from neuroarm.studies.paper import blocks as paper_blocks
 from neuroarm.studies.paper import plain_words
+from neuroarm.studies.prediction import blocks as prediction_blocks
+from neuroarm.studies.readings import blocks as readings_blocks
 from neuroarm.studies.target_sets import blocks as follow_on_blocks
+from neuroarm.studies.variance import blocks as variance_blocks
 
 ROOT = Path(__file__).resolve().parents[4]
 PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end block -->)", re.S)
@@ -29,16 +35,16 @@ PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- en
 
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "plain-words": plain_words.plain_words,
-    "verdicts": claims_blocks.verdicts,
-    "input-map": claims_blocks.input_map,
+    "verdicts": paper_blocks.verdicts,
+    "input-map": input_map_blocks.input_map,
     "input-scaling": input_scaling_report.block,
-    "learning": claims_blocks.learning,
-    "default-run": claims_blocks.default_run,
+    "learning": learning_blocks.learning,
+    "default-run": paper_blocks.default_run,
     "follow-on": follow_on_blocks.follow_on,
-    "holdout": claims_blocks.holdout,
-    "default-reading": claims_blocks.default_reading,
-    "prediction": claims_blocks.prediction,
-    "variance": claims_blocks.variance,
+    "holdout": readings_blocks.holdout,
+    "default-reading": default_reading_blocks.default_reading,
+    "prediction": prediction_blocks.prediction,
+    "variance": variance_blocks.variance,
 }
 
 

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from omegaconf import OmegaConf
+
 from neuroarm.studies.common.verdicts import DEFAULT_MARGIN
 from neuroarm.studies.controllers.energy import EnergyConstants
 
@@ -75,3 +77,11 @@ class AnalysisSettings:
             raise ValueError(f"margin={self.margin} is not allowed: a fraction in (0, 1)")
         if not set(self.outputs) <= set(OUTPUTS):
             raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
+
+
+def reading_folders(root: Path) -> dict[str, str]:
+    """Which paper_figures folder holds each paper reading's comparison, from
+    conf/analysis.yaml's ``paper_readings``: the first writes paper_figures/ itself, each
+    other ``reading_<key>/`` (as :mod:`neuroarm.studies.paper.outputs` writes them)."""
+    keys = list(OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings)
+    return {key: "" if i == 0 else f"reading_{key}" for i, key in enumerate(keys)}

@@ -1,0 +1,43 @@
+"""The prediction column's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+from omegaconf import OmegaConf
+
+from neuroarm.studies.common.settings import reading_folders
+from neuroarm.studies.readings.names import SPEC_LEVELS, map_of_reading
+
+
+def prediction(root: Path) -> str:
+    """The prediction column of each comparison of a reading on the reference's input map
+    (prediction_rule.md) in a line: how many published values lie inside the method's 95%
+    prediction interval, and which lie outside it, with the seeds the interval rests on."""
+    figures = root / "paper_figures"
+    names = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
+    lines = []
+    for key, folder in reading_folders(root).items():
+        path = figures / folder / "comparison.csv"
+        if map_of_reading(names[key]) != SPEC_LEVELS["map"] or not path.exists():
+            continue
+        rows = pd.read_csv(path)
+        column = rows.prediction.fillna("")
+        judged = rows[column.str.match(r"(inside|outside) \(")]
+        if judged.empty:
+            lines.append(f"- `{key}`: no number has a prediction interval yet.")
+            continue
+        seeds = judged.prediction.str.extract(r"n=(\d+)")[0].astype(int)
+        outside = judged[judged.prediction.str.startswith("outside")]
+        named = "; ".join(
+            f"{r.where}: {r.quantity}, published {r.published}, "
+            f"interval {r.prediction.removeprefix('outside (').removesuffix(')')}"
+            for r in outside.itertuples()
+        )
+        lines.append(
+            f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
+            f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
+            + (f"; outside: {named}." if named else "; none outside.")
+        )
+    return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"
