@@ -28,6 +28,7 @@ BENCHMARK_TITLES = {
     "loop_profile_32": "Where a closed-loop step's time goes (32 bits)",
     "busy_machine": "A run beside other work: thread policies alone, busy and shared",
     "busy_machine_long": "The same with longer runs (200 test tasks)",
+    "lanes": "Runs per hour: two one-thread runs side by side, or one at a time",
     "grid_time": "A seed of the paper's grid end to end: predicted and measured",
     "grid_time_spec": "The same under the spec reading",
     "grid_time_32": "The best-fit grid at 32 bits",
