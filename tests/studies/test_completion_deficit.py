@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 
 from neuroarm.studies.common import verdicts as v
-from neuroarm.studies.common.experiments import ConditionRuns
+from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.task.schedule import TEST, TRAIN
 
@@ -179,3 +179,50 @@ def test_runs_without_a_stored_profile_give_an_empty_profile_cell():
     }
     got = Comparison({EXP: runs}, {}, n_resamples=9, seed=0).completion_deficit_row(CLAIM)
     assert (got.ours, got.profile) == ("10.0", "")
+
+
+def _unpaired(tables: dict[int, tuple[int, int]], status: dict[int, str] | None = None):
+    runs = {seed: Path(".") for seed in tables}
+    status = {**dict.fromkeys(tables, "complete"), **(status or {})}
+    frames = {seed: table(*counts) for seed, counts in tables.items()}
+    return InMemory(2500, "paper", runs, status, frames)
+
+
+def _with_unpaired(unpaired, large: dict[int, tuple[int, int]]):
+    return Comparison(  # the paired sizes reach alike: no paired deficit
+        {**study(dict(large), large), UNPAIRED.name: {2500: unpaired}},
+        {}, n_resamples=9, seed=0,
+    ).completion_deficit_row(CLAIM)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("small", "large", "cell"),
+    [
+        # deficits 10, 12, 14 (45, 44, 43 of 100 against 50 of 100): mean 12, sd 2;
+        # 12 +- t(0.975, 2) x 2 x sqrt(4/3) = 12 +- 4.3027 x 2.3094 = 12 +- 9.94; 12.5 inside
+        ({0: (45, 100), 1: (44, 100), 2: (43, 100)}, (50, 100), "inside (2.1-21.9, n=3)"),
+        # deficits 0, 1, 2 (100, 99, 98 of 200 against 100 of 200): 1 +- 4.97; 12.5 outside
+        ({0: (100, 200), 1: (99, 200), 2: (98, 200)}, (100, 200), "outside (-4.0-6.0, n=3)"),
+        # just inside and just outside at the published centre, 12.5: deficits 7, 8, 9
+        # give 8 +- 4.97, up to 12.97; deficits 6, 7, 8 give 7 +- 4.97, up to 11.97
+        ({0: (93, 200), 1: (92, 200), 2: (91, 200)}, (100, 200), "inside (3.0-13.0, n=3)"),
+        ({0: (94, 200), 1: (93, 200), 2: (92, 200)}, (100, 200), "outside (2.0-12.0, n=3)"),
+        ({0: (45, 100), 1: (44, 100)}, (50, 100), "n < 3"),  # two draws: no interval
+    ],
+)
+def test_the_unpaired_interval_by_hand(small, large, cell):
+    got = _with_unpaired(_unpaired(small), {s: large for s in small})
+    assert got.prediction_unpaired == cell
+    assert got.ours == "0.0", "the paired deficit is judged as before, on its own runs"
+
+
+def test_a_diverged_draw_is_left_out_and_named_and_an_unfinished_one_waits():
+    small = {0: (45, 100), 1: (44, 100), 2: (0, 100), 3: (43, 100)}
+    unpaired = _unpaired(small, status={2: "diverged", 3: "running"})
+    got = _with_unpaired(unpaired, {s: (50, 100) for s in small})
+    assert got.prediction_unpaired == "n < 3; diverged, left out: seed 2"
+
+
+def test_without_unpaired_runs_the_cell_stays_empty():
+    got = row({0: (85, 100), 1: (90, 100), 2: (100, 100)}, {s: (100, 100) for s in range(3)})
+    assert got.prediction_unpaired == ""

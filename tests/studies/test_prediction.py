@@ -2,9 +2,11 @@
 
 import math
 
+import pandas as pd
 import pytest
 from scipy import stats
 
+from neuroarm.studies.prediction.blocks import _unpaired_clause
 from neuroarm.studies.prediction.measure import Target, prediction_cell, prediction_interval
 
 
@@ -82,3 +84,12 @@ def test_every_published_claim_of_a_value_has_its_target():
     assert targets["fig5d_p"] == Target(0.011, log=True)
     assert targets["fig5a_all_timeouts"] == Target(100.0)
     assert targets["fig5c_test_mean"] == Target(559.529)
+
+
+def test_the_prediction_block_names_the_unpaired_cell_where_there_is_one():
+    rows = pd.DataFrame({"prediction_unpaired": [None, "outside (2.0-12.0, n=10)", None]})
+    assert _unpaired_clause(rows) == (
+        " Fig 2's deficit from unpaired draws (targets apart): outside (2.0-12.0, n=10)."
+    )
+    assert _unpaired_clause(rows.iloc[[0, 2]]) == ""  # not run yet
+    assert _unpaired_clause(pd.DataFrame({"prediction": ["x"]})) == ""  # an older report

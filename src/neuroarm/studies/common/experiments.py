@@ -73,6 +73,10 @@ EXPERIMENTS = (
     _grid("fig5_training_variants", "Fig 5", "task_name", "variant"),
     _grid("load_sensitivity", "Load", ("load", "learning_rate"), "load, lr"),
 )
+# Fig 2's 2500-neuron runs on targets drawn apart from the 5000-neuron runs' (task.target_seed
+# = 1000 + seed; src/neuroarm/data/prediction_unpaired_rule.md): only the deficit's
+# unpaired interval reads them (collect_unpaired), no figure
+UNPAIRED = Experiment("fig2_unpaired", "Fig 2", "n_neurons", (2500,), "neurons")
 FIG5_PANELS = {
     "no_learning": "A: lr 0 throughout",
     "frozen_test": "B: lr 0 in test",
@@ -156,44 +160,58 @@ def collect(
     ``keep``, if given, takes a run's stored config and says whether the run counts
     (e.g. only the runs of one reading: two readings' runs of a condition and seed
     would otherwise compete for one place)."""
+    runs = _kept_runs(results_root, keep)
+    return {exp.name: _conditions(runs, exp) for exp in EXPERIMENTS}
+
+
+def collect_unpaired(
+    results_root: Path, keep: Callable[[DictConfig], bool] | None = None
+) -> dict[Any, ConditionRuns]:
+    """:data:`UNPAIRED`'s runs as :func:`collect` finds an experiment's: value -> runs."""
+    return _conditions(_kept_runs(results_root, keep), UNPAIRED)
+
+
+def _kept_runs(results_root: Path, keep: Callable[[DictConfig], bool] | None) -> pd.DataFrame:
     runs = find_runs(results_root)
     if keep is not None and not runs.empty:
         configs = [Path(d) / CONFIG_FILE for d in runs.run_dir]
         runs = runs[[c.exists() and keep(OmegaConf.load(c)) for c in configs]]
-    study: dict[str, dict[Any, ConditionRuns]] = {e.name: {} for e in EXPERIMENTS}
+    return runs
+
+
+def _conditions(runs: pd.DataFrame, exp: Experiment) -> dict[Any, ConditionRuns]:
+    """The conditions of ``exp`` that have runs: one run per seed, of the first profile
+    of PROFILE_PREFERENCE that has any (DuplicateRuns where two finished runs compete)."""
+    found: dict[Any, ConditionRuns] = {}
     if runs.empty:
-        return study
-    for exp in EXPERIMENTS:
-        mine = runs[runs.experiment == exp.name]
-        for value in exp.values:
-            rows = mine[[_matches(r, exp.keys, value) for _, r in mine.iterrows()]]
-            for profile in PROFILE_PREFERENCE:
-                chosen = rows[rows.get("profile", pd.Series("paper", rows.index)) == profile]
-                if chosen.empty:
+        return found
+    mine = runs[runs.experiment == exp.name]
+    for value in exp.values:
+        rows = mine[[_matches(r, exp.keys, value) for _, r in mine.iterrows()]]
+        for profile in PROFILE_PREFERENCE:
+            chosen = rows[rows.get("profile", pd.Series("paper", rows.index)) == profile]
+            if chosen.empty:
+                continue
+            condition = ConditionRuns(value, profile)
+            for _, row in chosen.sort_values("run_dir").iterrows():
+                if not readable(row.run_dir):
                     continue
-                condition = ConditionRuns(value, profile)
-                for _, row in chosen.sort_values("run_dir").iterrows():
-                    if not readable(row.run_dir):
-                        continue
-                    seed = int(row.seed)
-                    if (
-                        condition.status.get(seed) in FINAL_STATUSES
-                        and row.status in FINAL_STATUSES
-                    ):
-                        raise DuplicateRuns(
-                            f"two finished runs of {exp.name} / {condition_label(exp, value)} "
-                            f"/ seed {seed} ({profile} scale): {condition.runs[seed]} and "
-                            f"{row.run_dir}; move one to another results root (a report "
-                            "takes one run per condition and seed)"
-                        )
-                    if seed not in condition.runs or row.status in FINAL_STATUSES:
-                        condition.runs[seed] = Path(row.run_dir)
-                        condition.status[seed] = str(row.status)
-                if not condition.runs:
-                    continue  # every run of this profile was unreadable
-                study[exp.name][value] = condition
-                break
-    return study
+                seed = int(row.seed)
+                if condition.status.get(seed) in FINAL_STATUSES and row.status in FINAL_STATUSES:
+                    raise DuplicateRuns(
+                        f"two finished runs of {exp.name} / {condition_label(exp, value)} "
+                        f"/ seed {seed} ({profile} scale): {condition.runs[seed]} and "
+                        f"{row.run_dir}; move one to another results root (a report "
+                        "takes one run per condition and seed)"
+                    )
+                if seed not in condition.runs or row.status in FINAL_STATUSES:
+                    condition.runs[seed] = Path(row.run_dir)
+                    condition.status[seed] = str(row.status)
+            if not condition.runs:
+                continue  # every run of this profile was unreadable
+            found[value] = condition
+            break
+    return found
 
 
 def finished_runs(

@@ -17,9 +17,9 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.studies.common import verdicts as v
-from neuroarm.studies.common.experiments import ConditionRuns
+from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
 from neuroarm.studies.common.stats import PhaseComparison, compare_phases
-from neuroarm.studies.prediction.measure import Target, prediction_cell
+from neuroarm.studies.prediction.measure import Target, prediction_cell, unpaired_deficit_cell
 from neuroarm.task.schedule import TEST, TRAIN
 
 POOLED = -1  # the "seed" of the pooled tasks of all seeds
@@ -40,6 +40,7 @@ class Row:
     seeds: str = ""
     spread: str = ""
     prediction: str = ""  # prediction_rule.md: the published value in the method's 95% PI?
+    prediction_unpaired: str = ""  # prediction_unpaired_rule.md: the same from unpaired draws
     profile: str = ""
 
     def as_dict(self) -> dict[str, str]:
@@ -273,6 +274,9 @@ class Comparison:
             row.spread = f"{per_seed.mean():.1f} ± {per_seed.std(ddof=1):.1f}"
             centre = float(np.mean(claim["range"]))  # the published "10-15%"
             row.prediction = prediction_cell(per_seed.tolist(), Target(centre))
+            unpaired = self.study.get(UNPAIRED.name, {}).get(small)
+            if unpaired is not None:
+                row.prediction_unpaired = unpaired_deficit_cell(conditions[large], unpaired, centre)
         return row
 
     def rows(self) -> list[Row]:

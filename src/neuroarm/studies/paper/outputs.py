@@ -12,8 +12,10 @@ from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import find_runs
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
+    UNPAIRED,
     ConditionRuns,
     collect,
+    collect_unpaired,
     condition_label,
     published,
 )
@@ -73,7 +75,10 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     if not settings.paper_readings:
         return _outputs_of(settings, collect(settings.results_root), out, {}, None)[0]
     studies = {
-        key: collect(settings.results_root, keep=under_reading(name))
+        key: {
+            **collect(settings.results_root, keep=under_reading(name)),
+            UNPAIRED.name: collect_unpaired(settings.results_root, keep=under_reading(name)),
+        }
         for key, name in settings.paper_readings
     }
     (main, _), *others = settings.paper_readings

@@ -12,6 +12,7 @@ from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.saturation import input_line
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
+    UNPAIRED,
     ConditionRuns,
     condition_label,
     experiment,
@@ -93,8 +94,8 @@ def runs_markdown(study) -> str:
 
 def _runs_used(study) -> list[str]:
     lines = []
-    for exp in EXPERIMENTS:
-        for value, condition in study[exp.name].items():
+    for exp in (*EXPERIMENTS, UNPAIRED):
+        for value, condition in study.get(exp.name, {}).items():
             for seed in condition.seeds:
                 state = condition.status[seed] if condition.complete[seed] else "partial"
                 lines.append(
@@ -180,6 +181,10 @@ def comparison_markdown(
         "the published number have come from this method with another draw of the targets "
         'and the network?", by the rule committed before the runs it needs:\n',
         rule_text("prediction_rule.md"),
+        "\nFig 2's deficit has a second interval, `prediction_unpaired`, from draws whose two "
+        "ensemble sizes do not share their targets, by the amendment committed before its "
+        "runs:\n",
+        rule_text("prediction_unpaired_rule.md"),
         "\n## Numbers\n",
         markdown(rows),
         "\n## Runs used\n",

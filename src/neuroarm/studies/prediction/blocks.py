@@ -14,7 +14,8 @@ from neuroarm.studies.readings.names import SPEC_LEVELS, map_of_reading
 def prediction(root: Path) -> str:
     """The prediction column of each comparison of a reading on the reference's input map
     (prediction_rule.md) in a line: how many published values lie inside the method's 95%
-    prediction interval, and which lie outside it, with the seeds the interval rests on."""
+    prediction interval, and which lie outside it, with the seeds the interval rests on;
+    then Fig 2's deficit from unpaired draws (prediction_unpaired_rule.md), where run."""
     figures = root / "paper_figures"
     names = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
     lines = []
@@ -39,5 +40,17 @@ def prediction(root: Path) -> str:
             f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
             f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
             + (f"; outside: {named}." if named else "; none outside.")
+            + _unpaired_clause(rows)
         )
     return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"
+
+
+def _unpaired_clause(rows: pd.DataFrame) -> str:
+    """' Fig 2's deficit from unpaired draws: <cell>.' where the comparison has the cell."""
+    if "prediction_unpaired" not in rows:
+        return ""
+    cells = rows.prediction_unpaired.fillna("")
+    cells = cells[cells != ""]
+    if cells.empty:
+        return ""
+    return f" Fig 2's deficit from unpaired draws (targets apart): {cells.iloc[0]}."
