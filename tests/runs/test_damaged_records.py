@@ -266,8 +266,9 @@ def _copy_record(run_dir: Path, root: Path) -> Path:
     ("damage", "why"),
     [
         (None, None),
-        (lambda d: (d / "metadata.json").write_text("<<<<<<< HEAD\n"), "cannot be read"),
-        (lambda d: (d / "metadata.json").write_text("[]"), "holds no run status"),
+        (lambda d: (d / "metadata.json").write_text("<<<<<<< HEAD\n"), "is not valid JSON"),
+        (lambda d: (d / "metadata.json").write_text("[]"), "is not a run's metadata"),
+        (lambda d: (d / "metadata.json").write_text("{}"), "metadata.json has no status"),
         (lambda d: (d / "metadata.json").unlink(), "tasks.parquet without metadata.json"),
         (lambda d: (d / CONFIG_FILE).write_text(""), "empty or missing config.yaml"),
         (lambda d: (d / TASKS_TABLE).unlink(), "without its tasks.parquet"),
@@ -311,7 +312,7 @@ def test_the_report_refuses_a_damaged_record_unless_told_to_skip(finished, tmp_p
     refused = subprocess.run(args, capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert refused.returncode == 4, refused.stderr
     assert refused.stderr.strip().count("\n") == 0
-    assert f"damaged run record {record}: metadata.json cannot be read" in refused.stderr
+    assert f"damaged run record {record}: metadata.json is not valid JSON" in refused.stderr
     assert not any((tmp_path / "out").rglob("*.*")), "nothing written"
     skipped = subprocess.run([*args, "skip_damaged=true"], capture_output=True, text=True,
                              cwd=tmp_path, timeout=300)  # fmt: skip

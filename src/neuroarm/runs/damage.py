@@ -4,12 +4,17 @@ there is one, unless ``skip_damaged=true``)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, TASKS_TABLE
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    FINAL_STATUSES,
+    METADATA_FILE,
+    TASKS_TABLE,
+    metadata_problem,
+)
 
 RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
 
@@ -17,20 +22,18 @@ RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
 def damage_of(run_dir: Path) -> str | None:
     """Why the record in ``run_dir`` cannot be read as written, or None if it can.
 
-    Damaged: a ``metadata.json`` that is not a JSON object with a ``status``; a finished
+    Damaged: a ``metadata.json`` that is not a run's metadata
+    (:func:`~neuroarm.runs.records.metadata_problem`, as a run judges it); a finished
     record (complete or diverged) without a readable ``tasks.parquet`` or with an empty
     or missing ``config.yaml``; a ``tasks.parquet`` without ``metadata.json``. An
     unfinished run (``running``) is not damaged: it is not in any report yet.
     """
-    meta_path, table = run_dir / METADATA_FILE, run_dir / TASKS_TABLE
-    if not meta_path.exists():
+    table = run_dir / TASKS_TABLE
+    problem, meta = metadata_problem(run_dir)
+    if problem == "is missing":
         return f"{TASKS_TABLE} without {METADATA_FILE}" if table.exists() else None
-    try:
-        meta = json.loads(meta_path.read_text())
-    except (OSError, ValueError) as error:
-        return f"{METADATA_FILE} cannot be read ({type(error).__name__})"
-    if not isinstance(meta, dict) or "status" not in meta:
-        return f"{METADATA_FILE} holds no run status"
+    if problem is not None:
+        return f"{METADATA_FILE} {problem}"
     if meta["status"] not in FINAL_STATUSES:
         return None
     config = run_dir / CONFIG_FILE

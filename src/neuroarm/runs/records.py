@@ -157,6 +157,29 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
     return json.loads((Path(run_dir) / METADATA_FILE).read_text())
 
 
+def metadata_problem(run_dir: Path) -> tuple[str | None, dict[str, Any]]:
+    """What keeps ``metadata.json`` from being a run's metadata, and what it holds.
+
+    The problem is one of "is missing", "cannot be read", "is not valid JSON" (a write
+    cut short, merge conflict markers), "is not a run's metadata" (not a JSON object)
+    and "has no status";
+    None with the metadata where it is a run's. The run (whether to start over) and the
+    reports (whether a record is damaged) both judge a record by it."""
+    try:
+        metadata = read_metadata(run_dir)
+    except FileNotFoundError:
+        return "is missing", {}
+    except ValueError:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        return "is not valid JSON", {}
+    except OSError:
+        return "cannot be read", {}
+    if not isinstance(metadata, dict):
+        return "is not a run's metadata", {}
+    if "status" not in metadata:
+        return "has no status", metadata
+    return None, metadata
+
+
 def load_tasks(run_dir: Path) -> pd.DataFrame:
     """The task table of a run: the parquet file if complete, else the live log.
 

@@ -32,6 +32,7 @@ from neuroarm.runs.records import (
     TASKS_TABLE,
     DamagedRecord,
     load_tasks,
+    metadata_problem,
     read_metadata,
     task_lines,
 )
@@ -72,18 +73,7 @@ def completed_record(cfg: DictConfig) -> Path | None:
             f"run_name: {run_dir} holds a run of a different config; "
             "choose another run_name or results_root, or set force=true to replace it"
         )
-    problem, metadata = None, {}
-    try:
-        metadata = read_metadata(run_dir)
-    except FileNotFoundError:
-        problem = "is missing"
-    except ValueError:
-        problem = "is not valid JSON"
-    else:
-        if not isinstance(metadata, dict):
-            problem = "is not a run's metadata"
-        elif "status" not in metadata:
-            problem = "has no status"
+    problem, metadata = metadata_problem(run_dir)
     if problem is not None:
         if cfg.force or not _holds_tasks(run_dir):
             # killed between writing config.yaml and metadata.json, or before its first
