@@ -25,7 +25,7 @@ Beside it, the closed loop's step time under each setting
 ``benchmarks/results/cpu_equality.md``. Run it on an otherwise idle machine.
 
 Across machines: each row gives its table's digest
-(:func:`neuroarm.runs.records.tasks_digest`), so the pinned row's digest in two
+(:func:`neuroarm.runs.table_digest.tasks_digest`), so the pinned row's digest in two
 machines' files (``--host``) says whether two real CPU kinds computed the same tasks.
 A setting that needs AVX-512 is not run on a CPU without it (its row says so): OpenBLAS
 would run instructions the CPU does not have.
@@ -45,7 +45,8 @@ from results import Recorder
 
 from neuroarm.benchmarking.run_parts import last_line
 from neuroarm.blas import cpu_flags
-from neuroarm.runs.records import load_tasks, task_differences, tasks_digest
+from neuroarm.runs.records import load_tasks, task_differences
+from neuroarm.runs.table_digest import tasks_digest
 
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
 # AVX2 machine runs

@@ -26,24 +26,35 @@ def test_one_at_a_time_wins_where_its_median_is_higher():
 
 @pytest.fixture
 def sleeper(tmp_path):
+    """A stand-in run that sleeps 0.3 s and writes when it ran to ``<root>/<seed>.txt``."""
     script = tmp_path / "run.py"
     script.write_text(
         textwrap.dedent("""
         import sys, time
-        assert sys.argv[1].startswith("seed=")
-        time.sleep(0.6)
+        from pathlib import Path
+        args = dict(a.split("=", 1) for a in sys.argv[1:])
+        start = time.monotonic()
+        time.sleep(0.3)
+        Path(args["results_root"], args["seed"] + ".txt").write_text(f"{start} {time.monotonic()}")
     """)
     )
     return script
 
 
-def test_the_lanes_run_two_at_a_time(sleeper, tmp_path):
-    lanes = run_block(sleeper, LANES, (0, 1, 2, 3), tmp_path, [])
-    serial = run_block(sleeper, ONE_AT_A_TIME, (0, 1, 2, 3), tmp_path, [])
-    # four 0.6 s runs: two rounds of two in lanes (about 1.2 s plus starts), four one
-    # after another (about 2.4 s plus starts)
-    assert 1.2 <= lanes.span_s < serial.span_s - 0.9
-    assert serial.span_s >= 2.4
+def _most_at_once(root) -> int:
+    """The most stand-in runs that were running at one instant (from their start and end)."""
+    spans = [tuple(map(float, p.read_text().split())) for p in root.glob("*.txt")]
+    return max(sum(s <= start < e for s, e in spans) for start, _ in spans)
+
+
+@pytest.mark.parametrize(("mode", "at_once"), [(LANES, 2), (ONE_AT_A_TIME, 1)])
+def test_the_lanes_run_two_at_a_time_and_one_at_a_time_runs_alone(sleeper, tmp_path, mode, at_once):
+    root = tmp_path / "root"
+    root.mkdir()
+    block = run_block(sleeper, mode, (0, 1, 2, 3), root, [])
+    assert sorted(p.stem for p in root.glob("*.txt")) == ["0", "1", "2", "3"]  # each ran once
+    assert _most_at_once(root) == at_once
+    assert block.span_s >= 0.3 * 4 / at_once  # the block's clock covers its runs
 
 
 def test_a_failed_run_is_an_error(tmp_path):

@@ -23,7 +23,6 @@ This module describes the files and reads them; :mod:`neuroarm.runs.recorder` wr
 
 from __future__ import annotations
 
-import hashlib
 import json
 import logging
 import math
@@ -212,7 +211,7 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     return tasks
 
 
-def _comparable(value: Any) -> Any:
+def comparable(value: Any) -> Any:
     """A table cell as ``==`` compares it: a list or array as a tuple of its values."""
     return tuple(np.asarray(value).tolist()) if isinstance(value, (list, np.ndarray)) else value
 
@@ -231,46 +230,13 @@ def task_differences(ours: pd.DataFrame, theirs: pd.DataFrame) -> list[str]:
                 f"{list(theirs.columns)} x {len(theirs)}"]  # fmt: skip
     found = []
     for column in columns:
-        mine, other = ours[column].map(_comparable), theirs[column].map(_comparable)
+        mine, other = ours[column].map(comparable), theirs[column].map(comparable)
         same = (mine == other) | (mine.isna() & other.isna())
         if not same.all():
             first = int(np.flatnonzero(~same.to_numpy())[0])
             found.append(f"{column}: {int((~same).sum())} tasks differ, the first task {first} "
                          f"({mine.iloc[first]} against {other.iloc[first]})")  # fmt: skip
     return found
-
-
-def _exact_text(value: Any) -> str:
-    """A cell as text that names its value exactly: floats in hexadecimal (every bit),
-    lists element by element, NaN and missing values as ``nan``."""
-    value = _comparable(value)
-    if isinstance(value, tuple):
-        return "(" + ",".join(_exact_text(v) for v in value) + ")"
-    if isinstance(value, (bool, np.bool_)):
-        return str(bool(value))
-    if isinstance(value, (float, np.floating)):
-        return "nan" if math.isnan(value) else float(value).hex()
-    if value is None or value is pd.NA:
-        return "nan"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    return str(value)
-
-
-def tasks_digest(tasks: pd.DataFrame) -> str:
-    """One SHA-256 of a task table, every column but the wall time, each value exactly.
-
-    Two tables of the same code have the same digest exactly where
-    :func:`task_differences` finds nothing, so two machines can compare their tables by
-    one short string. The hashed text is ``column:value;value;...``, one line per column
-    in the table's order (:func:`_exact_text`: a float in hexadecimal, so ``3`` and
-    ``3.0`` differ, as the same code never writes both)."""
-    lines = [
-        f"{column}:" + ";".join(_exact_text(v) for v in tasks[column])
-        for column in tasks.columns
-        if column not in TIMING_COLUMNS
-    ]
-    return hashlib.sha256("\n".join(lines).encode()).hexdigest()
 
 
 def readable(run_dir: Path) -> bool:

@@ -5,7 +5,8 @@ import hashlib
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import task_differences, tasks_digest
+from neuroarm.runs.records import task_differences
+from neuroarm.runs.table_digest import tasks_digest
 
 
 def _table(final_error: float = 0.015, wall_s: float = 1.5) -> pd.DataFrame:
