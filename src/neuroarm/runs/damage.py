@@ -12,6 +12,7 @@ from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     METADATA_FILE,
+    METADATA_MISSING,
     TASKS_TABLE,
     metadata_problem,
 )
@@ -30,7 +31,7 @@ def damage_of(run_dir: Path) -> str | None:
     """
     table = run_dir / TASKS_TABLE
     problem, meta = metadata_problem(run_dir)
-    if problem == "is missing":
+    if problem == METADATA_MISSING:
         return f"{TASKS_TABLE} without {METADATA_FILE}" if table.exists() else None
     if problem is not None:
         return f"{METADATA_FILE} {problem}"

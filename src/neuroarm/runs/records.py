@@ -156,18 +156,21 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
     return json.loads((Path(run_dir) / METADATA_FILE).read_text())
 
 
+METADATA_MISSING = "is missing"  # metadata_problem's word for a record without the file
+
+
 def metadata_problem(run_dir: Path) -> tuple[str | None, dict[str, Any]]:
     """What keeps ``metadata.json`` from being a run's metadata, and what it holds.
 
-    The problem is one of "is missing", "cannot be read", "is not valid JSON" (a write
-    cut short, merge conflict markers), "is not a run's metadata" (not a JSON object)
-    and "has no status";
-    None with the metadata where it is a run's. The run (whether to start over) and the
-    reports (whether a record is damaged) both judge a record by it."""
+    The problem is one of :data:`METADATA_MISSING`, "cannot be read", "is not valid
+    JSON" (a write cut short, merge conflict markers), "is not a run's metadata" (not a
+    JSON object) and "has no status"; None with the metadata where it is a run's. The
+    run (whether to start over) and the reports (whether a record is damaged) both
+    judge a record by it."""
     try:
         metadata = read_metadata(run_dir)
     except FileNotFoundError:
-        return "is missing", {}
+        return METADATA_MISSING, {}
     except ValueError:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
         return "is not valid JSON", {}
     except OSError:
