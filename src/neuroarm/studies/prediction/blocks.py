@@ -49,7 +49,7 @@ def _unpaired_clause(rows: pd.DataFrame) -> str:
     """' Fig 2's deficit from unpaired draws: <cell>.' where the comparison has the cell."""
     if "prediction_unpaired" not in rows:
         return ""
-    cells = rows.prediction_unpaired.fillna("")
+    cells = rows.prediction_unpaired.dropna().astype(str)
     cells = cells[cells != ""]
     if cells.empty:
         return ""
