@@ -2,6 +2,7 @@
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import pandas as pd
 import pytest
@@ -9,13 +10,14 @@ import pytest
 from neuroarm.config.digest import config_digest
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.runs.runner import run
+from neuroarm.studies.controllers.blocks import controllers
 from neuroarm.studies.controllers.energy import (
     EnergyConstants,
     dense_macs_per_step,
     dense_uj_per_step,
 )
 from neuroarm.studies.controllers.energy import neuromorphic_uj_per_step as neuromorphic
-from neuroarm.studies.controllers.measure import collect, summary
+from neuroarm.studies.controllers.measure import collect, comparison_words, summary
 from neuroarm.task.schedule import TEST
 
 CONSTANTS = EnergyConstants(23.6, 120.0, 81.0, 4.6, 5.0)
@@ -137,3 +139,69 @@ def test_the_run_plot_shows_spikes_per_task_below_the_learning_curve(tiny_config
     assert len(with_activity.axes) == 2
     assert "spikes per step" in with_activity.axes[1].get_ylabel()
     assert len(curves.learning_curve_with_activity("run", pd_only).axes) == 1
+
+
+def _row(reached, test_mean, by_seed=None, **columns):
+    by_seed = by_seed or f"{reached:.1f}"
+    return SimpleNamespace(reached_pct=reached, test_mean=test_mean,
+                           reached_pct_by_seed=by_seed, **columns)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("snn", "integral", "words"),
+    [
+        # reach 1.0 point apart is alike, 1.01 is a lead; 100 against 105 steps is within
+        # 5% of 105 (5.25), 94 against 100 is not (6 > 5)
+        ((81.0, 100.0), (80.0, 105.0), "the SNN and the integral term do alike"),
+        ((81.01, 100.0), (80.0, 100.0), "the SNN does better than the integral term"),
+        ((80.0, 94.0), (80.0, 100.0), "the SNN does better than the integral term"),
+        ((80.0, 100.0), (80.0, 94.0), "the integral term does better than the SNN"),
+        ((78.0, 500.0), (84.0, 600.0),
+         "mixed: the integral term reaches more targets, the SNN is faster in test"),
+        ((90.0, 700.0), (80.0, 600.0),
+         "mixed: the SNN reaches more targets, the integral term is faster in test"),
+    ],
+)  # fmt: skip
+def test_the_comparison_words_name_each_outcome_at_its_tie(snn, integral, words):
+    assert comparison_words(_row(*integral), _row(*snn)) == f"{words} (one seed)."
+
+
+def test_the_comparison_counts_the_seeds_where_the_snn_reaches_more():
+    snn = _row(80.0, 557.0, "78.5, 78.5, 83.1")
+    integral = _row(84.6, 667.0, "100.0, 53.8, 100.0")
+    assert comparison_words(integral, snn).endswith(
+        "; the SNN reaches more targets on 1 of 3 seeds."
+    )
+
+
+def test_the_readme_block_reads_the_default_input_with_its_clipped_twin(tmp_path):
+    (tmp_path / "paper_figures").mkdir()
+    rows = [
+        ("gravity x4 / mid", "PD only", "none", 0.0, 2000.0),
+        ("gravity x4 / mid", "PD + integral term", "none", 83.3, 856.0),
+        ("gravity x4 / mid", "PD + SNN (the paper's)", "joint_range", 98.1, 409.0),
+        ("gravity x4 / mid / scaling calibrate / map tfww", "PD + SNN (the paper's)",
+         "calibrate", 81.0, 867.0),
+    ]  # fmt: skip
+    pd.DataFrame(
+        [
+            {
+                "reading": r,
+                "scale": "paper scale",
+                "controller": c,
+                "input_scaling": s,
+                "seeds": "0",
+                "reached_pct": p,
+                "reached_pct_by_seed": f"{p:.1f}",
+                "test_mean": m,
+            }
+            for r, c, s, p, m in rows
+        ]
+    ).to_csv(tmp_path / "paper_figures" / "controllers.csv", index=False)
+    assert controllers(tmp_path) == (
+        "- gravity x4 / mid, paper scale (seed 0): the SNN 98.1% reached, test mean 409 "
+        "steps; the integral term 83.3% reached, test mean 856 steps; PD only 0.0%; the SNN "
+        "does better than the integral term (one seed). The SNN on the clipped input: 81.0% "
+        "reached, test mean 867 steps.\n"
+    )
+    assert "not run yet" in controllers(tmp_path / "elsewhere")

@@ -18,6 +18,7 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+from neuroarm.studies.controllers import blocks as controllers_blocks
 from neuroarm.studies.default_reading import blocks as default_reading_blocks
 from neuroarm.studies.input_map import blocks as input_map_blocks
 from neuroarm.studies.input_scaling import report as input_scaling_report
@@ -45,6 +46,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "default-reading": default_reading_blocks.default_reading,
     "prediction": prediction_blocks.prediction,
     "variance": variance_blocks.variance,
+    "controllers": controllers_blocks.controllers,
 }
 
 

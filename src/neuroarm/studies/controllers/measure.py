@@ -14,6 +14,7 @@ import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -28,7 +29,7 @@ from neuroarm.studies.controllers.energy import (
     dense_uj_per_step,
     neuromorphic_uj_per_step,
 )
-from neuroarm.studies.readings.names import reading_of
+from neuroarm.studies.readings.names import reading_of, scaling_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "controllers"
@@ -113,6 +114,7 @@ def summary(
                 "reading": reading,
                 "scale": SCALES.get(scale, scale),
                 "controller": CONTROLLERS.get(controller, controller),
+                "input_scaling": scaling_of(cfg) if controller == "network" else "none",
                 "seeds": ",".join(str(r.seed) for r in group),
                 "tasks": len(tasks),
                 "reached_pct": 100.0 * float(tasks.reached.mean()),
@@ -177,29 +179,72 @@ def _energies(
     return neuro, dense_uj_per_step(macs, constants)
 
 
+REACH_TIE_POINTS = 1.0  # a reach rate this many points apart or fewer is "alike"
+TEST_MEAN_TIE = 0.05  # test means this fraction apart or closer are "alike"
+
+
+def _lead(snn: float, integral: float, tie: float) -> int:
+    """+1 where the SNN leads by more than ``tie``, -1 where the integral term does, 0."""
+    if abs(snn - integral) <= tie:
+        return 0
+    return 1 if snn > integral else -1
+
+
+def seeds_label(seeds: str) -> str:
+    """'seed 0' or 'seeds 0,1,2' from a table's ``seeds`` cell."""
+    return f"seed {seeds}" if "," not in str(seeds) else f"seeds {seeds}"
+
+
+def comparison_words(integral: Any, snn: Any) -> str:
+    """Which controller does better, outcome by outcome, as a sentence.
+
+    Descriptive, not a pre-registered rule: the reach rate over all tasks (more is better;
+    :data:`REACH_TIE_POINTS` apart or fewer is alike) and the test mean (fewer steps is
+    better; within :data:`TEST_MEAN_TIE` of the larger is alike). Where the seeds were
+    several, it adds on how many the SNN reached more targets, from
+    ``reached_pct_by_seed``."""
+    reach = _lead(snn.reached_pct, integral.reached_pct, REACH_TIE_POINTS)
+    larger = max(snn.test_mean, integral.test_mean)
+    speed = _lead(-snn.test_mean, -integral.test_mean, TEST_MEAN_TIE * larger)
+    if reach == speed == 0:
+        words = "the SNN and the integral term do alike"
+    elif reach >= 0 and speed >= 0:
+        words = "the SNN does better than the integral term"
+    elif reach <= 0 and speed <= 0:
+        words = "the integral term does better than the SNN"
+    else:
+        more = "the SNN" if reach > 0 else "the integral term"
+        faster = "the SNN" if speed > 0 else "the integral term"
+        words = f"mixed: {more} reaches more targets, {faster} is faster in test"
+    snn_seeds = [float(v) for v in str(snn.reached_pct_by_seed).split(", ")]
+    integral_seeds = [float(v) for v in str(integral.reached_pct_by_seed).split(", ")]
+    if len(snn_seeds) == 1 or len(snn_seeds) != len(integral_seeds):
+        return f"{words} (one seed)." if len(snn_seeds) == 1 else f"{words}."
+    pairs = zip(snn_seeds, integral_seeds, strict=True)
+    ahead = sum(_lead(a, b, REACH_TIE_POINTS) > 0 for a, b in pairs)
+    return f"{words}; the SNN reaches more targets on {ahead} of {len(snn_seeds)} seeds."
+
+
 def findings(table: pd.DataFrame) -> list[str]:
     """Plain sentences of what the numbers say, one per reading and scale."""
     sentences = []
     for (reading, scale), group in table.groupby(["reading", "scale"], sort=False):
         by = {row.controller: row for row in group.itertuples()}
         pd_only, integral, snn = (by.get(CONTROLLERS[k]) for k in ("none", "integral", "network"))
-        parts = [f"**{reading}, {scale}** (seeds {group.seeds.iloc[0]}):"]
-        for label, row in (("PD only", pd_only), ("the integral term", integral), ("the SNN", snn)):
-            if row is not None:
-                parts.append(
-                    f"{label} reaches {row.reached_pct:.1f}% of targets "
-                    f"(test mean {row.test_mean:.0f} steps);"
-                )
+        reaches = [
+            f"{label} reaches {row.reached_pct:.1f}% of targets (test mean {row.test_mean:.0f} "
+            "steps)"
+            for label, row in (("PD only", pd_only), ("the integral term", integral),
+                               ("the SNN", snn))
+            if row is not None
+        ]  # fmt: skip
+        parts = [
+            f"**{reading}, {scale}** ({seeds_label(group.seeds.iloc[0])}): " + "; ".join(reaches)
+        ]
         if integral is not None and snn is not None:
-            as_good = (
-                integral.reached_pct >= snn.reached_pct - 1.0
-                and integral.test_mean <= snn.test_mean * 1.05
-            )
-            parts.append(
-                "the integral term does as well as the SNN or better under this load."
-                if as_good
-                else "the SNN does better than the integral term under this load."
-            )
+            parts[0] += "; " + comparison_words(integral, snn)
+        else:
+            parts[0] += "."
         if snn is not None and not math.isnan(snn.energy_neuromorphic_uj):
             parts.append(
                 f"The SNN's adaptive term costs an estimated {snn.energy_neuromorphic_uj:.2f} uJ "
