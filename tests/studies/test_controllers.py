@@ -201,7 +201,7 @@ def test_the_readme_block_reads_the_default_input_with_its_clipped_twin(tmp_path
     assert controllers(tmp_path) == (
         "- gravity x4 / mid, paper scale (seed 0): the SNN 98.1% reached, test mean 409 "
         "steps; the integral term 83.3% reached, test mean 856 steps; PD only 0.0%; the SNN "
-        "does better than the integral term (one seed). The SNN on the clipped input: 81.0% "
-        "reached, test mean 867 steps.\n"
+        "does better than the integral term (one seed). On the clipped input the SNN had 81.0% "
+        "reached, test mean 867 steps: the integral term does better than the SNN (one seed).\n"
     )
     assert "not run yet" in controllers(tmp_path / "elsewhere")

@@ -16,7 +16,7 @@ def controllers(root: Path) -> str:
     """What the SNN buys, one line per reading and scale on the default input, from
     controllers.csv: each controller's reach rate (each seed's beside where there were
     several) and test mean, :func:`comparison_words`' sentence, and the SNN of the clipped
-    input at the same reading and scale where it was run."""
+    input at the same reading and scale, where it was run, with the sentence it gave."""
     path = root / "paper_figures" / "controllers.csv"
     frame = (
         pd.read_csv(path, dtype={"seeds": str, "reached_pct_by_seed": str})
@@ -40,7 +40,8 @@ def controllers(root: Path) -> str:
         line += "; " + comparison_words(integral, row) if integral is not None else "."
         clipped = _clipped(snn, row)
         if clipped is not None:
-            line += f" The SNN on the clipped input: {_outcome(clipped)}."
+            line += f" On the clipped input the SNN had {_outcome(clipped)}"
+            line += (": " + comparison_words(integral, clipped)) if integral is not None else "."
         lines.append(line)
     return "\n".join(lines) + "\n" if lines else "The controller comparison: not run yet.\n"
 
