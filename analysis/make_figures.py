@@ -16,7 +16,7 @@ leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 import hydra
 from omegaconf import DictConfig
 
-from neuroarm.cli import EXIT_DAMAGED_RECORD, run_app
+from neuroarm.cli import EXIT_DAMAGED_RECORD, EXIT_INVALID_CONFIG, run_app
 from neuroarm.runs.damage import damage_line, damaged_records
 from neuroarm.studies.common.experiments import DuplicateRuns
 from neuroarm.studies.common.settings import AnalysisSettings
@@ -31,12 +31,14 @@ def main(cfg: DictConfig) -> None:
     try:
         settings = AnalysisSettings.from_config(cfg)
     except ValueError as error:
-        sys.exit(f"neuroarm: invalid analysis config: {error}")
+        print(f"neuroarm: invalid analysis config: {error}", file=sys.stderr)
+        sys.exit(EXIT_INVALID_CONFIG)
     roots = dict.fromkeys(
-        [settings.results_root, settings.readings_root, settings.controllers_root]
+        [settings.results_root, settings.readings.results_root, settings.controllers.results_root]
     )
-    damaged = [found for root in roots for found in damaged_records(root)]
-    if damaged and not cfg.skip_damaged:
+    # a root of None: that study is not written
+    damaged = [found for root in roots if root is not None for found in damaged_records(root)]
+    if damaged and not settings.skip_damaged:
         print(f"neuroarm: {damage_line(damaged)}", file=sys.stderr)
         sys.exit(EXIT_DAMAGED_RECORD)
     try:

@@ -1,10 +1,11 @@
 # The analysis stage: python analysis/make_figures.py (or make figures)
 defaults:
+  - analysis_schema   # the types (neuroarm.studies.common.settings.AnalysisSettings)
   - _self_
   - override hydra/job_logging: stdout
 
 results_root: results     # where reproduce/run.py wrote its runs
-out_dir: paper_figures
+out_dir: paper_figures    # where the figures, tables and reports are written
 n_resamples: 9999         # bootstrap resamples per CI
 seed: 0                   # seeds the bootstrap
 rolling_window: 20        # tasks in the learning curves' rolling mean
@@ -28,7 +29,7 @@ skip_damaged: false       # true: leave damaged run records out (each logged); f
 # A reading's name carries every factor where it differs from the default: the records
 # of the calibrated, clipped input are "... / scaling calibrate", and those made before
 # the input map was corrected to the reference's (sct) are also "... / map tfww".
-paper_readings:
+paper_readings:           # reading key: its name (as above)
   best_fit: gravity x4 / mid
   spec: gravity x4 / spec
   best_fit_calibrate: gravity x4 / mid / scaling calibrate
@@ -50,14 +51,14 @@ hydra:
 readings:
   results_root: runs      # the committed run records of the study (small files only)
   fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
-        fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]
+        fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]  # the claims its rule fits
   # the hold-out (src/neuroarm/data/readings_holdout_rule.md): Table 1 and the speed-up at
   # these target counts, and Fig 2's 2500 against 5000 neurons; it never chooses
-  holdout_targets: [5, 9]
+  holdout_targets: [5, 9]  # Table 1's target counts in the hold-out
 
 # The controller comparison: runs of +experiment=controllers under this root.
 controllers:
-  results_root: ${results_root}
+  results_root: ${results_root}  # where the runs of +experiment=controllers are
 # Energy per control step: an ESTIMATE from the activity counts (neuroarm/studies/controllers/energy.py).
 # Every constant is a published per-operation energy [pJ]; change them here.
 energy:

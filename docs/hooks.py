@@ -1,7 +1,9 @@
 """mkdocs hooks: the generated pages and the figures, from their one source.
 
 - ``<!-- generated: configuration -->`` in a page is replaced by the configuration
-  reference computed from the schema, the rules and conf/ (neuroarm.config.reference);
+  reference computed from the schema, the rules and conf/ (neuroarm.config.reference),
+  ``<!-- generated: analysis-configuration -->`` by that of conf/analysis.yaml
+  (neuroarm.studies.common.analysis_reference);
 - ``<!-- generated: benchmarks -->`` is replaced by every committed benchmark result,
   ``benchmarks/results/*.md`` (each names its machine, date, commit and load), so the
   speed tables are the measurements as written, never numbers typed into a page;
@@ -17,6 +19,7 @@ from mkdocs.structure.files import File
 
 ROOT = Path(__file__).resolve().parents[1]
 MARKER = "<!-- generated: configuration -->"
+ANALYSIS_MARKER = "<!-- generated: analysis-configuration -->"
 BENCHMARKS_MARKER = "<!-- generated: benchmarks -->"
 BENCHMARK_TITLES = {
     "targets": "The speed targets against the measurements below",
@@ -73,6 +76,10 @@ def on_page_markdown(markdown, page, config, files):
         from neuroarm.config.reference import reference_markdown
 
         markdown = markdown.replace(MARKER, reference_markdown())
+    if ANALYSIS_MARKER in markdown:
+        from neuroarm.studies.common.analysis_reference import analysis_reference_markdown
+
+        markdown = markdown.replace(ANALYSIS_MARKER, analysis_reference_markdown())
     if BENCHMARKS_MARKER in markdown:
         markdown = markdown.replace(BENCHMARKS_MARKER, benchmarks_markdown())
     return markdown

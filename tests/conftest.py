@@ -5,10 +5,11 @@ from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 import neuroarm.config.digest
 import neuroarm.config.schema  # noqa: F401  (registers the schemas with Hydra)
+from neuroarm.studies.common.settings import AnalysisSettings
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF_DIR = ROOT / "conf"
@@ -72,3 +73,29 @@ def tiny_config(compose_config, tmp_path) -> Callable[..., DictConfig]:
         return compose_config(*TINY, f"results_root={tmp_path / 'results'}", *overrides)
 
     return _tiny
+
+
+TEST_BUILD = {
+    "outputs": ["paper", "readings"],
+    "paper_readings": {},
+    "readings": {"results_root": None},
+    "controllers": {"results_root": None},
+}
+GROUPS = ("readings", "controllers", "energy")
+
+
+def analysis_settings(results_root: Path, out_dir: Path, **values):
+    """``conf/analysis.yaml`` composed as ``make figures`` composes it, then
+    :data:`TEST_BUILD` and ``values`` set over it (a group as a dict of its keys:
+    ``readings={"fit": [...]}``), as AnalysisSettings.
+
+    TEST_BUILD: a test build writes the paper's outputs and the readings report only,
+    counts every run whatever its reading, and never reads the committed records by
+    accident (the readings and controllers roots are None, not written), unless
+    ``values`` says otherwise."""
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose("analysis")
+    given = {**TEST_BUILD, "results_root": results_root, "out_dir": out_dir, **values}
+    for key, value in given.items():
+        OmegaConf.update(cfg, key, value, merge=key in GROUPS)
+    return AnalysisSettings.from_config(cfg)

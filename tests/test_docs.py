@@ -221,3 +221,12 @@ def test_the_learning_block_shows_the_reference_maps_readings_only(tmp_path):
     assert blocks.BLOCKS["learning"](tmp_path).splitlines()[2:] == [
         "| gravity x4 / mid | 3 | 1.0 [0, 2] | 2.0 [1, 3] | 3.0 [2, 4] |"
     ]
+
+
+def test_the_configuration_page_has_both_references():
+    page = (ROOT / "docs" / "reference" / "configuration.md").read_text()
+    hooks = _hooks()
+    assert hooks.MARKER in page and hooks.ANALYSIS_MARKER in page
+    rendered = hooks.on_page_markdown(page, None, None, None)
+    assert "| `readings.holdout_targets` | tuple[int, ...] | `[5, 9]` |" in rendered
+    assert "| `margin` | float | `0.15` | a fraction in (0, 1) |" in rendered

@@ -127,7 +127,7 @@ def test_the_precision_report_has_both_scales(tmp_path):
             record(precision.EXPERIMENT, bits, seed, steps)
         record(precision.PAPER_SCALE, bits, 0, steps if bits == 64 else steps[::-1])
     settings = SimpleNamespace(
-        results_root=tmp_path / "runs", n_resamples=200, seed=0, paper_readings=()
+        results_root=tmp_path / "runs", n_resamples=200, seed=0, paper_readings={}
     )
     written = report.write(settings, tmp_path / "out")
     text = (tmp_path / "out" / "precision.md").read_text()
@@ -168,7 +168,7 @@ def test_records_of_two_inputs_are_never_paired(compose_config, tmp_path):
     assert {name: sorted(runs) for name, runs in found.items()} == {
         "gravity x4 / mid": [64], "gravity x4 / mid / scaling calibrate": [32],
     }  # fmt: skip
-    readings = (("best_fit", "gravity x4 / mid"),)
+    readings = {"best_fit": "gravity x4 / mid"}
     settings = SimpleNamespace(results_root=tmp_path / "runs", n_resamples=200, seed=0,
                                paper_readings=readings)  # fmt: skip
     report.write(settings, tmp_path / "out")

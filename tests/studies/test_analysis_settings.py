@@ -1,17 +1,20 @@
 """conf/analysis.yaml, composed as make figures composes it, becomes AnalysisSettings:
-every key is read, and a bad value is refused before any report is written."""
+the schema types every key, the YAML holds every value, and a bad value is refused
+before any report is written."""
 
 import dataclasses
+import subprocess
+import sys
+import typing
 
 import pytest
-from conftest import CONF_DIR
+from conftest import CONF_DIR, ROOT
 from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from neuroarm.studies.common.settings import AnalysisSettings
-
-# read by analysis/make_figures.py itself, or Hydra's
-NOT_SETTINGS = {"skip_damaged", "hydra"}
+from neuroarm.studies.common.verdicts import DEFAULT_MARGIN
 
 
 def analysis_config(*overrides: str):
@@ -19,18 +22,46 @@ def analysis_config(*overrides: str):
         return compose("analysis", overrides=list(overrides))
 
 
-def test_every_key_of_the_analysis_config_is_a_setting():
-    cfg = analysis_config()
-    settings = AnalysisSettings.from_config(cfg)
-    fields = {f.name for f in dataclasses.fields(AnalysisSettings)}
-    # the nested groups give settings of their own names: readings.fit -> readings_fit
-    flat = {key for key in OmegaConf.to_container(cfg) if key not in NOT_SETTINGS}
-    grouped = {"readings", "controllers", "energy"}
-    assert flat - grouped <= fields
-    assert {"readings_root", "readings_fit", "readings_holdout_targets"} <= fields
-    assert settings.paper_readings[0] == ("best_fit", "gravity x4 / mid")
-    assert settings.readings_fit == tuple(cfg.readings.fit)
-    assert settings.energy.synaptic_op_pj == cfg.energy.synaptic_op_pj
+def _keys(node) -> set[str]:
+    """Every key of a nested mapping, dotted: {"readings.fit", "seed", ...}."""
+    found = set()
+    for key, value in node.items():
+        if isinstance(value, dict) and key != "paper_readings":
+            found |= {f"{key}.{inner}" for inner in _keys(value)}
+        else:
+            found.add(key)
+    return found
+
+
+def _fields(cls, prefix: str = "") -> set[str]:
+    """Every field of a schema, dotted, nested schemas opened."""
+    hints, found = typing.get_type_hints(cls), set()
+    for field in dataclasses.fields(cls):
+        if dataclasses.is_dataclass(hints[field.name]):
+            found |= _fields(hints[field.name], f"{prefix}{field.name}.")
+        else:
+            found.add(prefix + field.name)
+    return found
+
+
+def test_the_yaml_gives_a_value_to_every_key_of_the_schema_and_no_other():
+    raw = OmegaConf.to_container(OmegaConf.load(CONF_DIR / "analysis.yaml"))
+    raw.pop("defaults"), raw.pop("hydra")
+    assert _keys(raw) == _fields(AnalysisSettings)
+
+
+def test_the_composed_config_is_the_settings_object():
+    settings = AnalysisSettings.from_config(analysis_config())
+    assert isinstance(settings, AnalysisSettings)
+    assert next(iter(settings.paper_readings.items())) == ("best_fit", "gravity x4 / mid")
+    assert settings.readings.fit[0] == "fig5a_all_timeouts"
+    assert settings.readings.holdout_targets == (5, 9)
+    assert settings.controllers.results_root == settings.results_root  # ${results_root}
+    assert settings.energy.synaptic_op_pj == 23.6
+
+
+def test_the_verdicts_default_margin_is_the_configs():
+    assert OmegaConf.load(CONF_DIR / "analysis.yaml").margin == DEFAULT_MARGIN
 
 
 @pytest.mark.parametrize(
@@ -38,7 +69,10 @@ def test_every_key_of_the_analysis_config_is_a_setting():
     [
         ("n_resamples=99", "n_resamples=99 is not allowed"),
         ("margin=1.0", "margin=1.0 is not allowed"),
+        ("margin=0.0", "margin=0.0 is not allowed"),
+        ("rolling_window=0", "rolling_window=0 is not allowed"),
         ("outputs=[paper,nothing]", "is not allowed: a subset of"),
+        ("energy.mac_pj=-0.1", "energy.mac_pj=-0.1 is not allowed"),
     ],
 )
 def test_a_bad_analysis_value_is_refused(override, message):
@@ -46,6 +80,26 @@ def test_a_bad_analysis_value_is_refused(override, message):
         AnalysisSettings.from_config(analysis_config(override))
 
 
+@pytest.mark.parametrize("override", ["n_resamples=many", "readings.fit=3", "no_such_key=1"])
+def test_a_wrong_type_or_unknown_key_is_refused_while_composing(override):
+    with pytest.raises(ConfigCompositionException):
+        analysis_config(override)
+
+
 def test_a_value_just_inside_is_taken():
-    settings = AnalysisSettings.from_config(analysis_config("n_resamples=100", "margin=0.99"))
-    assert (settings.n_resamples, settings.margin) == (100, 0.99)
+    settings = AnalysisSettings.from_config(
+        analysis_config("n_resamples=100", "margin=0.99", "rolling_window=1", "energy.mac_pj=0")
+    )
+    assert (settings.n_resamples, settings.margin, settings.rolling_window) == (100, 0.99, 1)
+
+
+def test_make_figures_refuses_a_bad_value_in_one_line_with_status_2(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "analysis/make_figures.py", "margin=2", f"out_dir={tmp_path}"],
+        cwd=ROOT, capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "neuroarm: invalid analysis config: margin=2.0 is not allowed: a fraction in (0, 1)"
+    ]
+    assert not any(tmp_path.iterdir()), "nothing written"

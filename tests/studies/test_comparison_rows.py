@@ -290,7 +290,9 @@ def test_the_holdout_table_has_a_column_pair_per_stage_3_reading_with_holdout_ru
     screen = replace(first, name="screen", stage="readings_screen")
     elsewhere = replace(reading_with("fig3d_lr5e-5", {0: 650.0}), name="elsewhere")
     second = replace(reading_with("table1_t5", {0: 1200.0}), name="second")
-    settings = SimpleNamespace(readings_holdout_targets=(5,), n_resamples=9, seed=0, margin=0.10)
+    settings = SimpleNamespace(
+        readings=SimpleNamespace(holdout_targets=(5,)), n_resamples=9, seed=0, margin=0.10
+    )
     table = holdout_frame([screen, first, elsewhere, second], settings).set_index("number")
     assert list(table.columns) == ["published", "first", "first: verdict", "second",
                                    "second: verdict"]  # fmt: skip

@@ -173,9 +173,7 @@ def test_the_report_writes_one_row_per_experiment_and_reading(tmp_path):
 
     write_reading(tmp_path, "r", {"table1_t5": (spread(900, 16), spread(700, 50))},
                   stage="fig4_target_count", factor=4.0)  # fmt: skip
-    settings = SimpleNamespace(
-        results_root=tmp_path, paper_readings=(("spec", "gravity x4 / spec"),)
-    )
+    settings = SimpleNamespace(results_root=tmp_path, paper_readings={"spec": "gravity x4 / spec"})
     out = tmp_path / "out"
     out.mkdir()
     written = learning_report.write(settings, out)

@@ -2,17 +2,18 @@
 records whose distributions we know."""
 
 import json
+from pathlib import Path
 
 import matplotlib.image
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import analysis_settings
 from scipy import stats
 from synthetic import task_table
 
 from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
-from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.common.stats import (
     compare_phases,
 )
@@ -238,7 +239,7 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
 @pytest.mark.reports
 def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     out = tmp_path / "figures"
-    written = build(AnalysisSettings(fig4_root, out, n_resamples=N_RESAMPLES))
+    written = build(analysis_settings(fig4_root, out, n_resamples=N_RESAMPLES))
     names = {p.name for p in written}
     for stem in (
         "fig1_block_diagram",
@@ -279,7 +280,7 @@ def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
 def no_runs_build(tmp_path_factory):
     """What a build over a results root with no runs writes: (out folder, files)."""
     root = tmp_path_factory.mktemp("no_runs")
-    written = build(AnalysisSettings(root / "none", root / "out", n_resamples=200))
+    written = build(analysis_settings(root / "none", root / "out", n_resamples=200))
     return root / "out", written
 
 
@@ -353,16 +354,16 @@ def test_a_partial_run_gets_no_verdict(tmp_path):
 @pytest.mark.reports
 def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
     out = tmp_path / "figures"
-    build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
+    build(analysis_settings(fig4_root, out, n_resamples=200, outputs=["paper"]))
     before = (out / "comparison.md").read_text()
-    empty = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, outputs=("paper",))
+    empty = analysis_settings(tmp_path / "typo", out, n_resamples=200, outputs=["paper"])
     with pytest.raises(NoRuns, match=r"no runs of the paper's experiments under .*typo"):
         build(empty)
     write_run(tmp_path / "typo", "smoke", "tiny", train=[100], test=[100])  # not an experiment
     with pytest.raises(NoRuns):
         build(empty)
     assert (out / "comparison.md").read_text() == before
-    forced = AnalysisSettings(tmp_path / "typo", out, n_resamples=200, replace_with_empty=True)
+    forced = analysis_settings(tmp_path / "typo", out, n_resamples=200, replace_with_empty=True)
     build(forced)
     assert (out / "comparison.md").read_text() != before
 
@@ -376,14 +377,14 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(
     study = collect(fig4_root)
     assert 5 not in study["fig4_target_count"] and 4 in study["fig4_target_count"]
     assert "skipping" in caplog.text and "t5" in caplog.text
-    written = build(AnalysisSettings(fig4_root, tmp_path / "out", n_resamples=200))
+    written = build(analysis_settings(fig4_root, tmp_path / "out", n_resamples=200))
     assert sorted(p.name for p in written) == sorted(p.name for p in no_runs_build[1])
 
 
 @pytest.mark.reports
 def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_path, monkeypatch):
     out = tmp_path / "out"
-    build(AnalysisSettings(fig4_root, out, n_resamples=200, outputs=("paper",)))
+    build(analysis_settings(fig4_root, out, n_resamples=200, outputs=["paper"]))
     stored = {p.name: p.read_bytes() for p in out.iterdir()}
 
     def broken(*args, **kwargs):
@@ -391,7 +392,7 @@ def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_p
 
     monkeypatch.setattr(paper, "comparison_markdown", broken)
     with pytest.raises(RuntimeError, match="simulated failure"):
-        build(AnalysisSettings(fig4_root, out, n_resamples=200, seed=1, outputs=("paper",)))
+        build(analysis_settings(fig4_root, out, n_resamples=200, seed=1, outputs=["paper"]))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == stored, "no file replaced"
 
 
@@ -426,9 +427,9 @@ def test_two_readings_of_one_condition_are_told_apart(tmp_path):
 
 
 def test_published_numbers_are_marked_fit_or_hold_out():
-    settings = AnalysisSettings(
-        results_root=None, out_dir=None, readings_fit=("fig5a_all_timeouts",),
-        readings_holdout_targets=(5, 9),
+    settings = analysis_settings(
+        Path("runs"), Path("out"),
+        readings={"fit": ["fig5a_all_timeouts"], "holdout_targets": [5, 9]},
     )  # fmt: skip
     assert paper.claim_set("fig5a_all_timeouts", settings) == "fit"
     assert paper.claim_set("table1_9_p_value", settings) == "hold-out"

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT
+from conftest import ROOT, analysis_settings
 from omegaconf import OmegaConf
 from synthetic import task_table
 
@@ -13,7 +13,6 @@ from neuroarm.config.validation import validate
 from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.experiments import published
-from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.common.verdicts import NOT_RUN, REPRODUCED
 from neuroarm.studies.readings.grouping import assign_studies
 from neuroarm.studies.readings.measure import (
@@ -186,9 +185,9 @@ def test_a_hold_out_claim_never_changes_the_choice(tmp_path):
 def test_the_report_and_its_figures_are_written(tmp_path):
     write_reading(tmp_path / "runs", "paper_like", PAPER_LIKE, factor=2.0)
     write_reading(tmp_path / "runs", "no_timeouts", NO_TIMEOUTS, factor=1.0)
-    settings = AnalysisSettings(
+    settings = analysis_settings(
         tmp_path / "results", tmp_path / "out", n_resamples=N_RESAMPLES,
-        readings_root=tmp_path / "runs", readings_fit=tuple(FIT),
+        readings={"results_root": tmp_path / "runs", "fit": FIT},
     )  # fmt: skip
     names = {p.name for p in write(settings, tmp_path / "out")}
     assert names == {"readings.md", "readings.csv", "readings.png", "sensitivity.png"}
@@ -271,9 +270,9 @@ def test_every_screen_point_composes_and_validates(compose_config, condition):
 def test_a_stage_with_unmeasured_claims_chooses_nothing(tmp_path):
     partial = {k: PAPER_LIKE[k] for k in ("fig5a_no_learning", "fig3d_lr5e-5")}
     write_reading(tmp_path / "runs", "partial", partial, factor=2.0)
-    settings = AnalysisSettings(
+    settings = analysis_settings(
         tmp_path / "results", tmp_path / "out", n_resamples=N_RESAMPLES,
-        readings_root=tmp_path / "runs", readings_fit=tuple(FIT),
+        readings={"results_root": tmp_path / "runs", "fit": FIT},
     )  # fmt: skip
     write(settings, tmp_path / "out")
     report = (tmp_path / "out" / "readings.md").read_text()
@@ -308,9 +307,9 @@ def holdout_report(tmp_path, spec_holdout: dict) -> str:
     holdout = {"seeds": (0,), "stage": "readings_holdout"}
     write_reading(runs, "better", PAPER_HOLDOUT, factor=2.0, **holdout)
     write_reading(runs, "spec", spec_holdout, factor=4.0, **holdout)
-    settings = AnalysisSettings(
+    settings = analysis_settings(
         tmp_path / "results", tmp_path / "out", n_resamples=N_RESAMPLES,
-        readings_root=runs, readings_fit=tuple(FIT),
+        readings={"results_root": runs, "fit": FIT},
     )  # fmt: skip
     names = {p.name for p in write(settings, tmp_path / "out")}
     assert "readings_holdout.csv" in names
@@ -375,7 +374,7 @@ def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
                 "n_neurons": 5000, "n_targets": 3, "task_name": "paper"}  # fmt: skip
     (run_dir / METADATA_FILE).write_text(json.dumps(metadata))
     build(
-        AnalysisSettings(tmp_path / "runs", tmp_path / "out", n_resamples=200, outputs=("paper",))
+        analysis_settings(tmp_path / "runs", tmp_path / "out", n_resamples=200, outputs=["paper"])
     )
     report = (tmp_path / "out" / "comparison.md").read_text()
     assert "Runs under the reading(s): **gravity x4 / spec / scaling calibrate** (1 runs)" in report

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
+from pathlib import Path
 from typing import Any
 
 from hydra import compose, initialize_config_dir
@@ -36,29 +37,46 @@ GROUP_FILES = {
 
 
 def comments() -> dict[str, str]:
-    """Dotted key -> the comment beside it in conf/ (continuation lines joined)."""
+    """Dotted key -> the comment beside it in a run's conf/ files."""
     found: dict[str, str] = {}
     files = [("", CONF / "config.yaml")] + [(g, CONF / f) for g, f in GROUP_FILES.items()]
     for group, path in files:
-        stack: list[tuple[int, str]] = []
-        last = None
-        for line in path.read_text().splitlines():
-            match = COMMENT.match(line)
-            if match is None:
-                key_only = re.match(r"^(\s*)([\w+-]+):", line)
-                if key_only:
-                    indent = len(key_only[1])
-                    stack = [(i, k) for i, k in stack if i < indent] + [(indent, key_only[2])]
-                    last = None
-                elif last and line.strip().startswith("#"):  # a comment's next line
-                    found[last] += " " + line.strip().lstrip("#").strip()
-                continue
-            indent = len(match["indent"])
-            stack = [(i, k) for i, k in stack if i < indent] + [(indent, match["key"])]
-            dotted = ".".join(filter(None, [group, *[k for _, k in stack]]))
-            found[dotted] = match["comment"].strip()
-            last = dotted
+        found |= file_comments(path, group)
     return found
+
+
+def file_comments(path: Path, group: str = "") -> dict[str, str]:
+    """Dotted key (under ``group``) -> the comment beside it in one YAML file, its
+    continuation lines joined: the comment-only lines right below it, indented deeper
+    than its key, up to a blank line (a comment at the key's depth or less is a block
+    comment of what follows)."""
+    found: dict[str, str] = {}
+    stack: list[tuple[int, str]] = []
+    last, last_indent = None, 0
+    for line in path.read_text().splitlines():
+        if not line.strip():  # a blank line ends a comment
+            last = None
+            continue
+        match = COMMENT.match(line)
+        if match is None:
+            key_only = re.match(r"^(\s*)([\w+-]+):", line)
+            if key_only:
+                indent = len(key_only[1])
+                stack = [(i, k) for i, k in stack if i < indent] + [(indent, key_only[2])]
+                last = None
+            elif last and line.strip().startswith("#") and _indent(line) > last_indent:
+                found[last] += " " + line.strip().lstrip("#").strip()  # a comment's next line
+            continue
+        indent = last_indent = len(match["indent"])
+        stack = [(i, k) for i, k in stack if i < indent] + [(indent, match["key"])]
+        dotted = ".".join(filter(None, [group, *[k for _, k in stack]]))
+        found[dotted] = match["comment"].strip()
+        last = dotted
+    return found
+
+
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip())
 
 
 def default_config() -> DictConfig:
@@ -80,7 +98,8 @@ def _keys(cls: type, prefix: str = "") -> list[tuple[str, str]]:
     return rows
 
 
-def _shown(value: Any) -> str:
+def shown(value: Any) -> str:
+    """A default as the reference shows it: `null`, `[a, b]`, `text`."""
     if isinstance(value, DictConfig):
         value = OmegaConf.to_container(value, resolve=True)
     text = "null" if value is None else str(value)
@@ -103,12 +122,12 @@ def reference_markdown() -> str:
             for sub in cfg.load:
                 value = OmegaConf.select(cfg, f"load.{sub}")
                 meaning = notes.get(f"load.{sub}", "")
-                lines.append(f"| `load.{sub}` | | {_shown(value)} | | {meaning} |")
+                lines.append(f"| `load.{sub}` | | {shown(value)} | | {meaning} |")
             continue
         value = OmegaConf.select(cfg, key, throw_on_missing=False)
         rule = KEYED_RULES.get(key)
         allowed = rule.allowed if rule is not None else ""
         meaning = notes.get(key, "").replace("|", "\\|")
         kind = kind.replace("|", "or")
-        lines.append(f"| `{key}` | {kind} | {_shown(value)} | {allowed} | {meaning} |")
+        lines.append(f"| `{key}` | {kind} | {shown(value)} | {allowed} | {meaning} |")
     return "\n".join(lines) + "\n"

@@ -1,16 +1,27 @@
-"""What ``make figures`` is asked to write, and how: :class:`AnalysisSettings`, built from
-``conf/analysis.yaml`` by ``analysis/make_figures.py``."""
+"""What ``make figures`` is asked to write, and how: :class:`AnalysisSettings`, the typed
+schema of ``conf/analysis.yaml``.
+
+The schema is registered in Hydra's ConfigStore as ``analysis_schema``, which
+``conf/analysis.yaml`` names first in its defaults list, so Hydra type-checks every value
+and refuses an unknown key while it composes. The schema holds types only; every value,
+with its comment, is in the YAML. :meth:`AnalysisSettings.from_config` turns the composed
+config into the object (OmegaConf builds it); what a type cannot say (ranges, known
+outputs) its ``__post_init__`` checks, before any report is written.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from omegaconf import OmegaConf
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, OmegaConf
 
-from neuroarm.studies.common.verdicts import DEFAULT_MARGIN
 from neuroarm.studies.controllers.energy import EnergyConstants
+
+SCHEMA_NAME = "analysis_schema"
 
 # every study with outputs, in the order make figures writes them (studies.registry)
 OUTPUTS = (
@@ -28,55 +39,80 @@ OUTPUTS = (
 )
 
 
-@dataclass(frozen=True)
+# what a type cannot say: key -> (the check, what is allowed), for __post_init__ and the
+# configuration reference
+RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
+    "n_resamples": (lambda value: value >= 100, "an integer >= 100"),
+    "rolling_window": (lambda value: value >= 1, "an integer >= 1"),
+    "margin": (lambda value: 0 < value < 1, "a fraction in (0, 1)"),
+    "outputs": (lambda value: set(value) <= set(OUTPUTS), f"a subset of {list(OUTPUTS)}"),
+}
+
+
+@dataclass
+class ReadingsSettings:
+    """The readings study (``readings_rule.md``): where its records are (None: not
+    written), the claims its rule fits, and the hold-out's Table 1 target counts."""
+
+    results_root: Path | None = MISSING
+    fit: tuple[str, ...] = MISSING
+    holdout_targets: tuple[int, ...] = MISSING
+
+
+@dataclass
+class ControllersSettings:
+    """The controller comparison: where the runs of ``+experiment=controllers`` are
+    (None: not written)."""
+
+    results_root: Path | None = MISSING
+
+
+@dataclass
 class AnalysisSettings:
-    results_root: Path
-    out_dir: Path
-    n_resamples: int = 9999
-    seed: int = 0
-    rolling_window: int = 20
-    margin: float = DEFAULT_MARGIN
-    readings_root: Path | None = None
-    readings_fit: tuple[str, ...] = ()
-    readings_holdout_targets: tuple[int, ...] = (5, 9)
-    outputs: tuple[str, ...] = ("paper", "readings")
-    replace_with_empty: bool = False
-    controllers_root: Path | None = None
-    energy: EnergyConstants | None = None
-    # (key, reading name) of each reading the paper's outputs are made for: the first
-    # writes out_dir itself, each other out_dir/reading_<key>/; () counts every run
-    paper_readings: tuple[tuple[str, str], ...] = ()
+    """``conf/analysis.yaml``, key for key (each key's meaning is its comment there)."""
+
+    results_root: Path = MISSING
+    out_dir: Path = MISSING
+    n_resamples: int = MISSING
+    seed: int = MISSING
+    rolling_window: int = MISSING
+    margin: float = MISSING
+    outputs: tuple[str, ...] = MISSING
+    replace_with_empty: bool = MISSING
+    skip_damaged: bool = MISSING
+    # reading key -> reading name; the first writes out_dir itself, each other
+    # out_dir/reading_<key>/; empty counts every run
+    paper_readings: dict[str, str] = MISSING
+    readings: ReadingsSettings = MISSING
+    controllers: ControllersSettings = MISSING
+    energy: EnergyConstants = MISSING
 
     @classmethod
     def from_config(cls, cfg: Any) -> AnalysisSettings:
-        """The settings of a composed ``conf/analysis.yaml`` (each of its keys but
-        ``skip_damaged``, which the entry point reads, and Hydra's own)."""
-        return cls(
-            results_root=Path(cfg.results_root),
-            out_dir=Path(cfg.out_dir),
-            n_resamples=cfg.n_resamples,
-            seed=cfg.seed,
-            rolling_window=cfg.rolling_window,
-            margin=cfg.margin,
-            readings_root=Path(cfg.readings.results_root),
-            readings_fit=tuple(cfg.readings.fit),
-            readings_holdout_targets=tuple(cfg.readings.holdout_targets),
-            outputs=tuple(cfg.outputs),
-            replace_with_empty=cfg.replace_with_empty,
-            controllers_root=Path(cfg.controllers.results_root),
-            energy=EnergyConstants(**cfg.energy),
-            paper_readings=tuple(cfg.paper_readings.items()),
-        )
+        """The settings of a composed ``conf/analysis.yaml``; a value out of range is a
+        ValueError naming its key."""
+        return OmegaConf.to_object(cfg)
 
     def __post_init__(self) -> None:
-        if self.n_resamples < 100:
-            raise ValueError(f"n_resamples={self.n_resamples} is not allowed: an integer >= 100")
-        if self.rolling_window < 1:
-            raise ValueError(f"rolling_window={self.rolling_window} is not allowed: >= 1")
-        if not 0 < self.margin < 1:
-            raise ValueError(f"margin={self.margin} is not allowed: a fraction in (0, 1)")
-        if not set(self.outputs) <= set(OUTPUTS):
-            raise ValueError(f"outputs={list(self.outputs)} is not allowed: a subset of {OUTPUTS}")
+        for key, (allowed, words) in RULES.items():
+            value = getattr(self, key)
+            if not allowed(value):
+                shown = list(value) if isinstance(value, list | tuple) else value
+                raise ValueError(f"{key}={shown} is not allowed: {words}")
+        # OmegaConf builds the sequences as lists; the settings hold them as tuples
+        self.outputs = tuple(self.outputs)
+        self.readings.fit = tuple(self.readings.fit)
+        self.readings.holdout_targets = tuple(self.readings.holdout_targets)
+
+
+def register() -> None:
+    """Store the schema in Hydra's ConfigStore (idempotent)."""
+    ConfigStore.instance().store(name=SCHEMA_NAME, node=AnalysisSettings)
+
+
+# conf/analysis.yaml starts from this schema: importing this module (make_figures and the
+# tests do) makes it available to Hydra
+register()
 
 
 def reading_folders(root: Path) -> dict[str, str]:

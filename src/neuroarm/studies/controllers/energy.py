@@ -31,9 +31,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 PJ_PER_UJ = 1e6
+ALLOWED = "a number >= 0 [pJ]"  # every constant
 
 
-@dataclass(frozen=True)
+@dataclass
 class EnergyConstants:
     """Per-operation energies [pJ] (``conf/analysis.yaml``, ``energy``)."""
 
@@ -46,7 +47,7 @@ class EnergyConstants:
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
             if not (isinstance(value, int | float) and value >= 0 and value == value):
-                raise ValueError(f"energy.{name}={value} is not allowed: a number >= 0 [pJ]")
+                raise ValueError(f"energy.{name}={value} is not allowed: {ALLOWED}")
 
 
 def neuromorphic_uj_per_step(

@@ -48,11 +48,12 @@ SHOWN = {
 
 
 def write(settings: Any, out: Path) -> list[Path]:
-    """Write the comparison from ``settings.controllers_root`` (none without one) into
+    """Write the comparison from ``settings.controllers.results_root`` (none without one) into
     ``out``."""
-    if settings.controllers_root is None:
+    root = settings.controllers.results_root
+    if root is None:
         return []
-    runs = collect(settings.controllers_root)
+    runs = collect(root)
     table = summary(runs, settings.energy, settings.n_resamples, settings.seed)
     panels = []
     for (reading, scale, controller), group in grouped(runs).items():
@@ -65,7 +66,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     )
     written = figures.save(figure, out, "controllers", formats=("png",))
     written.append(write_text(out / "controllers.csv", table.to_csv(index=False)))
-    sweep = gain_sweep(settings.controllers_root)
+    sweep = gain_sweep(root)
     written.append(write_text(out / "controllers.md", report(table, settings, sweep)))
     return written
 

@@ -207,7 +207,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     from neuroarm.studies.learning.figures import learning_figure
 
     summaries, all_runs, all_curves, readings = [], [], [], {}
-    for key, name in settings.paper_readings:
+    for key, name in settings.paper_readings.items():
         frames = run_frames(settings.results_root, name)
         if not frames:
             continue

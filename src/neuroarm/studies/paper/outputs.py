@@ -79,16 +79,16 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
             **collect(settings.results_root, keep=under_reading(name)),
             UNPAIRED.name: collect_unpaired(settings.results_root, keep=under_reading(name)),
         }
-        for key, name in settings.paper_readings
+        for key, name in settings.paper_readings.items()
     }
-    (main, _), *others = settings.paper_readings
+    (main, _), *others = settings.paper_readings.items()
     written, counts = _geometry_outputs(settings, out), {}
     for key, name in others:
         if any(studies[key][exp.name] for exp in EXPERIMENTS):
             where = out / f"reading_{key}"
             files, counts[name] = _outputs_of(settings, studies[key], where, {}, name)
             written += files
-    main_name = dict(settings.paper_readings)[main]
+    main_name = settings.paper_readings[main]
     return written + _outputs_of(settings, studies[main], out, counts, main_name)[0]
 
 
@@ -121,9 +121,9 @@ def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
 def claim_set(row_id: str, settings: AnalysisSettings) -> str:
     """Which set of the readings study a published number belongs to: ``fit`` (chose the
     reading), ``hold-out`` (judged only after the choice) or '' (neither)."""
-    if row_id in settings.readings_fit:
+    if row_id in settings.readings.fit:
         return "fit"
-    return "hold-out" if row_id in holdout_ids(settings.readings_holdout_targets) else ""
+    return "hold-out" if row_id in holdout_ids(settings.readings.holdout_targets) else ""
 
 
 def _outputs_of(

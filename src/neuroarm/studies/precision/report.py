@@ -35,8 +35,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     """precision.md and precision.csv from the runs under ``settings.results_root``."""
     quick = runs_by_precision(settings.results_root)
     at_scale = runs_by_precision(settings.results_root, PAPER_SCALE)
-    readings = settings.paper_readings
-    default = readings[0][1] if readings else None
+    default = next(iter(settings.paper_readings.values()), None)
     lines = [
         "# 32 bits against 64: the same science? (`+experiment=precision`)",
         "",

@@ -53,7 +53,7 @@ def holdout_frame(readings: list[Reading], settings: Any) -> pd.DataFrame:
         if reading.stage != CONFIRM or not set(HOLDOUT_CONDITIONS) & set(reading.conditions):
             continue
         rows = holdout_rows(
-            reading, published(), tuple(settings.readings_holdout_targets),
+            reading, published(), settings.readings.holdout_targets,
             n_resamples=settings.n_resamples, seed=settings.seed, margin=settings.margin,
         )  # fmt: skip
         mine = pd.DataFrame(

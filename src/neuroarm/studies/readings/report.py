@@ -238,12 +238,12 @@ def _closest(frame: pd.DataFrame, claim_id: str, published_value: float | None) 
 
 
 def write(settings: Any, out: Path) -> list[Path]:
-    """Write the readings report from ``settings.readings_root`` (none without one);
+    """Write the readings report from ``settings.readings.results_root`` (none without one);
     return the files."""
-    if settings.readings_root is None:
+    if settings.readings.results_root is None:
         return []
-    readings = collect_readings(settings.readings_root)
-    claim_ids = list(settings.readings_fit)
+    readings = collect_readings(settings.readings.results_root)
+    claim_ids = list(settings.readings.fit)
     frame = rank_readings(
         readings,
         published(),
