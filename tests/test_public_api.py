@@ -48,7 +48,8 @@ def test_the_objects_compose_a_closed_loop_from_the_top_level():
 
 def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(tmp_path):
     """Built as pip builds it, unpacked outside the checkout and imported from there: the
-    public names and the default config, whose ``conf/`` files travel as package data."""
+    public names, the default config and a study's rule, whose ``conf/`` and rule files
+    travel as package data."""
     checkout = Path(__file__).resolve().parents[1]
     source = tmp_path / "source"
     source.mkdir()
@@ -74,6 +75,8 @@ def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(
         "print(neuroarm.__file__)\n"
         "print(CONF)\n"
         "print(compose().n_neurons)\n"
+        "from neuroarm.studies.common.rules import rule_text\n"
+        "print(len(rule_text('readings', 'readings_holdout_rule.md')))\n"
     )
     away = tmp_path / "elsewhere"
     away.mkdir()
@@ -82,10 +85,12 @@ def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(
         [sys.executable, "-c", code], cwd=away, env=env, capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr
-    package_file, conf, n_neurons = done.stdout.split()
+    package_file, conf, n_neurons, rule_length = done.stdout.split()
     assert Path(package_file).is_relative_to(installed)
     assert Path(conf).is_relative_to(installed) and (Path(conf) / "config.yaml").is_file()
     assert (
         int(n_neurons)
         == yaml.safe_load((checkout / "conf" / "config.yaml").read_text())["n_neurons"]
     )
+    rule = checkout / "src" / "neuroarm" / "studies" / "readings" / "readings_holdout_rule.md"
+    assert int(rule_length) == len(rule.read_text())

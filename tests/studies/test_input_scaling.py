@@ -1,6 +1,6 @@
 """The input-scaling rule's measures and thresholds, worked by hand
-(src/neuroarm/data/input_scaling_rule.md): the saturation label, a run's step-weighted
-fraction, the equal-step measure of 2500 against 5000 neurons and its verdict, and the
+(src/neuroarm/studies/input_scaling/input_scaling_rule.md): the saturation label, a run's
+step-weighted fraction, the equal-step measure of 2500 against 5000 neurons and its verdict, and the
 paired verdict's thresholds."""
 
 import math
@@ -23,7 +23,7 @@ from neuroarm.studies.input_scaling import measure as scaling
 
 
 def test_the_rule_states_the_codes_thresholds():
-    text = rule_text("input_scaling_rule.md")
+    text = rule_text("input_scaling", "input_scaling_rule.md")
     assert SATURATION_THRESHOLD == 0.05 and "more than 0.05 of its steps (5%)" in text
     assert (scaling.SIZE_MATTERS_BELOW, scaling.SIZE_DOES_NOT_FROM) == (0.25, 0.5)
     assert "below 0.25 in every pair" in text and "at least 0.5 in any pair" in text

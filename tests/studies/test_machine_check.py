@@ -59,7 +59,8 @@ def test_the_readme_sentence():
          "records' CPU": ["Xeon"] * 2, "reruns' CPU": ["AMD"] * 2}
     )  # fmt: skip
     assert machine_check_sentence(check, "on input A") == (
-        "- The machines' part (`src/neuroarm/data/machine_check_rule.md`), on input A: "
+        "- The machines' part (`src/neuroarm/studies/machine_check/machine_check_rule.md`), "
+        "on input A: "
         "cyclic training "
         "again on AMD against its records on Xeon: test mean [steps] +5.5 [-4.0, +15.0], "
         "sd 13.3 (10 seeds, no machine difference detected); test reach rate [points] +1.5 "

@@ -10,7 +10,7 @@ weighted by the tasks' steps:
 
 A run is input saturated when its ``input_clipped_fraction`` is above
 :data:`SATURATION_THRESHOLD`, the threshold fixed by the input-scaling rule
-(``src/neuroarm/data/input_scaling_rule.md``) before any of its runs. A record made
+(``src/neuroarm/studies/input_scaling/input_scaling_rule.md``) before any of its runs. A record made
 before the columns existed is "unmeasured".
 """
 

@@ -74,7 +74,7 @@ EXPERIMENTS = (
     _grid("load_sensitivity", "Load", ("load", "learning_rate"), "load, lr"),
 )
 # Fig 2's 2500-neuron runs on targets drawn apart from the 5000-neuron runs' (task.target_seed
-# = 1000 + seed; src/neuroarm/data/prediction_unpaired_rule.md): only the deficit's
+# = 1000 + seed; src/neuroarm/studies/prediction/prediction_unpaired_rule.md): only the deficit's
 # unpaired interval reads them (collect_unpaired), no figure
 UNPAIRED = Experiment("fig2_unpaired", "Fig 2", "n_neurons", (2500,), "neurons")
 FIG5_PANELS = {

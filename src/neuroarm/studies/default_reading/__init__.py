@@ -1,2 +1,2 @@
 """The default reading decided again on seeds no choice has seen
-(``src/neuroarm/data/default_reading_rule.md``)."""
+(``default_reading_rule.md``)."""

@@ -1,5 +1,5 @@
 """The default reading decided again on seeds no choice has seen
-(``src/neuroarm/data/default_reading_rule.md``).
+(``default_reading_rule.md``).
 
 The best fit (``reading=best_fit``) and the spec reading (``reading=spec``), both on the
 reference's input map ``sct`` at 64 bits, are each judged on the hold-out's 13 numbers

@@ -1,6 +1,6 @@
 """default_reading.md and default_reading.csv: the default reading decided again on seeds
 3-9, with its rule as committed before their runs
-(``src/neuroarm/data/default_reading_rule.md``), once under each input scaling."""
+(``default_reading_rule.md``), once under each input scaling."""
 
 from __future__ import annotations
 
@@ -72,7 +72,10 @@ def section(judged: list[Judged], table: pd.DataFrame) -> list[str]:
 
 def write(settings: Any, out: Path) -> list[Path]:
     parts, tables = (
-        ["# The default reading on unseen seeds\n", rule_text("default_reading_rule.md")],
+        [
+            "# The default reading on unseen seeds\n",
+            rule_text("default_reading", "default_reading_rule.md"),
+        ],
         [],
     )
     for scaling in SCALINGS:

@@ -1,1 +1,1 @@
-"""The input-map comparison, ``sct`` against ``tfww`` (``src/neuroarm/data/input_map_rule.md``)."""
+"""The input-map comparison, ``sct`` against ``tfww`` (``input_map_rule.md``)."""

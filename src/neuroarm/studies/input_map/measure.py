@@ -1,4 +1,4 @@
-"""The input-map comparison (``src/neuroarm/data/input_map_rule.md``): each ``sct`` run of
+"""The input-map comparison (``input_map_rule.md``): each ``sct`` run of
 the rule beside its ``tfww`` twin, the paired differences and their verdicts.
 
 The rule's runs are all under the calibrated scaling (every record before the

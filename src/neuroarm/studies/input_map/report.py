@@ -1,7 +1,7 @@
 """input_map.md and input_map.csv: the input-map rule, its pairs and its verdicts.
 
 The report opens with the rule as committed before its runs
-(``src/neuroarm/data/input_map_rule.md``), then gives the verdict of each number over all
+(``input_map_rule.md``), then gives the verdict of each number over all
 pairs and within each reading, and every pair's numbers.
 """
 
@@ -41,7 +41,7 @@ def report(frame: pd.DataFrame, left_out: list[str]) -> str:
     provisional = "" if len(frame) >= EXPECTED_PAIRS else " Not complete: verdicts provisional."
     parts = [
         "# The input map: sct (the reference's) against tfww (the earlier records)\n",
-        rule_text("input_map_rule.md"),
+        rule_text("input_map", "input_map_rule.md"),
         f"\nComplete pairs: {len(frame)} of {EXPECTED_PAIRS}.{provisional}\n",
     ]
     if left_out:

@@ -1,2 +1,2 @@
 """The input-scaling comparison, ``joint_range`` against ``calibrate``
-(``src/neuroarm/data/input_scaling_rule.md``)."""
+(``input_scaling_rule.md``)."""

@@ -1,4 +1,4 @@
-"""The input-scaling comparison (``src/neuroarm/data/input_scaling_rule.md``): each
+"""The input-scaling comparison (``input_scaling_rule.md``): each
 ``joint_range`` run of the rule beside its ``calibrate`` twin, the paired differences and
 their verdicts, the divergence counts, and whether the network's size matters.
 

@@ -1,7 +1,7 @@
 """input_scaling.md and input_scaling.csv: the input-scaling rule, its runs and verdicts.
 
 The report opens with the rule as committed before its runs
-(``src/neuroarm/data/input_scaling_rule.md``), then gives every run's numbers and
+(``input_scaling_rule.md``), then gives every run's numbers and
 saturation, the divergence counts, the paired verdicts over all pairs, per reading and
 per condition, and the check of whether the network's size matters.
 """
@@ -59,7 +59,7 @@ def report(results_root: Path) -> tuple[str, pd.DataFrame]:
     parts = [
         "# The input scaling: joint_range (the new default) against calibrate (the records "
         "made before it)\n",
-        rule_text("input_scaling_rule.md"),
+        rule_text("input_scaling", "input_scaling_rule.md"),
         f"\n`{NEW}` runs found: {n_new} of {EXPECTED_RUNS}; complete pairs: {len(frame)}."
         f"{provisional} Saturation of a record made before it was counted reads "
         "`unmeasured`.\n",

@@ -1,2 +1,2 @@
 """The machines' part in the pre-training comparison
-(``src/neuroarm/data/machine_check_rule.md``)."""
+(``machine_check_rule.md``)."""

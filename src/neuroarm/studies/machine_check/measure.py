@@ -1,4 +1,4 @@
-"""The machines' part in the pre-training comparison (``src/neuroarm/data/machine_check_rule.md``).
+"""The machines' part in the pre-training comparison (``machine_check_rule.md``).
 
 The cyclic strategy's ten runs made again on another CPU, paired by seed with the
 pre-training study's own cyclic records: per outcome (test mean [steps], test reach

@@ -6,7 +6,7 @@ claim of the paper, written from ``paper_figures/comparison.csv`` (the compariso
 Each line says what the paper says, what we measure (the seeds' mean ± standard
 deviation, and how many seeds), the verdict in words and, where a number is not
 reproduced, the clause the records give for it, by the method's 95% prediction interval
-(``src/neuroarm/data/prediction_rule.md``):
+(``src/neuroarm/studies/prediction/prediction_rule.md``):
 
 - the published value lies outside it: :data:`OUTSIDE`;
 - inside it: :data:`INSIDE`;

@@ -180,11 +180,11 @@ def comparison_markdown(
         'Not "does our number land near theirs?" (the verdict, unchanged by it) but "could '
         "the published number have come from this method with another draw of the targets "
         'and the network?", by the rule committed before the runs it needs:\n',
-        rule_text("prediction_rule.md"),
+        rule_text("prediction", "prediction_rule.md"),
         "\nFig 2's deficit has a second interval, `prediction_unpaired`, from draws whose two "
         "ensemble sizes do not share their targets, by the amendment committed before its "
         "runs:\n",
-        rule_text("prediction_unpaired_rule.md"),
+        rule_text("prediction", "prediction_unpaired_rule.md"),
         "\n## Numbers\n",
         markdown(rows),
         "\n## Runs used\n",

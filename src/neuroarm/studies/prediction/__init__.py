@@ -1,1 +1,1 @@
-"""The 95% prediction interval for a new draw (``src/neuroarm/data/prediction_rule.md``)."""
+"""The 95% prediction interval for a new draw (``prediction_rule.md``)."""

@@ -1,4 +1,4 @@
-"""The method's 95% prediction interval for a new draw (``src/neuroarm/data/prediction_rule.md``).
+"""The method's 95% prediction interval for a new draw (``prediction_rule.md``).
 
 Another question than the verdict's: not "does our number land near theirs?" but
 "could the published number have come from this method with another draw of the targets

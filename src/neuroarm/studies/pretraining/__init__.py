@@ -1,1 +1,1 @@
-"""The pre-training comparison (``src/neuroarm/data/pretraining_rule.md``)."""
+"""The pre-training comparison (``pretraining_rule.md``)."""

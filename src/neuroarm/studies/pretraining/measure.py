@@ -1,4 +1,4 @@
-"""The pre-training comparison (``src/neuroarm/data/pretraining_rule.md``): each strategy
+"""The pre-training comparison (``pretraining_rule.md``): each strategy
 against the paper's cyclic training, paired by seed.
 
 Per strategy and outcome (test mean [steps], test reach rate [%]): the paired

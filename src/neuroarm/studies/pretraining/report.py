@@ -1,5 +1,5 @@
 """pretraining.md, pretraining.csv and pretraining.png: the pre-training comparison, with
-its rule as committed before its runs (``src/neuroarm/data/pretraining_rule.md``)."""
+its rule as committed before its runs (``pretraining_rule.md``)."""
 
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ def machines(frame: pd.DataFrame) -> pd.DataFrame:
 def machine_check_section(table: pd.DataFrame, diverged: pd.DataFrame) -> list[str]:
     """The machine-check rule, its reruns' state and its table
     (:func:`neuroarm.studies.machine_check.measure.check`)."""
-    parts = [rule_text("machine_check_rule.md")]
+    parts = [rule_text("machine_check", "machine_check_rule.md")]
     if table.empty:
         return [*parts, "Not run yet.\n"]
     if not diverged.empty:
@@ -127,7 +127,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     scalings = reported_scalings(
         pd.Series([*found.frame.get("scaling", []), *found.diverged.scaling])
     )
-    parts = ["# Which pre-training helps?\n", rule_text("pretraining_rule.md"),
+    parts = ["# Which pre-training helps?\n", rule_text("pretraining", "pretraining_rule.md"),
              "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
     if found.off_design:
         parts.append(OFF_DESIGN + ", ".join(f"`{name}`" for name in found.off_design) + ".\n")

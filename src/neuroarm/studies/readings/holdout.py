@@ -1,4 +1,4 @@
-"""The readings study's hold-out (``src/neuroarm/data/readings_holdout_rule.md``): the 13
+"""The readings study's hold-out (``readings_holdout_rule.md``): the 13
 published numbers judged only after stage 3 chose its reading: Table 1's five numbers
 and the test speed-up at 5 and 9 targets, and Fig 2's completion deficit.
 """

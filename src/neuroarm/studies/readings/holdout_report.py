@@ -1,6 +1,6 @@
 """readings.md's hold-out section: the hold-out's numbers per reading, their scores and
 whether stage 3's choice replaces the spec reading as the default (the hold-out rule,
-``src/neuroarm/data/readings_holdout_rule.md``)."""
+``readings_holdout_rule.md``)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,10 @@ from neuroarm.studies.readings.names import spec_reading
 
 def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
     """The hold-out's numbers per reading, its scores, and the default's decision."""
-    lines = [f"\n## {HOLDOUT_STAGE} (paper scale)\n", rule_text("readings_holdout_rule.md")]
+    lines = [
+        f"\n## {HOLDOUT_STAGE} (paper scale)\n",
+        rule_text("readings", "readings_holdout_rule.md"),
+    ]
     if table.empty:
         return [*lines, "Not run yet.\n"]
     names = [c for c in table.columns if c not in ("number", "published") and ": " not in c]
@@ -38,7 +41,8 @@ def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:
         "\nThis decision rests on one seed: the hold-out's runs are seed 0 alone. "
         "`comparison.md` judges the same 13 numbers over every seed of the grid (its `set` "
         "column says which numbers they are; each reading's report is in `reading_<key>/`), "
-        "where the comparison may fall the other way; `src/neuroarm/data/default_reading_rule.md` "
+        "where the comparison may fall the other way; "
+        "`src/neuroarm/studies/default_reading/default_reading_rule.md` "
         "decides the default again on seeds no choice has seen."
     )
     return lines

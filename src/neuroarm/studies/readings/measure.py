@@ -5,7 +5,7 @@ geometry, controller gains, network details, reach threshold), read from each st
 run's config. Every reading is run at the fit set's six conditions (``conf/condition/``)
 and judged claim by claim with the report's verdict rules on the seeds' tasks pooled.
 Its score and the ranking follow the rule fixed before the study's data was read
-(``src/neuroarm/data/readings_rule.md``): the number of fit-set claims reproduced, ties
+(``readings_rule.md``): the number of fit-set claims reproduced, ties
 broken by the mean |log(ours / published)| over the fit-set means.
 """
 
@@ -27,7 +27,7 @@ from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.readings.names import factor_levels, reading_name
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
-# the hold-out's runs (src/neuroarm/data/readings_holdout_rule.md) join the stage 3
+# the hold-out's runs (src/neuroarm/studies/readings/readings_holdout_rule.md) join the stage 3
 # reading with the same factor levels; they never enter its fit-set score
 HOLDOUT_STAGE = "readings_holdout"
 JOINS = {HOLDOUT_STAGE: "readings_confirm"}

@@ -177,8 +177,8 @@ def report_markdown(
         "Every reading run, one row each, best first within each stage. `ours (verdict)` per "
         "fit-set claim, seeds pooled. Written by `make figures` from the run records in "
         "`runs/`.\n",
-        rule_text(),
-        "\n" + rule_text("readings_rescreen_rule.md"),
+        rule_text("readings", "readings_rule.md"),
+        "\n" + rule_text("readings", "readings_rescreen_rule.md"),
         "\n" + rules_text(margin),
     ]
     for stage in STAGES:

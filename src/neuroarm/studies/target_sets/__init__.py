@@ -1,2 +1,2 @@
 """The target-set study: which features of a target set make it learn faster
-(``src/neuroarm/data/target_sets_rule.md``), and the README's follow-on block."""
+(``target_sets_rule.md``), and the README's follow-on block."""

@@ -1,4 +1,4 @@
-"""The nine features of a target set (``src/neuroarm/data/target_sets_rule.md``), from the
+"""The nine features of a target set (``target_sets_rule.md``), from the
 targets and the arm model alone, no run data.
 
 For targets x_1 ... x_N [m] drawn from joint angles q_1 ... q_N [rad] (the run's draw,

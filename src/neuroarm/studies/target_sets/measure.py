@@ -1,4 +1,4 @@
-"""The target-set study (``src/neuroarm/data/target_sets_rule.md``): which features of a
+"""The target-set study (``target_sets_rule.md``): which features of a
 target set predict how it learns, judged on held-out sets.
 
 Per outcome: (a) least squares on the nine standardized features and (b) a random forest,

@@ -1,5 +1,5 @@
 """target_sets.md, target_sets.csv and target_sets.png: the target-set study, with its rule
-as committed before its runs (``src/neuroarm/data/target_sets_rule.md``); and for the
+as committed before its runs (``target_sets_rule.md``); and for the
 README's block, target_sets_summary.csv (the scores and what matters per outcome) and
 target_sets_effects.csv (the standardized effects)."""
 
@@ -149,7 +149,8 @@ def write(settings: Any, out: Path) -> list[Path]:
     frame, left_out = study_frame(settings.results_root)
     scalings = reported_scalings(pd.Series(list(frame.get("scaling", [])) + list(left_out)))
     sections = [judge(s, rows_on(frame, s), left_out.get(s, [])) for s in scalings]
-    parts = ["# What makes a target set learn faster?\n", rule_text("target_sets_rule.md"),
+    parts = ["# What makes a target set learn faster?\n",
+             rule_text("target_sets", "target_sets_rule.md"),
              "\nThe rule is applied to each input scaling's runs on their own."]  # fmt: skip
     for judged in sections:
         parts += section(judged)

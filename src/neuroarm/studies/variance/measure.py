@@ -1,5 +1,5 @@
 """Which part of the seeds' spread is the targets, which the network
-(``src/neuroarm/data/variance_rule.md``).
+(``variance_rule.md``).
 
 Two designs at the default condition, per reading: *network varies* (``task.target_seed``
 0, ``seed`` 0..9) and *targets vary* (``seed`` 0, ``task.target_seed`` 0..9). Per design

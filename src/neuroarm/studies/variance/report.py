@@ -1,5 +1,5 @@
 """variance.md and variance.csv: the variance components of targets against network,
-with the rule as committed before its runs (``src/neuroarm/data/variance_rule.md``)."""
+with the rule as committed before its runs (``variance_rule.md``)."""
 
 from __future__ import annotations
 
@@ -96,7 +96,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     counts = design_counts(frame)
     incomplete = [f"{r} / {d}: {n}" for (r, d), n in counts.items() if n < EXPECTED]
     parts = ["# Targets against network: where the seeds' spread comes from\n",
-             rule_text("variance_rule.md")]  # fmt: skip
+             rule_text("variance", "variance_rule.md")]  # fmt: skip
     if not found:
         parts.append("\nNot run yet.\n")
     else:
