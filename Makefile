@@ -18,11 +18,11 @@ EXPERIMENTS = fig2_ensemble_size fig3_learning_rate fig4_target_count fig5_train
 # the same grid at reduced scale: 5 training cycles and 50 test tasks per run
 QUICK = profile=quick task.train_cycles=5 task.n_test_tasks=50
 
-# the input-map rule's runs (src/neuroarm/data/input_map_rule.md): sct at the default
+# the input-map rule's runs (src/neuroarm/studies/input_map/input_map_rule.md): sct at the default
 # condition and Table 1's 5 and 9 targets, seeds 0-2, both readings, seed by seed
 MAP_SEEDS ?= 0 1 2
 
-# the claims study's runs (src/neuroarm/data/default_reading_rule.md, prediction_rule.md,
+# the claims study's runs (src/neuroarm/studies/default_reading/default_reading_rule.md, prediction_rule.md,
 # variance_rule.md), both readings; resumable, finished runs skipped. They are made on the
 # default input (joint_range); CLAIM_SCALING=calibrate makes the earlier, clipped ones.
 CLAIM_SCALING ?= joint_range

@@ -47,12 +47,12 @@ hydra:
   job:
     chdir: false
 
-# The readings study; its rule is src/neuroarm/data/readings_rule.md.
+# The readings study; its rule is src/neuroarm/studies/readings/readings_rule.md.
 readings:
   results_root: runs      # the committed run records of the study (small files only)
   fit: [fig5a_all_timeouts, fig5b_test_timeouts, fig5c_test_mean, fig5d_train_mean,
         fig5d_test_mean, fig5d_p, lr_1e-3_steps, lr_1e-5_timeouts, lr_5e-5_under_1000]  # the claims its rule fits
-  # the hold-out (src/neuroarm/data/readings_holdout_rule.md): Table 1 and the speed-up at
+  # the hold-out (src/neuroarm/studies/readings/readings_holdout_rule.md): Table 1 and the speed-up at
   # these target counts, and Fig 2's 2500 against 5000 neurons; it never chooses
   holdout_targets: [5, 9]  # Table 1's target counts in the hold-out
 

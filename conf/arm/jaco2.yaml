@@ -19,7 +19,7 @@ targets:
 input_scaling:
   # joint_range: continuous joints (0, 3, 4) wrap into one turn around home (variance pi),
   #   limited joints (1, 2) span their MJCF range, velocities span ±velocity_bounds: no
-  #   joint angle ever clips (src/neuroarm/data/input_scaling_rule.md)
+  #   joint angle ever clips (src/neuroarm/studies/input_scaling/input_scaling_rule.md)
   # calibrate: fitted to a PD-only visit, then clipped (every record made before
   #   joint_range); fixed: the means and variances below
   mode: joint_range

@@ -1,5 +1,5 @@
 # @package _global_
-# The pre-training study (src/neuroarm/data/pretraining_rule.md): five strategies
+# The pre-training study (src/neuroarm/studies/pretraining/pretraining_rule.md): five strategies
 # (conf/strategy/) x seeds 0-9 at the default condition, the best fit, 32 bits.
 # python reproduce/run.py -m +experiment=pretraining   (or make pretraining)
 defaults:

@@ -1,6 +1,6 @@
 # @package _global_
 # Readings study, stage 3: the 3 best quick-scale readings of stages 1-2 by the
-# rule (src/neuroarm/data/readings_rule.md; paper_figures/readings.md), and the spec
+# rule (src/neuroarm/studies/readings/readings_rule.md; paper_figures/readings.md), and the spec
 # reading, at the paper's scale (20 training cycles, 1000 test tasks), seed 0, at the six
 # fit-set conditions (Fig 3 C, lr 1e-4, has no published number and is left out).
 # 4 x 6 = 24 runs; the spec reading last, its runs are the longest.

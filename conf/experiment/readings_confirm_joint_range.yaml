@@ -1,6 +1,6 @@
 # @package _global_
 # Readings study again under the joint_range input scaling, stage 3
-# (src/neuroarm/data/readings_rescreen_rule.md): the 3 best quick-scale readings of
+# (src/neuroarm/studies/readings/readings_rescreen_rule.md): the 3 best quick-scale readings of
 # stages 1-2 of the joint_range study by the rule's score and tie-break
 # (paper_figures/readings.md: gravity x4 / tight 5 claims, gravity x2 / mid 4 with
 # tie-break 0.419, gravity x4 / mid 4 with 0.648; every stage-2 reading ranks below

@@ -1,7 +1,7 @@
 # @package _global_
 # Readings study, the hold-out: never used to choose a reading, run only to
 # decide whether the chosen one may become the default (rule:
-# src/neuroarm/data/readings_holdout_rule.md, committed before these runs). Fig 2's
+# src/neuroarm/studies/readings/readings_holdout_rule.md, committed before these runs). Fig 2's
 # 2500 neurons and Table 1's 5 and 9 targets (the two ends of the ~15% speed-up claim's
 # set 5, 6, 9 that are also Table 1 rows), at the paper's scale, seed 0, under stage 3's
 # best non-spec reading (gravity x4 / mid) and the spec reading. The 5000-neuron,

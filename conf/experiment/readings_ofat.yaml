@@ -1,6 +1,6 @@
 # @package _global_
 # Readings study, stage 2: one factor at a time around the screen's best cell.
-# The cell is the one src/neuroarm/data/readings_rule.md selects from the screen's records
+# The cell is the one src/neuroarm/studies/readings/readings_rule.md selects from the screen's records
 # (runs/readings_screen; its scores and tie-breaks: paper_figures/readings.md): extra
 # gravity x4, the mid target region. Each reading changes one choice from the spec (conf/reading/); the cell itself
 # is the screen's runs, not run again. 6 x 6 x 3 = 108 runs, made on the calibrate input

@@ -1,6 +1,6 @@
 # @package _global_
 # Readings study again under the joint_range input scaling, stage 2
-# (src/neuroarm/data/readings_rescreen_rule.md): one factor at a time around the cell the
+# (src/neuroarm/studies/readings/readings_rescreen_rule.md): one factor at a time around the cell the
 # rule chose from the joint_range screen's records alone (paper_figures/readings.md,
 # "readings_screen, input map sct, scaling joint_range"): extra gravity x4, the tight
 # target region. The six factors of the first study and dwell50; the cell itself is the

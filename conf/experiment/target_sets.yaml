@@ -1,5 +1,5 @@
 # @package _global_
-# The target-set study (src/neuroarm/data/target_sets_rule.md): 150 sets of 5 targets, one
+# The target-set study (src/neuroarm/studies/target_sets/target_sets_rule.md): 150 sets of 5 targets, one
 # network seed, the best fit's load and region, 200 test tasks, 32 bits.
 # python reproduce/run.py -m +experiment=target_sets   (or make target-sets)
 defaults:
