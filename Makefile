@@ -4,7 +4,8 @@ SEEDS ?= 0
 # extra overrides for every run, e.g. ARGS="task.dwell_steps=50"
 ARGS ?=
 # how make reproduce runs its grid: two one-thread runs side by side, which give more runs
-# per hour on two cores than one run on both (benchmarks/results/busy_machine*.md);
+# per hour on two cores than one run on both (benchmarks/results/lanes*.md times whole
+# default runs both ways; busy_machine*.md the steps);
 # PARALLEL= runs one at a time
 PARALLEL ?= hydra/launcher=joblib hydra.launcher.n_jobs=2 adaptation.threads=1
 # which reading of the paper's silent choices (conf/reading/), e.g. READING=kv10

@@ -111,7 +111,7 @@ def test_the_readme_sentence_per_outcome():
         "cycle_distance +25.0 [+10.0, +40.0]; height_range -12.0 [-20.0, -4.0]."
     )
     nothing = row.copy()
-    nothing["outcome"], nothing["matters"] = "late_mean", "nothing measured"
+    nothing["outcome"], nothing["matters"] = "late_mean", "nothing measured was shown to matter"
     assert target_set_sentence(nothing, effects, "on input A").endswith(
         "late-training mean [steps]: held-out R^2 0.21 (linear, permutation p 0.001), -0.05 "
         "(forest, p 0.610); by the rule, no measured feature was shown to matter."
@@ -133,7 +133,7 @@ def test_the_readme_lead_sentence_worked_by_hand():
         ("test_mean", 0.731, 0.001, 0.6, 0.01, "a, b"),
         ("late_mean", 0.52, 0.001, 0.5, 0.01, "c, b"),
         ("paper_speedup", -0.01, 0.017, -0.1, 0.07, "a"),
-        ("matched_speedup", -0.29, 0.8, -0.2, 0.9, "nothing measured"),
+        ("matched_speedup", -0.29, 0.8, -0.2, 0.9, "nothing measured was shown to matter"),
     ])  # fmt: skip
     none = pd.DataFrame({"outcome": ["test_mean"] * 2, "strategy": ["random", "double"],
                          "verdict": ["no difference detected"] * 2})  # fmt: skip
@@ -189,7 +189,9 @@ def test_each_input_is_judged_on_its_own_runs_and_said_apart(tmp_path):
 
     figures = tmp_path / "paper_figures"
     figures.mkdir()
-    summary = _summary([("test_mean", 0.731, 0.001, 0.6, 0.01, "nothing measured")])
+    summary = _summary(
+        [("test_mean", 0.731, 0.001, 0.6, 0.01, "nothing measured was shown to matter")]
+    )
     summary.assign(scaling="calibrate").to_csv(figures / "target_sets_summary.csv", index=False)
     pd.DataFrame(columns=["outcome", "feature", "scaling"]).to_csv(
         figures / "target_sets_effects.csv", index=False

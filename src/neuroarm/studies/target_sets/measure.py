@@ -41,7 +41,7 @@ OUTCOMES = ("test_mean", "late_mean", "paper_speedup", "matched_speedup")
 OUTCOME_LABELS = {"test_mean": "test mean [steps]", "late_mean": "late-training mean [steps]",
                   "paper_speedup": "paper-style speed-up [%]",
                   "matched_speedup": "matched speed-up [%]"}  # fmt: skip
-NOTHING_MATTERS = "nothing measured"  # what matters for an outcome where no feature does
+NOTHING_MATTERS = "nothing measured was shown to matter"  # the rule's words where no feature does
 
 
 def forest() -> RandomForestRegressor:
