@@ -153,12 +153,12 @@ def test_the_readme_sentence_per_outcome():
     )
 
 
-def test_the_machines_table_counts_runs_per_strategy_and_cpu():
+def test_the_machines_table_counts_runs_per_strategy_and_machine():
     from neuroarm.studies.pretraining.report import machines
 
     frame = pd.DataFrame(
         {"strategy": ["random", "cyclic", "cyclic", "random"],
-         "cpu": ["AMD", "Xeon", "Xeon", "Xeon"]}
+         "machine": ["AMD", "Xeon", "Xeon", "Xeon"]}
     )  # fmt: skip
     table = machines(frame)
     assert list(table.strategy) == ["cyclic", "random"]
@@ -181,6 +181,45 @@ def test_the_cpus_a_record_ran_on(segments, expected):
     from neuroarm.runs.provenance import cpus_of
 
     assert cpus_of({} if segments is None else {"segments": segments}) == expected
+
+
+@pytest.mark.parametrize(
+    ("segments", "expected"),
+    [
+        (None, ["not recorded"]),
+        ([{"machine": {"cpu": "AMD EPYC"}}], ["AMD EPYC"]),  # before the ISA was recorded
+        ([{"machine": {"cpu": "AMD EPYC", "isa_level": "x86-64-v3"}},
+          {"machine": {"cpu": "AMD EPYC", "isa_level": "x86-64-v4"}},
+          {"machine": {"cpu": "AMD EPYC", "isa_level": "x86-64-v3"}}],
+         ["AMD EPYC (x86-64-v3)", "AMD EPYC (x86-64-v4)"]),  # one model name, two kinds
+    ],
+)  # fmt: skip
+def test_the_machines_a_record_ran_on_tell_cpu_kinds_apart(segments, expected):
+    from neuroarm.runs.provenance import machines_of
+
+    assert machines_of({} if segments is None else {"segments": segments}) == expected
+
+
+@pytest.mark.parametrize(
+    ("machines", "complete", "not_needed"),
+    [
+        (["AMD EPYC (x86-64-v3)"] * 3, True, True),
+        (["AMD EPYC (x86-64-v3)"] * 3, False, False),  # more runs may come from elsewhere
+        (["AMD EPYC (x86-64-v3)", "AMD EPYC (x86-64-v3)", "AMD EPYC (x86-64-v4)"], True, False),
+        (["not recorded"] * 3, True, False),
+    ],
+)
+def test_the_machine_check_is_not_needed_only_for_a_complete_study_on_one_machine(
+    machines, complete, not_needed
+):
+    from neuroarm.studies.pretraining.report import machine_check_section
+
+    study = pd.DataFrame({"strategy": ["cyclic", "random", "none"], "machine": machines})
+    text = "".join(machine_check_section(pd.DataFrame(), pd.DataFrame(), study, complete))
+    assert text.startswith("Not needed on this input") is not_needed
+    assert ("machine-check rule" in text) is not not_needed
+    if not_needed:
+        assert "(AMD EPYC (x86-64-v3))" in text
 
 
 def test_each_input_scaling_is_compared_on_its_own_runs(compose_config, tmp_path):

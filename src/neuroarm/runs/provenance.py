@@ -189,6 +189,20 @@ def cpus_of(metadata: dict[str, Any]) -> list[str]:
     return list(dict.fromkeys(c for c in found if c)) or ["not recorded"]
 
 
+def machines_of(metadata: dict[str, Any]) -> list[str]:
+    """The machines a stored record's segments ran on, each once, in order of first use:
+    the CPU model with its ISA level where the segment recorded one (``AMD EPYC
+    (x86-64-v3)``), so that two kinds of CPU sold under one model name are told apart;
+    ``["not recorded"]`` as :func:`cpus_of`."""
+    found = []
+    for segment in metadata.get("segments") or []:
+        machine = segment.get("machine", {})
+        if machine.get("cpu"):
+            isa = machine.get("isa_level")
+            found.append(f"{machine['cpu']} ({isa})" if isa else machine["cpu"])
+    return list(dict.fromkeys(found)) or ["not recorded"]
+
+
 def last_segment(metadata: dict[str, Any]) -> dict[str, Any]:
     """The code and versions that made the latest tasks of a stored record. A record
     written before segments were recorded names only its commit and versions."""

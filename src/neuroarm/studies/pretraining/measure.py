@@ -18,7 +18,7 @@ import pandas as pd
 from scipy import stats
 from statsmodels.stats.multitest import multipletests
 
-from neuroarm.runs.provenance import cpus_of
+from neuroarm.runs.provenance import cpus_of, machines_of
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.stats import CONFIDENCE
@@ -66,7 +66,8 @@ def strategy_of(cfg) -> str | None:
 class Outcomes:
     """A study's finished runs (:func:`outcomes`): ``frame``, one row per complete run
     (strategy, seed, what it ran under: input scaling, reading, precision [bits], task
-    scale, the CPU model(s) it ran on; both outcomes); ``diverged``, one per diverged run
+    scale, the CPU model(s) it ran on, and with their ISA levels where recorded; both
+    outcomes); ``diverged``, one per diverged run
     (strategy, seed, input scaling, run_name); ``off_design``, the run names whose design
     the rule does not name (:func:`strategy_of`), left out."""
 
@@ -99,6 +100,7 @@ def outcomes(results_root: Path, experiment: str = EXPERIMENT) -> Outcomes:
                 "precision": int(cfg.adaptation.precision),
                 "scale": str(cfg.task.name),
                 "cpu": " + ".join(cpus_of(metadata)),
+                "machine": " + ".join(machines_of(metadata)),
                 "reused_from": metadata.get("reused_from"),  # a copy of another run's record
                 "test_mean": float(test.steps.mean()),
                 "test_reach": 100.0 * float(test.reached.mean()),

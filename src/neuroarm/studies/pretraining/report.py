@@ -48,22 +48,34 @@ MACHINES = (
     "steps (the last bits of numpy's vector kernels differ; `neuroarm.runs.provenance`), so "
     "a strategy whose runs were made on another CPU than cyclic training's differs from it "
     "by that as well. The rule does not name the machine, and this report does not "
-    "separate its part. The runs per strategy and CPU:\n"
+    "separate its part. The runs per strategy and machine (the CPU model, with its ISA "
+    "level where the record names it):\n"
+)
+ONE_MACHINE = (
+    "Not needed on this input: every run of the study on it was made on one machine ({}), "
+    "so no strategy's difference from cyclic training includes a machine's.\n"
 )
 
 
 def machines(frame: pd.DataFrame) -> pd.DataFrame:
-    """Runs per strategy (rows, cyclic first) and CPU model (columns)."""
+    """Runs per strategy (rows, cyclic first) and machine (columns)."""
     order = [s for s in (REFERENCE, *STRATEGIES) if s in set(frame.strategy)]
-    table = pd.crosstab(frame.strategy, frame.cpu).reindex(order)
+    table = pd.crosstab(frame.strategy, frame.machine).reindex(order)
     return table.reset_index().rename_axis(columns=None)
 
 
-def machine_check_section(table: pd.DataFrame, diverged: pd.DataFrame) -> list[str]:
+def machine_check_section(
+    table: pd.DataFrame, diverged: pd.DataFrame, study: pd.DataFrame, complete: bool
+) -> list[str]:
     """The machine-check rule, its reruns' state and its table
-    (:func:`neuroarm.studies.machine_check.measure.check`)."""
+    (:func:`neuroarm.studies.machine_check.measure.check`); where it has no reruns and
+    the ``study``'s runs (:func:`outcomes`' frame, one input's), all ``complete``, share
+    one machine, that it is not needed there."""
     parts = [rule_text("machine_check", "machine_check_rule.md")]
     if table.empty:
+        used = sorted(set(study.machine)) if complete and not study.empty else []
+        if len(used) == 1 and used[0] != "not recorded":
+            return [ONE_MACHINE.format(used[0])]
         return [*parts, "Not run yet.\n"]
     if not diverged.empty:
         parts.append("Diverged, left out: " + ", ".join(diverged.run_name) + ".\n")
@@ -118,7 +130,7 @@ def section(
         MACHINES,
         markdown(machines(frame)) if not frame.empty else "Not run yet.\n",
         "\n### Machine check\n",
-        *machine_check_section(checked, check_diverged),
+        *machine_check_section(checked, check_diverged, frame, complete=not missing),
     ]
 
 
