@@ -144,10 +144,23 @@ def test_the_readme_lead_sentence_worked_by_hand():
         "paper-style speed-up and matched speed-up are not (held-out R^2 -0.01 and -0.29). "
         "No pre-training strategy differs from cyclic training on either outcome."
     )
-    helps = none.assign(verdict=["helps", "no difference detected"])
+    helps = none.assign(verdict=["helps", "no difference detected"], seeds=10, low=-70.0,
+                        high=-10.0, **{"mean difference": -40.04})  # fmt: skip
     assert in_short(summary, helps, "on input A").endswith(
-        " Against cyclic training: random helps (test mean [steps]); the others show no difference."
+        " Against cyclic training: random helps (test mean [steps] -40.0 [-70.0, -10.0], 10 "
+        "seeds); the others show no difference."
     )
+    one_machine = none.assign(machines="AMD EPYC (x86-64-v3)")
+    assert in_short(summary, one_machine, "on input A").endswith(
+        "on either outcome. Every pre-training run was made on one machine (AMD EPYC (x86-64-v3))."
+    )
+    two = none.assign(machines="AMD EPYC | Intel Xeon")
+    assert in_short(summary, two, "on input A").endswith("on either outcome.")
+    nothing_kept = summary.assign(matters="nothing measured was shown to matter")
+    assert (
+        "(held-out R^2 0.73 and 0.52), though by the rule no measured feature was shown to "
+        "matter; the paper-style"
+    ) in in_short(nothing_kept, none, "on input A")
     assert in_short(summary, none.assign(verdict="not judged yet"), "on input A").endswith(
         "Pre-training: not judged yet."
     )
@@ -209,8 +222,16 @@ def test_each_input_is_judged_on_its_own_runs_and_said_apart(tmp_path):
     summary.assign(scaling="joint_range").to_csv(figures / "target_sets_summary.csv", index=False)
     lines = follow_on(tmp_path).splitlines()
     assert lines[0].startswith("- In short, on the default input (joint_range): the test mean")
+    assert lines[1] == "- Pre-training, on the default input (joint_range): not run yet."
+    assert len(lines) == 2  # no feature matters: the summary says so, no outcome line
+    summary.assign(scaling="joint_range", matters="a").to_csv(
+        figures / "target_sets_summary.csv", index=False
+    )
+    pd.DataFrame({"outcome": ["test_mean"], "feature": ["a"], "coefficient": [30.0],
+                  "low": [10.0], "high": [50.0], "scaling": ["joint_range"]}).to_csv(
+        figures / "target_sets_effects.csv", index=False)  # fmt: skip
+    lines = follow_on(tmp_path).splitlines()
     assert lines[1].startswith("- Target sets, on the default input (joint_range), test mean")
-    assert lines[2] == "- Pre-training, on the default input (joint_range): not run yet."
     assert len(lines) == 3
 
 

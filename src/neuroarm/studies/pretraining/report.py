@@ -147,6 +147,8 @@ def write(settings: Any, out: Path) -> list[Path]:
     for scaling in scalings:
         frame, diverged = rows_on(found.frame, scaling), rows_on(found.diverged, scaling)
         results = judged(compare(frame), finished_seeds(frame, diverged))
+        if not results.empty:  # the machines this input's runs were made on, for the README
+            results = results.assign(machines=" | ".join(sorted(set(frame.machine))))
         checked, check_diverged = machine_check.check(settings.results_root, frame, scaling)
         parts += section(scaling, frame, diverged, results, checked, check_diverged)
         all_results.append((scaling, results))

@@ -28,10 +28,11 @@ def _csv(path: Path) -> pd.DataFrame:
 
 
 def follow_on(root: Path) -> str:
-    """The follow-on study's answers, per input scaling: on the default input every
-    outcome's line; on an earlier input (its records are the calibrated, clipped input's)
-    the one-line summary, whose detail is in the reports (from target_sets_summary.csv,
-    pretraining.csv and machine_check.csv)."""
+    """The follow-on study's answers, per input scaling: on the default input its
+    summary, a line per outcome for which features matter, and the machines' part where
+    its runs were made on more than one machine; on an earlier input (its records are the
+    calibrated, clipped input's) the one-line summary, whose detail is in the reports
+    (from target_sets_summary.csv, pretraining.csv and machine_check.csv)."""
     figures = root / "paper_figures"
     summary = _csv(figures / "target_sets_summary.csv")
     effects = _csv(figures / "target_sets_effects.csv")
@@ -61,16 +62,25 @@ def answers(
                      "runs are in).")  # fmt: skip
     else:
         lines.append(in_short(summary, pre, on))
-        lines += [target_set_sentence(row, effects, on) for _, row in summary.iterrows()]
+        kept = summary[summary.matters != NOTHING_MATTERS]
+        lines += [target_set_sentence(row, effects, on) for _, row in kept.iterrows()]
     if pre.empty:
         lines.append(f"- Pre-training, {on}: not run yet.")
-    for outcome, rows in pre.groupby("outcome", sort=False) if not pre.empty else ():
-        lines.append(pretraining_sentence(outcome, rows, on))
+    elif (pre.verdict == pretraining.NOT_JUDGED).any():
+        lines += [
+            pretraining_sentence(o, rows, on) for o, rows in pre.groupby("outcome", sort=False)
+        ]
     if not check.empty:
         lines.append(machine_check_sentence(check, on))
-    elif not pre.empty:
+    elif not pre.empty and len(machines_in(pre)) != 1:
         lines.append(f"- The machines' part (`{MACHINE_RULE}`), {on}: not run yet.")
     return lines
+
+
+def machines_in(pre: pd.DataFrame) -> list[str]:
+    """The machines of pretraining.csv's rows (its ``machines`` column), each once."""
+    cells = pre.get("machines", pd.Series(dtype=str)).dropna()
+    return sorted({name.strip() for cell in cells for name in str(cell).split("|")})
 
 
 def earlier(
@@ -102,17 +112,20 @@ def _and(words: list[str]) -> str:
 def in_short(summary: pd.DataFrame, pre: pd.DataFrame, on: str) -> str:
     """The two answers in a sentence each: which outcomes a set's features predict out of
     sample (held-out R^2 above 0 and above the permutation baseline) and the features
-    the rule keeps for them; which do not; then what the pre-training rule found."""
+    the rule keeps for them (or that it keeps none); which do not; then what the
+    pre-training rule found, each strategy that differs with its paired difference and
+    95% CI, and the machine where every run was made on one."""
     predicted = summary[(summary.held_out_r2 > 0) & (summary.baseline_p < 0.05)]
     others = summary.drop(predicted.index)
     kept = list(dict.fromkeys(name for m in predicted.matters for name in features_named(m)))
     parts = []
+    none_kept = ", though by the rule no measured feature was shown to matter"
     if not predicted.empty:
         r2 = _and([f"{r:.2f}" for r in predicted.held_out_r2])
         parts.append(f"the {_and([_short(o) for o in predicted.outcome])} "
                      f"{'is' if len(predicted) == 1 else 'are'} predicted out of sample by a "
                      f"set's features (held-out R^2 {r2})"
-                     + (f", the rule keeping {_and(kept)}" if kept else ""))  # fmt: skip
+                     + (f", the rule keeping {_and(kept)}" if kept else none_kept))  # fmt: skip
     if not others.empty:
         r2 = _and([f"{r:.2f}" for r in others.held_out_r2])
         parts.append(f"the {_and([_short(o) for o in others.outcome])} "
@@ -120,12 +133,17 @@ def in_short(summary: pd.DataFrame, pre: pd.DataFrame, on: str) -> str:
     text = f"- In short, {on}: " + "; ".join(parts) + "."
     if pre.empty or (pre.verdict == pretraining.NOT_JUDGED).any():
         return text + " Pre-training: not judged yet."
+    machines = machines_in(pre)
+    where = f" Every pre-training run was made on one machine ({machines[0]})." if len(
+        machines) == 1 else ""  # fmt: skip
     found = pre[pre.verdict != pretraining.NONE]
     if found.empty:
-        return text + " No pre-training strategy differs from cyclic training on either outcome."
-    said = _and([f"{r.strategy} {r.verdict} ({PRETRAINING_OUTCOMES.get(r.outcome, r.outcome)})"
-                 for r in found.itertuples()])  # fmt: skip
-    return text + f" Against cyclic training: {said}; the others show no difference."
+        return (text + " No pre-training strategy differs from cyclic training on either "
+                "outcome." + where)  # fmt: skip
+    said = _and([f"{r.strategy} {r.verdict} ({PRETRAINING_OUTCOMES.get(r.outcome, r.outcome)} "
+                 f"{r['mean difference']:+.1f} [{r.low:+.1f}, {r.high:+.1f}], {r.seeds} seeds)"
+                 for _, r in found.iterrows()])  # fmt: skip
+    return text + f" Against cyclic training: {said}; the others show no difference." + where
 
 
 def target_set_sentence(row: pd.Series, effects: pd.DataFrame, on: str) -> str:
