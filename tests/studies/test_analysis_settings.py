@@ -86,6 +86,23 @@ def test_a_wrong_type_or_unknown_key_is_refused_while_composing(override):
         analysis_config(override)
 
 
+@pytest.mark.parametrize(
+    ("override", "key"),
+    [("+no_such_key=1", "no_such_key"), ("+readings.no_such_key=1", "readings.no_such_key"),
+     ("+energy.no_such_key=1", "energy.no_such_key")],
+)  # fmt: skip
+def test_a_key_added_past_the_schema_is_refused(override, key):
+    """Hydra's + adds a key a structured config does not declare; the settings refuse it."""
+    with pytest.raises(ValueError, match=rf"^{key} is not a key of the analysis config"):
+        AnalysisSettings.from_config(analysis_config(override))
+
+
+def test_a_new_reading_key_is_no_added_key():
+    """paper_readings maps free names to readings: a new key there is a value, not a key."""
+    settings = AnalysisSettings.from_config(analysis_config("+paper_readings.mine=x"))
+    assert settings.paper_readings["mine"] == "x"
+
+
 def test_a_value_just_inside_is_taken():
     settings = AnalysisSettings.from_config(
         analysis_config("n_resamples=100", "margin=0.99", "rolling_window=1", "energy.mac_pj=0")

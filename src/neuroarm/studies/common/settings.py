@@ -11,6 +11,8 @@ outputs) its ``__post_init__`` checks, before any report is written.
 
 from __future__ import annotations
 
+import dataclasses
+import typing
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -89,8 +91,14 @@ class AnalysisSettings:
 
     @classmethod
     def from_config(cls, cfg: Any) -> AnalysisSettings:
-        """The settings of a composed ``conf/analysis.yaml``; a value out of range is a
-        ValueError naming its key."""
+        """The settings of a composed ``conf/analysis.yaml``; a value out of range, or a
+        key the schema does not declare, is a ValueError naming its key."""
+        added = added_keys(cfg, cls)
+        if added:
+            raise ValueError(
+                f"{added[0]} is not a key of the analysis config (a + override adds a key "
+                "past the schema; conf/analysis.yaml lists the keys)"
+            )
         return OmegaConf.to_object(cfg)
 
     def __post_init__(self) -> None:
@@ -103,6 +111,19 @@ class AnalysisSettings:
         self.outputs = tuple(self.outputs)
         self.readings.fit = tuple(self.readings.fit)
         self.readings.holdout_targets = tuple(self.readings.holdout_targets)
+
+
+def added_keys(node: Any, schema: type, prefix: str = "") -> list[str]:
+    """The keys of a composed ``node`` that the dataclass ``schema`` does not declare,
+    dotted, nested schemas opened. Hydra's ``+key=value`` adds such a key past a
+    structured config, and OmegaConf would carry it into the object unread."""
+    hints = typing.get_type_hints(schema)
+    declared = [field.name for field in dataclasses.fields(schema)]
+    found = [f"{prefix}{key}" for key in node if key not in declared]
+    for name in declared:
+        if name in node and dataclasses.is_dataclass(hints[name]):
+            found += added_keys(node[name], hints[name], f"{prefix}{name}.")
+    return found
 
 
 def register() -> None:
