@@ -134,8 +134,8 @@ def in_short(summary: pd.DataFrame, pre: pd.DataFrame, on: str) -> str:
     if pre.empty or (pre.verdict == pretraining.NOT_JUDGED).any():
         return text + " Pre-training: not judged yet."
     machines = machines_in(pre)
-    where = f" Every pre-training run was made on one machine ({machines[0]})." if len(
-        machines) == 1 else ""  # fmt: skip
+    one = machines[0] if len(machines) == 1 else None
+    where = f" Every pre-training run was made on one machine ({one})." if one else ""
     found = pre[pre.verdict != pretraining.NONE]
     if found.empty:
         return (text + " No pre-training strategy differs from cyclic training on either "
