@@ -199,3 +199,28 @@ def test_a_learning_panel_title_counts_seeds_per_line(counts, expected):
     from neuroarm.studies.learning.figures import seed_counts
 
     assert seed_counts(pd.Series(counts, dtype=int)) == expected
+
+
+def test_a_learning_panel_without_runs_is_left_blank_and_titles_fit():
+    """Two readings, one with runs of both experiments and one of the first only: three
+    panels drawn, the fourth place blank (axes off, no "not run yet" text), and each
+    title's lines short enough to stay above its own panel."""
+    from neuroarm.studies.learning.figures import TITLE_WIDTH, learning_figure
+
+    def rows(experiment, reading):
+        return pd.DataFrame({"experiment": experiment, "reading": reading, "condition": "c",
+                             "cycle": [0, 1], "mean": [900.0, 700.0], "low": [800.0, 600.0],
+                             "high": [1000.0, 800.0], "test_mean": 650.0, "seeds": 3})  # fmt: skip
+
+    long_reading = "gravity x4 / spec / scaling calibrate / map tfww / dwell 50 / radius 1.0"
+    curves = pd.concat([rows("fig2_ensemble_size", "gravity x4 / mid"),
+                        rows("fig3_learning_rate", "gravity x4 / mid"),
+                        rows("fig2_ensemble_size", long_reading)])  # fmt: skip
+    figure = learning_figure(curves)
+    axes = figure.axes
+    assert [axis.axison for axis in axes] == [True, True, True, False]
+    texts = [t.get_text() for axis in axes for t in axis.texts]
+    assert "not run yet" not in texts
+    for axis in axes[:3]:
+        assert all(len(line) <= TITLE_WIDTH for line in axis.get_title().splitlines())
+    plt.close(figure)

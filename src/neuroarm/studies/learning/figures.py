@@ -1,7 +1,8 @@
 """learning.png: mean steps per training cycle, with the seeds' 95% interval, and each
 condition's test-phase level beside its curve.
 
-One panel per experiment and reading (rows: readings, columns: experiments); one line
+One panel per experiment and reading that has runs (rows: readings, columns:
+experiments; a reading without runs of an experiment leaves its place blank); one line
 per condition; the test phase's mean is drawn as a marker at the cycle after the last,
 joined to the curve by a dotted line, so the eye compares it with late training.
 """
@@ -15,9 +16,10 @@ import pandas as pd
 
 from neuroarm.studies.common.experiments import EXPERIMENTS
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.viz.figures import PALETTE, STEPS_LABEL
+from neuroarm.viz.figures import PALETTE, STEPS_LABEL, wrapped
 
 Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
+TITLE_WIDTH = 48  # characters per title line: a title stays above its own panel
 
 
 def seed_counts(counts: pd.Series) -> str:
@@ -41,8 +43,8 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
     present = set(curves.experiment)
     experiments = [e.name for e in EXPERIMENTS if e.name in present]  # the paper's order
     figure, axes = plt.subplots(
-        len(readings), len(experiments), figsize=(4.2 * len(experiments), 3.4 * len(readings)),
-        sharey=True, squeeze=False,
+        len(readings), len(experiments), figsize=(4.2 * len(experiments), 3.6 * len(readings)),
+        sharey=True, squeeze=False, layout="constrained",
     )  # fmt: skip
     for column, experiment in enumerate(experiments):
         # one colour per condition in every reading's panel, so one legend serves the column
@@ -51,11 +53,13 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
         for row, reading in enumerate(readings):
             axis = axes[row][column]
             mine = curves[(curves.reading == reading) & (curves.experiment == experiment)]
+            if mine.empty:
+                axis.set_axis_off()
+                continue
             _panel(axis, mine, colors)
-            scale = f", {int(mine.cycle.max()) + 1} training cycles" if not mine.empty else ""
-            axis.set_title(
-                f"{experiment}\n{with_map(reading)} ({seed_counts(mine.seeds)}{scale})", fontsize=9
-            )
+            scale = f", {int(mine.cycle.max()) + 1} training cycles"
+            label = f"{with_map(reading)} ({seed_counts(mine.seeds)}{scale})"
+            axis.set_title(f"{experiment}\n{wrapped(label, TITLE_WIDTH)}", fontsize=8)
             if column == 0:
                 axis.set_ylabel(f"mean {STEPS_LABEL}")
         handles = [plt.Line2D([], [], color=colors[c]) for c in conditions]
@@ -63,21 +67,17 @@ def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
                                 loc="upper center", bbox_to_anchor=(0.5, -0.22))  # fmt: skip
     figure.suptitle(
         "Learning curves per training cycle: mean over seeds, 95% t interval across seeds "
-        "(cut at the axes), and the test phase's level (square)",
+        "(cut at the axes), and the test phase's level (square); a blank place: no runs of "
+        "that experiment under that reading",
         fontsize=10,
     )
-    figure.tight_layout()
     return figure
 
 
 def _panel(axis: plt.Axes, mine: pd.DataFrame, colors: dict[str, object]) -> None:
-    """One experiment's curves under one reading; "not run yet" where it has none."""
+    """One experiment's curves under one reading (``mine``: its rows, at least one)."""
     axis.set_xlabel("training cycle (square: test phase)")
     axis.set_ylim(*Y_LIMITS)
-    if mine.empty:
-        axis.text(0.5, 0.5, "not run yet", ha="center", va="center", transform=axis.transAxes)
-        axis.set_xticks([])
-        return
     for condition, lines in mine.groupby("condition", sort=False):
         color = colors[condition]
         axis.plot(lines.cycle, lines["mean"], color=color)
