@@ -4,8 +4,10 @@ found by what it is rather than by its digest.
 Columns: experiment, run_name, reading (the readings study's name of its config),
 input_map, input_scaling (``none`` without a network), seed, target_seed, n_neurons,
 learning_rate, n_targets, profile (scale), status, n_tasks, saturation, git_commit (of
-its first segment) and cpu (of its segments, "machine unknown" for a record made before
-segments named it). Unfinished runs (a run in progress, a killed one) are not listed.
+its first segment) and machine (its segments' CPU models with their ISA levels, as
+``AMD EPYC (x86-64-v3)``, so that two kinds of CPU sold under one name are told apart;
+"machine unknown" for a record made before segments named it). Unfinished runs (a run
+in progress, a killed one) are not listed.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
-from neuroarm.runs.provenance import cpus_of
+from neuroarm.runs.provenance import machines_of
 from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
 from neuroarm.runs.saturation import UNMEASURED
 from neuroarm.studies.readings.names import input_map_of, reading_of, scaling_of
@@ -23,7 +25,7 @@ from neuroarm.studies.readings.names import input_map_of, reading_of, scaling_of
 INDEX_FILE = "index.csv"
 COLUMNS = ("experiment", "run_name", "reading", "input_map", "input_scaling", "seed",
            "target_seed", "n_neurons", "learning_rate", "n_targets", "profile", "status",
-           "n_tasks", "saturation", "git_commit", "cpu")  # fmt: skip
+           "n_tasks", "saturation", "git_commit", "machine")  # fmt: skip
 
 
 def catalogue(results_root: Path) -> pd.DataFrame:
@@ -38,7 +40,7 @@ def catalogue(results_root: Path) -> pd.DataFrame:
         if meta.get("status") not in FINAL_STATUSES:
             continue
         cfg = OmegaConf.load(run_dir / CONFIG_FILE)
-        cpus = cpus_of(meta)
+        machines = machines_of(meta)
         target_seed = cfg.task.get("target_seed")
         is_network = cfg.adaptation.get("name", "network") == "network"
         rows.append({
@@ -52,7 +54,7 @@ def catalogue(results_root: Path) -> pd.DataFrame:
             "status": meta.get("status"), "n_tasks": meta.get("n_tasks"),
             "saturation": (meta.get("input_saturation") or {}).get("label", UNMEASURED),
             "git_commit": (meta.get("git_commit") or "")[:12],
-            "cpu": "machine unknown" if cpus == ["not recorded"] else "; ".join(cpus),
+            "machine": "machine unknown" if machines == ["not recorded"] else "; ".join(machines),
         })  # fmt: skip
     return pd.DataFrame(rows, columns=list(COLUMNS)).astype({"n_tasks": "Int64"})
 
