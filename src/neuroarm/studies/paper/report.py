@@ -9,6 +9,7 @@ import pandas as pd
 
 from neuroarm.config.validation import training_cycles
 from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.runs.saturation import input_line
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
@@ -57,6 +58,9 @@ def _run_summary(condition: ConditionRuns, seed: int) -> str:
 
 
 def load_sensitivity_markdown(study, comparison: Comparison) -> str:
+    """The load-sensitivity table: per load and learning rate, the lowest seed's run (its
+    status, scale, seed and input saturation) beside its phase means [steps], test 95% CI
+    and completed fractions. A diverged run's numbers are not computed, as in Table 1."""
     exp = experiment("load_sensitivity")
     records = []
     for value in exp.values:
@@ -65,19 +69,25 @@ def load_sensitivity_markdown(study, comparison: Comparison) -> str:
             status = NOT_RUN if condition is None else f"partial: {condition.partial()}"
             records.append({"load": value[0], "lr": value[1], "status": status})
             continue
-        c = comparison.stats(exp.name, value, condition.seeds[0])
-        records.append(
-            {
-                "load": value[0],
-                "lr": value[1],
-                "status": condition.profile,
+        seed = condition.seeds[0]
+        record = {
+            "load": value[0],
+            "lr": value[1],
+            "status": condition.status[seed],
+            "scale": condition.profile,
+            "seed": seed,
+            "input": saturation_of(condition.runs[seed])[1],
+        }
+        if condition.status[seed] != STATUS_DIVERGED:
+            c = comparison.stats(exp.name, value, seed)
+            record |= {
                 "mean training [steps]": c.train.value,
                 "mean test [steps]": c.test.value,
                 "test 95% CI": interval(c.test.low, c.test.high),
                 "completed training": c.completion_train,
                 "completed test": c.completion_test,
             }
-        )
+        records.append(record)
     return markdown(pd.DataFrame(records))
 
 
