@@ -488,24 +488,32 @@ def test_a_figure_whose_panels_vary_the_load_does_not_name_the_readings_load():
     assert paper._label(None) == paper._label(None, load_per_panel=True) == "every run"
 
 
-def test_the_load_table_gives_each_runs_status_scale_seed_and_input(tmp_path):
+def test_the_load_table_gives_the_seeds_spread_status_and_input(tmp_path):
     from neuroarm.studies.paper.report import load_sensitivity_markdown
 
-    common = {"n_targets": 3, "n_neurons": 5000, "task_name": "paper"}
-    write_run(tmp_path, "load_sensitivity", "g", train=exact_steps(500, 60),
-              test=exact_steps(400, 200), seed=2, learning_rate=1e-3, **common)  # fmt: skip
-    write_run(tmp_path, "load_sensitivity", "p", train=[300], test=[], load="point_mass",
-              learning_rate=1e-3, status="diverged", **common)  # fmt: skip
+    common = {"n_targets": 3, "n_neurons": 5000, "task_name": "paper", "learning_rate": 1e-3}
+    for seed, train in ((0, 500), (1, 700)):
+        write_run(tmp_path, "load_sensitivity", f"g{seed}", train=exact_steps(train, 60),
+                  test=exact_steps(400, 200), seed=seed, **common)  # fmt: skip
+    write_run(tmp_path, "load_sensitivity", "p0", train=exact_steps(450, 60),
+              test=exact_steps(350, 200), load="point_mass", **common)  # fmt: skip
+    write_run(tmp_path, "load_sensitivity", "p1", train=[300], test=[], load="point_mass",
+              seed=1, status="diverged", **common)  # fmt: skip
     study = collect(tmp_path)
-    table = load_sensitivity_markdown(study, Comparison(study, published(), N_RESAMPLES, 0))
-    rows = {line.split(" | ")[0] + " | " + line.split(" | ")[1]: line.split(" | ")
-            for line in table.splitlines()[2:]}  # fmt: skip
-    header = table.splitlines()[0].split(" | ")
-    gravity = dict(zip(header, rows["| extra_gravity | 0.001"], strict=True))
-    assert (gravity["status"], gravity["scale"], gravity["seed"]) == ("complete", "paper", "2")
-    assert gravity["input"] == "unmeasured"  # the synthetic table has no clipped columns
-    assert float(gravity["mean training [steps]"]) == 500
-    assert float(gravity["mean test [steps]"]) == 400
-    point = dict(zip(header, rows["| point_mass | 0.001"], strict=True))
-    assert point["status"] == "diverged" and point["mean training [steps]"] == ""
-    assert rows["| point_mass | 0.0001"][2].startswith(NOT_RUN)
+    lines = load_sensitivity_markdown(study, Comparison(study, published(), N_RESAMPLES, 0))
+    header, _, *body = lines.splitlines()
+    columns = header.split(" | ")
+    rows = {}
+    for line in body:
+        cells = line.split(" | ")
+        rows[cells[0], cells[1]] = dict(zip(columns, cells, strict=True))
+    gravity = rows["| extra_gravity", "0.001"]
+    assert (gravity["seeds"], gravity["status"], gravity["scale"]) == ("0, 1", "complete", "paper")
+    assert gravity["input saturated"] == "0 of 2"  # the synthetic tables clip nothing
+    # (500 + 700) / 2 = 600; sd = sqrt((100^2 + 100^2) / 1) = 141.4
+    assert gravity["mean training [steps]"] == "600.0 ± 141.4"
+    assert gravity["mean test [steps]"] == "400.0 ± 0.0"
+    point = rows["| point_mass", "0.001"]
+    assert point["status"] == "diverged: seed 1"
+    assert point["mean training [steps]"] == "450.0 (one seed)"  # the diverged seed left out
+    assert rows["| point_mass", "0.0001"]["status"] == NOT_RUN

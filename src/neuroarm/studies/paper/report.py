@@ -5,12 +5,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from neuroarm.config.validation import training_cycles
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import STATUS_DIVERGED
-from neuroarm.runs.saturation import input_line
+from neuroarm.runs.saturation import SATURATED, input_line
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -24,7 +25,7 @@ from neuroarm.studies.common.tables import booktabs, markdown
 from neuroarm.studies.common.verdicts import NOT_RUN, rules_text
 from neuroarm.studies.input_scaling.measure import saturation_of
 from neuroarm.studies.paper.comparison import Comparison
-from neuroarm.studies.paper.table1 import FLAG_NOTE, interval, seed_spread, table1_frame
+from neuroarm.studies.paper.table1 import FLAG_NOTE, seed_spread, table1_frame
 from neuroarm.studies.readings.names import reading_of
 
 
@@ -57,10 +58,20 @@ def _run_summary(condition: ConditionRuns, seed: int) -> str:
     )
 
 
+def spread_over_seeds(values: list[float], digits: int) -> str:
+    """The seeds' mean ± sd (n - 1) of one number, its value alone with "(one seed)" for
+    one seed, "" for none."""
+    if not values:
+        return ""
+    if len(values) == 1:
+        return f"{values[0]:.{digits}f} (one seed)"
+    return f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
+
+
 def load_sensitivity_markdown(study, comparison: Comparison) -> str:
-    """The load-sensitivity table: per load and learning rate, the lowest seed's run (its
-    status, scale, seed and input saturation) beside its phase means [steps], test 95% CI
-    and completed fractions. A diverged run's numbers are not computed, as in Table 1."""
+    """The load-sensitivity table: per load and learning rate, its runs' seeds, statuses,
+    scale and input saturation, and the seeds' mean ± sd of each phase's mean [steps] and
+    completed fraction. A diverged run's numbers are not computed, as in Table 1."""
     exp = experiment("load_sensitivity")
     records = []
     for value in exp.values:
@@ -69,25 +80,26 @@ def load_sensitivity_markdown(study, comparison: Comparison) -> str:
             status = NOT_RUN if condition is None else f"partial: {condition.partial()}"
             records.append({"load": value[0], "lr": value[1], "status": status})
             continue
-        seed = condition.seeds[0]
-        record = {
-            "load": value[0],
-            "lr": value[1],
-            "status": condition.status[seed],
-            "scale": condition.profile,
-            "seed": seed,
-            "input": saturation_of(condition.runs[seed])[1],
-        }
-        if condition.status[seed] != STATUS_DIVERGED:
-            c = comparison.stats(exp.name, value, seed)
-            record |= {
-                "mean training [steps]": c.train.value,
-                "mean test [steps]": c.test.value,
-                "test 95% CI": interval(c.test.low, c.test.high),
-                "completed training": c.completion_train,
-                "completed test": c.completion_test,
+        diverged = [s for s in condition.seeds if condition.status[s] == STATUS_DIVERGED]
+        finished = [comparison.stats(exp.name, value, s) for s in condition.seeds
+                    if s not in diverged]  # fmt: skip
+        saturated = [saturation_of(condition.runs[s])[1] == SATURATED for s in condition.seeds]
+        records.append(
+            {
+                "load": value[0],
+                "lr": value[1],
+                "seeds": ", ".join(str(s) for s in condition.seeds),
+                "status": f"diverged: seed {', '.join(map(str, diverged))}"
+                if diverged
+                else "complete",
+                "scale": condition.profile,
+                "input saturated": f"{sum(saturated)} of {len(saturated)}",
+                "mean training [steps]": spread_over_seeds([c.train.value for c in finished], 1),
+                "mean test [steps]": spread_over_seeds([c.test.value for c in finished], 1),
+                "completed training": spread_over_seeds([c.completion_train for c in finished], 3),
+                "completed test": spread_over_seeds([c.completion_test for c in finished], 3),
             }
-        records.append(record)
+        )
     return markdown(pd.DataFrame(records))
 
 
