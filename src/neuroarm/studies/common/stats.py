@@ -84,6 +84,12 @@ def bootstrap_speedup(train: np.ndarray, test: np.ndarray, n_resamples: int, see
     return Estimate(value, float(ci.low), float(ci.high))
 
 
+def mean_sd(values, digits: int) -> str:
+    """The seeds' spread of one number as the reports print it: ``mean ± sd``, the sd
+    with n - 1 (two values or more)."""
+    return f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
+
+
 def welch_p(train: np.ndarray, test: np.ndarray) -> float:
     """Two-sided p of Welch's t-test; NaN if either phase has < 2 tasks or no spread."""
     train, test = np.asarray(train, float), np.asarray(test, float)

@@ -18,7 +18,7 @@ import pandas as pd
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
-from neuroarm.studies.common.stats import PhaseComparison, compare_phases
+from neuroarm.studies.common.stats import PhaseComparison, compare_phases, mean_sd
 from neuroarm.studies.prediction.measure import Target, prediction_cell, unpaired_deficit_cell
 from neuroarm.task.schedule import TEST, TRAIN
 
@@ -145,7 +145,7 @@ class Comparison:
             if self._disagree(row.verdict, n_repro, len(per_seed)):
                 row.verdict = v.SEEDS_DISAGREE
             if len(values) > 1:
-                row.spread = f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
+                row.spread = mean_sd(values, digits)
             judged = [e.judged_value for e in per_seed.values() if e.verdict != v.DIVERGED]
             row.prediction = prediction_cell(judged, target)
         return row
@@ -271,7 +271,7 @@ class Comparison:
             row.seeds = f"{n_repro}/{len(seeds)} reproduced"
             if self._disagree(row.verdict, n_repro, len(seeds)):
                 row.verdict = v.SEEDS_DISAGREE
-            row.spread = f"{per_seed.mean():.1f} ± {per_seed.std(ddof=1):.1f}"
+            row.spread = mean_sd(per_seed, 1)
             centre = float(np.mean(claim["range"]))  # the published "10-15%"
             row.prediction = prediction_cell(per_seed.tolist(), Target(centre))
             unpaired = self.study.get(UNPAIRED.name, {}).get(small)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from neuroarm.config.validation import training_cycles
@@ -21,6 +20,7 @@ from neuroarm.studies.common.experiments import (
     run_choices,
 )
 from neuroarm.studies.common.rules import rule_text
+from neuroarm.studies.common.stats import mean_sd
 from neuroarm.studies.common.tables import booktabs, markdown
 from neuroarm.studies.common.verdicts import NOT_RUN, rules_text
 from neuroarm.studies.input_scaling.measure import saturation_of
@@ -65,7 +65,7 @@ def spread_over_seeds(values: list[float], digits: int) -> str:
         return ""
     if len(values) == 1:
         return f"{values[0]:.{digits}f} (one seed)"
-    return f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
+    return mean_sd(values, digits)
 
 
 def load_sensitivity_markdown(study, comparison: Comparison) -> str:
