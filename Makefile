@@ -89,7 +89,7 @@ reproduce-quick: ## the same grid at reduced scale (minutes), then figures
 	$(MAKE) figures
 
 load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside extra_gravity
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
 load-sensitivity-quick: ## the load sensitivity at reduced scale
