@@ -2,6 +2,7 @@
 
 import time
 
+import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
@@ -18,8 +19,9 @@ def test_histogram_panels_axes_and_missing_runs():
     tasks["diverged"] = [False] * 9 + [True]
     figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
     first, second = figure.axes
-    # the counts under the label (the diverged test task is not timed), the letters left
-    assert first.get_title() == "2500 neurons\ntraining n=5, test n=4 (1 diverged)"
+    # the counts under the label (the diverged test task is not timed), broken after the
+    # comma where a line would pass the panel's 32 characters; the letters left
+    assert first.get_title() == "2500 neurons\ntraining n=5,\ntest n=4 (1 diverged)"
     assert second.get_title() == "5000 neurons"
     assert [ax.get_title(loc="left") for ax in (first, second)] == ["A", "B"]
     assert first.get_xlabel() == figures.STEPS_LABEL
@@ -63,3 +65,40 @@ def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
         (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
         written.append(pdf.read_bytes())
     assert written[0] == written[1]
+
+
+LONG_LABELS = [
+    "extra_gravity, 0.0001 [seeds 0-2 pooled, paper scale]",
+    "10000 neurons [seeds 0-2 pooled, paper scale]",
+    "point_mass, 5e-05 [seeds 0-2 pooled, paper scale]",
+    "0.0001 lr [seeds 0-2 pooled, paper scale]",
+]
+
+
+@pytest.mark.parametrize("draw", ["histograms", "learning_curves"])
+def test_long_panel_titles_stay_over_their_panel_and_clear_of_its_letter(draw):
+    """Drawn, each panel's title lies inside the figure's column of its own axes (it
+    overlaps no other panel, title or y label included), and the last line of the title,
+    on which the letter stands, starts right of the letter."""
+    n_train, n_test = 600, 10000  # the longest counts line a grid run gives
+    tasks = pd.DataFrame({"phase": ["train"] * n_train + ["test"] * n_test,
+                          "steps": [900.0] * n_train + [500.0] * n_test,
+                          "task": range(n_train + n_test),
+                          "diverged": [False] * (n_train + n_test - 12) + [True] * 12})  # fmt: skip
+    panels = [(label, tasks) for label in LONG_LABELS]
+    figure = getattr(figures, draw, None) or getattr(curves, draw)
+    figure = figure("title", panels)
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    for ax in figure.axes:
+        title = ax.title.get_window_extent(renderer)
+        for other in figure.axes:
+            if other is not ax:
+                assert not title.overlaps(other.get_tightbbox(renderer)), ax.get_title()
+        letter = ax._left_title.get_window_extent(renderer)  # the loc="left" title
+        last_line = ax.get_title().splitlines()[-1]
+        width, _, _ = renderer.get_text_width_height_descent(
+            last_line, ax.title.get_fontproperties(), ismath=False
+        )
+        assert (title.x0 + title.x1) / 2 - width / 2 > letter.x1, last_line
+    plt.close(figure)

@@ -24,6 +24,7 @@ from neuroarm.viz.figures import (
     STEPS_LABEL,
     letter_panel,
     panel_grid,
+    panel_title,
 )
 
 
@@ -39,7 +40,7 @@ def learning_curves(
     one schedule: each is drawn at its own task number, the line is the seeds' mean."""
     figure, axes = panel_grid(len(panels), width=width, height=3.2)
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
-        ax.set_title(label)
+        ax.set_title(panel_title(label, width))
         _learning_curve(ax, tasks, window, max_steps)
         if len(panels) > 1:
             letter_panel(ax, index)

@@ -70,18 +70,24 @@ def letter_panel(ax: plt.Axes, index: int) -> None:
     ax.set_title(panel_letter(index), loc="left", fontweight="bold", fontsize="large")
 
 
-def phase_counts(tasks: pd.DataFrame) -> str:
+def phase_counts(tasks: pd.DataFrame, width: int = 100) -> str:
     """A panel's task counts, for its title: "training n=60, test n=1000" (the timed
-    tasks of each phase), with the diverged ones named where there are any."""
+    tasks of each phase), with the diverged ones named where there are any. A phase's
+    count is never split: a line longer than ``width`` characters breaks after its comma."""
     diverged = diverged_mask(tasks)
-    parts = []
+    lines: list[str] = []
     for phase in (TRAIN, TEST):
         in_phase = tasks.phase == phase
         n, n_diverged = int((in_phase & ~diverged).sum()), int((in_phase & diverged).sum())
         if n or n_diverged:
-            parts.append(f"{PHASE_NAMES[phase]} n={n}"
-                         + (f" ({n_diverged} diverged)" if n_diverged else ""))  # fmt: skip
-    return ", ".join(parts)
+            part = f"{PHASE_NAMES[phase]} n={n}" + (
+                f" ({n_diverged} diverged)" if n_diverged else ""
+            )
+            if lines and len(lines[-1]) + len(", ") + len(part) <= width:
+                lines[-1] += f", {part}"
+            else:
+                lines.append(part)
+    return ",\n".join(lines)
 
 
 def values_label(name: str, values: Iterable[Any]) -> str:
@@ -96,6 +102,20 @@ def wrapped(text: str, width: int = 100) -> str:
     """``text`` broken into lines of at most ``width`` characters at spaces, keeping its
     own line breaks: a long title stays inside its figure."""
     return "\n".join(textwrap.fill(line, width) for line in text.split("\n"))
+
+
+# characters of a panel title's line per inch of panel width: the axes are about 0.8 in
+# narrower than their panel (the y label) and the panel's letter sits at the left of the
+# title's last line, so a line this long stays over its own axes and clear of the letter
+PANEL_TITLE_CHARS_PER_INCH = 9
+HISTOGRAM_WIDTH = 3.6  # [in] per panel
+
+
+def panel_title(label: str, panel_width: float) -> str:
+    """``label`` wrapped to a panel ``panel_width`` inches wide (lines of at most
+    ``panel_width`` x :data:`PANEL_TITLE_CHARS_PER_INCH` characters): a long condition
+    label runs neither into the next panel nor over its own letter."""
+    return wrapped(label, int(panel_width * PANEL_TITLE_CHARS_PER_INCH))
 
 
 def set_style() -> None:
@@ -120,7 +140,7 @@ def save(
     return paths
 
 
-def panel_grid(n: int, width: float = 3.6, height: float = 2.8):
+def panel_grid(n: int, width: float = HISTOGRAM_WIDTH, height: float = 2.8):
     columns = 2 if n == 4 else min(n, 3)  # four panels (Fig 5) as 2 x 2, none left empty
     rows = -(-n // columns)
     figure, axes = plt.subplots(
@@ -143,6 +163,7 @@ def histograms(
     figure, axes = panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
+        title = panel_title(label, HISTOGRAM_WIDTH)
         if tasks is None or tasks.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         else:
@@ -152,9 +173,10 @@ def histograms(
                 if len(steps):
                     sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, alpha=0.5,
                                  color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
-            label = f"{label}\n{phase_counts(tasks)}"
+            counts = phase_counts(tasks, int(HISTOGRAM_WIDTH * PANEL_TITLE_CHARS_PER_INCH))
+            title = f"{title}\n{counts}"
         # after seaborn, which sets its own labels
-        ax.set_title(label)
+        ax.set_title(title)
         ax.set_xlabel(STEPS_LABEL)
         ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
