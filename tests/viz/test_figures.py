@@ -24,6 +24,7 @@ def test_histogram_panels_axes_and_missing_runs():
     assert first.get_title() == "2500 neurons\ntraining n=5,\ntest n=4 (1 diverged)"
     assert second.get_title() == "5000 neurons"
     assert [ax.get_title(loc="left") for ax in (first, second)] == ["A", "B"]
+    assert figure.get_suptitle() == "Fig 2"
     assert first.get_xlabel() == figures.STEPS_LABEL
     assert first.get_ylabel() == figures.TASKS_LABEL
     # one legend for the figure, none on a panel's data

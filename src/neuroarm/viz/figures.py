@@ -163,7 +163,7 @@ def histograms(
     figure, axes = panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
-        title = panel_title(label, HISTOGRAM_WIDTH)
+        heading = panel_title(label, HISTOGRAM_WIDTH)
         if tasks is None or tasks.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         else:
@@ -174,9 +174,9 @@ def histograms(
                     sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, alpha=0.5,
                                  color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
             counts = phase_counts(tasks, int(HISTOGRAM_WIDTH * PANEL_TITLE_CHARS_PER_INCH))
-            title = f"{title}\n{counts}"
+            heading = f"{heading}\n{counts}"
         # after seaborn, which sets its own labels
-        ax.set_title(title)
+        ax.set_title(heading)
         ax.set_xlabel(STEPS_LABEL)
         ax.set_ylabel(TASKS_LABEL)
         ax.set_xlim(0, max_steps + bin_width)
