@@ -131,7 +131,7 @@ def test_the_precision_report_has_both_scales(tmp_path):
     )
     written = report.write(settings, tmp_path / "out")
     text = (tmp_path / "out" / "precision.md").read_text()
-    assert "At the paper's scale" in text
+    assert "### At the paper's scale (the default run, seed 0)\n" in text
     table = pd.read_csv(tmp_path / "out" / "precision.csv")
     assert set(table.scale) == {"quick", "paper"} and len(written) == 2
     quick_all = table[(table.scale == "quick") & (table.phase == "all")].iloc[0]
@@ -181,3 +181,12 @@ def test_records_of_two_inputs_are_never_paired(compose_config, tmp_path):
     assert default < text.index("## gravity x4 / mid / scaling calibrate / map sct")
     table = pd.read_csv(tmp_path / "out" / "precision.csv")
     assert set(table.reading) == {"gravity x4 / mid", "gravity x4 / mid / scaling calibrate"}
+
+
+def test_the_paper_scale_heading_names_the_seeds_both_precisions_have():
+    from neuroarm.studies.precision.report import paper_scale_heading
+
+    three = {64: dict.fromkeys((0, 1, 2)), 32: dict.fromkeys((0, 1, 2))}
+    assert paper_scale_heading(three) == "### At the paper's scale (the default run, seeds 0-2)"
+    gap = {64: dict.fromkeys((0, 1, 2)), 32: dict.fromkeys((0, 2))}
+    assert paper_scale_heading(gap).endswith("(the default run, seeds 0, 2)")

@@ -17,13 +17,22 @@ from neuroarm.studies.precision.measure import (
     runs_by_precision,
 )
 from neuroarm.studies.readings.labels import with_map
+from neuroarm.viz.figures import seeds_label
 
 PAPER_SCALE_NOTE = (
-    "`python reproduce/run.py -m experiment_name=precision_paper adaptation.precision=64,32`. "
-    "One run per precision: the tasks of a run are not independent (they share one "
-    "learning network), so the KS p here overstates the evidence; set the difference "
-    "beside the seed-to-seed spread of the same condition (`table1.md`, `comparison.md`)."
+    "`python reproduce/run.py -m experiment_name=precision_paper adaptation.precision=64,32 "
+    "seed=0,1,2`. One run per precision and seed: the tasks of a run are not independent "
+    "(they share one learning network), so the KS p here overstates the evidence; set the "
+    "difference beside the seed-to-seed spread of the same condition (`table1.md`, "
+    "`comparison.md`)."
 )
+
+
+def paper_scale_heading(runs: dict[int, dict[int, pd.DataFrame]]) -> str:
+    """The paper-scale section's heading, naming the seeds both precisions have:
+    "(the default run, seed 0)" or "(the default run, seeds 0-2)"."""
+    seeds = sorted(set(runs.get(64, {})) & set(runs.get(32, {})))
+    return f"### At the paper's scale (the default run, {seeds_label(seeds)})"
 
 
 def ordered(readings: list[str], default: str | None) -> list[str]:
@@ -52,7 +61,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         tables.append(table.assign(reading=reading, scale="quick"))
         if reading in at_scale and paired(at_scale[reading]):
             paper = equivalence(at_scale[reading], settings.n_resamples, settings.seed)
-            lines += ["### At the paper's scale (the default run, one seed)", "",
+            lines += [paper_scale_heading(at_scale[reading]), "",
                       PAPER_SCALE_NOTE, "", markdown(paper), ""]  # fmt: skip
             tables.append(paper.assign(reading=reading, scale="paper"))
     if not tables:
