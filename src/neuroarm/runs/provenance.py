@@ -31,6 +31,7 @@ import hashlib
 import os
 import platform
 import subprocess
+from collections.abc import Callable
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
@@ -182,25 +183,28 @@ def segment(first_task: int, at: str) -> dict[str, Any]:
     }
 
 
-def cpus_of(metadata: dict[str, Any]) -> list[str]:
-    """The CPU models a stored record's segments ran on, each once, in order of first
+def _segment_machines(metadata: dict[str, Any], name: Callable[[dict[str, Any]], str]) -> list[str]:
+    """``name`` of each segment's machine that names its CPU, each once, in order of first
     use; ``["not recorded"]`` for a record made before segments named the machine."""
-    found = [s.get("machine", {}).get("cpu") for s in metadata.get("segments") or []]
-    return list(dict.fromkeys(c for c in found if c)) or ["not recorded"]
+    found = [s.get("machine", {}) for s in metadata.get("segments") or []]
+    return list(dict.fromkeys(name(m) for m in found if m.get("cpu"))) or ["not recorded"]
+
+
+def cpus_of(metadata: dict[str, Any]) -> list[str]:
+    """The CPU models a stored record's segments ran on (:func:`_segment_machines`)."""
+    return _segment_machines(metadata, lambda machine: machine["cpu"])
 
 
 def machines_of(metadata: dict[str, Any]) -> list[str]:
-    """The machines a stored record's segments ran on, each once, in order of first use:
-    the CPU model with its ISA level where the segment recorded one (``AMD EPYC
-    (x86-64-v3)``), so that two kinds of CPU sold under one model name are told apart;
-    ``["not recorded"]`` as :func:`cpus_of`."""
-    found = []
-    for segment in metadata.get("segments") or []:
-        machine = segment.get("machine", {})
-        if machine.get("cpu"):
-            isa = machine.get("isa_level")
-            found.append(f"{machine['cpu']} ({isa})" if isa else machine["cpu"])
-    return list(dict.fromkeys(found)) or ["not recorded"]
+    """The machines a stored record's segments ran on (:func:`_segment_machines`): the CPU
+    model with its ISA level where the segment recorded one (``AMD EPYC (x86-64-v3)``),
+    so that two kinds of CPU sold under one model name are told apart."""
+
+    def name(machine: dict[str, Any]) -> str:
+        isa = machine.get("isa_level")
+        return f"{machine['cpu']} ({isa})" if isa else machine["cpu"]
+
+    return _segment_machines(metadata, name)
 
 
 def last_segment(metadata: dict[str, Any]) -> dict[str, Any]:

@@ -111,11 +111,16 @@ PANEL_TITLE_CHARS_PER_INCH = 9
 HISTOGRAM_WIDTH = 3.6  # [in] per panel
 
 
+def title_chars(panel_width: float) -> int:
+    """The longest title line [characters] of a panel ``panel_width`` inches wide."""
+    return int(panel_width * PANEL_TITLE_CHARS_PER_INCH)
+
+
 def panel_title(label: str, panel_width: float) -> str:
     """``label`` wrapped to a panel ``panel_width`` inches wide (lines of at most
-    ``panel_width`` x :data:`PANEL_TITLE_CHARS_PER_INCH` characters): a long condition
-    label runs neither into the next panel nor over its own letter."""
-    return wrapped(label, int(panel_width * PANEL_TITLE_CHARS_PER_INCH))
+    :func:`title_chars`): a long condition label runs neither into the next panel nor
+    over its own letter."""
+    return wrapped(label, title_chars(panel_width))
 
 
 def set_style() -> None:
@@ -173,7 +178,7 @@ def histograms(
                 if len(steps):
                     sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, alpha=0.5,
                                  color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
-            counts = phase_counts(tasks, int(HISTOGRAM_WIDTH * PANEL_TITLE_CHARS_PER_INCH))
+            counts = phase_counts(tasks, title_chars(HISTOGRAM_WIDTH))
             heading = f"{heading}\n{counts}"
         # after seaborn, which sets its own labels
         ax.set_title(heading)

@@ -18,6 +18,7 @@ means and counted on its own; it counts as not completed.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,7 +85,7 @@ def bootstrap_speedup(train: np.ndarray, test: np.ndarray, n_resamples: int, see
     return Estimate(value, float(ci.low), float(ci.high))
 
 
-def mean_sd(values, digits: int) -> str:
+def mean_sd(values: Sequence[float] | np.ndarray, digits: int) -> str:
     """The seeds' spread of one number as the reports print it: ``mean ± sd``, the sd
     with n - 1 (two values or more)."""
     return f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
