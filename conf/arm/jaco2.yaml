@@ -16,6 +16,8 @@ targets:
   radius_min: 0.25        # m, horizontal distance from the base axis
   min_separation: 0.15    # m from the previous target
   max_draws: 100000
+  box_half_width: null    # m: keep only targets within this of the home pose's end-effector
+                          # position on every axis (conf/geometry/reference.yaml); null: no box
 input_scaling:
   # joint_range: continuous joints (0, 3, 4) wrap into one turn around home (variance pi),
   #   limited joints (1, 2) span their MJCF range, velocities span ±velocity_bounds: no

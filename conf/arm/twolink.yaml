@@ -16,6 +16,8 @@ targets:
   radius_min: 0.15
   min_separation: 0.15
   max_draws: 100000
+  box_half_width: null    # m: keep only targets within this of the home pose's end-effector
+                          # position on every axis (conf/geometry/reference.yaml); null: no box
 input_scaling:
   mode: calibrate         # joint_range needs velocity_bounds measured for this arm
   velocity_bounds: null   # rad/s per adapted joint, with mode=joint_range

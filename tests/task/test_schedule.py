@@ -132,3 +132,14 @@ def test_a_dwell_counts_the_reach_only_after_that_many_consecutive_steps_inside(
         runs = np.convolve(errors < 0.02, np.ones(50, dtype=int), mode="valid")
         assert dwelled.reached and dwelled.steps == int(np.argmax(runs == 50)) + 50
         assert dwelled.steps >= first.steps + 49 + (40 if kick else 0)
+
+
+def test_a_box_keeps_every_target_within_its_half_width_of_the_start():
+    arm = Arm.load("jaco2")
+    region = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), perturbation=1.0, box_half_width=0.2)
+    targets = sample_targets(arm, 9, region, np.random.default_rng(0))
+    start = arm.forward_kinematics(arm.home_q)
+    assert np.all(np.abs(targets - start) <= 0.2)
+    wide = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), perturbation=1.0)
+    unboxed = sample_targets(arm, 9, wide, np.random.default_rng(0))
+    assert np.any(np.abs(unboxed - start) > 0.2)  # the box, not the perturbation, bounds it

@@ -30,6 +30,7 @@ class TargetRegionConfig:
     radius_min: float = MISSING
     min_separation: float = MISSING
     max_draws: int = MISSING
+    box_half_width: float | None = MISSING
 
 
 @dataclass
@@ -119,6 +120,7 @@ class AdaptationConfig:
     tau_output: float = MISSING
     tau_training: float = MISSING
     pes_pre_synapse: float = MISSING
+    pes_reference_neurons: int | None = MISSING
     tau_rc: float = MISSING
     tau_ref: float = MISSING
 

@@ -5,6 +5,12 @@ joints by uniform ±perturbation [rad], keep the end-effector position if every 
 joint stays ``limit_margin`` [rad] inside its limits, z > z_min [m], horizontal radius
 > radius_min [m], and it is ≥ min_separation [m] from the previously kept target.
 
+A region may also be a box in operational space: with ``box_half_width`` h [m], a point
+is kept only if |x_i - s_i| <= h on every axis i, where s is the end-effector position
+at the home pose (where the reference example's reach starts). The joint perturbation
+then only has to be wide enough to reach the whole box; drawing through the joints keeps
+every target reachable by construction.
+
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ RULES = {
     "radius_min": optional(finite_number("metres"), "no minimum"),
     "min_separation": number_at_least(0, "metres"),
     "max_draws": integer_at_least(1),
+    "box_half_width": optional(number_above(0, "metres"), "no box"),
 }
 
 
@@ -44,6 +51,7 @@ class TargetRegion:
     radius_min: float | None = 0.25
     min_separation: float = 0.15
     max_draws: int = 100_000
+    box_half_width: float | None = None
 
     def __post_init__(self) -> None:
         values = {name: getattr(self, name) for name in RULES}
@@ -69,6 +77,7 @@ def sample_targets_with_joints(
     limits = arm.joint_limits
     limited = ~np.isnan(limits[:, 0])
     joints = np.asarray(region.perturbed_joints, dtype=int)
+    start = arm.forward_kinematics(home)
     targets: list[np.ndarray] = []
     angles: list[np.ndarray] = []
     for _ in range(region.max_draws):
@@ -83,6 +92,10 @@ def sample_targets_with_joints(
         if region.z_min is not None and xyz[2] <= region.z_min:
             continue
         if region.radius_min is not None and np.hypot(xyz[0], xyz[1]) <= region.radius_min:
+            continue
+        if region.box_half_width is not None and np.any(
+            np.abs(xyz - start) > region.box_half_width
+        ):
             continue
         if targets and np.linalg.norm(xyz - targets[-1]) < region.min_separation:
             continue

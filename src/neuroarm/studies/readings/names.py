@@ -15,7 +15,13 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.studies.common.experiments import EXPERIMENTS
 
-GEOMETRIES = {(0.6, 0.15): "spec", (0.4, 0.1): "mid", (0.25, 0.05): "tight"}
+# (perturbation [rad], min_separation [m], box half-width [m] or None) -> conf/geometry/ name
+GEOMETRIES = {
+    (0.6, 0.15, None): "spec",
+    (0.4, 0.1, None): "mid",
+    (0.25, 0.05, None): "tight",
+    (1.0, 0.15, 0.276): "reference",
+}
 
 
 # the spec's value of each factor beyond load and geometry (conf/ defaults): a reading's
@@ -45,13 +51,25 @@ def load_level(cfg: Any) -> str:
     return cfg.load.name
 
 
+def region_words(perturbation: float, separation: float, box: float | None) -> str:
+    """A target region that has no name: its numbers."""
+    words = f"±{perturbation:g} rad, >= {separation:g} m"
+    return words if box is None else f"{words}, box ±{box:g} m"
+
+
 def factor_levels(cfg: Any) -> dict[str, Any]:
     """The reading a run's config is under: one value per factor of the study."""
-    region = (float(cfg.arm.targets.perturbation), float(cfg.arm.targets.min_separation))
+    targets = cfg.arm.targets
+    box = targets.get("box_half_width")
+    region = (
+        float(targets.perturbation),
+        float(targets.min_separation),
+        None if box is None else float(box),
+    )
     c, a = cfg.controller, cfg.adaptation
     return {
         "load": load_level(cfg),
-        "geometry": GEOMETRIES.get(region, f"±{region[0]:g} rad, >= {region[1]:g} m"),
+        "geometry": GEOMETRIES.get(region, region_words(*region)),
         "kv": "sqrt(2 kp)" if c.kv is None else float(c.kv),
         "vmax": float(c.vmax),
         "ensembles": int(a.n_ensembles),
