@@ -22,5 +22,9 @@ tau_input: 0.012        # s
 tau_output: 0.2         # s
 tau_training: 0.012     # s
 pes_pre_synapse: 0.005  # s
+pes_reference_neurons: null  # null: nengo's PES, its step divided by n_neurons (the paper's
+                        # nengo). A number n_ref: the step is divided by n_ref instead, as a
+                        # rule not divided by n would take; a hypothesis test of the ensemble-
+                        # size claim (src/neuroarm/studies/pes_scaling/), never the paper's method
 tau_rc: 0.02            # s, LIF membrane
 tau_ref: 0.002          # s, LIF refractory period

@@ -133,3 +133,30 @@ def test_bad_arguments_are_refused_with_the_rule(kwargs, message):
 def test_bad_intercept_triangle_is_refused():
     with pytest.raises(ValueError, match="left <= mode <= right"):
         InterceptTriangle(0.5, 0.4, 0.6)
+
+
+@pytest.mark.parametrize("backend", ["nengo", "fused"])
+def test_pes_divided_by_its_own_size_at_the_reference_size_is_nengos_rule(backend):
+    default = small(learning_rate=1e-4, backend=backend)
+    at_reference = small(learning_rate=1e-4, backend=backend, pes_reference_neurons=60)
+    np.testing.assert_array_equal(drive(at_reference, 300), drive(default, 300))
+    for wa, wb in zip(at_reference.weights, default.weights, strict=True):
+        np.testing.assert_array_equal(wa, wb)
+
+
+@pytest.mark.parametrize("reference, factor", [(30, 2.0), (120, 0.5)])
+def test_pes_divided_by_a_reference_size_scales_every_step_by_n_over_it(reference, factor):
+    """With no feedback from the output to the input or the error, PES's weights are a sum
+    of steps linear in the rate: dividing by n_ref instead of n = 60 scales them by 60 / n_ref."""
+    default = small(learning_rate=1e-4)
+    scaled = small(learning_rate=1e-4, pes_reference_neurons=reference)
+    drive(default, 300), drive(scaled, 300)
+    assert scaled.pes_learning_rate == pytest.approx(1e-4 * factor)
+    for ws, wd in zip(scaled.weights, default.weights, strict=True):
+        assert np.abs(wd).max() > 0
+        np.testing.assert_allclose(ws, factor * wd, rtol=1e-9, atol=1e-300)
+
+
+def test_a_reference_size_below_one_is_refused():
+    with pytest.raises(ValueError, match="pes_reference_neurons"):
+        small(pes_reference_neurons=0)

@@ -32,6 +32,7 @@ from neuroarm.adaptation.network import (
     draw_encoders,
     draw_intercepts,
     per_ensemble,
+    pes_learning_rate,
 )
 from neuroarm.adaptation.precision import PRECISIONS, nengo_precision
 from neuroarm.adaptation.reference import ReferenceSimulator
@@ -52,6 +53,7 @@ RULES = {
     "n_neurons": integer_at_least(1),
     "n_ensembles": integer_at_least(1),
     "learning_rate": number_at_least(0),
+    "pes_reference_neurons": optional(integer_at_least(1), "nengo's rule, divided by n_neurons"),
     "radius": optional(number_above(0), "sqrt of the dimensions"),
     "tau_input": number_above(0, SECONDS),
     "tau_output": number_above(0, SECONDS),
@@ -78,14 +80,12 @@ class DynamicsAdaptation:
         Neurons per ensemble.
     n_ensembles
         Number of ensembles, each seeing the whole input.
-    learning_rate
-        PES learning rate the network is built with (nengo divides it by n_neurons).
-    seed
-        Seeds every random draw: encoders, intercepts, nengo's gains and biases.
-    dt
-        Simulator step [s]; one step per control step.
-    radius
-        Ensemble radius; ``None`` gives sqrt(n_input + 1).
+    learning_rate, pes_reference_neurons
+        PES learning rate the network is built with; nengo divides its step by n_neurons
+        (None) or, as a hypothesis test, by n_ref (:func:`.network.pes_learning_rate`).
+    seed, dt, radius
+        Seeds every random draw (encoders, intercepts, nengo's gains and biases); the
+        simulator step [s], one per control step; ensemble radius, ``None``: sqrt(n_input + 1).
     intercepts, encoders
         Per-ensemble arrays to use instead of drawing them from ``seed``.
     max_rates
@@ -101,9 +101,8 @@ class DynamicsAdaptation:
         [N m s per spike]; ``None``: zeros.
     intercept_triangle
         The triangular distribution intercepts are drawn from.
-    tau_input, tau_output, tau_training, pes_pre_synapse
-        Lowpass time constants [s] of the input, output, error and PES pre-synapses.
-    tau_rc, tau_ref
+    tau_input, tau_output, tau_training, pes_pre_synapse, tau_rc, tau_ref
+        Lowpass time constants [s] of the input, output, error and PES pre-synapses;
         LIF membrane and refractory time constants [s].
     backend
         Which simulator steps the network, :data:`BACKENDS`; no default: a run's comes
@@ -125,6 +124,7 @@ class DynamicsAdaptation:
         learning_rate: float = 5e-5,
         seed: int = 0,
         *,
+        pes_reference_neurons: int | None = None,
         dt: float = 0.001,
         radius: float | None = None,
         intercepts: Sequence[np.ndarray] | None = None,
@@ -152,6 +152,7 @@ class DynamicsAdaptation:
         self.n_neurons = n_neurons
         self.n_ensembles = n_ensembles
         self.learning_rate = float(learning_rate)
+        self.pes_learning_rate = pes_learning_rate(learning_rate, n_neurons, pes_reference_neurons)
         self.seed = int(seed)
         self.dt = float(dt)
         self.backend = backend
@@ -188,7 +189,7 @@ class DynamicsAdaptation:
             n_output=n_output,
             n_neurons=n_neurons,
             n_ensembles=n_ensembles,
-            learning_rate=self.learning_rate,
+            learning_rate=self.pes_learning_rate,
             seed=self.seed,
             radius=self.radius,
             encoders=self.encoders,

@@ -94,6 +94,21 @@ class AdaptationNetwork:
     output_node: nengo.Node
 
 
+def pes_learning_rate(learning_rate: float, n_neurons: int, reference_neurons: int | None) -> float:
+    """The rate to build nengo's PES with, so that it steps as asked.
+
+    nengo's PES steps each decoder by -learning_rate * dt / n_neurons * error * activity,
+    so the decoded output learns at a speed independent of n_neurons (since nengo 2.1.0).
+    ``reference_neurons`` None keeps that rule. An integer n_ref builds PES with
+    learning_rate * n_neurons / n_ref, whose step is -learning_rate * dt / n_ref * error *
+    activity, as a rule not divided by the ensemble's size would take: a hypothesis test,
+    never the paper's method. At n_neurons = n_ref it is nengo's rule to the last bit.
+    """
+    if reference_neurons is None:
+        return float(learning_rate)
+    return float(learning_rate) * (n_neurons / reference_neurons)
+
+
 def build_network(
     *,
     dimensions: int,

@@ -49,10 +49,12 @@ ADDED_AT_DEFAULT = {
     "task.train_order": "cyclic",
     "task.test_targets": None,
     "task.dwell_steps": 0,
+    "arm.targets.box_half_width": None,
+    "adaptation.pes_reference_neurons": None,
 }
 # keys that change nothing unless the network adds the integral branch: left out of the
 # digest of the other adaptive terms (their records predate the keys)
-NETWORK_ONLY = ("adaptation.input_map",)
+NETWORK_ONLY = ("adaptation.input_map", "adaptation.pes_reference_neurons")
 # keys read by one input-scaling mode only: that mode, and the value a record made before
 # the key is rerun with (the records of calibrate and fixed predate joint_range's keys);
 # left out of the digest of the other modes
@@ -133,7 +135,9 @@ def adapter_label(root: DictConfig) -> str:
     if adaptation.name == "none":
         return "pd_only"
     bits = "_f32" if adaptation.get("precision", 64) == 32 else ""
-    return f"n{root.n_neurons}x{adaptation.n_ensembles}_lr{root.learning_rate}{bits}"
+    reference = adaptation.get("pes_reference_neurons")
+    pes = "" if reference is None else f"_pes{reference}"
+    return f"n{root.n_neurons}x{adaptation.n_ensembles}_lr{root.learning_rate}{bits}{pes}"
 
 
 def _resolve(*, _root_: DictConfig) -> str:

@@ -69,6 +69,7 @@ KEYED_RULES: dict[str, Rule] = {
     "adaptation.radius": _NET["radius"],
     **{f"adaptation.{k}": _NET[k] for k in ("tau_input", "tau_output", "tau_training")},
     **{f"adaptation.{k}": _NET[k] for k in ("pes_pre_synapse", "tau_rc", "tau_ref")},
+    "adaptation.pes_reference_neurons": _NET["pes_reference_neurons"],
     "task.train_cycles": integer_at_least(0),
     "task.n_test_tasks": integer_at_least(0),
     "task.train_phase": boolean(),

@@ -143,6 +143,7 @@ def network_of(cfg: DictConfig, n_joints: int, dt: float, learning_rate: float):
         n_ensembles=a.n_ensembles,
         learning_rate=learning_rate,
         seed=cfg.seed,
+        pes_reference_neurons=a.pes_reference_neurons,
         dt=dt,
         radius=a.radius,
         intercept_triangle=InterceptTriangle(**a.intercepts),
