@@ -29,7 +29,13 @@ MAP_SEEDS ?= 0 1 2
 CLAIM_SCALING ?= joint_range
 CLAIM_RUN = $(PYTHON) reproduce/run.py -m results_root=$(RESULTS) record.plots=false arm.input_scaling.mode=$(CLAIM_SCALING) $(ARGS)
 
-.PHONY: lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+# the causes study's runs (src/neuroarm/studies/causes/causes_rule.md), seed by seed; each line
+# sweeps the three target regions and both input scalings (conf/experiment/causes.yaml)
+CAUSES_SEEDS ?= 200 201 202
+CAUSE_RUN = $(PYTHON) reproduce/run.py -m +experiment=causes results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+TEN_SEEDS = 3,4,5,6,7,8,9
+
+.PHONY: causes pes-scaling ten-seeds lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -127,6 +133,24 @@ claims: ## the claims study's runs: seeds 3-9, Table 1's other rows at 3-5, vari
 		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 task.target_seed=0 seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
 		$(CLAIM_RUN) +experiment=fig2_ensemble_size n_neurons=5000 seed=0 task.target_seed=0,1,2,3,4,5,6,7,8,9 reading=$$reading experiment_name=variance_components || exit 1; \
 	done
+
+causes: ## the causes study's 234 runs (causes_rule.md; resumable, finished runs skipped), then figures
+	for seed in $(CAUSES_SEEDS); do \
+		$(CAUSE_RUN) seed=$$seed task.dwell_steps=0,50 n_targets=6,9 || exit 1; \
+		$(CAUSE_RUN) seed=$$seed task.dwell_steps=0,50 n_neurons=2500,5000 || exit 1; \
+		$(CAUSE_RUN) seed=$$seed task.dwell_steps=0,50 learning_rate=1e-3,1e-5 || exit 1; \
+		$(CAUSE_RUN) seed=$$seed task.dwell_steps=0 n_neurons=10000 || exit 1; \
+	done
+	$(MAKE) figures
+
+pes-scaling: ## the PES-scaling side test's 30 runs (pes_scaling_rule.md; resumable), then figures
+	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling seed=0,1,2,3,4,5,6,7,8,9 results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+	$(MAKE) figures
+
+ten-seeds: ## Figs 3 and 5 at seeds 3-9 under the default reading (ten_seeds_rule.md; resumable), then figures
+	$(PYTHON) reproduce/run.py -m +experiment=fig3_learning_rate learning_rate=1e-3,1e-4,1e-5 seed=$(TEN_SEEDS) results_root=$(RESULTS) record.plots=false $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=fig5_training_variants task=no_learning,frozen_test,test_only seed=$(TEN_SEEDS) results_root=$(RESULTS) record.plots=false $(PARALLEL) $(ARGS)
+	$(MAKE) figures
 
 target-sets: ## the target-set study's 150 runs (target_sets_rule.md; resumable), then figures
 	$(PYTHON) reproduce/run.py -m +experiment=target_sets results_root=$(RESULTS) record.plots=false $(ARGS)
