@@ -40,6 +40,7 @@ nav:
       - Does the paper hold?: results/comparison.md
       - Table 1: results/table1.md
       - Learning, transient and geometry: results/learning.md
+      - Steps against the reach: results/distance-law.md
       - The input map: results/input-map.md
       - The input scaling: results/input-scaling.md
       - Targets against network: results/variance.md

@@ -12,6 +12,7 @@ variance          variance.md|csv (targets against network)
 default_reading   default_reading.md|csv (the default on seeds 3-9)
 pretraining       pretraining.md|csv|png (pre-training strategies)
 target_sets       target_sets.md|csv|png, target_sets_summary.csv, target_sets_effects.csv
+distance          distance_law.md|csv|png (steps against the reach, causes_rule.md)
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
 from neuroarm.studies.common.staging import STAGING, publish, remove_dead_staging
 from neuroarm.studies.controllers import report as controllers_report
 from neuroarm.studies.default_reading import report as default_reading_report
+from neuroarm.studies.distance import report as distance_report
 from neuroarm.studies.input_map import report as input_map_report
 from neuroarm.studies.input_scaling import report as input_scaling_report
 from neuroarm.studies.learning import report as learning_report
@@ -51,6 +53,7 @@ STUDIES: dict[str, Writer] = {
     "default_reading": default_reading_report.write,
     "pretraining": pretraining_report.write,
     "target_sets": target_sets_report.write,
+    "distance": distance_report.write,
 }
 assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's studies"
 

@@ -38,6 +38,7 @@ OUTPUTS = (
     "default_reading",
     "pretraining",
     "target_sets",
+    "distance",
 )
 
 

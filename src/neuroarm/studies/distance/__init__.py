@@ -1,0 +1,1 @@
+"""The distance law: steps against the distance to the previous target (``causes_rule.md``)."""
