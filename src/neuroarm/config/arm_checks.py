@@ -107,14 +107,20 @@ def targets_seed_of(cfg: DictConfig) -> int:
     return int(cfg.seed if chosen is None else chosen)
 
 
-def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
-    """(n_targets, 3) targets [m] in the arm's target region, from ``targets_seed_of``."""
+def target_region(cfg: DictConfig) -> targets.TargetRegion:
+    """The target region ``cfg.arm.targets`` names (a key a stored config predates takes
+    its default)."""
     region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
     region["perturbed_joints"] = tuple(region["perturbed_joints"])
+    return targets.TargetRegion(**region)
+
+
+def targets_of(cfg: DictConfig, arm: Arm) -> np.ndarray:
+    """(n_targets, 3) targets [m] in the arm's target region, from ``targets_seed_of``."""
     target_seed = seed_streams(targets_seed_of(cfg))[0]
     try:
         return targets.sample_targets(
-            arm, cfg.n_targets, targets.TargetRegion(**region), np.random.default_rng(target_seed)
+            arm, cfg.n_targets, target_region(cfg), np.random.default_rng(target_seed)
         )
     except RuntimeError as error:
         raise ConfigError(f"n_targets={cfg.n_targets} is not allowed: {error}") from error

@@ -19,9 +19,9 @@ For targets x_1 ... x_N [m] drawn from joint angles q_1 ... q_N [rad] (the run's
 from __future__ import annotations
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from neuroarm.config.arm_checks import seed_streams, targets_seed_of
+from neuroarm.config.arm_checks import seed_streams, target_region, targets_seed_of
 from neuroarm.plant.arm import Arm
 from neuroarm.task import targets as target_sampling
 
@@ -44,12 +44,8 @@ FEATURE_LABELS = {
 def drawn_targets(cfg: DictConfig, arm: Arm) -> tuple[np.ndarray, np.ndarray]:
     """The run's targets [m] and the joint angles they were drawn from [rad], as the run
     draws them (the same stream of ``task.target_seed``)."""
-    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
-    region["perturbed_joints"] = tuple(region["perturbed_joints"])
     rng = np.random.default_rng(seed_streams(targets_seed_of(cfg))[0])
-    return target_sampling.sample_targets_with_joints(
-        arm, cfg.n_targets, target_sampling.TargetRegion(**region), rng
-    )
+    return target_sampling.sample_targets_with_joints(arm, cfg.n_targets, target_region(cfg), rng)
 
 
 def load_torques(arm: Arm, angles: np.ndarray, factor: float) -> np.ndarray:
