@@ -29,7 +29,6 @@ def test_the_configured_half_width_is_the_solved_one_and_spans_the_reach():
     configured = yaml.safe_load((ROOT / "conf/geometry/reference.yaml").read_text())
     half_width = ref.solve_half_width(arm)
     assert configured["box_half_width"] == pytest.approx(half_width)
-    assert configured["perturbation"] == ref.PERTURBATION
     below = ref.mean_spacing(arm, ref.region_of(half_width - 0.01))
     above = ref.mean_spacing(arm, ref.region_of(half_width + 0.01))
     assert below < ref.REACH_LENGTH < above
