@@ -11,16 +11,27 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+import yaml
 from omegaconf.errors import OmegaConfBaseException
 
+from neuroarm.config.compose import CONF
 from neuroarm.studies.common.experiments import EXPERIMENTS
 
-# (perturbation [rad], min_separation [m], box half-width [m] or None) -> conf/geometry/ name
+
+def _region_key(targets: Any) -> tuple[float, float, float | None]:
+    """(perturbation [rad], min_separation [m], box half-width [m] or None) of a region."""
+    box = targets.get("box_half_width")
+    return (
+        float(targets["perturbation"]),
+        float(targets["min_separation"]),
+        None if box is None else float(box),
+    )
+
+
+# a region's key -> its conf/geometry/ name
 GEOMETRIES = {
-    (0.6, 0.15, None): "spec",
-    (0.4, 0.1, None): "mid",
-    (0.25, 0.05, None): "tight",
-    (1.0, 0.15, 0.276): "reference",
+    _region_key(yaml.safe_load(path.read_text())): path.stem
+    for path in sorted((CONF / "geometry").glob("*.yaml"))
 }
 
 
@@ -59,13 +70,7 @@ def region_words(perturbation: float, separation: float, box: float | None) -> s
 
 def factor_levels(cfg: Any) -> dict[str, Any]:
     """The reading a run's config is under: one value per factor of the study."""
-    targets = cfg.arm.targets
-    box = targets.get("box_half_width")
-    region = (
-        float(targets.perturbation),
-        float(targets.min_separation),
-        None if box is None else float(box),
-    )
+    region = _region_key(cfg.arm.targets)
     c, a = cfg.controller, cfg.adaptation
     return {
         "load": load_level(cfg),
