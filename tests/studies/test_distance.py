@@ -50,7 +50,7 @@ def config(**changes):
                        "n_ensembles": 5, "radius": None},
         "load": {"name": "extra_gravity", "factor": 4.0},
         "controller": {"kv": None, "vmax": 0.5},
-        "arm": {"targets": {"perturbation": 0.4, "min_separation": 0.1},
+        "arm": {"model": "jaco2", "targets": {"perturbation": 0.4, "min_separation": 0.1},
                 "input_scaling": {"mode": "joint_range"}},
     }  # fmt: skip
     cfg = OmegaConf.create(base)
@@ -79,4 +79,13 @@ def config(**changes):
     ],
 )
 def test_the_law_takes_the_records_the_rule_names(experiment, changes, expected):
-    assert measure.law_scaling(experiment, config(**changes)) == expected
+    law = measure.law_reading(experiment, config(**changes))
+    assert (None if law is None else law[0]) == expected
+
+
+def test_a_record_enters_the_law_of_its_region():
+    assert measure.law_reading("fig4_target_count", config()) == ("joint_range", "mid")
+
+
+def test_travel_at_half_a_metre_a_second_in_millisecond_steps_is_2000_steps_a_metre():
+    assert measure.travel_steps_per_metre(config()) == pytest.approx(1.0 / (0.5 * 0.001))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,7 @@ import numpy as np
 import pandas as pd
 import statsmodels.api as sm
 
+from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.readings.names import reading_of
@@ -40,7 +42,7 @@ READINGS = {
     "calibrate": ("gravity x4 / mid / scaling calibrate", "gravity x4 / spec / scaling calibrate"),
 }
 TASK_COLUMNS = ["scaling", "region", "experiment", "run_name", "seed", "n_targets",
-                "distance_m", "steps", "reached"]  # fmt: skip
+                "distance_m", "steps", "reached", "travel_steps_per_m"]  # fmt: skip
 
 
 def reach_distances(tasks: pd.DataFrame) -> np.ndarray:
@@ -49,8 +51,9 @@ def reach_distances(tasks: pd.DataFrame) -> np.ndarray:
     return np.r_[np.nan, np.linalg.norm(np.diff(xyz, axis=0), axis=1)]
 
 
-def law_scaling(experiment: str, cfg: Any) -> str | None:
-    """The scaling whose law a finished record enters, or None if the rule leaves it out."""
+def law_reading(experiment: str, cfg: Any) -> tuple[str, str] | None:
+    """(scaling, region) of the law a finished record enters, or None if the rule leaves
+    it out."""
     if experiment not in EXPERIMENTS or cfg.profile != "paper" or int(cfg.seed) not in SEEDS:
         return None
     if experiment == "fig5_training_variants" and cfg.task.name != "paper":
@@ -60,17 +63,28 @@ def law_scaling(experiment: str, cfg: Any) -> str | None:
     if cfg.adaptation.get("precision", 64) != 64:
         return None
     reading = reading_of(cfg)
-    return next((s for s, names in READINGS.items() if reading in names), None)
+    scaling = next((s for s, names in READINGS.items() if reading in names), None)
+    return None if scaling is None else (scaling, reading.split(" / ")[1])
+
+
+@cache
+def _timestep(model: str) -> float:
+    return Arm.load(model).dt
+
+
+def travel_steps_per_metre(cfg: Any) -> float:
+    """1 / (vmax dt): the steps a metre of travel takes at the OSC's speed limit."""
+    return 1.0 / (float(cfg.controller.vmax) * _timestep(str(cfg.arm.model)))
 
 
 def law_records(results_root: Path) -> Iterator[tuple[str, str, Any, pd.DataFrame]]:
     """(scaling, region, config, tasks) of every complete record the law is fitted on."""
-    for row, cfg in finished_runs(results_root):
-        scaling = law_scaling(row.experiment, cfg)
-        if scaling is None or row.status != "complete":
-            continue
-        region = reading_of(cfg).split(" / ")[1]
-        yield scaling, region, cfg, load_tasks(row.run_dir).assign(experiment=row.experiment)
+    for experiment in EXPERIMENTS:
+        for row, cfg in finished_runs(results_root, experiment):
+            law = law_reading(experiment, cfg)
+            if law is None or row.status != "complete":
+                continue
+            yield *law, cfg, load_tasks(row.run_dir).assign(experiment=experiment)
 
 
 def test_tasks(results_root: Path) -> pd.DataFrame:
@@ -91,6 +105,7 @@ def test_tasks(results_root: Path) -> pd.DataFrame:
                     "distance_m": test.distance_m,
                     "steps": test.steps.astype(float),
                     "reached": test.reached,
+                    "travel_steps_per_m": travel_steps_per_metre(cfg),
                 }
             )
         )

@@ -17,7 +17,6 @@ from neuroarm.studies.distance import measure
 from neuroarm.viz import figures
 
 TABLE1 = "fig4_target_count"
-VMAX_STEPS_PER_M = 1.0 / (0.5 * 0.001)  # 1 / (vmax dt): the OSC's 0.5 m/s at dt = 1 ms
 
 
 def published_test_means() -> list[tuple[str, float]]:
@@ -31,11 +30,21 @@ def published_test_means() -> list[tuple[str, float]]:
     return rows
 
 
-def law_rows(tasks: pd.DataFrame) -> list[dict[str, Any]]:
+def travel_steps_per_metre(tasks: pd.DataFrame) -> float:
+    """The one 1 / (vmax dt) of the law's records (refused if they differ)."""
+    values = tasks.travel_steps_per_m.unique()
+    if len(values) != 1:
+        raise ValueError(f"distance law: its records travel at {sorted(values)} steps per m")
+    return float(values[0])
+
+
+def law_rows(
+    tasks: pd.DataFrame, laws: dict[str, measure.Law], travel: float
+) -> list[dict[str, Any]]:
     """One row per scaling: the law, its reached-only twin, the held-out and Table 1 R²."""
     rows = []
     for scaling, group in tasks.groupby("scaling", sort=False):
-        law = measure.fit_law(group)
+        law = laws[scaling]
         reached = measure.fit_law(group[group.reached])
         held = measure.held_out_predictions(group)
         table1 = held[held.experiment == TABLE1]
@@ -48,7 +57,7 @@ def law_rows(tasks: pd.DataFrame) -> list[dict[str, Any]]:
                 "a 95% CI": law.intercept_ci,
                 "b [steps/m]": law.slope,
                 "b 95% CI": law.slope_ci,
-                "b x vmax dt": law.slope / VMAX_STEPS_PER_M,
+                "b x vmax dt": law.slope / travel,
                 "reached only: a": reached.intercept,
                 "reached only: b": reached.slope,
                 "held-out R2 (run test means)": measure.r_squared(held.test_mean, held.predicted),
@@ -67,7 +76,7 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
-def figure(tasks: pd.DataFrame, laws: dict[str, measure.Law]) -> plt.Figure:
+def figure(tasks: pd.DataFrame, laws: dict[str, measure.Law], travel: float) -> plt.Figure:
     """Per scaling: each run's test mean against its mean reach, the law, 1 / (vmax dt)
     through the law's intercept, and the published test means at the spacing they imply."""
     fig, axes = figures.panel_grid(len(laws), width=5.0, height=4.0)
@@ -79,8 +88,8 @@ def figure(tasks: pd.DataFrame, laws: dict[str, measure.Law]) -> plt.Figure:
             ax.scatter(shown.distance_m, shown.test_mean, s=12, marker=marker, alpha=0.6,
                        label=f"our runs, {region} region ({len(shown)})")  # fmt: skip
         ax.plot(span, law.predict(span), color="black", label="the law (every test task)")
-        ax.plot(span, law.intercept + VMAX_STEPS_PER_M * span, color="black", ls=":",
-                label="travel at vmax: 2000 steps per m")  # fmt: skip
+        ax.plot(span, law.intercept + travel * span, color="black", ls=":",
+                label=f"travel at vmax: {travel:.0f} steps per m")  # fmt: skip
         implied = [(measure.implied_spacing(law, value), value)
                    for _, value in published_test_means()]  # fmt: skip
         ax.scatter(*zip(*implied, strict=True), marker="*", s=90, color="tab:red", zorder=3,
@@ -94,27 +103,39 @@ def figure(tasks: pd.DataFrame, laws: dict[str, measure.Law]) -> plt.Figure:
     return fig
 
 
-def write(settings: Any, out: Path) -> list[Path]:
-    """distance_law.md, .csv and .png from the records under ``settings.results_root``."""
-    tasks = measure.test_tasks(settings.results_root)
-    lines = [
+def intro(travel: float | None) -> list[str]:
+    """The report's heading and what the law is fitted on (with 1 / (vmax dt), if known)."""
+    seeds = measure.SEEDS
+    *rest, last = (f"{rate:.0e}".replace("e-0", "e-") for rate in measure.LEARNING_RATES)
+    rates = f"{', '.join(rest)} and {last}"
+    speed = (
+        ""
+        if travel is None
+        else f" The OSC's speed limit alone gives b = 1 / (vmax dt) = {travel:.0f} steps per metre."
+    )
+    return [
         "# The distance law: steps against the reach (`causes_rule.md`)",
         "",
         "Per test task, steps = a + b d, with d the distance [m] from the previous task's "
         "target, by least squares over every test task (timeouts at 2000) of the paper-scale "
-        "records of Figs 2-5 (Fig 5 D only) at lr 5e-5, 1e-4 and 1e-3, seeds 0-9, gravity x4, "
-        "the mid and spec regions pooled, first touch; one law per input scaling. The OSC's "
-        f"speed limit alone gives b = 1 / (vmax dt) = {VMAX_STEPS_PER_M:.0f} steps per metre. "
-        "Held out: each seed's runs predicted by the law fitted on the other seeds.",
+        f"records of Figs 2-5 (Fig 5 D only) at lr {rates}, seeds {seeds.start}-{seeds.stop - 1}, "
+        "gravity x4, the mid and spec regions pooled, first touch; one law per input scaling."
+        f"{speed} Held out: each seed's runs predicted by the law fitted on the other seeds.",
         "",
     ]
+
+
+def write(settings: Any, out: Path) -> list[Path]:
+    """distance_law.md, .csv and .png from the records under ``settings.results_root``."""
+    tasks = measure.test_tasks(settings.results_root)
     if tasks.empty:
-        lines.append("Not run yet: no record the law names is stored.")
+        lines = [*intro(None), "Not run yet: no record the law names is stored."]
         return [write_text(out / "distance_law.md", "\n".join(lines) + "\n")]
-    rows = law_rows(tasks)
-    table = pd.DataFrame(rows)
-    lines += [markdown(table.map(_fmt)), ""]
+    travel = travel_steps_per_metre(tasks)
+    lines = intro(travel)
     laws = {s: measure.fit_law(g) for s, g in tasks.groupby("scaling", sort=False)}
+    table = pd.DataFrame(law_rows(tasks, laws, travel))
+    lines += [markdown(table.map(_fmt)), ""]
     implied = pd.DataFrame(
         [
             {
@@ -151,5 +172,5 @@ def write(settings: Any, out: Path) -> list[Path]:
     return [
         write_text(out / "distance_law.md", "\n".join(lines) + "\n"),
         write_text(out / "distance_law.csv", csv.to_csv(index=False)),
-        *figures.save(figure(tasks, laws), out, "distance_law", formats=("png",)),
+        *figures.save(figure(tasks, laws, travel), out, "distance_law", formats=("png",)),
     ]
