@@ -143,8 +143,9 @@ causes: ## the causes study's 234 runs (causes_rule.md; resumable, finished runs
 	done
 	$(MAKE) figures
 
-pes-scaling: ## the PES-scaling side test's 30 runs (pes_scaling_rule.md; resumable), then figures
+pes-scaling: ## the PES-scaling side test's 30 runs and its 20 comparison runs (pes_scaling_rule.md, pes_scaling_same_code_rule.md; resumable), then figures
 	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling seed=0,1,2,3,4,5,6,7,8,9 results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling_nengo seed=0,1,2,3,4,5,6,7,8,9 results_root=$(RESULTS) $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
 ten-seeds: ## Figs 3 and 5 at seeds 3-9 under the default reading (ten_seeds_rule.md; resumable), then figures
