@@ -91,6 +91,51 @@ def mean_sd(values: Sequence[float] | np.ndarray, digits: int) -> str:
     return f"{np.mean(values):.{digits}f} ± {np.std(values, ddof=1):.{digits}f}"
 
 
+@dataclass(frozen=True)
+class TInterval:
+    """The mean of ``n`` units and its 95% Student's t interval (n - 1 degrees of freedom);
+    below 2 units there is no interval (NaN bounds)."""
+
+    mean: float
+    low: float
+    high: float
+    n: int
+
+    @property
+    def has_interval(self) -> bool:
+        return self.n >= 2 and bool(np.isfinite(self.low) and np.isfinite(self.high))
+
+    def inside(self, low: float, high: float) -> bool:
+        """The interval lies inside [low, high] (closed)."""
+        return self.has_interval and low <= self.low and self.high <= high
+
+    def outside(self, low: float, high: float) -> bool:
+        """The interval lies wholly outside [low, high]."""
+        return self.has_interval and (self.high < low or self.low > high)
+
+    def above(self, value: float) -> bool:
+        return self.has_interval and self.low > value
+
+    def below(self, value: float) -> bool:
+        return self.has_interval and self.high < value
+
+    def contains(self, value: float) -> bool:
+        return self.has_interval and self.low <= value <= self.high
+
+
+def t_interval(values: Sequence[float] | np.ndarray) -> TInterval:
+    """Mean ± t(0.975, n - 1) sd / sqrt(n) of the finite ``values`` (sd with n - 1)."""
+    x = np.asarray(values, dtype=float)
+    x = x[np.isfinite(x)]
+    n = len(x)
+    if n == 0:
+        return TInterval(float("nan"), float("nan"), float("nan"), 0)
+    if n < 2:
+        return TInterval(float(x[0]), float("nan"), float("nan"), 1)
+    half = stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1) * x.std(ddof=1) / np.sqrt(n)
+    return TInterval(float(x.mean()), float(x.mean() - half), float(x.mean() + half), n)
+
+
 def welch_p(train: np.ndarray, test: np.ndarray) -> float:
     """Two-sided p of Welch's t-test; NaN if either phase has < 2 tasks or no spread."""
     train, test = np.asarray(train, float), np.asarray(test, float)
