@@ -41,6 +41,8 @@ nav:
       - Table 1: results/table1.md
       - Learning, transient and geometry: results/learning.md
       - Steps against the reach: results/distance-law.md
+      - Why the numbers differ: results/causes.md
+      - Ensemble size and PES: results/pes-scaling.md
       - The input map: results/input-map.md
       - The input scaling: results/input-scaling.md
       - Targets against network: results/variance.md

@@ -10,7 +10,7 @@ n_resamples: 9999         # bootstrap resamples per CI
 seed: 0                   # seeds the bootstrap
 rolling_window: 20        # tasks in the learning curves' rolling mean
 margin: 0.15              # equivalence margin of every verdict on a mean or an interval's centre
-outputs: [paper, readings, controllers, precision, learning, input_map, input_scaling, variance, default_reading, pretraining, target_sets, distance]   # paper: Figs 1-5,
+outputs: [paper, readings, controllers, precision, learning, input_map, input_scaling, variance, default_reading, pretraining, target_sets, distance, pes_scaling, causes]   # paper: Figs 1-5,
                           # Table 1, comparison; readings: the study's report; controllers:
                           # PD / integral / SNN; precision: 32 bits against 64; learning:
                           # transient, geometry and the rest (learning.md); input_map:
@@ -20,7 +20,9 @@ outputs: [paper, readings, controllers, precision, learning, input_map, input_sc
                           # the default reading decided on seeds 3-9 (default_reading.md); pretraining:
                           # the pre-training strategies (pretraining.md); target_sets: what
                           # makes a target set learn faster (target_sets.md); distance: the
-                          # distance law of causes_rule.md (distance_law.md)
+                          # distance law of causes_rule.md (distance_law.md); pes_scaling:
+                          # the PES-scaling side test (pes_scaling.md); causes: the
+                          # causes study, H1-H5 (causes.md)
 replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
 skip_damaged: false       # true: leave damaged run records out (each logged); false: refuse, status 4
 

@@ -13,6 +13,8 @@ default_reading   default_reading.md|csv (the default on seeds 3-9)
 pretraining       pretraining.md|csv|png (pre-training strategies)
 target_sets       target_sets.md|csv|png, target_sets_summary.csv, target_sets_effects.csv
 distance          distance_law.md|csv|png (steps against the reach, causes_rule.md)
+pes_scaling       pes_scaling.md|csv|png (the PES-scaling side test)
+causes            causes.md|csv|png (the causes study, H1-H5)
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from neuroarm.studies.causes import report as causes_report
 from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
 from neuroarm.studies.common.staging import STAGING, publish, remove_dead_staging
 from neuroarm.studies.controllers import report as controllers_report
@@ -32,6 +35,7 @@ from neuroarm.studies.input_map import report as input_map_report
 from neuroarm.studies.input_scaling import report as input_scaling_report
 from neuroarm.studies.learning import report as learning_report
 from neuroarm.studies.paper import outputs as paper_outputs
+from neuroarm.studies.pes_scaling import report as pes_scaling_report
 from neuroarm.studies.precision import report as precision
 from neuroarm.studies.pretraining import report as pretraining_report
 from neuroarm.studies.readings import report as readings_report
@@ -54,6 +58,8 @@ STUDIES: dict[str, Writer] = {
     "pretraining": pretraining_report.write,
     "target_sets": target_sets_report.write,
     "distance": distance_report.write,
+    "pes_scaling": pes_scaling_report.write,
+    "causes": causes_report.write,
 }
 assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's studies"
 

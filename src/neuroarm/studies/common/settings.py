@@ -39,6 +39,8 @@ OUTPUTS = (
     "pretraining",
     "target_sets",
     "distance",
+    "pes_scaling",
+    "causes",
 )
 
 
