@@ -31,7 +31,8 @@ def study(test_mean=lambda r: 500.0, completion=lambda r: 1.0, mean_d=0.25, seed
         rows.append({**r, "status": "complete", "test_mean": test_mean(r), "train_mean": 600.0,
                      "test_reach": 1.0, "train_reach": 1.0, "completion": completion(r),
                      "test_timeouts": 0.0, "input_clipped": 0.0, "saturation": "not saturated",
-                     "mean_d": mean_d, "run_name": "_".join(map(str, r.values()))})  # fmt: skip
+                     "mean_d": mean_d, "run_name": "_".join(map(str, r.values())),
+                     "run_dir": None})  # fmt: skip
     return pd.DataFrame(rows, columns=m.COLUMNS)
 
 
@@ -273,7 +274,11 @@ def test_the_report_names_every_hypothesis_and_cell(tmp_path, monkeypatch):
     runs = study(test_mean=lambda r: 500.0 * (1.25 if r["scaling"] == "calibrate" else 1.0))
     runs.loc[0, "status"] = "diverged"
     monkeypatch.setattr(report.m, "study_runs", lambda root: runs)
-    monkeypatch.setattr(report, "laws_of", lambda root: LAWS)
+    monkeypatch.setattr(report.claims, "laws_of", lambda root: LAWS)
+    scores = pd.DataFrame([{"region": "mid", "scaling": "joint_range", "reach": m.FIRST_TOUCH,
+                            "score": 4}, {"region": "spec", "scaling": "joint_range",
+                            "reach": m.FIRST_TOUCH, "score": 6}])  # fmt: skip
+    monkeypatch.setattr(report.claims, "reading_scores", lambda evidence: scores)
     written = report.write(SimpleNamespace(results_root=tmp_path), tmp_path)
     assert sorted(p.name for p in written) == ["causes.csv", "causes.md", "causes.png"]
     text = (tmp_path / "causes.md").read_text()
@@ -281,6 +286,7 @@ def test_the_report_names_every_hypothesis_and_cell(tmp_path, monkeypatch):
     assert "| H2 input scaling | confirmed |" in text
     assert "1.250 [1.250, 1.250]" in text  # the scaling ratio, as exp(mean ln)
     assert text.count("| mid | joint_range | first touch | R") == 7
+    assert "spec / joint_range / first touch replaces best_fit as the default (6 against 4)" in text
 
 
 def test_the_report_of_no_runs_says_so(tmp_path):

@@ -8,7 +8,6 @@ from omegaconf import OmegaConf
 
 from neuroarm.studies.common.stats import TInterval, t_interval
 from neuroarm.studies.pes_scaling import measure as m
-from neuroarm.studies.pes_scaling import report
 from tests.synthetic import task_table
 
 
@@ -97,17 +96,17 @@ def test_the_check_compares_steps_reached_and_final_error_exactly():
 @pytest.mark.parametrize(
     "problems, expected",
     [
-        ({s: [] for s in range(10)}, report.EQUAL),
-        ({**{s: [] for s in range(9)}, 9: ["steps: 1 tasks differ"]}, report.VOID),
+        ({s: [] for s in range(10)}, m.EQUAL),
+        ({**{s: [] for s in range(9)}, 9: ["steps: 1 tasks differ"]}, m.VOID),
         ({0: [], 1: None}, "not complete: 1 of 10 seeds compared, all equal"),
         ({1: None}, "not complete: 0 of 10 seeds compared"),
-        ({0: ["x"], 1: None}, report.VOID),
+        ({0: ["x"], 1: None}, m.VOID),
     ],
 )
 def test_a_check_is_void_at_the_first_difference_and_equal_only_when_all_seeds_are(
     problems, expected
 ):
-    assert report.check_outcome(problems) == expected
+    assert m.check_outcome(problems) == expected
 
 
 def config(**changes):

@@ -51,7 +51,7 @@ EXPECTED_RUNS = RUNS_PER_SEED * len(SEEDS)
 SHARED = ("kv", "vmax", "ensembles", "radius", "threshold", "map")
 COLUMNS = ["region", "scaling", "reach", "row", "seed", "status", "test_mean", "train_mean",
            "test_reach", "train_reach", "completion", "test_timeouts", "input_clipped",
-           "saturation", "mean_d", "run_name"]  # fmt: skip
+           "saturation", "mean_d", "run_name", "run_dir"]  # fmt: skip
 
 
 def row_of(cfg: Any) -> str | None:
@@ -127,6 +127,7 @@ def study_runs(results_root: Path) -> pd.DataFrame:
                 "input_clipped": clipped,
                 "saturation": label,
                 "run_name": Path(found.run_dir).name,
+                "run_dir": Path(found.run_dir),
             }
         )
     return refuse_duplicates(pd.DataFrame(rows, columns=COLUMNS))

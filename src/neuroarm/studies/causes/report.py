@@ -12,11 +12,11 @@ import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import STATUS_COMPLETE
+from neuroarm.studies.causes import claims
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m
-from neuroarm.studies.common.stats import TInterval, mean_sd
+from neuroarm.studies.common.stats import mean_sd
 from neuroarm.studies.common.tables import markdown
-from neuroarm.studies.distance import measure as distance
 from neuroarm.studies.distance.measure import Law
 from neuroarm.viz import figures
 
@@ -39,22 +39,12 @@ INTRO = [
 ]
 
 
-def fmt_interval(interval: TInterval, scale: str = "", digits: int = 3) -> str:
-    """``mean [low, high] (n)``; ``ratio``: each value as exp(value)."""
-    if interval.n == 0:
-        return "no units"
-    shown = np.exp if scale == "ratio" else (lambda x: x)
-    text = f"{shown(interval.mean):.{digits}f}"
-    if interval.has_interval:
-        text += f" [{shown(interval.low):.{digits}f}, {shown(interval.high):.{digits}f}]"
-    return f"{text} (n = {interval.n})"
-
-
 def groups_frame(
     groups: list[j.Group], what: str, scale: str = "", digits: int = 3
 ) -> pd.DataFrame:
     rows = [
-        {**g.keys, what: fmt_interval(g.interval, scale, digits), "label": g.label} for g in groups
+        {**g.keys, what: g.interval.text(digits, ratio=scale == "ratio"), "label": g.label}
+        for g in groups
     ]
     return pd.DataFrame(rows)
 
@@ -137,10 +127,25 @@ def figure(cells: pd.DataFrame) -> plt.Figure:
     return fig
 
 
-def laws_of(results_root: Path) -> dict[str, Law]:
-    """The distance law of each scaling, fitted as ``distance_law.md`` is."""
-    tasks = distance.test_tasks(results_root)
-    return {s: distance.fit_law(g) for s, g in tasks.groupby("scaling", sort=False)}
+def decision_lines(
+    runs: pd.DataFrame, hypotheses: list[j.Hypothesis], laws: dict[str, Law], settings: Any
+) -> list[str]:
+    """The default reading decided again: each reading's score on the 13 numbers of
+    seeds 200-202 pooled, and the decision, once every run has finished."""
+    lines = [
+        "## The default reading, decided again",
+        "",
+        "Each reading's score: how many of Table 1's five numbers and the speed-up at 6 and "
+        "at 9 targets, and Fig 2's deficit, are `reproduced` on seeds 200-202 pooled, with "
+        "the comparison's seeds rule. A reading replaces best_fit (mid / joint_range / first "
+        f"touch) only if its score exceeds best_fit's by at least {claims.REPLACE_BY}.",
+        "",
+    ]
+    if len(runs) < m.EXPECTED_RUNS:
+        return [*lines, claims.decision(pd.DataFrame(), finished=False), ""]
+    named = {h.name.split()[0]: h for h in hypotheses}
+    scores = claims.reading_scores(claims.Evidence(runs, named, laws, None, settings))
+    return [*lines, markdown(scores), claims.decision(scores, finished=True), ""]
 
 
 def write(settings: Any, out: Path) -> list[Path]:
@@ -153,7 +158,7 @@ def write(settings: Any, out: Path) -> list[Path]:
             write_text(out / "causes.md", "\n".join(lines) + "\n"),
             *figures.save(figure(empty), out, "causes", formats=("png",)),
         ]
-    laws = laws_of(settings.results_root)
+    laws = claims.laws_of(settings.results_root)
     hypotheses = j.all_hypotheses(runs, laws)
     h1_cells = j.h1_cells(runs, laws, m.FIRST_TOUCH, j.H1_ROWS)
     lines = [*INTRO, *progress_lines(runs), "## Verdicts", "", markdown(verdict_frame(hypotheses))]
@@ -213,12 +218,13 @@ def write(settings: Any, out: Path) -> list[Path]:
         'completed" at lr 1e-5), per reading.',
         "",
         markdown(j.not_completed(runs).round(3)),
+        *decision_lines(runs, hypotheses, laws, settings),
         "## Every cell",
         "",
         markdown(cells_frame(runs)),
     ]
     return [
         write_text(out / "causes.md", "\n".join(lines) + "\n"),
-        write_text(out / "causes.csv", runs.to_csv(index=False)),
+        write_text(out / "causes.csv", runs.drop(columns="run_dir").to_csv(index=False)),
         *figures.save(figure(h1_cells), out, "causes", formats=("png",)),
     ]

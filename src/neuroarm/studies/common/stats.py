@@ -122,6 +122,16 @@ class TInterval:
     def contains(self, value: float) -> bool:
         return self.has_interval and self.low <= value <= self.high
 
+    def text(self, digits: int = 3, ratio: bool = False) -> str:
+        """``mean [low, high] (n = N)``; ``ratio``: each value shown as exp(value)."""
+        if self.n == 0:
+            return "no units"
+        shown = np.exp if ratio else (lambda x: x)
+        text = f"{shown(self.mean):.{digits}f}"
+        if self.has_interval:
+            text += f" [{shown(self.low):.{digits}f}, {shown(self.high):.{digits}f}]"
+        return f"{text} (n = {self.n})"
+
 
 def t_interval(values: Sequence[float] | np.ndarray) -> TInterval:
     """Mean ± t(0.975, n - 1) sd / sqrt(n) of the finite ``values`` (sd with n - 1)."""

@@ -10,6 +10,7 @@ import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import find_runs
+from neuroarm.studies.causes import claims
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -89,7 +90,8 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
             files, counts[name] = _outputs_of(settings, studies[key], where, {}, name)
             written += files
     main_name = settings.paper_readings[main]
-    return written + _outputs_of(settings, studies[main], out, counts, main_name)[0]
+    causes = claims.gather(settings)  # the cause column: the default reading's alone
+    return written + _outputs_of(settings, studies[main], out, counts, main_name, causes)[0]
 
 
 def _label(reading: str | None, load_per_panel: bool = False) -> str:
@@ -132,9 +134,12 @@ def _outputs_of(
     out: Path,
     other_readings: dict[str, pd.DataFrame],
     reading: str | None,
+    causes: claims.Evidence | None = None,
 ) -> tuple[list[Path], pd.DataFrame]:
     """The paper's outputs of one study into ``out``, and its comparison's rows; every
-    figure's title names the ``reading`` (None: every run) and its input."""
+    figure's title names the ``reading`` (None: every run) and its input. With the causes
+    study's evidence (the default reading's report), each row that does not reproduce
+    gets its measured cause (``cause``; :func:`~neuroarm.studies.causes.claims.cause_cell`)."""
     label = _label(reading)
     comparison = Comparison(
         study, published(), settings.n_resamples, settings.seed, settings.margin
@@ -157,6 +162,8 @@ def _outputs_of(
     written += write_table1(comparison, out)
     rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
     rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
+    if causes is not None:
+        rows["cause"] = [claims.cause_cell(row, causes) for row in rows.itertuples()]
     markdown_text = comparison_markdown(rows, study, comparison, other_readings)
     against_us = against.figure(against.points(rows), label)
     written += figures.save(against_us, out, "paper_vs_us", formats=("png",))

@@ -54,7 +54,7 @@ SIDE, SAME_CODE, FIG2 = "side test", "nengo, same code", "Fig 2"
 PES_RULES = {
     SIDE: "divided by n_ref = 5000 (pes_scaling_rule.md; commit 2c93461)",
     SAME_CODE: "nengo's, divided by n (pes_scaling_same_code_rule.md; the side test's code)",
-    FIG2: "nengo's, divided by n (Fig 2's records, made by an earlier code)",
+    FIG2: "nengo's, divided by n (Fig 2's records: another machine, an earlier code)",
 }
 
 
@@ -208,6 +208,33 @@ def equality_problems(runs: list[Run], against: str) -> dict[int, list[str] | No
             load_tasks(run.run_dir), load_tasks(theirs[run.seed].run_dir)
         )
     return problems
+
+
+VOID = "void"
+EQUAL = "equal"
+
+
+def check_outcome(problems: dict[int, list[str] | None]) -> str:
+    """A check's outcome over its seeds: ``void`` if any seed differs, ``equal`` once
+    all of seeds 0-9 are compared and equal, else how many are compared so far."""
+    if any(problems.values()):
+        return VOID
+    equal = [seed for seed, found in problems.items() if found == []]
+    if sorted(equal) == list(SEEDS):
+        return EQUAL
+    compared = f"not complete: {len(equal)} of {len(SEEDS)} seeds compared"
+    return compared + (", all equal" if equal else "")
+
+
+def side_test_verdict(runs: list[Run]) -> tuple[str, float, float]:
+    """The side test's verdict as the same-code amendment gives it (``void`` if its
+    check fails, the check's progress until it is complete), and the mean deficits of
+    2500 against 5000 neurons under the side test and under nengo's rule on the same
+    code."""
+    judged = {found.rule: found for found in judge(numbers(runs))}
+    outcome = check_outcome(equality_problems(runs, SAME_CODE))
+    verdict = judged[SIDE].verdict if outcome == EQUAL else outcome
+    return verdict, judged[SIDE].interval.mean, judged[SAME_CODE].interval.mean
 
 
 def table_differences(ours: pd.DataFrame, theirs: pd.DataFrame) -> list[str]:

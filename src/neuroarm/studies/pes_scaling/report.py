@@ -17,21 +17,6 @@ from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.pes_scaling import measure as m
 from neuroarm.viz import figures
 
-VOID = "void"
-EQUAL = "equal"
-
-
-def check_outcome(problems: dict[int, list[str] | None]) -> str:
-    """A check's outcome over its seeds: ``void`` if any seed differs, ``equal`` once
-    all of seeds 0-9 are compared and equal, else how many are compared so far."""
-    if any(problems.values()):
-        return VOID
-    equal = [seed for seed, found in problems.items() if found == []]
-    if sorted(equal) == list(m.SEEDS):
-        return EQUAL
-    compared = f"not complete: {len(equal)} of {len(m.SEEDS)} seeds compared"
-    return compared + (", all equal" if equal else "")
-
 
 def interval_text(interval: TInterval) -> str:
     if not interval.has_interval:
@@ -53,7 +38,7 @@ def judgement_frame(judged: list[m.Judged], checks: dict[str, str]) -> pd.DataFr
         if j.rule == m.SIDE:
             for rule_file, outcome in checks.items():
                 row[f"as {rule_file} says"] = (
-                    j.verdict if outcome == EQUAL else VOID if outcome == VOID else outcome
+                    j.verdict if outcome == m.EQUAL else m.VOID if outcome == m.VOID else outcome
                 )
         rows.append(row)
     return pd.DataFrame(rows)
@@ -129,7 +114,7 @@ def spread(values: pd.Series, digits: int) -> str:
 
 
 def check_lines(name: str, against: str, problems: dict[int, list[str] | None]) -> list[str]:
-    outcome = check_outcome(problems)
+    outcome = m.check_outcome(problems)
     lines = [f"- **{name}** (the side test's 5000-neuron runs against {against}): {outcome}."]
     lines += [f"  - seed {seed}: {'; '.join(found)}" for seed, found in problems.items() if found]
     missing = [str(seed) for seed, found in problems.items() if found is None]
@@ -152,8 +137,8 @@ def write(settings: Any, out: Path) -> list[Path]:
     numbers = m.numbers(runs)
     own = m.equality_problems(runs, m.FIG2)
     same_code = m.equality_problems(runs, m.SAME_CODE)
-    checks = {"pes_scaling_rule.md": check_outcome(own),
-              "pes_scaling_same_code_rule.md": check_outcome(same_code)}  # fmt: skip
+    checks = {"pes_scaling_rule.md": m.check_outcome(own),
+              "pes_scaling_same_code_rule.md": m.check_outcome(same_code)}  # fmt: skip
     judged = m.judge(numbers)
     deficits = deficit_frame(numbers)
     lines = [
