@@ -14,7 +14,7 @@ def task_table(
         {
             "phase": phase,
             "task": i,
-            "cycle": 0,
+            "cycle": 0 if phase == "train" else -1,
             "target": i % 3,
             "target_xyz": [0.0, 0.0, 0.5],
             "steps": float(s),

@@ -4,6 +4,7 @@ import nengo
 import numpy as np
 import pytest
 from stand_ins import inputs, twins
+from synthetic import task_table
 
 from neuroarm.adaptation.precision import nengo_precision
 from neuroarm.config.digest import config_digest
@@ -115,8 +116,7 @@ def test_the_precision_report_has_both_scales(tmp_path):
     def record(experiment, bits, seed, steps):
         run_dir = tmp_path / "runs" / experiment / f"b{bits}s{seed}"
         run_dir.mkdir(parents=True)
-        phases = ["train"] * 5 + ["test"] * (len(steps) - 5)
-        tasks = pd.DataFrame({"phase": phases, "steps": steps, "reached": np.array(steps) < 2000})
+        tasks = task_table(steps[:5], steps[5:])
         tasks.to_parquet(run_dir / "tasks.parquet")
         (run_dir / "metadata.json").write_text(json.dumps({"status": "complete", "seed": seed}))
         (run_dir / "config.yaml").write_text(f"seed: {seed}\nadaptation: {{precision: {bits}}}\n")
@@ -155,9 +155,8 @@ def test_records_of_two_inputs_are_never_paired(compose_config, tmp_path):
         cfg = compose_config(f"arm.input_scaling.mode={scaling}", f"adaptation.precision={bits}")
         run_dir = tmp_path / "runs" / precision.EXPERIMENT / f"{scaling}{bits}"
         run_dir.mkdir(parents=True)
-        steps = list(range(300, 2100, 90))
-        phases = ["train"] * 5 + ["test"] * (len(steps) - 5)
-        tasks = pd.DataFrame({"phase": phases, "steps": steps, "reached": np.array(steps) < 2000})
+        steps = [min(s, 2000) for s in range(300, 2100, 90)]
+        tasks = task_table(steps[:5], steps[5:])
         tasks.to_parquet(run_dir / "tasks.parquet")
         (run_dir / "metadata.json").write_text(json.dumps({"status": "complete", "seed": 0}))
         (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))

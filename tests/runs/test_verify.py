@@ -33,9 +33,10 @@ VERIFY = ROOT / "analysis" / "verify.py"
 
 def _tasks(test_steps, test_reached):
     n = len(test_steps)
-    return pd.DataFrame({"phase": ["test"] * n, "task": range(n), "steps": test_steps,
-                         "reached": test_reached, "diverged": [False] * n,
-                         "wall_s": [0.0] * n})  # fmt: skip
+    return pd.DataFrame({"phase": ["test"] * n, "task": range(n), "cycle": [-1] * n,
+                         "target": [i % 3 for i in range(n)], "target_xyz": [[0.0, 0.0, 0.5]] * n,
+                         "steps": test_steps, "reached": test_reached, "diverged": [False] * n,
+                         "final_error": [0.01] * n, "wall_s": [0.0] * n})  # fmt: skip
 
 
 def _record(path: Path, tasks: pd.DataFrame) -> Path:

@@ -363,7 +363,8 @@ def test_comparison_names_the_reading_of_its_runs(compose_config, tmp_path):
     run_dir.mkdir(parents=True)
     train, test = PAPER_LIKE["fig3d_lr5e-5"]
     rows = [
-        {"phase": phase, "task": i, "cycle": 0, "target": i % 3, "target_xyz": [0.0, 0.0, 0.5],
+        {"phase": phase, "task": i, "cycle": 0 if phase == "train" else -1, "target": i % 3,
+         "target_xyz": [0.0, 0.0, 0.5],
          "steps": float(s), "reached": True, "diverged": False, "final_error": 0.01,
          "wall_s": 0.1}
         for phase, steps in (("train", train), ("test", test)) for i, s in enumerate(steps)

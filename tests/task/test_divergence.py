@@ -1,8 +1,8 @@
 """Diverging tasks are caught, recorded with their step and shown apart; guards act."""
 
 import numpy as np
-import pandas as pd
 import pytest
+from synthetic import task_table
 
 from neuroarm.adaptation.scaling import InputScaling
 from neuroarm.control.osc import OSC
@@ -107,9 +107,7 @@ def test_analysis_shows_diverged_tasks_apart_from_timeouts(tiny_config):
 
 
 def test_old_records_without_the_column_read_as_not_diverged(tmp_path):
-    pd.DataFrame({"phase": ["train"], "steps": [5], "reached": [True]}).to_parquet(
-        tmp_path / "tasks.parquet"
-    )
+    task_table([5], []).drop(columns="diverged").to_parquet(tmp_path / "tasks.parquet")
     assert list(load_tasks(tmp_path).diverged) == [False]
 
 

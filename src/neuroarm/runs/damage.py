@@ -7,14 +7,18 @@ from __future__ import annotations
 from pathlib import Path
 
 import pyarrow.parquet as pq
+import yaml
 
+from neuroarm.runs import schema
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     METADATA_FILE,
     METADATA_MISSING,
     TASKS_TABLE,
+    DamagedRecord,
     metadata_problem,
+    table_problem_of,
 )
 
 RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
@@ -26,8 +30,10 @@ def damage_of(run_dir: Path) -> str | None:
     Damaged: a ``metadata.json`` that is not a run's metadata
     (:func:`~neuroarm.runs.records.metadata_problem`, as a run judges it); a finished
     record (complete or diverged) without a readable ``tasks.parquet`` or with an empty
-    or missing ``config.yaml``; a ``tasks.parquet`` without ``metadata.json``. An
-    unfinished run (``running``) is not damaged: it is not in any report yet.
+    or missing ``config.yaml``; a ``tasks.parquet`` without ``metadata.json``; a finished
+    record whose task table breaks the schema, or whose metadata disagrees with its
+    config, folder name or task count (:mod:`neuroarm.runs.schema`). An unfinished run
+    (``running``) is not damaged: it is not in any report yet.
     """
     table = run_dir / TASKS_TABLE
     problem, meta = metadata_problem(run_dir)
@@ -43,10 +49,19 @@ def damage_of(run_dir: Path) -> str | None:
     if not table.exists():
         return f"a finished record without its {TASKS_TABLE}"
     try:
-        pq.ParquetFile(table)
-    except (OSError, ValueError) as error:  # ArrowInvalid is a ValueError
+        n_tasks = pq.ParquetFile(table).metadata.num_rows
+        problem = table_problem_of(run_dir)
+    except (OSError, ValueError, DamagedRecord) as error:  # ArrowInvalid is a ValueError
         return f"{TASKS_TABLE} cannot be read ({type(error).__name__})"
-    return None
+    if problem is not None:
+        return f"{TASKS_TABLE}: {problem}"
+    try:
+        config = yaml.safe_load(config.read_text())
+    except yaml.YAMLError:
+        return f"{CONFIG_FILE} is not valid YAML"
+    if not isinstance(config, dict):
+        return f"{CONFIG_FILE} is not a run's config"
+    return schema.metadata_problem(meta, config, run_dir.name, n_tasks)
 
 
 def damaged_records(results_root: Path) -> list[tuple[Path, str]]:

@@ -12,12 +12,14 @@ from typing import Any
 
 import pandas as pd
 
+from neuroarm.runs import schema
 from neuroarm.runs.atomic_files import write_parquet, write_text
 from neuroarm.runs.records import (
     CONFIG_FILE,
     METADATA_FILE,
     STATUS_COMPLETE,
     STATUS_RUNNING,
+    TASK_COLUMNS,
     TASKS_LOG,
     TASKS_TABLE,
     DamagedRecord,
@@ -41,6 +43,7 @@ class RunRecorder:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         write_text(self.run_dir / CONFIG_FILE, config_yaml)
+        self.max_steps = schema.max_steps_in(self.run_dir / CONFIG_FILE)
         (self.run_dir / TASKS_TABLE).unlink(missing_ok=True)
         if keep_tasks:
             self._truncate_log(keep_tasks)
@@ -62,6 +65,7 @@ class RunRecorder:
     def finish(self, status: str = STATUS_COMPLETE, **values: Any) -> pd.DataFrame:
         self._log.close()
         tasks = read_task_log(self.run_dir)
+        self._refuse_a_broken_table(tasks)
         write_parquet(tasks, self.run_dir / TASKS_TABLE)
         n_diverged = int(tasks.diverged.sum())
         self.update_metadata(
@@ -81,12 +85,24 @@ class RunRecorder:
                 f"{log} holds {len(whole)} finished tasks but the checkpoint {keep}; "
                 "rerun with checkpoint.resume=false (or force=true) to start this run over"
             )
+        kept = pd.DataFrame([json.loads(line) for line in whole], columns=list(TASK_COLUMNS))
+        self._refuse_a_broken_table(kept)
         partial = log.with_name(log.name + ".tmp")
         with open(partial, "w", encoding="utf-8") as file:
             file.writelines(whole)
             file.flush()
             os.fsync(file.fileno())
         partial.replace(log)
+
+    def _refuse_a_broken_table(self, tasks: pd.DataFrame) -> None:
+        """DamagedRecord (one line) if the task log's rows break the record's schema: a
+        repeated or missing task, a NaN or out-of-range step, phases out of order."""
+        problem = schema.table_problem(tasks, self.max_steps)
+        if problem is not None:
+            raise DamagedRecord(
+                f"{self.run_dir / TASKS_LOG}: {problem}; repair that line and rerun, or rerun "
+                "with force=true to start the run over"
+            )
 
     def _write_metadata(self) -> None:
         write_metadata(self.run_dir, self.metadata)

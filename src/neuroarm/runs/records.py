@@ -34,6 +34,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.adaptation.activity import COLUMNS as ACTIVITY_COLUMNS
+from neuroarm.runs import schema
 from neuroarm.runs.saturation import SATURATION_COLUMNS
 
 logger = logging.getLogger(__name__)
@@ -183,12 +184,31 @@ def metadata_problem(run_dir: Path) -> tuple[str | None, dict[str, Any]]:
 
 
 def load_tasks(run_dir: Path) -> pd.DataFrame:
-    """The task table of a run: the parquet file if complete, else the live log.
+    """The task table of a run: the parquet file if complete, else the live log, checked
+    against the record's schema (:mod:`neuroarm.runs.schema`).
 
     Raises :class:`DamagedRecord` (one line naming the run and the remedy) when neither
-    exists (a finished record whose table was lost: the committed layout keeps no log)
-    or the table cannot be read (truncated, not parquet)."""
-    run_dir = Path(run_dir)
+    exists (a finished record whose table was lost: the committed layout keeps no log),
+    the table cannot be read (truncated, not parquet), or it breaks the schema (a NaN,
+    negative or repeated task, a gap, phases out of order)."""
+    source, tasks = _read_tasks(Path(run_dir))
+    problem = schema.checked_problem(
+        source, tasks, schema.max_steps_in(Path(run_dir) / CONFIG_FILE)
+    )
+    if problem is not None:
+        raise DamagedRecord(f"{source}: {problem}; repair it, or rerun with force=true")
+    return tasks
+
+
+def table_problem_of(run_dir: Path) -> str | None:
+    """What in a record's task table breaks the schema, in one phrase, or None (the
+    table must be readable: :func:`load_tasks` says when it is not)."""
+    source, tasks = _read_tasks(Path(run_dir))
+    return schema.checked_problem(source, tasks, schema.max_steps_in(Path(run_dir) / CONFIG_FILE))
+
+
+def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:
+    """(the file read, the task table with every column a record has held)."""
     table = run_dir / TASKS_TABLE
     if table.exists():
         try:
@@ -211,7 +231,7 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     for column in LATER_COLUMNS:  # a record from before these were counted
         if column not in tasks.columns:
             tasks[column] = math.nan
-    return tasks
+    return (table if table.exists() else run_dir / TASKS_LOG), tasks
 
 
 def comparable(value: Any) -> Any:
