@@ -17,15 +17,27 @@ records made with it, and the default ``sct`` gets new digests. A key that chang
 nothing for the adaptive term a run uses (:data:`NETWORK_ONLY`) is left out of it too,
 and PD only or the integral term, which scale no input, hash the ``joint_range`` mode as
 the ``calibrate`` their records were made with.
+
+An arm model given as a path to an MJCF file (``arm.model=/path/arm.xml``) is hashed by
+its content too (:func:`external_model_digest`: the model as MuJoCo compiles it, every
+included file and mesh resolved), so an edited model, or an edited file it includes,
+names a new run directory and never reuses or resumes the old record. The shipped models,
+named by their names, are hashed by name alone, as every record of them was.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+from functools import cache
+from pathlib import Path
 from typing import Any
 
+import mujoco
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
+
+from neuroarm.plant.arm import is_shipped, model_path
 
 NOT_HASHED = (
     "run_name",
@@ -86,7 +98,28 @@ def run_defining(root: DictConfig) -> dict[str, Any]:
         if mode != only_mode:
             _drop(content, dotted)
     _drop(content, "task.target_seed", only_if=content.get("seed"))  # the same as null
+    model = content.get("arm", {}).get("model")
+    if isinstance(model, str) and not is_shipped(model):
+        content["arm"]["model_content"] = external_model_digest(model)
     return content
+
+
+def external_model_digest(model: str) -> str:
+    """SHA-256 of an MJCF file as MuJoCo compiles it (MJB bytes: its includes, meshes and
+    defaults resolved), so a change to any file the model reads changes it. Computed
+    once per version of the named file in a process (its path, size and modification
+    time); a file it includes, edited while one process runs, is seen by the next."""
+    path = Path(model_path(model)).resolve()
+    stat = path.stat()
+    return _compiled_digest(str(path), stat.st_size, stat.st_mtime_ns)
+
+
+@cache
+def _compiled_digest(path: str, size: int, mtime_ns: int) -> str:
+    compiled = mujoco.MjModel.from_xml_path(path)
+    buffer = np.zeros(mujoco.mj_sizeModel(compiled), dtype=np.uint8)
+    mujoco.mj_saveModel(compiled, None, buffer)
+    return hashlib.sha256(buffer.tobytes()).hexdigest()
 
 
 _ANY = object()

@@ -27,6 +27,14 @@ MODELS_PACKAGE = "neuroarm.plant.models"
 STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
+def is_shipped(model: str) -> bool:
+    """Whether ``model`` names a model shipped in ``neuroarm/plant/models`` (not a path)."""
+    return (
+        not model.endswith(".xml")
+        and resources.files(MODELS_PACKAGE).joinpath(f"{model}.xml").is_file()
+    )
+
+
 def model_path(model: str) -> Path:
     """Resolve ``model`` to an MJCF file: a name shipped in ``neuroarm/plant/models`` or a path."""
     candidate = Path(model)
