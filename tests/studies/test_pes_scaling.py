@@ -142,3 +142,14 @@ def config(**changes):
 )
 def test_the_rules_runs(changes, reference, expected):
     assert m.in_side_test(config(**changes), "gravity x4 / mid", reference) is expected
+
+
+def test_the_answer_waits_for_the_same_code_check():
+    from neuroarm.studies.pes_scaling import report
+
+    judged = [m.Judged(m.SIDE, TInterval(1.95, 0.47, 3.43, 10), m.DIRECTION_ONLY)]
+    checks = {"pes_scaling_rule.md": m.VOID, "pes_scaling_same_code_rule.md": m.EQUAL}
+    text = report.answer(judged, checks)
+    assert "1.95% fewer tasks" in text and "0.47 to 3.43" in text and "**direction only**" in text
+    checks["pes_scaling_same_code_rule.md"] = m.VOID
+    assert report.answer(judged, checks) == "Not answered yet: the same-code check is void."

@@ -48,7 +48,9 @@ def per_seed_frame(numbers: pd.DataFrame) -> pd.DataFrame:
     """Per rule and size: the seeds' mean ± sd of each number, and the finished seeds."""
     budget = f"reached in {m.BUDGET_STEPS} steps"
     rows = []
-    for (rule, size), group in numbers.groupby(["rule", "n_neurons"], sort=False):
+    order = numbers.assign(rank=numbers.rule.map({r: i for i, r in enumerate(m.PES_RULES)}))
+    order = order.sort_values(["rank", "n_neurons"], kind="stable")
+    for (rule, size), group in order.groupby(["rule", "n_neurons"], sort=False):
         rows.append(
             {
                 "PES rule": rule,
@@ -108,6 +110,23 @@ INTRO = [
 ]
 
 
+def answer(judged: list[m.Judged], checks: dict[str, str]) -> str:
+    """The side test's answer in one sentence, as the rule that stands gives it."""
+    side = next(j for j in judged if j.rule == m.SIDE)
+    stands = checks["pes_scaling_same_code_rule.md"]
+    if stands != m.EQUAL:
+        return f"Not answered yet: the same-code check is {stands}."
+    return (
+        f"**Answer**: with PES not divided by the ensemble's size, 2500 neurons complete "
+        f"{side.interval.mean:.2f}% fewer tasks than 5000 "
+        f"(95% t interval {side.interval.low:.2f} to {side.interval.high:.2f}, "
+        f"{side.interval.n} seeds): **{side.verdict}** (the paper: 10-15%). The option "
+        "equals nengo's rule task for task at 5000 neurons on all seeds; "
+        "`pes_scaling_rule.md`'s own check, against records of another machine and code, "
+        "is void."
+    )
+
+
 def spread(values: pd.Series, digits: int) -> str:
     """The seeds' mean ± sd, or the one seed's value."""
     return mean_sd(values, digits) if len(values) > 1 else f"{values.iloc[0]:.{digits}f} (1 seed)"
@@ -151,6 +170,8 @@ def write(settings: Any, out: Path) -> list[Path]:
         *check_lines("pes_scaling_same_code_rule.md", "nengo's rule on the same code", same_code),
         "",
         "## Judgement: the deficit of 2500 against 5000 neurons",
+        "",
+        answer(judged, checks),
         "",
         "`supports the hypothesis`: the interval lies above 0 and overlaps 10-15; "
         "`direction only`: above 0, missing 10-15; `does not support it`: the interval "
