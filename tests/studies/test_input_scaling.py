@@ -136,3 +136,12 @@ def test_the_input_line_counts_each_scaling_and_saturation():
         "(3 unmeasured); joint_range, 3 runs (1 input saturated, 2 not saturated).\n"
     )
     assert input_line([]) == ""
+
+
+def test_the_block_reads_the_summary_make_figures_wrote(tmp_path):
+    from neuroarm.studies.input_scaling import report
+
+    assert report.block(tmp_path) == "The input-scaling comparison has no run yet.\n"
+    (tmp_path / "paper_figures").mkdir()
+    (tmp_path / "paper_figures" / report.SUMMARY).write_text("Over 30 complete pairs.\n")
+    assert report.block(tmp_path) == "Over 30 complete pairs.\n"

@@ -82,11 +82,15 @@ def report(results_root: Path) -> tuple[str, pd.DataFrame]:
     return "\n".join(parts) + "\n", table
 
 
+SUMMARY = "input_scaling_summary.md"  # the README block's text, written with the report
+
+
 def write(settings: Any, out: Path) -> list[Path]:
     text, table = report(settings.results_root)
     return [
         write_text(out / "input_scaling.md", text),
         write_text(out / "input_scaling.csv", table.to_csv(index=False)),
+        write_text(out / SUMMARY, summary(settings.results_root)),
     ]
 
 
@@ -95,9 +99,16 @@ LABELS = {"test_mean": "test mean", "train_mean": "training mean",
 
 
 def block(root: Path) -> str:
-    """The README's block: the pooled verdicts, the divergence counts and the size check,
-    computed from the committed records (``runs/``) in this process."""
-    runs = rule_runs(root / "runs")
+    """The README's block, as ``make figures`` wrote it (:data:`SUMMARY`): read, never
+    computed here, so that checking the blocks takes no study's time."""
+    path = root / "paper_figures" / SUMMARY
+    return path.read_text() if path.exists() else "The input-scaling comparison has no run yet.\n"
+
+
+def summary(results_root: Path) -> str:
+    """The pooled verdicts, the divergence counts and the size check of the rule's
+    records under ``results_root``."""
+    runs = rule_runs(results_root)
     if not runs:
         return "The input-scaling comparison has no run yet.\n"
     frame, _ = pairs(runs)
