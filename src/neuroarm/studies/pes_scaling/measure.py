@@ -52,7 +52,7 @@ TOO_FEW = "too few seeds for an interval"
 SIDE, SAME_CODE, FIG2 = "side test", "nengo, same code", "Fig 2"
 # each rule's runs: the PES step they take and the code that made them
 PES_RULES = {
-    SIDE: "divided by n_ref = 5000 (pes_scaling_rule.md; commit 2c93461)",
+    SIDE: "divided by n_ref = 5000 (pes_scaling_rule.md)",
     SAME_CODE: "nengo's, divided by n (pes_scaling_same_code_rule.md; the side test's code)",
     FIG2: "nengo's, divided by n (Fig 2's records: another machine, an earlier code)",
 }
