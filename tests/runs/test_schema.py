@@ -167,3 +167,28 @@ def test_a_broken_log_is_never_finished_into_a_table(tmp_path):
     with pytest.raises(DamagedRecord, match="task"):
         recorder.finish()
     assert not (tmp_path / TASKS_TABLE).exists()
+
+
+def test_a_valid_table_is_remembered_by_content_and_a_broken_one_never(tmp_path, monkeypatch):
+    monkeypatch.setattr(schema, "CACHE", tmp_path / "cache")
+    monkeypatch.setattr(schema, "_CHECKED", {})
+    table = tmp_path / TASKS_TABLE
+    good().to_parquet(table)
+    reads = []
+
+    def read():
+        reads.append(1)
+        return pd.read_parquet(table)
+
+    assert schema.checked_problem(table, read, 2000) is None
+    monkeypatch.setattr(schema, "_CHECKED", {})  # a new process
+    assert schema.checked_problem(table, read, 2000) is None
+    assert len(reads) == 1, "the second process trusts the marker and reads nothing"
+    assert schema.checked_problem(table, read, 1999) is not None  # another bound: checked anew
+    assert len(reads) == 2
+    broken = edited(step_at(2, 5000.0))
+    broken.to_parquet(table)
+    monkeypatch.setattr(schema, "_CHECKED", {})
+    assert "less_than_or_equal_to(2000)" in schema.checked_problem(table, read, 2000)
+    monkeypatch.setattr(schema, "_CHECKED", {})
+    assert schema.checked_problem(table, read, 2000) is not None, "never remembered as valid"

@@ -56,7 +56,7 @@ def damage_of(run_dir: Path) -> str | None:
     if problem is not None:
         return f"{TASKS_TABLE}: {problem}"
     try:
-        config = yaml.safe_load(config.read_text())
+        config = schema.read_config(config)
     except yaml.YAMLError:
         return f"{CONFIG_FILE} is not valid YAML"
     if not isinstance(config, dict):

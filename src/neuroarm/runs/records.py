@@ -192,19 +192,21 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     the table cannot be read (truncated, not parquet), or it breaks the schema (a NaN,
     negative or repeated task, a gap, phases out of order)."""
     source, tasks = _read_tasks(Path(run_dir))
-    problem = schema.checked_problem(
-        source, tasks, schema.max_steps_in(Path(run_dir) / CONFIG_FILE)
-    )
-    if problem is not None:
+    max_steps = schema.max_steps_in(Path(run_dir) / CONFIG_FILE)
+    if (problem := schema.checked_problem(source, tasks, max_steps)) is not None:
         raise DamagedRecord(f"{source}: {problem}; repair it, or rerun with force=true")
     return tasks
 
 
 def table_problem_of(run_dir: Path) -> str | None:
     """What in a record's task table breaks the schema, in one phrase, or None (the
-    table must be readable: :func:`load_tasks` says when it is not)."""
-    source, tasks = _read_tasks(Path(run_dir))
-    return schema.checked_problem(source, tasks, schema.max_steps_in(Path(run_dir) / CONFIG_FILE))
+    table must be readable: :func:`load_tasks` says when it is not); a table already
+    found valid is not read again (:func:`~neuroarm.runs.schema.checked_problem`)."""
+    run_dir = Path(run_dir)
+    table = run_dir / TASKS_TABLE
+    source = table if table.exists() else run_dir / TASKS_LOG
+    max_steps = schema.max_steps_in(run_dir / CONFIG_FILE)
+    return schema.checked_problem(source, lambda: _read_tasks(run_dir)[1], max_steps)
 
 
 def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:

@@ -22,6 +22,9 @@ say what is wrong in one phrase, or None.
 
 from __future__ import annotations
 
+import hashlib
+import os
+from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -128,25 +131,69 @@ def table_problem(tasks: pd.DataFrame, max_steps: int | None) -> str | None:
     return None
 
 
+def read_config(config: Path) -> Any:
+    """A record's ``config.yaml`` as plain data, parsed once per version of the file in a
+    process (libyaml's safe loader); yaml.YAMLError if it is not YAML, OSError if it
+    cannot be read."""
+    stat = config.stat()
+    return _parsed(str(config.resolve()), stat.st_size, stat.st_mtime_ns)
+
+
+@cache
+def _parsed(path: str, size: int, mtime_ns: int) -> Any:
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(Path(path).read_text(), Loader=loader)
+
+
 def max_steps_in(config: Path) -> int | None:
     """``task.max_steps`` of a record's ``config.yaml`` (None if it has none)."""
     try:
-        return int(yaml.safe_load(config.read_text())["task"]["max_steps"])
+        return int(read_config(config)["task"]["max_steps"])
     except (OSError, TypeError, KeyError, ValueError, yaml.YAMLError):
         return None
 
 
 _CHECKED: dict[tuple[str, int, int, int | None], str | None] = {}
+# where tables found valid are remembered across processes, by content
+CACHE = Path(os.environ.get("NEUROARM_CACHE", Path.home() / ".cache" / "neuroarm")) / "valid_tables"
+_SCHEMA_SOURCE = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
 
 
-def checked_problem(source: Path, tasks: pd.DataFrame, max_steps: int | None) -> str | None:
+def checked_problem(
+    source: Path, tasks: pd.DataFrame | Callable[[], pd.DataFrame], max_steps: int | None
+) -> str | None:
     """:func:`table_problem` of the table read from ``source``, once per version of that
-    file in a process (keyed by its path, size and modification time)."""
+    file in a process (keyed by its path, size and modification time), and once per
+    content for a valid ``tasks.parquet`` across processes: a marker under :data:`CACHE`
+    named by the SHA-256 of the file's bytes, ``max_steps`` and this module's source, so
+    an edited table or a changed schema is checked again. A broken table is never
+    remembered. ``tasks``: the table, or a function that reads it (only if needed)."""
     stat = source.stat()
     key = (str(source.resolve()), stat.st_size, stat.st_mtime_ns, max_steps)
     if key not in _CHECKED:
-        _CHECKED[key] = table_problem(tasks, max_steps)
+        _CHECKED[key] = _content_checked(source, tasks, max_steps)
     return _CHECKED[key]
+
+
+def _content_checked(
+    source: Path, tasks: pd.DataFrame | Callable[[], pd.DataFrame], max_steps: int | None
+) -> str | None:
+    read = tasks if callable(tasks) else (lambda: tasks)
+    if source.suffix != ".parquet":  # a live log grows: checked every time
+        return table_problem(read(), max_steps)
+    content = hashlib.sha256(source.read_bytes())
+    content.update(f"{max_steps}|{_SCHEMA_SOURCE}".encode())
+    marker = CACHE / content.hexdigest()
+    if marker.exists():
+        return None
+    problem = table_problem(read(), max_steps)
+    if problem is None:
+        try:
+            CACHE.mkdir(parents=True, exist_ok=True)
+            marker.touch()
+        except OSError:  # a read-only home: check again next time
+            pass
+    return problem
 
 
 def _phrase(error: SchemaError) -> str:
