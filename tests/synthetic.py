@@ -3,6 +3,7 @@
 from collections.abc import Sequence
 
 import pandas as pd
+from omegaconf import DictConfig, OmegaConf
 
 
 def task_table(
@@ -27,3 +28,12 @@ def task_table(
         for i, s in enumerate(steps)
     ]
     return pd.DataFrame(rows)
+
+
+def stored_config(base: dict, **changes) -> DictConfig:
+    """A stored run's config: ``base`` with each dotted key of ``changes`` set
+    (``**{"task.dwell_steps": 50}``)."""
+    cfg = OmegaConf.create(base)
+    for key, value in changes.items():
+        OmegaConf.update(cfg, key, value)
+    return cfg

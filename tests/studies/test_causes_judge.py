@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from omegaconf import OmegaConf
+from synthetic import stored_config
 
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m
@@ -214,10 +214,7 @@ def config(**changes):
         "arm": {"model": "jaco2", "input_scaling": {"mode": "calibrate"},
                 "targets": {"perturbation": 0.6, "min_separation": 0.15}},
     }  # fmt: skip
-    cfg = OmegaConf.create(base)
-    for key, value in changes.items():
-        OmegaConf.update(cfg, key, value)
-    return cfg
+    return stored_config(base, **changes)
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 import pytest
-from omegaconf import OmegaConf
+from synthetic import stored_config
 
 from neuroarm.studies.distance import measure
 
@@ -53,10 +53,7 @@ def config(**changes):
         "arm": {"model": "jaco2", "targets": {"perturbation": 0.4, "min_separation": 0.1},
                 "input_scaling": {"mode": "joint_range"}},
     }  # fmt: skip
-    cfg = OmegaConf.create(base)
-    for key, value in changes.items():
-        OmegaConf.update(cfg, key, value)
-    return cfg
+    return stored_config(base, **changes)
 
 
 @pytest.mark.parametrize(

@@ -4,11 +4,10 @@ each against a hand-worked value."""
 import numpy as np
 import pandas as pd
 import pytest
-from omegaconf import OmegaConf
 
 from neuroarm.studies.common.stats import TInterval, t_interval
 from neuroarm.studies.pes_scaling import measure as m
-from tests.synthetic import task_table
+from tests.synthetic import stored_config, task_table
 
 
 def test_the_deficit_is_the_share_of_the_larger_sizes_completions():
@@ -120,10 +119,7 @@ def config(**changes):
         "arm": {"model": "jaco2", "targets": {"perturbation": 0.4, "min_separation": 0.1},
                 "input_scaling": {"mode": "joint_range"}},
     }  # fmt: skip
-    cfg = OmegaConf.create(base)
-    for key, value in changes.items():
-        OmegaConf.update(cfg, key, value)
-    return cfg
+    return stored_config(base, **changes)
 
 
 @pytest.mark.parametrize(
