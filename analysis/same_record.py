@@ -4,7 +4,8 @@ python analysis/same_record.py runs/<experiment>/<run> /tmp/rerun/<experiment>/<
 
 Rerun a committed record's config into another results root (``reuse=false``) and
 compare: the same code and config on a machine of the same kind give the same tasks bit
-for bit. Exit status 0 when they are the same, 1 (one line per differing column) when not.
+for bit. Exit status 0 when they are the same, 1 (one line per differing column) when not,
+4 (one line) when either record cannot be read.
 """
 
 import argparse
@@ -15,7 +16,9 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
-from neuroarm.runs.records import load_tasks, task_differences
+from neuroarm.cli import EXIT_DAMAGED_RECORD
+from neuroarm.runs.records import DamagedRecord, load_tasks
+from neuroarm.runs.same_tasks import task_differences
 
 
 def main() -> int:
@@ -24,7 +27,11 @@ def main() -> int:
     parser.add_argument("ours", type=Path)
     parser.add_argument("theirs", type=Path)
     args = parser.parse_args()
-    differences = task_differences(load_tasks(args.ours), load_tasks(args.theirs))
+    try:
+        differences = task_differences(load_tasks(args.ours), load_tasks(args.theirs))
+    except DamagedRecord as error:
+        print(f"neuroarm: same_record: {error}", file=sys.stderr)
+        return EXIT_DAMAGED_RECORD
     for line in differences:
         print(line)
     if not differences:

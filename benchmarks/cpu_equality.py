@@ -45,7 +45,8 @@ from results import Recorder
 
 from neuroarm.benchmarking.run_parts import last_line
 from neuroarm.blas import cpu_flags
-from neuroarm.runs.records import load_tasks, task_differences
+from neuroarm.runs.records import load_tasks
+from neuroarm.runs.same_tasks import task_differences
 from neuroarm.runs.table_digest import tasks_digest
 
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an

@@ -142,21 +142,21 @@ def test_a_parallel_sweep_that_skipped_a_point_exits_3(tmp_path, compose_config)
 
 
 def test_a_refused_run_under_a_dotted_results_root_leaves_no_folder(tiny_config, tmp_path):
-    """results_root=x/../y: making the run directory makes x too; a refusal removes it and
-    the run's folders (the results root itself stays, as for any refused run)."""
+    """results_root=x/../y: making the run directory makes x too; a refusal removes it,
+    the run's folders and the results root Hydra made for it."""
     root = tmp_path / "x" / ".." / "y"
     cfg = tiny_config(f"results_root={root}", "n_neurons=-5")
     (root / cfg.experiment_name / cfg.run_name).mkdir(parents=True)  # as Hydra does
     with pytest.raises(ConfigError):
         run(cfg)
     assert not (tmp_path / "x").exists()
-    assert list((tmp_path / "y").iterdir()) == []
+    assert not (tmp_path / "y").exists()
 
 
 def test_two_task_tables_differ_only_where_a_value_differs():
     from synthetic import task_table
 
-    from neuroarm.runs.records import task_differences
+    from neuroarm.runs.same_tasks import task_differences
 
     ours = task_table([900, 2000], [700, 650])
     theirs = ours.copy()

@@ -5,7 +5,7 @@ import hashlib
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import task_differences
+from neuroarm.runs.same_tasks import task_differences
 from neuroarm.runs.table_digest import tasks_digest
 
 

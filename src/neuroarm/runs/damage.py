@@ -18,6 +18,7 @@ from neuroarm.runs.records import (
     TASKS_TABLE,
     DamagedRecord,
     metadata_problem,
+    record_dirs,
     table_problem_of,
 )
 
@@ -68,7 +69,7 @@ def damaged_records(results_root: Path) -> list[tuple[Path, str]]:
     """(run directory, why) for every damaged record under ``results_root``
     (``<experiment>/<run>/``), in path order."""
     found = []
-    for run_dir in sorted(p for p in Path(results_root).glob("*/*") if p.is_dir()):
+    for run_dir in record_dirs(results_root):
         if any((run_dir / name).exists() for name in RECORD_FILES):
             why = damage_of(run_dir)
             if why is not None:

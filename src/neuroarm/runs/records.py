@@ -8,7 +8,12 @@ A run directory ``<results_root>/<experiment_name>/<run_name>/`` holds
 - ``tasks.parquet``: the same rows as a table, written when the run completes,
 - ``metadata.json``: seed, package versions, calibration values, wall time, status
   (``running``; ``complete``; or ``diverged``: the run stopped at a diverged task),
-- ``checkpoint.npz`` while the run is unfinished (:mod:`neuroarm.runs.checkpoint`).
+- ``checkpoint.npz`` while the run is unfinished (:mod:`neuroarm.runs.checkpoint`),
+- the run plots :data:`RUN_PLOTS` once it has finished, if its config asks for them
+  (``record.plots``).
+
+A folder whose name starts with ``.`` is not a record: a ``force=true`` run is made in
+one beside the record it replaces (:mod:`neuroarm.runs.replacement`).
 
 Task columns: phase, task, cycle, target, target_xyz [m], steps, reached, diverged,
 final_error [m], wall_s [s]. A diverged task's ``steps`` is the step it diverged at.
@@ -51,6 +56,7 @@ STATUS_RUNNING = "running"
 STATUS_COMPLETE = "complete"
 STATUS_DIVERGED = "diverged"
 FINAL_STATUSES = (STATUS_COMPLETE, STATUS_DIVERGED)
+RUN_PLOTS = ("learning_curve.png", "paths.png")
 
 
 @dataclass(frozen=True)
@@ -236,34 +242,6 @@ def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:
     return (table if table.exists() else run_dir / TASKS_LOG), tasks
 
 
-def comparable(value: Any) -> Any:
-    """A table cell as ``==`` compares it: a list or array as a tuple of its values."""
-    return tuple(np.asarray(value).tolist()) if isinstance(value, (list, np.ndarray)) else value
-
-
-TIMING_COLUMNS = ("wall_s",)  # the only task columns that depend on the machine's speed
-
-
-def task_differences(ours: pd.DataFrame, theirs: pd.DataFrame) -> list[str]:
-    """What differs between two runs' task tables, every column but the wall time, each
-    value compared exactly (lists such as ``target_xyz`` element by element): one line
-    per differing column with its first differing task, or the tables' shapes; empty
-    when the two runs computed the same tasks."""
-    columns = [c for c in ours.columns if c not in TIMING_COLUMNS]
-    if list(ours.columns) != list(theirs.columns) or len(ours) != len(theirs):
-        return [f"columns or lengths differ: {list(ours.columns)} x {len(ours)} against "
-                f"{list(theirs.columns)} x {len(theirs)}"]  # fmt: skip
-    found = []
-    for column in columns:
-        mine, other = ours[column].map(comparable), theirs[column].map(comparable)
-        same = (mine == other) | (mine.isna() & other.isna())
-        if not same.all():
-            first = int(np.flatnonzero(~same.to_numpy())[0])
-            found.append(f"{column}: {int((~same).sum())} tasks differ, the first task {first} "
-                         f"({mine.iloc[first]} against {other.iloc[first]})")  # fmt: skip
-    return found
-
-
 def readable(run_dir: Path) -> bool:
     """Can the run's task table be read? If not, say so in one line and return False."""
     try:
@@ -275,15 +253,29 @@ def readable(run_dir: Path) -> bool:
     return True
 
 
+def record_dirs(results_root: Path, experiment: str | None = None) -> list[Path]:
+    """Every ``<experiment>/<run>/`` folder under ``results_root`` (optionally one
+    experiment's), in path order; a folder whose name starts with ``.`` is none."""
+    experiments = [Path(results_root) / experiment] if experiment else Path(results_root).glob("*")
+    return sorted(
+        run_dir
+        for folder in experiments
+        if folder.is_dir() and not folder.name.startswith(".")
+        for run_dir in folder.glob("*")
+        if run_dir.is_dir() and not run_dir.name.startswith(".")
+    )
+
+
 def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:
-    """One row per run under ``results_root`` (optionally one experiment's), newest last.
+    """One row per run under ``results_root`` (optionally one experiment's), in path order.
 
     Columns: experiment, run_name, run_dir, status, plus the metadata's flat summary.
     """
-    root = Path(results_root)
-    pattern = f"{experiment}/*/{METADATA_FILE}" if experiment else f"*/*/{METADATA_FILE}"
     rows = []
-    for path in sorted(root.glob(pattern)):
+    for run_dir in record_dirs(results_root, experiment):
+        path = run_dir / METADATA_FILE
+        if not path.is_file():
+            continue
         try:
             meta = read_metadata(path.parent)
         except (OSError, ValueError) as error:  # JSONDecodeError is a ValueError

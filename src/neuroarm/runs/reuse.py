@@ -28,6 +28,7 @@ from neuroarm.runs.records import (
     METADATA_FILE,
     TASKS_TABLE,
     read_metadata,
+    record_dirs,
 )
 
 OUTCOME_KEY = "outcome_digest"  # in metadata.json since runs record it
@@ -58,10 +59,8 @@ def finished_twin(cfg: DictConfig) -> Path | None:
         "learning_rate": cfg.learning_rate, "task_name": cfg.task.name,
         "n_ensembles": cfg.adaptation.n_ensembles,
     }  # fmt: skip
-    root = Path(cfg.results_root)
-    for metadata_path in sorted(root.glob(f"*/*/{METADATA_FILE}")):
-        run_dir = metadata_path.parent
-        if run_dir.parent.name == cfg.experiment_name:
+    for run_dir in record_dirs(Path(cfg.results_root)):
+        if run_dir.parent.name == cfg.experiment_name or not (run_dir / METADATA_FILE).is_file():
             continue
         try:
             metadata = read_metadata(run_dir)

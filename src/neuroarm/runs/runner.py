@@ -9,10 +9,13 @@ continues from its last checkpoint (:mod:`neuroarm.runs.execute`).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import yaml
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
@@ -20,7 +23,7 @@ from omegaconf.errors import OmegaConfBaseException
 from neuroarm.config import schema  # noqa: F401  (registers the schemas with Hydra)
 from neuroarm.config.digest import run_defining
 from neuroarm.config.validation import ConfigError, validate
-from neuroarm.runs import checkpoint, provenance
+from neuroarm.runs import checkpoint, provenance, replacement
 from neuroarm.runs.build import build, run_dir_of
 from neuroarm.runs.execute import AfterRun, execute
 from neuroarm.runs.lock import remove_if_free, run_lock
@@ -28,6 +31,7 @@ from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     METADATA_FILE,
+    RUN_PLOTS,
     TASKS_LOG,
     TASKS_TABLE,
     DamagedRecord,
@@ -127,15 +131,14 @@ def run(
     try:
         validate(cfg)
         refuse_huge(cfg)
+        replacement.recover(run_dir_of(cfg))  # a forced run's swap cut short by a kill
         done = completed_record(cfg)  # reads only: a finished run needs no lock to be left
         if done is not None:
-            log.info("%s already holds a finished run (force=true reruns it)", done)
-            return done
+            return _finished(done, cfg, after_run)
         with run_lock(run_dir_of(cfg)):
             done = completed_record(cfg)  # another process may have finished it meanwhile
             if done is not None:
-                log.info("%s already holds a finished run (force=true reruns it)", done)
-                return done
+                return _finished(done, cfg, after_run)
             refuse_resume_under_other_code(cfg)
             twin = reusable_twin(cfg)
             if twin is not None:
@@ -143,12 +146,43 @@ def run(
                 return reuse(twin, run_dir_of(cfg), cfg)
             built = build(cfg)
             built.metadata["overrides"] = list(overrides or [])
+            replaces = cfg.force and replacement.holds_record(built.run_dir)
+            target = built.run_dir
+            if replaces:  # the record stays whole until the new run has finished
+                built = dataclasses.replace(built, run_dir=replacement.fresh_staging(target))
             with run_log(built.run_dir):
-                return execute(built, multirun, after_run)
+                done = execute(built, multirun, after_run)
+            return replacement.swap_in(done, target) if replaces else done
     except ConfigError:
         if made_empty is not None:
             _remove_empty(made_empty, str(cfg.results_root))
         raise
+
+
+def _finished(run_dir: Path, cfg: DictConfig, after_run: AfterRun | None) -> Path:
+    """A finished record found, not run again: its missing run plots are written (if its
+    config asks for them), each step said in one line."""
+    log.info("%s already holds a finished run (force=true reruns it)", run_dir)
+    missing = [name for name in RUN_PLOTS if not (run_dir / name).exists()]
+    if not (cfg.record.plots and after_run is not None and missing):
+        return run_dir
+    tasks = load_tasks(run_dir)
+    try:
+        after_run(run_dir, tasks, _targets_of(tasks))
+    except OSError as error:  # a read-only record stays as it is
+        log.warning("%s: its missing plots cannot be written (%s)", run_dir, error.strerror)
+        return run_dir
+    log.info("%s: wrote its missing plots %s", run_dir, ", ".join(missing))
+    return run_dir
+
+
+def _targets_of(tasks: pd.DataFrame) -> np.ndarray:
+    """The run's targets [m], shape (max target index + 1, 3), from its task table (a
+    target no task visited is NaN)."""
+    targets = np.full((int(tasks.target.max()) + 1, 3), np.nan)
+    for index, xyz in zip(tasks.target, tasks.target_xyz, strict=True):
+        targets[int(index)] = np.asarray(xyz, dtype=float)
+    return targets
 
 
 FINISHED, REUSED, TO_RUN = "finished", "reused", "to run"

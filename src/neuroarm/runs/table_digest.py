@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import TIMING_COLUMNS, comparable
+from neuroarm.runs.same_tasks import TIMING_COLUMNS, comparable
 
 
 def _exact_text(value: Any) -> str:

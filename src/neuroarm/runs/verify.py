@@ -18,14 +18,15 @@ from omegaconf import OmegaConf
 
 from neuroarm.config.digest import ADDED_AT_DEFAULT, SCALING_MODE_ONLY
 from neuroarm.runs import provenance
+from neuroarm.runs.damage import damage_of
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     DamagedRecord,
     load_tasks,
     read_metadata,
-    task_differences,
 )
+from neuroarm.runs.same_tasks import task_differences
 from neuroarm.task.schedule import TEST
 
 SAME, DIFFER = "same tasks", "records differ"

@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from neuroarm.runs.records import RUN_PLOTS
 from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.viz import curves, figures
 
@@ -29,15 +30,22 @@ def write_run_plots(
     trajectories: dict[tuple[str, int], pd.DataFrame],
     targets: np.ndarray,
 ) -> list[Path]:
+    """Write :data:`~neuroarm.runs.records.RUN_PLOTS` into ``run_dir``, each whole or not
+    at all (a full disk or a kill mid-write leaves the file missing, so the next rerun
+    writes it); return their paths."""
     figures.set_style()
-    curve = curves.learning_curve_with_activity(Path(run_dir).name, tasks)
-    written = [Path(run_dir) / "learning_curve.png"]
-    curve.savefig(written[0], dpi=120, bbox_inches="tight")
-    plt.close(curve)
-    written.append(Path(run_dir) / "paths.png")
-    paths = end_effector_paths(trajectories, targets)
-    paths.savefig(written[1], dpi=120, bbox_inches="tight")
-    plt.close(paths)
+    drawn = (
+        curves.learning_curve_with_activity(Path(run_dir).name, tasks),
+        end_effector_paths(trajectories, targets),
+    )
+    written = []
+    for name, figure in zip(RUN_PLOTS, drawn, strict=True):
+        path = Path(run_dir) / name
+        partial = path.with_name(path.name + ".tmp")
+        figure.savefig(partial, format="png", dpi=120, bbox_inches="tight")
+        plt.close(figure)
+        partial.replace(path)
+        written.append(path)
     return written
 
 

@@ -18,7 +18,13 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from neuroarm.runs.provenance import machines_of
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    FINAL_STATUSES,
+    METADATA_FILE,
+    read_metadata,
+    record_dirs,
+)
 from neuroarm.runs.saturation import UNMEASURED
 from neuroarm.studies.readings.names import input_map_of, reading_of, scaling_of
 
@@ -32,9 +38,8 @@ def catalogue(results_root: Path) -> pd.DataFrame:
     """One row per finished run under ``results_root`` (a config and metadata whose
     status is final), in path order."""
     rows = []
-    for meta_path in sorted(Path(results_root).glob(f"*/*/{METADATA_FILE}")):
-        run_dir = meta_path.parent
-        if not (run_dir / CONFIG_FILE).is_file():
+    for run_dir in record_dirs(results_root):
+        if not (run_dir / METADATA_FILE).is_file() or not (run_dir / CONFIG_FILE).is_file():
             continue
         meta = read_metadata(run_dir)
         if meta.get("status") not in FINAL_STATUSES:
