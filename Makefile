@@ -27,12 +27,12 @@ MAP_SEEDS ?= 0 1 2
 # variance_rule.md), both readings; resumable, finished runs skipped. They are made on the
 # default input (joint_range); CLAIM_SCALING=calibrate makes the earlier, clipped ones.
 CLAIM_SCALING ?= joint_range
-CLAIM_RUN = $(PYTHON) reproduce/run.py -m results_root=$(RESULTS) record.plots=false arm.input_scaling.mode=$(CLAIM_SCALING) $(ARGS)
+CLAIM_RUN = $(PYTHON) reproduce/run.py -m "results_root=$(RESULTS)" record.plots=false arm.input_scaling.mode=$(CLAIM_SCALING) $(ARGS)
 
 # the causes study's runs (src/neuroarm/studies/causes/causes_rule.md), seed by seed; each line
 # sweeps the three target regions and both input scalings (conf/experiment/causes.yaml)
 CAUSES_SEEDS ?= 200 201 202
-CAUSE_RUN = $(PYTHON) reproduce/run.py -m +experiment=causes results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+CAUSE_RUN = $(PYTHON) reproduce/run.py -m +experiment=causes "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
 TEN_SEEDS = 3,4,5,6,7,8,9
 
 .PHONY: causes pes-scaling ten-seeds lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
@@ -69,14 +69,16 @@ smoke-sweep: ## a two-point sweep at tiny scale
 	$(PYTHON) reproduce/run.py -m +experiment=smoke n_neurons=100,200
 
 verify: ## rerun a committed record and compare it (RUN=runs/<experiment>/<run>; src/neuroarm/data/verify_rule.md)
-	$(PYTHON) analysis/verify.py $(RUN)
+	@$(PYTHON) analysis/verify.py "$(RUN)" || { status=$$?; \
+	  echo "make verify: analysis/verify.py exited $$status (0 same, 1 differ, 4 unreadable, 7 not comparable)" >&2; \
+	  exit $$status; }
 
 summary: ## per-run, per-phase summary of every stored run
-	$(PYTHON) analysis/summarize.py $(RESULTS)
+	$(PYTHON) analysis/summarize.py "$(RESULTS)"
 
 figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers
-	$(PYTHON) analysis/make_figures.py results_root=$(RESULTS)
-	$(PYTHON) analysis/run_index.py $(RESULTS)
+	$(PYTHON) analysis/make_figures.py "results_root=$(RESULTS)"
+	$(PYTHON) analysis/run_index.py "$(RESULTS)"
 	$(PYTHON) analysis/update_blocks.py
 
 docs: ## the docs site into site/ (strict: any warning fails)
@@ -84,22 +86,22 @@ docs: ## the docs site into site/ (strict: any warning fails)
 
 reproduce: ## every experiment of the paper at full scale (SEEDS=0,1,2 for more), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) results_root=$(RESULTS) $(PARALLEL) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) "results_root=$(RESULTS)" $(PARALLEL) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 reproduce-quick: ## the same grid at reduced scale (minutes), then figures
 	for experiment in $(EXPERIMENTS); do \
-		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) results_root=$(RESULTS) $(QUICK) $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=$$experiment seed=$(SEEDS) reading=$(READING) "results_root=$(RESULTS)" $(QUICK) $(ARGS) || exit 1; \
 	done
 	$(MAKE) figures
 
 load-sensitivity: ## Fig 3's and Fig 5 A's conditions under point_mass beside extra_gravity
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
 load-sensitivity-quick: ## the load sensitivity at reduced scale
-	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) results_root=$(RESULTS) $(QUICK) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=load_sensitivity seed=$(SEEDS) "results_root=$(RESULTS)" $(QUICK) $(ARGS)
 	$(MAKE) figures
 
 readings: ## the readings study: every stage (resumable, finished runs skipped), then figures
@@ -110,8 +112,8 @@ readings: ## the readings study: every stage (resumable, finished runs skipped),
 
 input-map-effect: ## the input-map rule's 18 runs (resumable, finished runs skipped), then figures
 	for seed in $(MAP_SEEDS); do for reading in best_fit spec; do \
-		$(PYTHON) reproduce/run.py -m +experiment=fig2_ensemble_size n_neurons=5000 seed=$$seed reading=$$reading results_root=$(RESULTS) record.plots=false $(ARGS) || exit 1; \
-		$(PYTHON) reproduce/run.py -m +experiment=fig4_target_count n_targets=5,9 seed=$$seed reading=$$reading results_root=$(RESULTS) record.plots=false $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=fig2_ensemble_size n_neurons=5000 seed=$$seed reading=$$reading "results_root=$(RESULTS)" record.plots=false $(ARGS) || exit 1; \
+		$(PYTHON) reproduce/run.py -m +experiment=fig4_target_count n_targets=5,9 seed=$$seed reading=$$reading "results_root=$(RESULTS)" record.plots=false $(ARGS) || exit 1; \
 	done; done
 	$(MAKE) figures
 
@@ -144,19 +146,19 @@ causes: ## the causes study's 234 runs (causes_rule.md; resumable, finished runs
 	$(MAKE) figures
 
 pes-scaling: ## the PES-scaling side test's 30 runs and its 20 comparison runs (pes_scaling_rule.md, pes_scaling_same_code_rule.md; resumable), then figures
-	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling seed=0,1,2,3,4,5,6,7,8,9 results_root=$(RESULTS) $(PARALLEL) $(ARGS)
-	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling_nengo seed=0,1,2,3,4,5,6,7,8,9 results_root=$(RESULTS) $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling seed=0,1,2,3,4,5,6,7,8,9 "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling_nengo seed=0,1,2,3,4,5,6,7,8,9 "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
 ten-seeds: ## Figs 3 and 5 at seeds 3-9 under the default reading (ten_seeds_rule.md; resumable), then figures
-	$(PYTHON) reproduce/run.py -m +experiment=fig3_learning_rate learning_rate=1e-3,1e-4,1e-5 seed=$(TEN_SEEDS) results_root=$(RESULTS) record.plots=false $(PARALLEL) $(ARGS)
-	$(PYTHON) reproduce/run.py -m +experiment=fig5_training_variants task=no_learning,frozen_test,test_only seed=$(TEN_SEEDS) results_root=$(RESULTS) record.plots=false $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=fig3_learning_rate learning_rate=1e-3,1e-4,1e-5 seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=fig5_training_variants task=no_learning,frozen_test,test_only seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
 target-sets: ## the target-set study's 150 runs (target_sets_rule.md; resumable), then figures
-	$(PYTHON) reproduce/run.py -m +experiment=target_sets results_root=$(RESULTS) record.plots=false $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=target_sets "results_root=$(RESULTS)" record.plots=false $(ARGS)
 	$(MAKE) figures
 
 pretraining: ## the pre-training study's 50 runs (pretraining_rule.md; resumable), then figures
-	$(PYTHON) reproduce/run.py -m +experiment=pretraining results_root=$(RESULTS) record.plots=false $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=pretraining "results_root=$(RESULTS)" record.plots=false $(ARGS)
 	$(MAKE) figures

@@ -20,10 +20,11 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from hydra.errors import HydraException
+from hydra.errors import HydraException, MissingConfigException
 from hydra.experimental.callback import Callback
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
+from neuroarm.config.schema import SCHEMAS
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs.lock import NotWritable, RunInProgress
 from neuroarm.runs.provenance import CodeChanged
@@ -38,6 +39,8 @@ EXIT_CODE_CHANGED = 6
 PREFIX = "neuroarm: invalid config: "
 # what writing into a read-only, foreign or full place fails with (Hydra makes the run
 # directory before a run starts)
+# the structured schemas each group's files start from: not options a user can choose
+SCHEMA_NAMES = frozenset(name for group, name in SCHEMAS if group is not None)
 UNWRITABLE = (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.ENOTDIR, errno.EEXIST)
 
 
@@ -52,10 +55,21 @@ def _allowed_keys(error: OmegaConfBaseException) -> str:
     return "; allowed keys here: " + ", ".join(f.name for f in dataclasses.fields(schema))
 
 
+def _config_error_within(error: BaseException) -> ConfigError | None:
+    """The :class:`ConfigError` that ``error`` is, or that it was raised from."""
+    seen: BaseException | None = error
+    while seen is not None:
+        if isinstance(seen, ConfigError):
+            return seen
+        seen = seen.__cause__ or seen.__context__
+    return None
+
+
 def describe(error: BaseException) -> str | None:
     """One line for a config error found while composing or validating, else None."""
-    if isinstance(error, ConfigError):
-        return str(error)
+    within = _config_error_within(error)  # e.g. raised resolving the run name's digest
+    if within is not None:
+        return str(within)
     cause = error.__cause__ if isinstance(error, HydraException) else error
     if isinstance(cause, OmegaConfBaseException) and getattr(cause, "full_key", None):
         key = cause.full_key
@@ -63,7 +77,10 @@ def describe(error: BaseException) -> str | None:
             return f"{key} is not a key of this config{_allowed_keys(cause)}"
         return f"{key}: {cause.msg.strip().splitlines()[0]}"
     if isinstance(error, HydraException | OmegaConfBaseException):
-        return _one_line(str(error).split("Config search path")[0])
+        text = str(error).split("Config search path")[0]
+        if isinstance(error, MissingConfigException):  # a group's options, not its schema
+            text = "\n".join(line for line in text.splitlines() if line.strip() not in SCHEMA_NAMES)
+        return _one_line(text)
     return None
 
 
@@ -72,7 +89,8 @@ def exit_on_config_error() -> Iterator[None]:
     """Inside a Hydra job: a :class:`ConfigError` becomes one line and exit status 2; a
     run another process is running (:class:`RunInProgress`), one line and status 3; a
     damaged run record (:class:`DamagedRecord`), one line and status 4; a run directory
-    that cannot be written (:class:`NotWritable`), one line and status 5; a resume under
+    that cannot be written (:class:`NotWritable`, or a disk that fills), one line and
+    status 5; a resume under
     other code or package versions (:class:`CodeChanged`), one line and status 6."""
     try:
         yield
@@ -91,6 +109,11 @@ def exit_on_config_error() -> Iterator[None]:
     except CodeChanged as error:
         print(f"neuroarm: {error}", file=sys.stderr)
         sys.exit(EXIT_CODE_CHANGED)
+    except OSError as error:  # a disk that fills mid-run: Hydra would add a line of its own
+        if error.errno not in UNWRITABLE:
+            raise
+        print(f"neuroarm: {NotWritable.line(error)}", file=sys.stderr)
+        sys.exit(EXIT_NOT_WRITABLE)
 
 
 SKIPPED = "skipped"  # what a sweep's job returns for a point another process holds
@@ -98,6 +121,39 @@ SKIPPED = "skipped"  # what a sweep's job returns for a point another process ho
 # basic launcher's jobs run in the main process, joblib's in workers that inherit it)
 SKIPPED_DIR = "NEUROARM_SWEEP_SKIPPED"
 _sweep_skipped: list[str] = []  # the points the last sweep of this process skipped
+_sweep_planned: list[list[str]] = []  # every point of this process's sweep (CheckSweep)
+_sweep_ended: set[frozenset[str]] = set()  # the points whose jobs have ended here
+
+
+def plan_sweep(points: list[list[str]]) -> None:
+    """Every point of the sweep about to launch, each its overrides: a sweep that stops
+    names those that never finished (:func:`run_app`)."""
+    _sweep_planned[:] = points
+    _sweep_ended.clear()
+
+
+def unfinished_points() -> list[str]:
+    """The planned points of this process's sweep whose jobs have not ended here, each by
+    the overrides that tell it from the others."""
+    shared = set.intersection(*(set(p) for p in _sweep_planned)) if _sweep_planned else set()
+    return [
+        " ".join(o for o in point if o not in shared) or " ".join(point)
+        for point in _sweep_planned
+        if frozenset(point) not in _sweep_ended
+    ]
+
+
+def _say_unfinished() -> None:
+    """After a stopped sweep's error line: one line naming the points that never finished
+    (the failing one among them)."""
+    unfinished = unfinished_points()
+    if unfinished:
+        print(
+            f"neuroarm: the sweep stopped with {len(unfinished)} of {len(_sweep_planned)} "
+            "point(s) unfinished (the same command runs them): " + "; ".join(unfinished),
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def note_skipped(overrides: list[str]) -> None:
@@ -116,7 +172,11 @@ class SweepSummary(Callback):
         _sweep_skipped.clear()
         os.environ[SKIPPED_DIR] = tempfile.mkdtemp(prefix="neuroarm-skipped-")
 
+    def on_job_end(self, config: Any, job_return: Any, **kwargs: Any) -> None:
+        _sweep_ended.add(frozenset(job_return.overrides or ()))
+
     def on_multirun_end(self, config: Any, **kwargs: Any) -> None:
+        _sweep_planned.clear()
         where = Path(os.environ.pop(SKIPPED_DIR, ""))
         if not where.name or not where.is_dir():
             return
@@ -163,15 +223,21 @@ def run_app(app: Callable[[], None], writes: str = "results_root") -> int:
             file=sys.stderr,
         )
         leave_now(interrupted_status())  # no finalizers after an interrupt (startup.leave_now)
+    except SystemExit as error:  # a job's one line (exit_on_config_error) is printed
+        if error.code not in (0, None):
+            _say_unfinished()
+        raise
     except (ConfigError, HydraException, OmegaConfBaseException) as error:
         line = describe(error)
         if line is None:
             raise
         print(PREFIX + line, file=sys.stderr)
+        _say_unfinished()
         return EXIT_INVALID_CONFIG
     except OSError as error:  # after: Hydra's MissingConfigException is an OSError
         if error.errno not in UNWRITABLE:
             raise
         print(f"neuroarm: {NotWritable.line(error, writes)}", file=sys.stderr)
+        _say_unfinished()
         return EXIT_NOT_WRITABLE
     return EXIT_RUN_IN_PROGRESS if _sweep_skipped else 0

@@ -18,7 +18,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
-from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error
+from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error, plan_sweep
 from neuroarm.config.arm_checks import checked_arm
 from neuroarm.runs.runner import FINISHED, REUSED, TO_RUN, planned
 from neuroarm.runs.size import refuse_huge
@@ -54,12 +54,14 @@ class CheckSweep(Callback):
         arguments = [*params, *config.hydra.overrides.task]
         parsed = OverridesParser.create().parse_overrides(arguments)
         plans: collections.Counter[str] = collections.Counter()
+        points = list(sweep_points(parsed))
         with exit_on_config_error():
-            for overrides in sweep_points(parsed):
+            for overrides in points:
                 cfg = _composed(config.hydra.job.config_name, overrides)
                 checked_arm(cfg)
                 refuse_huge(cfg)
                 plans[planned(cfg)] += 1
+        plan_sweep(points)
         print(
             f"neuroarm: {plans.total()} runs in this sweep: {plans[FINISHED]} finished "
             f"(skipped), {plans[REUSED]} reuse another experiment's finished run of the same "

@@ -142,7 +142,7 @@ def test_the_committed_short_record_reruns_exactly(tmp_path):
     )  # fmt: skip
     assert done.returncode == 0 and f"{record}: {SAME}" in done.stdout, done.stdout + done.stderr
     # the same record edited by hand is refused
-    edited = tmp_path / "edited"
+    edited = tmp_path / "edited" / record.name  # a record's folder is its run name
     shutil.copytree(record, edited)
     tasks = pd.read_parquet(edited / "tasks.parquet")
     tasks.loc[3, "final_error"] += 1e-12

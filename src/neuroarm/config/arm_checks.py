@@ -17,7 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.adaptation.scaling import MEANS, VARIANCES, VELOCITY_BOUNDS
 from neuroarm.checks import is_int, number_above
 from neuroarm.config.validation import ConfigError, check_key, require, validate
-from neuroarm.plant.arm import Arm
+from neuroarm.plant.arm import Arm, NoSuchName
 from neuroarm.task import targets
 
 
@@ -90,7 +90,8 @@ def checked_arm(cfg: DictConfig) -> CheckedRun:
     try:
         arm = Arm.load(cfg.arm.model, cfg.arm.ee_body, cfg.arm.home_keyframe)
     except ValueError as error:
-        raise ConfigError(f"arm.model={cfg.arm.model!r} is not allowed: {error}") from error
+        key = error.parameter if isinstance(error, NoSuchName) else "model"
+        raise ConfigError(f"arm.{key}={cfg.arm[key]!r} is not allowed: {error}") from error
     joints = validate_against_arm(cfg, arm)
     return CheckedRun(arm, joints, targets_of(cfg, arm))
 

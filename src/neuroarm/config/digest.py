@@ -37,6 +37,7 @@ import mujoco
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
+from neuroarm.config.validation import ConfigError
 from neuroarm.plant.arm import is_shipped, model_path
 
 NOT_HASHED = (
@@ -111,7 +112,13 @@ def external_model_digest(model: str) -> str:
     time); a file it includes, edited while one process runs, is seen by the next."""
     path = Path(model_path(model)).resolve()
     stat = path.stat()
-    return _compiled_digest(str(path), stat.st_size, stat.st_mtime_ns)
+    try:
+        return _compiled_digest(str(path), stat.st_size, stat.st_mtime_ns)
+    except ValueError as error:  # MuJoCo's parse and compile errors
+        why = " ".join(str(error).split())
+        raise ConfigError(
+            f"arm.model={model!r} is not allowed: MuJoCo cannot compile it ({why})"
+        ) from None
 
 
 @cache

@@ -81,8 +81,8 @@ class Arm:
             )
         self.model = model
         self.data = data
-        self.ee_body_id = _named_id(model, mujoco.mjtObj.mjOBJ_BODY, ee_body, "body")
-        self.home_key_id = _named_id(model, mujoco.mjtObj.mjOBJ_KEY, home_keyframe, "keyframe")
+        self.ee_body_id = _named_id(model, mujoco.mjtObj.mjOBJ_BODY, ee_body, "ee_body")
+        self.home_key_id = _named_id(model, mujoco.mjtObj.mjOBJ_KEY, home_keyframe, "home_keyframe")
         hinge = mujoco.mjtJoint.mjJNT_HINGE
         self.joint_ids = np.array(
             [j for j in range(model.njnt) if model.jnt_type[j] == hinge], dtype=int
@@ -232,8 +232,17 @@ class Arm:
         }
 
 
-def _named_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str = "") -> int:
+class NoSuchName(ValueError):
+    """The model has no object of the name an :class:`Arm` parameter gives."""
+
+    def __init__(self, parameter: str, kind: str, name: str) -> None:
+        super().__init__(f"Arm: the model has no {kind} named {name!r}")
+        self.parameter = parameter  # the Arm parameter (and arm config key) that named it
+
+
+def _named_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, parameter: str) -> int:
     index = mujoco.mj_name2id(model, kind, name)
     if index < 0:
-        raise ValueError(f"Arm: the model has no {what or 'object'} named {name!r}")
+        words = {mujoco.mjtObj.mjOBJ_BODY: "body", mujoco.mjtObj.mjOBJ_KEY: "keyframe"}
+        raise NoSuchName(parameter, words.get(kind, "object"), name)
     return index

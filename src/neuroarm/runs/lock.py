@@ -24,8 +24,18 @@ class NotWritable(RuntimeError):
         """One line naming what cannot be written, why, and the key that chooses it."""
         where = error.filename or f"a file under {key}"
         if error.errno in (errno.ENOTDIR, errno.EEXIST):
+            where = _first_file_on(Path(where)) if error.filename else where
             return f"{where} is a file, not a directory; choose a {key} that is a directory"
         return f"{where} cannot be written ({error.strerror}); choose a {key} you can write to"
+
+
+def _first_file_on(path: Path) -> Path:
+    """The first folder of ``path``, from its root down, that exists and is not a
+    directory (``path`` itself if there is none)."""
+    for part in [*reversed(path.parents), path]:
+        if part.exists() and not part.is_dir():
+            return part
+    return path
 
 
 @contextlib.contextmanager

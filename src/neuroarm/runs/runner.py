@@ -234,9 +234,9 @@ def _empty_run_dir(cfg: DictConfig) -> Path | None:
 
 def _remove_empty(run_dir: Path, results_root_text: str) -> None:
     """Remove the lock file (only while holding it: another process's run keeps its
-    directory), then the run directory and every empty folder above it up to
-    ``results_root`` (an ``experiment_name`` of ``a/b`` made two), and an empty folder that
-    a ``..`` in ``results_root`` stepped out of (``x/../y`` made ``x`` to leave it)."""
+    directory), then the run directory and every empty folder above it up to and with
+    ``results_root``, and an empty folder that a ``..`` in ``results_root`` stepped out of
+    (``x/../y`` made ``x`` to leave it)."""
     if not remove_if_free(run_dir):
         return
     if not results_root_text.strip():  # a blank root (refused) put <experiment>/<run> at
@@ -248,9 +248,9 @@ def _remove_empty(run_dir: Path, results_root_text: str) -> None:
     results_root = Path(results_root_text)
     root = results_root.resolve()
     directory = run_dir.resolve()
-    while directory != root and root in directory.parents:
+    while directory == root or root in directory.parents:
         try:
-            directory.rmdir()
+            directory.rmdir()  # the results root too: Hydra made it for this run
         except OSError:  # not empty
             return
         directory = directory.parent

@@ -105,7 +105,7 @@ def compare(record: Path, rerun: Path, differs: list[str], machine_check: Path) 
     limits = tolerances(machine_check)
     rerun_mean, rerun_reach, _ = test_numbers(theirs)
     gaps = {"test_mean": abs(rerun_mean - mean), "test_reach": abs(rerun_reach - reach)}
-    shown = ", ".join(f"{k} {gaps[k]:.2f} <= {limits[k]:.2f}?" for k in gaps)
+    shown = ", ".join(f"{k} differs by {gaps[k]:.2f} (tolerance {limits[k]:.2f})" for k in gaps)
     within = all(gaps[k] <= limits[k] for k in gaps) and not any(map(math.isnan, gaps.values()))
     return Verdict(AGREE if within else BEYOND, f"{setting}; {shown}")
 
@@ -120,7 +120,9 @@ def stored_setting(record: Path) -> dict:
         raise DamagedRecord(f"{record}: not a finished record (status missing or unfinished)")
     if not (record / CONFIG_FILE).is_file():
         raise DamagedRecord(f"{record}: no {CONFIG_FILE}")
-    load_tasks(record)
+    why = damage_of(record)  # the table's schema, metadata against config, folder, tasks
+    if why is not None:
+        raise DamagedRecord(f"{record}: {why}")
     return provenance.last_segment(metadata)
 
 
