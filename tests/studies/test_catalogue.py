@@ -51,3 +51,44 @@ def test_two_kinds_of_cpu_under_one_name_are_told_apart(tmp_path):
     (run_dir / "metadata.json").write_text(json.dumps(meta))
     row = catalogue(tmp_path).iloc[0]
     assert row.machine == "AMD EPYC (x86-64-v4); AMD EPYC (x86-64-v3)"
+
+
+def _record(root: Path, experiment: str, meta: dict, cfg) -> None:
+    run_dir = root / experiment / "run"
+    run_dir.mkdir(parents=True)
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    (run_dir / "metadata.json").write_text(json.dumps({"status": "complete", **meta}))
+
+
+PINNED = {"segments": [{"machine": {"cpu": "c", "blas_kernels": ["libopenblas: Haswell"]}}]}
+
+
+def test_one_record_of_a_condition_and_the_others_name_it(tmp_path):
+    """Four records of one condition: a reused one, two computed before the pin, one
+    computed under it (finished last). The pinned one is the record, whatever its
+    order; a fifth record of another condition is its own."""
+    cfg = compose("adaptation=none", results_root=str(tmp_path))
+    _record(tmp_path, "a_unpinned_first", {"finished_at": "2026-01-01"}, cfg)
+    _record(tmp_path, "b_unpinned", {"finished_at": "2026-01-02"}, cfg)
+    _record(
+        tmp_path, "c_reused", {"finished_at": "2025-01-01", "reused_from": "x/y", **PINNED}, cfg
+    )
+    _record(tmp_path, "d_pinned_last", {"finished_at": "2026-06-01", **PINNED}, cfg)
+    _record(
+        tmp_path, "e_other", {"finished_at": "2026-01-01"}, compose("adaptation=none", "seed=9")
+    )
+    index = catalogue(tmp_path).set_index("experiment")
+    assert index.copy_of.to_dict() == {
+        "a_unpinned_first": "d_pinned_last/run", "b_unpinned": "d_pinned_last/run",
+        "c_reused": "d_pinned_last/run", "d_pinned_last": "", "e_other": "",
+    }  # fmt: skip
+    assert index.outcome.nunique() == 2
+
+
+def test_without_a_pinned_record_the_first_computed_one_is_the_record(tmp_path):
+    cfg = compose("adaptation=none", results_root=str(tmp_path))
+    _record(tmp_path, "late", {"finished_at": "2026-01-02"}, cfg)
+    _record(tmp_path, "early", {"finished_at": "2026-01-01"}, cfg)
+    _record(tmp_path, "reused", {"finished_at": "2025-01-01", "reused_from": "early/run"}, cfg)
+    index = catalogue(tmp_path).set_index("experiment")
+    assert index.copy_of.to_dict() == {"early": "", "late": "early/run", "reused": "early/run"}
