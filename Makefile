@@ -69,7 +69,7 @@ smoke-sweep: ## a two-point sweep at tiny scale
 	$(PYTHON) reproduce/run.py -m +experiment=smoke n_neurons=100,200
 
 verify: ## rerun a committed record and compare it (RUN=runs/<experiment>/<run>; src/neuroarm/data/verify_rule.md)
-	@$(PYTHON) analysis/verify.py "$(RUN)" || { status=$$?; \
+	@$(PYTHON) analysis/verify.py "$(RUN)" --log runs/verifications.csv || { status=$$?; \
 	  echo "make verify: analysis/verify.py exited $$status (0 same, 1 differ, 4 unreadable, 7 not comparable)" >&2; \
 	  exit $$status; }
 

@@ -1,10 +1,12 @@
 """Rerun a committed record and compare the rerun with it (src/neuroarm/data/verify_rule.md).
 
-python analysis/verify.py runs/<experiment>/<run> [--scratch DIR]
+python analysis/verify.py runs/<experiment>/<run> [--scratch DIR] [--log runs/verifications.csv]
 
 Exact (every task column but wall_s) where the package versions and machine match the
 record's; by the rule's tolerance otherwise. One line of verdict; exit status 0 (same, or
 within tolerance), 1 (they differ), 7 (not comparable), 4 (the record cannot be read).
+``--log`` adds the verdict, with this machine and code, to a CSV (``make verify`` adds it
+to ``runs/verifications.csv``, from which the docs say where a record reproduces).
 """
 
 import argparse
@@ -28,7 +30,13 @@ from neuroarm.runs import provenance
 from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import DamagedRecord
 from neuroarm.runs.runner import run
-from neuroarm.runs.verify import compare, rerun_config, same_setting, stored_setting
+from neuroarm.runs.verify import (
+    append_verification,
+    compare,
+    rerun_config,
+    same_setting,
+    stored_setting,
+)
 
 MACHINE_CHECK = Path(__file__).resolve().parents[1] / "paper_figures" / "machine_check.csv"
 
@@ -40,6 +48,7 @@ def main() -> int:
     parser.add_argument(
         "--scratch", type=Path, help="where the rerun goes (default: a new temp dir)"
     )
+    parser.add_argument("--log", type=Path, help="a CSV the verdict is added to")
     args = parser.parse_args()
     try:
         stored = stored_setting(args.record)
@@ -52,6 +61,8 @@ def main() -> int:
     now = {"versions": provenance.package_versions(), "machine": provenance.machine()}
     verdict = compare(args.record, run_dir_of(cfg), same_setting(stored, now), MACHINE_CHECK)
     print(verdict.line(args.record))
+    if args.log is not None:
+        append_verification(args.log, args.record.resolve(), run_dir_of(cfg), verdict)
     return verdict.exit_status
 
 

@@ -18,6 +18,8 @@ from neuroarm.runs.verify import (
     DIFFER,
     NOT_COMPARABLE,
     SAME,
+    Verdict,
+    append_verification,
     compare,
     same_setting,
     stored_setting,
@@ -152,3 +154,21 @@ def test_the_committed_short_record_reruns_exactly(tmp_path):
         capture_output=True, text=True, check=False,
     )  # fmt: skip
     assert done.returncode == 1 and DIFFER in done.stdout, done.stdout + done.stderr
+
+
+def test_each_verdict_is_logged_with_the_machine_and_code_that_reran_it(tmp_path):
+    rerun = tmp_path / "scratch" / "fig2" / "run"
+    rerun.mkdir(parents=True)
+    machine = {"cpu": "AMD EPYC", "isa_level": "x86-64-v4", "blas_kernels": ["a: Haswell"]}
+    segment = {"git_commit": "0123456789abcdef", "git_dirty": False, "machine": machine}
+    (rerun / "metadata.json").write_text(json.dumps({"status": "complete", "segments": [segment]}))
+    log = tmp_path / "verifications.csv"
+    record = tmp_path / "runs" / "fig2" / "run"
+    append_verification(log, record, rerun, Verdict(SAME, "every column"))
+    append_verification(log, record, rerun, Verdict(DIFFER, "steps"))
+    rows = pd.read_csv(log)
+    assert list(rows.record) == ["fig2/run", "fig2/run"]
+    assert list(rows.verdict) == [SAME, DIFFER]
+    assert rows.iloc[0][["cpu", "isa_level", "blas_kernels", "rerun_commit"]].tolist() == [
+        "AMD EPYC", "x86-64-v4", "a: Haswell", "0123456789ab",
+    ]  # fmt: skip

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 
 import pandas as pd
@@ -55,6 +56,32 @@ class Verdict:
 
     def line(self, record: Path) -> str:
         return f"{record}: {self.verdict} ({self.detail})"
+
+
+VERIFICATIONS = "verifications.csv"  # in runs/: every verdict make verify gave
+LOG_COLUMNS = ("record", "verdict", "cpu", "isa_level", "blas_kernels", "rerun_commit",
+               "rerun_dirty", "at")  # fmt: skip
+
+
+def append_verification(log: Path, record: Path, rerun: Path, verdict: Verdict) -> None:
+    """Add one row to ``log`` (a CSV of :data:`LOG_COLUMNS`): which record was rerun
+    (its ``<experiment>/<run>``), the verdict, and the machine and code that made the
+    rerun (its last segment), so the CPU kinds a record reproduces on are read from
+    measurements."""
+    made = provenance.last_segment(read_metadata(rerun))
+    machine = made.get("machine") or {}
+    row = {
+        "record": f"{record.parent.name}/{record.name}",
+        "verdict": verdict.verdict,
+        "cpu": machine.get("cpu", ""),
+        "isa_level": machine.get("isa_level", ""),
+        "blas_kernels": "; ".join(machine.get("blas_kernels") or []),
+        "rerun_commit": (made.get("git_commit") or "")[:12],
+        "rerun_dirty": made.get("git_dirty"),
+        "at": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
+    }
+    frame = pd.DataFrame([row], columns=list(LOG_COLUMNS))
+    frame.to_csv(log, mode="a", header=not Path(log).exists(), index=False)
 
 
 def same_setting(stored: dict, now: dict) -> list[str]:

@@ -10,7 +10,12 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.config.compose import compose
+from neuroarm.config.digest import outcome_digest
+from neuroarm.runs import provenance
+from neuroarm.runs.records import METADATA_FILE
+from neuroarm.runs.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAME, VERIFICATIONS
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.catalogue import INDEX_FILE
 from neuroarm.studies.common.settings import reading_folders
 
 VERDICT_ORDER = (v.REPRODUCED, v.SEEDS_DISAGREE, v.DIRECTION, v.NOT_REPRODUCED, v.DIVERGED,
@@ -39,21 +44,47 @@ def verdicts(root: Path) -> str:
 
 
 def default_run(root: Path) -> str:
-    """Wall time and step time of the default config's committed record (Fig 2's 5000
-    neurons at seed 0 is the default config), found by its digest."""
-    cfg = compose("+experiment=fig2_ensemble_size", "n_neurons=5000", "seed=0")
-    run_dir = root / "runs" / cfg.experiment_name / cfg.run_name
-    if not (run_dir / "metadata.json").exists():
+    """The record of the default config's condition (``runs/index.csv``: the row of its
+    outcome digest with an empty ``copy_of``): its wall and step time, the machine and
+    BLAS setting it was made under, and the CPU kinds on which ``make verify``
+    reproduced it (``runs/verifications.csv``)."""
+    index = pd.read_csv(root / "runs" / INDEX_FILE, dtype=str, keep_default_na=False)
+    condition = index[index.outcome == outcome_digest(compose())[:12]]
+    chosen = condition[condition.copy_of == ""]
+    if chosen.empty:
         return "No record of the default run yet.\n"
-    meta = json.loads((run_dir / "metadata.json").read_text())
-    if meta.get("status") != "complete":
-        return f"No finished record of the default run yet (`{run_dir.relative_to(root)}`).\n"
+    row = chosen.iloc[0]
+    name = f"{row.experiment}/{row.run_name}"
+    meta = json.loads((root / "runs" / name / METADATA_FILE).read_text())
     saturation = meta.get("input_saturation", {})
     clipped = (f", input clipped on {100 * saturation['input_clipped_fraction']:.1f}% of steps"
                if "input_clipped_fraction" in saturation else "")  # fmt: skip
     threads = f"{meta['threads']} thread" + ("s" if meta["threads"] != 1 else "")
+    kernels = (provenance.last_segment(meta).get("machine") or {}).get("blas_kernels")
+    pin = " under the BLAS pin" if kernels else " before the BLAS pin"
     return (
         f"{meta['n_tasks']} tasks in {meta['wall_s'] / 60:.1f} min "
-        f"({meta['ms_per_step']:.3f} ms per step, {threads}{clipped}; "
-        f"`runs/fig2_ensemble_size/{run_dir.name}`).\n"
+        f"({meta['ms_per_step']:.3f} ms per step, {threads}{clipped}; `runs/{name}`, made "
+        f"on {row.machine}{pin}; the {len(condition) - 1} other records of this condition "
+        f"name it in `runs/index.csv`'s `copy_of`). {_verified(root, name)}\n"
     )
+
+
+VERIFIED_AS = {SAME: "reproduced it exactly", AGREE: "agreed with it within tolerance",
+               DIFFER: "differed from it", BEYOND: "differed from it beyond tolerance",
+               NOT_COMPARABLE: "could not compare with it"}  # fmt: skip
+
+
+def _verified(root: Path, name: str) -> str:
+    """Where ``make verify`` reran the record ``name`` and what it found, by CPU kind."""
+    log = root / "runs" / VERIFICATIONS
+    rows = pd.read_csv(log, dtype=str, keep_default_na=False) if log.exists() else None
+    if rows is None or not (rows.record == name).any():
+        return "`make verify` has not yet rerun it on any CPU kind."
+    found = []
+    for verdict, group in rows[rows.record == name].groupby("verdict", sort=False):
+        kinds = sorted({f"{r.cpu} ({r.isa_level})" for r in group.itertuples()})
+        reruns = f"{len(group)} rerun" + ("s" if len(group) != 1 else "")
+        found.append(f"{VERIFIED_AS[verdict]} on {', '.join(kinds)} ({reruns})")
+    return (f"`make verify` {'; it '.join(found)}; on any other CPU kind it is not yet "
+            "verified.")  # fmt: skip
