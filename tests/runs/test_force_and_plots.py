@@ -131,3 +131,21 @@ def test_a_record_without_plots_asked_for_none_gets_none(tiny_config):
     run_dir = run(tiny_config("record.plots=false"), after_run=write_plots)
     run(tiny_config("record.plots=false"), after_run=write_plots)
     assert not any((run_dir / name).exists() for name in RUN_PLOTS)
+
+
+@pytest.mark.parametrize("max_steps", [300, 450])
+def test_a_runs_learning_curve_spans_its_own_timeout(tiny_config, monkeypatch, max_steps):
+    """The curve's steps axis ends at the record's task.max_steps (x 1.05), not at the
+    paper's 2000."""
+    import matplotlib.figure
+
+    limits = []
+    save = matplotlib.figure.Figure.savefig
+
+    def saved(figure, *args, **kwargs):
+        limits.append(figure.axes[0].get_ylim()[1])
+        return save(figure, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", saved)
+    run(tiny_config(f"task.max_steps={max_steps}"), after_run=write_plots)
+    assert limits[0] == pytest.approx(max_steps * 1.05)

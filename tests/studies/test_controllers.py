@@ -135,10 +135,10 @@ def test_the_run_plot_shows_spikes_per_task_below_the_learning_curve(tiny_config
 
     network = load_tasks(run(tiny_config()))
     pd_only = load_tasks(run(tiny_config("adaptation=none")))
-    with_activity = curves.learning_curve_with_activity("run", network)
+    with_activity = curves.learning_curve_with_activity("run", network, 2000)
     assert len(with_activity.axes) == 2
     assert "spikes per step" in with_activity.axes[1].get_ylabel()
-    assert len(curves.learning_curve_with_activity("run", pd_only).axes) == 1
+    assert len(curves.learning_curve_with_activity("run", pd_only, 2000).axes) == 1
 
 
 def _row(reached, test_mean, by_seed=None, **columns):

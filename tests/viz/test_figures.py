@@ -17,7 +17,7 @@ def test_histogram_panels_axes_and_missing_runs():
         }
     )
     tasks["diverged"] = [False] * 9 + [True]
-    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)])
+    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)], 2000)
     first, second = figure.axes
     # the counts under the label (the diverged test task is not timed), broken after the
     # comma where a line would pass the panel's 32 characters; the letters left
@@ -38,7 +38,7 @@ def test_histogram_panels_axes_and_missing_runs():
 
 def test_a_one_panel_figure_has_no_letter_and_letters_end_at_z():
     tasks = pd.DataFrame({"phase": ["train", "test"], "steps": [900, 500]})
-    (only,) = figures.histograms("one", [("run", tasks)]).axes
+    (only,) = figures.histograms("one", [("run", tasks)], 2000).axes
     assert only.get_title(loc="left") == ""
     assert figures.panel_letter(0) == "A" and figures.panel_letter(25) == "Z"
     with pytest.raises(ValueError, match="no letter for panel 26"):
@@ -52,7 +52,7 @@ def test_a_learning_curve_of_several_seeds_is_their_mean_at_each_task():
                           "steps": [100, 200, 300, 400, 200, 300, 400, 500],
                           "seed": [0] * 4 + [1] * 4})  # fmt: skip
     assert list(curves.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
-    ax = curves.learning_curves("two seeds", [("run", tasks)], window=2).axes[0]
+    ax = curves.learning_curves("two seeds", [("run", tasks)], 2000, window=2).axes[0]
     (line,) = ax.get_lines()
     assert list(line.get_xdata()) == [0, 1, 2, 3]
     assert list(line.get_ydata()) == [150.0, 200.0, 300.0, 400.0]
@@ -62,7 +62,7 @@ def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):
     written = []
     for folder in ("a", "b"):
         time.sleep(1.1)  # a creation date (seconds) would differ
-        figure = curves.learning_curves("same", [("run", None)], window=5)
+        figure = curves.learning_curves("same", [("run", None)], 2000, window=5)
         (pdf,) = figures.save(figure, tmp_path / folder, "curve", formats=("pdf",))
         written.append(pdf.read_bytes())
     assert written[0] == written[1]
@@ -88,7 +88,7 @@ def test_long_panel_titles_stay_over_their_panel_and_clear_of_its_letter(draw):
                           "diverged": [False] * (n_train + n_test - 12) + [True] * 12})  # fmt: skip
     panels = [(label, tasks) for label in LONG_LABELS]
     figure = getattr(figures, draw, None) or getattr(curves, draw)
-    figure = figure("title", panels)
+    figure = figure("title", panels, 2000)
     figure.canvas.draw()
     renderer = figure.canvas.get_renderer()
     for ax in figure.axes:

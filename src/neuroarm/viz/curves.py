@@ -31,12 +31,13 @@ from neuroarm.viz.figures import (
 def learning_curves(
     title: str,
     panels: Sequence[tuple[str, pd.DataFrame | None]],
+    max_steps: int,
     window: int = 20,
-    max_steps: int = 2000,
     width: float = 4.2,
 ) -> plt.Figure:
-    """Time to target against task number, with a rolling mean; training shaded; one
-    lettered panel per (label, tasks). Tasks with a ``seed`` column are several runs of
+    """Time to target against task number up to the runs' timeout ``max_steps`` (their
+    configs' ``task.max_steps``), with a rolling mean; training shaded; one lettered
+    panel per (label, tasks). Tasks with a ``seed`` column are several runs of
     one schedule: each is drawn at its own task number, the line is the seeds' mean."""
     figure, axes = panel_grid(len(panels), width=width, height=3.2)
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
@@ -51,16 +52,19 @@ def learning_curves(
 
 
 def learning_curve_with_activity(
-    title: str, tasks: pd.DataFrame, window: int = 20, width: float = 9.0
+    title: str, tasks: pd.DataFrame, max_steps: int, window: int = 20, width: float = 9.0
 ) -> plt.Figure:
-    """A run's learning curve and, below it when the run counted them, the network's
-    spikes per step of each task (``neuroarm.adaptation.activity``)."""
+    """A run's learning curve (up to its timeout ``max_steps``) and, below it when the run
+    counted them, the network's spikes per step of each task
+    (``neuroarm.adaptation.activity``)."""
     has_activity = "spikes_per_step" in tasks and tasks.spikes_per_step.notna().any()
     if not has_activity:
-        return learning_curves(title, [("learning curve", tasks)], window=window, width=width)
+        return learning_curves(
+            title, [("learning curve", tasks)], max_steps, window=window, width=width
+        )
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(width, 6.0), sharex=True)
     top.set_title("learning curve")
-    _learning_curve(top, tasks, window)
+    _learning_curve(top, tasks, window, max_steps)
     top.set_xlabel("")
     _shade_training(bottom, tasks)
     order = np.arange(len(tasks))
@@ -92,9 +96,7 @@ def _shade_training(ax: plt.Axes, tasks: pd.DataFrame) -> None:
         ax.axvspan(-0.5, n_train - 0.5, color=PHASE_COLORS[TRAIN], alpha=0.08)
 
 
-def _learning_curve(
-    ax: plt.Axes, tasks: pd.DataFrame | None, window: int, max_steps: int = 2000
-) -> None:
+def _learning_curve(ax: plt.Axes, tasks: pd.DataFrame | None, window: int, max_steps: int) -> None:
     ax.set_xlabel("task (training, then test)")
     ax.set_ylabel(STEPS_LABEL)
     ax.set_ylim(0, max_steps * 1.05)

@@ -159,11 +159,12 @@ def panel_grid(n: int, width: float = HISTOGRAM_WIDTH, height: float = 2.8):
 def histograms(
     title: str,
     panels: Sequence[tuple[str, pd.DataFrame | None]],
-    max_steps: int = 2000,
+    max_steps: int,
     bin_width: int = 100,
 ) -> plt.Figure:
-    """One lettered histogram panel per (label, tasks), in the given order; tasks None
-    marks a condition not run. Each phase is a percentage of its own tasks (60 training
+    """One lettered histogram panel per (label, tasks), in the given order, on 0 to the
+    runs' timeout ``max_steps`` (their configs' ``task.max_steps``); tasks None marks a
+    condition not run. Each phase is a percentage of its own tasks (60 training
     against 1000 test), its counts in the panel's title; one legend, below the panels."""
     figure, axes = panel_grid(len(panels))
     bins = np.arange(0, max_steps + bin_width, bin_width)

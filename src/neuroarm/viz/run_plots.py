@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import RUN_PLOTS
+from neuroarm.runs import schema
+from neuroarm.runs.records import CONFIG_FILE, RUN_PLOTS
 from neuroarm.runs.trajectories import load as load_trajectories
 from neuroarm.viz import curves, figures
 
@@ -34,8 +35,9 @@ def write_run_plots(
     at all (a full disk or a kill mid-write leaves the file missing, so the next rerun
     writes it); return their paths."""
     figures.set_style()
+    max_steps = schema.max_steps_in(Path(run_dir) / CONFIG_FILE)
     drawn = (
-        curves.learning_curve_with_activity(Path(run_dir).name, tasks),
+        curves.learning_curve_with_activity(Path(run_dir).name, tasks, max_steps),
         end_effector_paths(trajectories, targets),
     )
     written = []

@@ -8,6 +8,7 @@ from typing import Any
 
 import pandas as pd
 
+from neuroarm.config.compose import compose
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.controllers.measure import (
@@ -63,6 +64,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     figure = figures.histograms(
         "Time to target by controller (each panel: its seeds' tasks pooled)",
         panels or [("controllers", None)],
+        max(int(r.config.task.max_steps) for r in runs) if runs else int(compose().task.max_steps),
     )
     written = figures.save(figure, out, "controllers", formats=("png",))
     written.append(write_text(out / "controllers.csv", table.to_csv(index=False)))

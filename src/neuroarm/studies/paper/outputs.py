@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from neuroarm.config.compose import compose
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import find_runs
 from neuroarm.studies.causes import claims
@@ -152,10 +153,12 @@ def _outputs_of(
         # an experiment that varies the load shows it per panel, not the reading's own
         named = _label(reading, load_per_panel="load" in exp.keys)
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
-        written += figures.save(figures.histograms(title, panels), out, exp.name)
+        max_steps = _max_steps(study[exp.name].values())
+        written += figures.save(figures.histograms(title, panels, max_steps), out, exp.name)
         learning = curves.learning_curves(
             f"{exp.figure}: learning over time\n{named}\n{shown}",
             panels,
+            max_steps,
             window=settings.rolling_window,
         )
         written += figures.save(learning, out, f"learning_curves_{exp.name}")
@@ -173,6 +176,13 @@ def _outputs_of(
         write_text(out / RUNS_FILE, runs_markdown(study)),
     ]
     return written, rows
+
+
+def _max_steps(conditions) -> int:
+    """The longest timeout [steps] of the conditions that ran (their configs'
+    ``task.max_steps``); the default config's when none did."""
+    ran = [condition.max_steps for condition in conditions if condition]
+    return max(ran) if ran else int(compose().task.max_steps)
 
 
 def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFrame | None]:
