@@ -18,6 +18,8 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
+import math
+
 import numpy as np
 
 from neuroarm.api import compose
@@ -36,7 +38,8 @@ def visit(reading: str, n_targets: int, seed: int) -> tuple[np.ndarray, np.ndarr
     cfg = compose(f"reading={reading}", f"n_targets={n_targets}", f"seed={seed}")
     checked = checked_arm(cfg)
     arm, joints = checked.arm.copy(), checked.joints
-    loop = ClosedLoop(arm, controller_factory(cfg)(arm), load_of(cfg))
+    # a PD-only visit measures the speeds; no divergence guard stops it
+    loop = ClosedLoop(arm, controller_factory(cfg)(arm), load_of(cfg), max_joint_speed=math.inf)
     speeds: list[np.ndarray] = []
     angles: list[np.ndarray] = []
 

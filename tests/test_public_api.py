@@ -42,7 +42,7 @@ def test_the_objects_compose_a_closed_loop_from_the_top_level():
     arm = Arm.load("twolink")
     arm.reset()
     target = arm.ee_position + np.array([0.03, 0.0, 0.0])  # in the arm's x-z plane
-    reach = ClosedLoop(arm, OSC(arm), NoLoad()).reach(target, 1000, 0.01)
+    reach = ClosedLoop(arm, OSC(arm), NoLoad(), max_joint_speed=50.0).reach(target, 1000, 0.01)
     assert reach.reached
 
 

@@ -56,14 +56,14 @@ def pes_with_constant_activity(signals: np.ndarray, kappa: float, n_neurons: int
 def test_it_is_pes_with_every_activity_a_constant_one(kappa):
     signals = training_signals(400, 3)
     expected = pes_with_constant_activity(signals, kappa)
-    term = IntegralTerm(3, ki=kappa, limit=1e9, dt=DT)
+    term = IntegralTerm(3, ki=kappa, limit=1e9, dt=DT, learning_rate=1.0)
     got = np.array([term.step(None, u) for u in signals])
     np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-12)
     assert np.abs(got).max() > 0, "it integrated something"
 
 
 def test_the_clamp_holds_the_output_and_stops_wind_up():
-    term = IntegralTerm(2, ki=10.0, limit=1.5, dt=DT)
+    term = IntegralTerm(2, ki=10.0, limit=1.5, dt=DT, learning_rate=1.0)
     push = np.array([4.0, -4.0])
     outputs = np.array([term.step(None, push) for _ in range(1000)])  # would reach +-40
     np.testing.assert_array_equal(outputs[-1], [1.5, -1.5])
@@ -96,6 +96,6 @@ def test_a_frozen_phase_holds_the_integral_and_the_state_restores_it():
     [({"ki": -1.0}, "ki=-1.0"), ({"limit": 0.0}, "limit=0.0"), ({"ki": float("nan")}, "ki=nan")],
 )
 def test_bad_gains_are_one_clear_error(kwargs, message):
-    params = {"n_output": 2, "ki": 1.0, "limit": 1.0, "dt": DT, **kwargs}
+    params = {"n_output": 2, "ki": 1.0, "limit": 1.0, "dt": DT, "learning_rate": 1.0, **kwargs}
     with pytest.raises(ValueError, match=f"IntegralTerm: {message} is not allowed"):
         IntegralTerm(**params)

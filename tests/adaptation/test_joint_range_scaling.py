@@ -11,6 +11,7 @@ from neuroarm.adaptation.scaling import (
     InputScaling,
     joint_range_scaling,
 )
+from neuroarm.adaptation.sphere_maps import SCT
 from neuroarm.plant.arm import Arm
 
 # the shipped Jaco2's adapted joints 0-4: 0, 3 and 4 continuous, 1 and 2 limited (its MJCF)
@@ -22,7 +23,7 @@ BOUNDS = np.array([3.0, 4.5, 3.0, 2.0, 3.0])
 
 
 def scaling() -> InputScaling:
-    return joint_range_scaling(HOME, LIMITS, BOUNDS)
+    return joint_range_scaling(HOME, LIMITS, BOUNDS, SCT, range_margin=0.0)
 
 
 def counters() -> np.ndarray:
@@ -45,7 +46,9 @@ def test_the_means_and_scales_by_hand():
 def test_the_shipped_jaco2_gives_the_same_scaling():
     arm = Arm.load("jaco2")
     joints = np.arange(5)
-    from_arm = joint_range_scaling(arm.home_q[joints], arm.joint_limits[joints], BOUNDS)
+    from_arm = joint_range_scaling(
+        arm.home_q[joints], arm.joint_limits[joints], BOUNDS, SCT, range_margin=0.0
+    )
     np.testing.assert_allclose(from_arm.means, scaling().means, atol=0.002)  # HOME is rounded
     np.testing.assert_array_equal(from_arm.variances, scaling().variances)
     np.testing.assert_array_equal(from_arm.periodic, scaling().periodic)
@@ -173,11 +176,11 @@ def test_nan_is_not_a_clip():
 )
 def test_bad_joint_range_arguments_are_one_line(limits, bounds, message):
     with pytest.raises(ValueError, match=message):
-        joint_range_scaling(HOME, limits, bounds)
+        joint_range_scaling(HOME, limits, bounds, SCT, range_margin=0.0)
 
 
 def test_the_range_margin_widens_only_the_limited_joints():
-    s = joint_range_scaling(HOME, LIMITS, BOUNDS, range_margin=0.1)
+    s = joint_range_scaling(HOME, LIMITS, BOUNDS, SCT, range_margin=0.1)
     half = (LIMITS[1:3, 1] - LIMITS[1:3, 0]) / 2
     np.testing.assert_allclose(s.variances[1:3], half + 0.1)
     np.testing.assert_array_equal(s.variances[[0, 3, 4]], np.pi)

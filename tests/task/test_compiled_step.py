@@ -6,6 +6,8 @@ changed must be equal: the reach outcomes, MuJoCo's state and controls, the netw
 weights, voltages, filters and spike counts, its activity counters and the last u_adapt.
 """
 
+import math
+
 import numpy as np
 import pytest
 from stand_ins import StepLog
@@ -34,7 +36,15 @@ def make_loop(load, compiled, precision=64, clip=None, backend="fused", input_ma
     )
     scaling = InputScaling(MEANS, VARIANCES, input_map)
     adapter = Adapter(network, JOINTS, scaling)
-    return ClosedLoop(arm, OSC(arm), load, adapter, training_signal_clip=clip, compiled=compiled)
+    return ClosedLoop(
+        arm,
+        OSC(arm),
+        load,
+        adapter,
+        max_joint_speed=math.inf,
+        training_signal_clip=clip,
+        compiled=compiled,
+    )
 
 
 def reach_all(loop):
@@ -122,9 +132,10 @@ class Torque:
             arm := Arm.load("jaco2"),
             OSC(arm),
             NoLoad(),
-            Adapter(IntegralTerm(5, 1.0, 10.0, arm.dt), JOINTS, None),
+            Adapter(IntegralTerm(5, 1.0, 10.0, arm.dt, learning_rate=1.0), JOINTS, None),
+            max_joint_speed=math.inf,
         ),
-        lambda: ClosedLoop(arm := Arm.load("jaco2"), OSC(arm), NoLoad()),
+        lambda: ClosedLoop(arm := Arm.load("jaco2"), OSC(arm), NoLoad(), max_joint_speed=math.inf),
     ],
     ids=["nengo-backend", "tfww-map", "other-load", "integral-term", "pd-only"],
 )
@@ -160,10 +171,12 @@ def joint_range_loop(compiled, bounds=(0.3, 0.3, 0.3, 0.3, 0.3)):
     arm = Arm.load("jaco2")
     network = DynamicsAdaptation(10, 5, 200, 2, learning_rate=1e-3, seed=3, backend="fused")
     scaling = joint_range_scaling(
-        arm.home_q[JOINTS], arm.joint_limits[JOINTS], np.array(bounds), range_margin=0.1
+        arm.home_q[JOINTS], arm.joint_limits[JOINTS], np.array(bounds), SCT, range_margin=0.1
     )
     adapter = Adapter(network, JOINTS, scaling)
-    return ClosedLoop(arm, OSC(arm), ExtraGravity(4.0), adapter, compiled=compiled)
+    return ClosedLoop(
+        arm, OSC(arm), ExtraGravity(4.0), adapter, max_joint_speed=math.inf, compiled=compiled
+    )
 
 
 def test_compiled_reaches_equal_the_python_steps_under_joint_range():
@@ -200,7 +213,7 @@ arm = Arm.load("jaco2")
 network = DynamicsAdaptation(10, 5, 200, 2, learning_rate=1e-3, seed=3, backend="fused")
 scaling = InputScaling(np.full(10, 0.5), np.ones(10), SCT)
 loop = ClosedLoop(arm, OSC(arm), ExtraGravity(4.0), Adapter(network, np.arange(5), scaling),
-                  compiled=True)
+                  max_joint_speed=float("inf"), compiled=True)
 loop.compiled_step.compile()
 print(sum(_control_step.stats.cache_misses.values()), sum(_control_step.stats.cache_hits.values()))
 """
@@ -246,7 +259,7 @@ def test_another_controller_drives_the_loop_through_the_python_step():
     )
     controller = DelegatingController(OSC(arm))
     adapter = Adapter(network, JOINTS, InputScaling(MEANS, VARIANCES, SCT))
-    other = ClosedLoop(arm, controller, ExtraGravity(factor=2.0), adapter)
+    other = ClosedLoop(arm, controller, ExtraGravity(factor=2.0), adapter, max_joint_speed=math.inf)
     assert osc_loop.compiled_step is not None and other.compiled_step is None
     reaches = reach_all(other)
     assert reaches == reach_all(osc_loop)

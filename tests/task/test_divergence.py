@@ -1,5 +1,7 @@
 """Diverging tasks are caught, recorded with their step and shown apart; guards act."""
 
+import math
+
 import numpy as np
 import pytest
 from synthetic import task_table
@@ -40,7 +42,7 @@ class Torque:
 
 def reach_under(value: float, **loop_options):
     arm = Arm.load("jaco2")
-    loop = ClosedLoop(arm, OSC(arm), Torque(value), **loop_options)
+    loop = ClosedLoop(arm, OSC(arm), Torque(value), **{"max_joint_speed": math.inf, **loop_options})
     return loop.reach(arm.ee_position + 0.1, 500, 0.001)
 
 
@@ -65,7 +67,7 @@ def test_a_healthy_reach_does_not_diverge():
 
 def test_the_reach_error_is_numpys_norm_bit_for_bit():
     arm = Arm.load("jaco2")
-    loop = ClosedLoop(arm, OSC(arm), NoLoad())
+    loop = ClosedLoop(arm, OSC(arm), NoLoad(), max_joint_speed=math.inf)
     target = arm.ee_position + np.array([0.1, -0.05, 0.02])
     for steps in (1, 7, 40):
         reach = loop.reach(target, steps, 1e-9)
@@ -101,7 +103,7 @@ def test_analysis_shows_diverged_tasks_apart_from_timeouts(tiny_config):
     assert verdict.verdict == DIVERGED and "train task 1, step" in verdict.ci
     summary = summarize_runs(run_dir.parents[1])
     assert summary.diverged.sum() == tasks.diverged.sum()
-    figure = learning_curves("t", [("run", tasks)])
+    figure = learning_curves("t", [("run", tasks)], 2000)
     labels = figure.axes[0].get_legend_handles_labels()[1]
     assert "diverged (at its step)" in labels
 
@@ -124,7 +126,9 @@ def test_training_signal_clip_bounds_what_the_network_learns_from():
     arm = Arm.load("jaco2")
     scaling = InputScaling(np.zeros(10), np.ones(10))
     adapter = Adapter(Recorder(), np.arange(5), scaling)
-    loop = ClosedLoop(arm, OSC(arm), NoLoad(), adapter, training_signal_clip=0.5)
+    loop = ClosedLoop(
+        arm, OSC(arm), NoLoad(), adapter, max_joint_speed=math.inf, training_signal_clip=0.5
+    )
     for _ in range(20):
         loop.step(arm.ee_position + 0.3)
     seen = np.array(seen)

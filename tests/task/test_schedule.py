@@ -1,6 +1,7 @@
 """Targets and the task schedule of REPRODUCTION.md §6."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -12,7 +13,10 @@ from neuroarm.task.loop import ClosedLoop
 from neuroarm.task.schedule import TEST, TRAIN, schedule
 from neuroarm.task.targets import TargetRegion, sample_targets
 
-JACO2_REGION = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4))
+# the spec's region (the-paper.md): +-0.6 rad, as a hand-made region states it whole
+SPEC = {"perturbation": 0.6, "limit_margin": 0.2, "z_min": 0.25, "radius_min": 0.25,
+        "min_separation": 0.15, "max_draws": 100_000, "box_half_width": None}  # fmt: skip
+JACO2_REGION = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), **SPEC)
 
 
 def test_targets_satisfy_every_rule_of_the_region():
@@ -34,7 +38,7 @@ def test_targets_depend_only_on_the_seed():
 
 
 def test_an_impossible_region_says_so():
-    region = TargetRegion(perturbed_joints=(0,), z_min=10.0, max_draws=50)
+    region = TargetRegion(perturbed_joints=(0,), **{**SPEC, "z_min": 10.0, "max_draws": 50})
     with pytest.raises(RuntimeError, match="found only 0 of 2 targets in 50 draws"):
         sample_targets(Arm.load("jaco2"), 2, region, np.random.default_rng(0))
 
@@ -110,7 +114,7 @@ def test_a_dwell_counts_the_reach_only_after_that_many_consecutive_steps_inside(
     def reach(dwell, kick=False):
         arm = Arm.load("twolink")
         arm.reset()
-        loop = ClosedLoop(arm, OSC(arm), NoLoad())
+        loop = ClosedLoop(arm, OSC(arm), NoLoad(), max_joint_speed=math.inf)
         target = arm.ee_position + np.array([0.05, 0.0, 0.0])
         errors = []
 
@@ -136,10 +140,12 @@ def test_a_dwell_counts_the_reach_only_after_that_many_consecutive_steps_inside(
 
 def test_a_box_keeps_every_target_within_its_half_width_of_the_start():
     arm = Arm.load("jaco2")
-    region = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), perturbation=1.0, box_half_width=0.2)
+    region = TargetRegion(
+        perturbed_joints=(0, 1, 2, 3, 4), **{**SPEC, "perturbation": 1.0, "box_half_width": 0.2}
+    )
     targets = sample_targets(arm, 9, region, np.random.default_rng(0))
     start = arm.forward_kinematics(arm.home_q)
     assert np.all(np.abs(targets - start) <= 0.2)
-    wide = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), perturbation=1.0)
+    wide = TargetRegion(perturbed_joints=(0, 1, 2, 3, 4), **{**SPEC, "perturbation": 1.0})
     unboxed = sample_targets(arm, 9, wide, np.random.default_rng(0))
     assert np.any(np.abs(unboxed - start) > 0.2)  # the box, not the perturbation, bounds it

@@ -55,7 +55,7 @@ class IntegralTerm:
     """
 
     def __init__(
-        self, n_output: int, ki: float, limit: float, dt: float, learning_rate: float = 1.0
+        self, n_output: int, ki: float, limit: float, dt: float, learning_rate: float
     ) -> None:
         check_all(
             "IntegralTerm",

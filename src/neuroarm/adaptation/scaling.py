@@ -150,14 +150,15 @@ def joint_range_scaling(
     home: np.ndarray,
     limits: np.ndarray,
     velocity_bounds: np.ndarray,
-    input_map: str = SCT,
-    range_margin: float = 0.0,
+    input_map: str,
+    range_margin: float,
 ) -> InputScaling:
     """The scaling under which no joint angle leaves the cube (``mode=joint_range``).
 
     ``home``: the adapted joints' start angles [rad]; ``limits``: their (n, 2) ranges
     [rad], NaN for a continuous joint; ``velocity_bounds``: |dq| [rad/s] per joint that
-    spans the cube (faster clips); ``range_margin`` [rad]: how far past its range a
+    spans the cube (faster clips); ``input_map``: the cube's map to the sphere
+    (``adaptation.input_map``); ``range_margin`` [rad]: how far past its range a
     limited joint still spans the cube (MuJoCo's limits are soft: a joint pressed against
     its limit passes it a little).
 

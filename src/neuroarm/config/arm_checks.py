@@ -16,6 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.adaptation.scaling import MEANS, VARIANCES, VELOCITY_BOUNDS
 from neuroarm.checks import is_int, number_above
+from neuroarm.config.digest import ADDED_AT_DEFAULT
 from neuroarm.config.validation import ConfigError, check_key, require, validate
 from neuroarm.plant.arm import Arm, NoSuchName
 from neuroarm.task import targets
@@ -108,10 +109,18 @@ def targets_seed_of(cfg: DictConfig) -> int:
     return int(cfg.seed if chosen is None else chosen)
 
 
+TARGETS_KEY = "arm.targets."
+
+
 def target_region(cfg: DictConfig) -> targets.TargetRegion:
     """The target region ``cfg.arm.targets`` names (a key a stored config predates takes
-    its default)."""
-    region = OmegaConf.to_container(cfg.arm.targets, resolve=True)
+    the value every earlier run had, :data:`~neuroarm.config.digest.ADDED_AT_DEFAULT`)."""
+    earlier = {
+        dotted.removeprefix(TARGETS_KEY): value
+        for dotted, value in ADDED_AT_DEFAULT.items()
+        if dotted.startswith(TARGETS_KEY)
+    }
+    region = {**earlier, **OmegaConf.to_container(cfg.arm.targets, resolve=True)}
     region["perturbed_joints"] = tuple(region["perturbed_joints"])
     return targets.TargetRegion(**region)
 

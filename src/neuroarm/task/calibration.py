@@ -10,6 +10,7 @@ reaching the run's targets in training order for ``cycles`` cycles on a copy of 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -40,7 +41,7 @@ def calibrate_scaling(
     if cycles < 1:
         raise ValueError(f"calibrate_scaling: cycles must be >= 1, got {cycles}")
     visit = arm.copy()
-    loop = ClosedLoop(visit, make_osc(visit), load)
+    loop = ClosedLoop(visit, make_osc(visit), load, max_joint_speed=math.inf)  # PD only: no guard
     states: list[np.ndarray] = []
 
     def record(state: Arm) -> None:

@@ -86,7 +86,7 @@ class ClosedLoop:
         load: Load,
         adapter: Adapter | None = None,
         *,
-        max_joint_speed: float = math.inf,
+        max_joint_speed: float,
         training_signal_clip: float | None = None,
         compiled: bool = True,
     ) -> None:

@@ -42,16 +42,18 @@ RULES = {
 
 @dataclass(frozen=True)
 class TargetRegion:
-    """Where targets may lie, for one arm (all fields from the arm's config)."""
+    """Where targets may lie, for one arm: every field from the arm's config
+    (``arm.targets``; the geometry group chooses the region), with no second default
+    here."""
 
     perturbed_joints: tuple[int, ...]
-    perturbation: float = 0.6
-    limit_margin: float = 0.2
-    z_min: float | None = 0.25
-    radius_min: float | None = 0.25
-    min_separation: float = 0.15
-    max_draws: int = 100_000
-    box_half_width: float | None = None
+    perturbation: float
+    limit_margin: float
+    z_min: float | None
+    radius_min: float | None
+    min_separation: float
+    max_draws: int
+    box_half_width: float | None
 
     def __post_init__(self) -> None:
         values = {name: getattr(self, name) for name in RULES}
