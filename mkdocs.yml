@@ -24,6 +24,7 @@ nav:
       - Getting started: tutorials/getting-started.md
       - A worked example from Python: tutorials/worked-example.md
   - How-to guides:
+      - Run the protocol from Python: how-to/python-api.md
       - Run sweeps, launchers and SLURM: how-to/sweeps.md
       - Change one thing and rerun: how-to/change-one-thing.md
       - Develop and test: how-to/develop.md

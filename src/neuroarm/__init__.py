@@ -46,6 +46,10 @@ _PUBLIC = {
     "ClosedLoop": "neuroarm.task.loop",
     "Reach": "neuroarm.task.loop",
     "compose": "neuroarm.api",
+    "build": "neuroarm.api",
+    "targets": "neuroarm.api",
+    "schedule": "neuroarm.api",
+    "tasks": "neuroarm.api",
     "run": "neuroarm.api",
     "load_tasks": "neuroarm.runs.records",
 }
