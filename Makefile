@@ -76,8 +76,8 @@ verify: ## rerun a committed record and compare it (RUN=runs/<experiment>/<run>;
 summary: ## per-run, per-phase summary of every stored run
 	$(PYTHON) analysis/summarize.py "$(RESULTS)"
 
-figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers
-	$(PYTHON) analysis/make_figures.py "results_root=$(RESULTS)"
+figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers (OUTPUTS=paper,causes: those studies only; JOBS=1: one at a time)
+	$(PYTHON) analysis/make_figures.py "results_root=$(RESULTS)" $(if $(OUTPUTS),"outputs=[$(OUTPUTS)]") $(if $(JOBS),jobs=$(JOBS))
 	$(PYTHON) analysis/run_index.py "$(RESULTS)"
 	$(PYTHON) analysis/update_blocks.py
 

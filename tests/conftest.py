@@ -77,6 +77,7 @@ def tiny_config(compose_config, tmp_path) -> Callable[..., DictConfig]:
 
 TEST_BUILD = {
     "outputs": ["paper", "readings"],
+    "jobs": 1,  # in this process, where a test's monkeypatch reaches
     "paper_readings": {},
     "readings": {"results_root": None},
     "controllers": {"results_root": None},
@@ -90,7 +91,7 @@ def analysis_settings(results_root: Path, out_dir: Path, **values):
     ``readings={"fit": [...]}``), as AnalysisSettings.
 
     TEST_BUILD: a test build writes the paper's outputs and the readings report only,
-    counts every run whatever its reading, and never reads the committed records by
+    in this process, counts every run whatever its reading, and never reads the committed records by
     accident (the readings and controllers roots are None, not written), unless
     ``values`` says otherwise."""
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

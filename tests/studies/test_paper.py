@@ -237,6 +237,26 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
 
 
 @pytest.mark.reports
+def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_root, tmp_path):
+    """jobs=2 (two processes) against jobs=1: the same files, byte for byte."""
+    outputs = {"outputs": ["paper", "readings"]}
+    serial = build(analysis_settings(fig4_root, tmp_path / "serial", n_resamples=200, **outputs))
+    build(analysis_settings(fig4_root, tmp_path / "parallel", n_resamples=200, jobs=2, **outputs))
+    names = sorted(p.relative_to(tmp_path / "serial") for p in serial)
+    assert len(names) > 20
+    parallel = sorted(
+        p.relative_to(tmp_path / "parallel")
+        for p in (tmp_path / "parallel").rglob("*")
+        if p.is_file()
+    )
+    assert parallel == names
+    for name in names:
+        assert (tmp_path / "serial" / name).read_bytes() == (
+            tmp_path / "parallel" / name
+        ).read_bytes(), name
+
+
+@pytest.mark.reports
 def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
     out = tmp_path / "figures"
     written = build(analysis_settings(fig4_root, out, n_resamples=N_RESAMPLES))

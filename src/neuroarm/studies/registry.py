@@ -19,11 +19,15 @@ causes            causes.md|csv|png (the causes study, H1-H5)
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
 import tempfile
+import time
 from collections.abc import Callable
 from pathlib import Path
+
+from joblib import Parallel, delayed
 
 from neuroarm.studies.causes import report as causes_report
 from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
@@ -43,6 +47,7 @@ from neuroarm.studies.target_sets import report as target_sets_report
 from neuroarm.studies.variance import report as variance_report
 from neuroarm.viz import figures
 
+log = logging.getLogger(__name__)
 Writer = Callable[[AnalysisSettings, Path], list[Path]]
 # output name -> its study's writer (settings, folder) -> the files written
 STUDIES: dict[str, Writer] = {
@@ -65,22 +70,40 @@ assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's 
 
 
 def build(settings: AnalysisSettings) -> list[Path]:
-    """Write each study of ``settings.outputs``, in the registry's order.
+    """Write each study of ``settings.outputs``, ``settings.jobs`` of them at a time.
+
+    Every study reads only run records and writes only its own files, so none waits for
+    another: with ``jobs`` above 1 they are written side by side, each in a process of
+    its own (joblib), and the files are the same bytes as one after another (tested).
+    Each study is logged as it finishes, in the registry's order.
 
     All or nothing: every file is written into a staging folder inside ``out_dir`` first
     and published only once all of them are written, in one atomic exchange of the whole
     folder (:func:`~neuroarm.studies.common.staging.publish`), so an error or a kill
     leaves the stored outputs as they were, never old and new mixed.
     """
-    figures.set_style()
     settings.out_dir.mkdir(parents=True, exist_ok=True)
     remove_dead_staging(settings.out_dir)
     staging = Path(tempfile.mkdtemp(prefix=f"{STAGING}{os.getpid()}-", dir=settings.out_dir))
+    chosen = [output for output in STUDIES if output in settings.outputs]
     try:
         staged = []
-        for output, write in STUDIES.items():
-            if output in settings.outputs:
-                staged += write(settings, staging)
+        jobs = Parallel(n_jobs=min(settings.jobs, max(len(chosen), 1)), return_as="generator")
+        for output, (written, seconds) in zip(
+            chosen,
+            jobs(delayed(_write_one)(output, settings, staging) for output in chosen),
+            strict=True,
+        ):
+            log.info("%s: %d files in %.1f s", output, len(written), seconds)
+            staged += written
         return publish(settings.out_dir, staging, staged)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _write_one(output: str, settings: AnalysisSettings, staging: Path) -> tuple[list[Path], float]:
+    """One study's files into ``staging`` (in whichever process runs it), and its time [s]."""
+    started = time.perf_counter()
+    figures.set_style()
+    written = STUDIES[output](settings, staging)
+    return written, time.perf_counter() - started

@@ -51,6 +51,7 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "rolling_window": (lambda value: value >= 1, "an integer >= 1"),
     "margin": (lambda value: 0 < value < 1, "a fraction in (0, 1)"),
     "outputs": (lambda value: set(value) <= set(OUTPUTS), f"a subset of {list(OUTPUTS)}"),
+    "jobs": (lambda value: value >= 1, "an integer >= 1"),
 }
 
 
@@ -85,6 +86,7 @@ class AnalysisSettings:
     outputs: tuple[str, ...] = MISSING
     replace_with_empty: bool = MISSING
     skip_damaged: bool = MISSING
+    jobs: int = MISSING
     # reading key -> reading name; the first writes out_dir itself, each other
     # out_dir/reading_<key>/; empty counts every run
     paper_readings: dict[str, str] = MISSING
