@@ -230,3 +230,68 @@ def test_the_configuration_page_has_both_references():
     rendered = hooks.on_page_markdown(page, None, None, None)
     assert "| `readings.holdout_targets` | tuple[int, ...] | `[5, 9]` |" in rendered
     assert "| `margin` | float | `0.15` | a fraction in (0, 1) |" in rendered
+
+
+# a path in backticks: two or more names joined by "/" (placeholders <...> and globs
+# aside); a module: neuroarm.<name>...
+DOC_PATH = re.compile(r"`([A-Za-z0-9_.\-]+(?:/[A-Za-z0-9_.\-]+)+/?)`")
+DOC_MODULE = re.compile(r"`(neuroarm(?:\.[A-Za-z_][A-Za-z0-9_]*)+)`")
+MADE_BY_RUNS = ("results/", "/tmp/")  # written by the commands the docs show, not committed
+
+
+def _named_object_exists(dotted: str) -> bool:
+    """Whether ``neuroarm.a.b.c`` names a module, or an attribute of the longest module
+    prefix that imports."""
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            found = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for name in parts[cut:]:
+            if not hasattr(found, name):
+                return False
+            found = getattr(found, name)
+        return True
+    return False
+
+
+def stale_names(pages) -> list[str]:
+    """``page:line: name`` for every backticked path that is not in the checkout (from its
+    root, src/, src/neuroarm/ or the page's folder) and every neuroarm name that does
+    not import."""
+    stale = []
+    for page in pages:
+        for number, line in enumerate(page.read_text().splitlines(), start=1):
+            shown = page.relative_to(ROOT) if page.is_relative_to(ROOT) else page.name
+            where = f"{shown}:{number}"
+            for path in DOC_PATH.findall(line):
+                if path.startswith(MADE_BY_RUNS):
+                    continue
+                places = (ROOT, ROOT / "src", ROOT / "src" / "neuroarm", page.parent)
+                if not any((place / path).exists() for place in places):
+                    stale.append(f"{where}: {path}")
+            stale += [
+                f"{where}: {n}" for n in DOC_MODULE.findall(line) if not _named_object_exists(n)
+            ]
+    return stale
+
+
+def test_every_path_and_module_the_docs_name_exists():
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+    assert stale_names(pages) == []
+
+
+def test_a_moved_path_or_module_is_found(tmp_path):
+    """By hand: a page naming a test file that moved and a module that does not exist."""
+    page = tmp_path / "stale.md"
+    page.write_text(
+        "see `tests/adaptation/test_kernel_passes.py` and `neuroarm.runs.nowhere`, "
+        "not `tests/benchmarking/test_kernel_passes.py` or `neuroarm.runs.records.find_runs`\n"
+    )
+    assert stale_names([page]) == [
+        "stale.md:1: tests/adaptation/test_kernel_passes.py",
+        "stale.md:1: neuroarm.runs.nowhere",
+    ]
