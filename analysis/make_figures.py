@@ -4,7 +4,7 @@ python analysis/make_figures.py                        # from results/
 python analysis/make_figures.py results_root=elsewhere n_resamples=2000
 python analysis/make_figures.py outputs=[readings]           # the readings report alone, from runs/
 python analysis/make_figures.py outputs=[controllers]        # the controller comparison alone
-python analysis/make_figures.py jobs=1                       # the studies one at a time (jobs=2: two side by side, the default)
+python analysis/make_figures.py jobs=1                       # one study at a time (default 2)
 """
 
 import logging

@@ -11,7 +11,7 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
-from neuroarm.studies.common.blocks import documents, refresh, stale
+from neuroarm.studies.blocks import documents, refresh, stale
 
 
 def main() -> int:

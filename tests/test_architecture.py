@@ -91,6 +91,30 @@ def test_an_upward_import_is_caught(tmp_path):
     assert upward(edges(tmp_path / "neuroarm")) == ["checks/x.py:1: checks -> runs"]
 
 
+def study_imports_from_common(studies: Path) -> list[str]:
+    """``file:line: module`` for each import, in ``<studies>/common/``, of another study
+    (common/ is the floor every study stands on: it imports none of them)."""
+    found = []
+    for path in sorted((studies / "common").rglob("*.py")):
+        for node, target, _ in imports_of(ast.parse(path.read_text())):
+            parts = target.split(".")
+            if parts[:2] == ["neuroarm", "studies"] and len(parts) > 2 and parts[2] != "common":
+                found.append(f"{path.relative_to(studies)}:{node.lineno}: {target}")
+    return found
+
+
+def test_the_studies_common_floor_imports_no_study():
+    assert study_imports_from_common(PACKAGE / "studies") == []
+
+
+def test_a_study_imported_by_common_is_caught(tmp_path):
+    """By hand: common/x.py importing a study's module, and one importing common only."""
+    (tmp_path / "common").mkdir()
+    (tmp_path / "common" / "x.py").write_text("from neuroarm.studies.readings import names\n")
+    (tmp_path / "common" / "y.py").write_text("from neuroarm.studies.common import stats\n")
+    assert study_imports_from_common(tmp_path) == ["common/x.py:1: neuroarm.studies.readings"]
+
+
 def test_a_lazy_import_between_packages_says_why():
     silent = [f"{f}:{n}" for _, _, f, n, local, text in edges() if local and "#" not in text]
     assert silent == [], "a function-local import between packages needs a comment why"

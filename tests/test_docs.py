@@ -10,7 +10,7 @@ from conftest import ROOT
 
 from neuroarm.config.reference import reference_markdown
 from neuroarm.config.validation import KEYED_RULES
-from neuroarm.studies.common import blocks
+from neuroarm.studies import blocks
 
 EXAMPLE = ROOT / "docs" / "tutorials" / "worked-example.md"
 

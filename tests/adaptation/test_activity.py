@@ -7,7 +7,7 @@ import pytest
 from stand_ins import inputs, twins
 
 from neuroarm.adaptation.activity import COLUMNS, Activity
-from neuroarm.studies.controllers.energy import (
+from neuroarm.studies.common.energy import (
     EnergyConstants,
     dense_macs_per_step,
     dense_uj_per_step,

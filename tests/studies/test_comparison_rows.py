@@ -11,11 +11,11 @@ from test_completion_deficit import InMemory, table
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.prediction.measure import MIN_SEEDS
 from neuroarm.studies.readings.holdout import holdout_ids, holdout_rows
 from neuroarm.studies.readings.measure import Reading, fit_claims, judge
-from neuroarm.studies.readings.names import spec_reading
 from neuroarm.task.schedule import TEST, TRAIN
 
 # readings_holdout_rule.md: Table 1's mean test, mean training, test CI, training CI and p

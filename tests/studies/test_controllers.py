@@ -10,13 +10,13 @@ import pytest
 from neuroarm.config.digest import config_digest
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.runs.runner import run
-from neuroarm.studies.controllers.blocks import controllers
-from neuroarm.studies.controllers.energy import (
+from neuroarm.studies.common.energy import (
     EnergyConstants,
     dense_macs_per_step,
     dense_uj_per_step,
 )
-from neuroarm.studies.controllers.energy import neuromorphic_uj_per_step as neuromorphic
+from neuroarm.studies.common.energy import neuromorphic_uj_per_step as neuromorphic
+from neuroarm.studies.controllers.blocks import controllers
 from neuroarm.studies.controllers.measure import collect, comparison_words, summary
 from neuroarm.task.schedule import TEST
 

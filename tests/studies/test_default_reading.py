@@ -14,8 +14,8 @@ from synthetic import task_table
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.reading_names import under_reading
 from neuroarm.studies.default_reading import measure as dr
-from neuroarm.studies.readings.names import under_reading
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -192,7 +192,7 @@ def test_a_pooled_match_that_four_of_seven_seeds_miss_is_seeds_disagree(compose_
 
 
 def test_the_readme_block_gives_both_scores_and_the_decision_per_scaling(tmp_path):
-    from neuroarm.studies.common.blocks import BLOCKS
+    from neuroarm.studies.blocks import BLOCKS
 
     assert BLOCKS["default-reading"](tmp_path) == "Seeds 3-9: not run yet.\n"
     (tmp_path / "paper_figures").mkdir()

@@ -13,6 +13,15 @@ from neuroarm.config.validation import validate
 from neuroarm.runs.build import run_dir_of
 from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.reading_names import (
+    SPEC_LEVELS,
+    factor_levels,
+    input_map_of,
+    load_level,
+    map_of_reading,
+    reading_of,
+    under_reading,
+)
 from neuroarm.studies.common.verdicts import NOT_RUN, REPRODUCED
 from neuroarm.studies.readings.grouping import assign_studies
 from neuroarm.studies.readings.measure import (
@@ -23,15 +32,6 @@ from neuroarm.studies.readings.measure import (
     ranking,
     score,
     tie_break,
-)
-from neuroarm.studies.readings.names import (
-    SPEC_LEVELS,
-    factor_levels,
-    input_map_of,
-    load_level,
-    map_of_reading,
-    reading_of,
-    under_reading,
 )
 from neuroarm.studies.readings.report import write
 from neuroarm.studies.registry import build

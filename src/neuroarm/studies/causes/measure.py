@@ -21,8 +21,8 @@ import pandas as pd
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_COMPLETE, load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.reading_names import SPEC_LEVELS, factor_levels
 from neuroarm.studies.distance.measure import reach_distances
-from neuroarm.studies.readings.names import SPEC_LEVELS, factor_levels
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "causes"
@@ -47,7 +47,7 @@ FIRST_TOUCH_ONLY = ("R5",)  # a 10000-neuron run costs four of the others
 # the 12 readings x 6 rows + the 6 first-touch readings x R5, per seed
 RUNS_PER_SEED = len(REGIONS) * len(SCALINGS) * (len(REACHES) * len(ROWS) - len(FIRST_TOUCH_ONLY))
 EXPECTED_RUNS = RUNS_PER_SEED * len(SEEDS)
-# the factors every run shares, at the spec's level (readings.names.SPEC_LEVELS)
+# the factors every run shares, at the spec's level (common.reading_names.SPEC_LEVELS)
 SHARED = ("kv", "vmax", "ensembles", "radius", "threshold", "map")
 COLUMNS = ["region", "scaling", "reach", "row", "seed", "status", "test_mean", "train_mean",
            "test_reach", "train_reach", "completion", "test_timeouts", "input_clipped",

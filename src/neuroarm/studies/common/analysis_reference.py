@@ -4,7 +4,7 @@
 - the keys and their types: the schema, :class:`~neuroarm.studies.common.settings.AnalysisSettings`;
 - the defaults: ``conf/analysis.yaml`` composed as ``analysis/make_figures.py`` composes it;
 - what is allowed: :data:`~neuroarm.studies.common.settings.RULES` and the energy
-  constants' :data:`~neuroarm.studies.controllers.energy.ALLOWED`;
+  constants' :data:`~neuroarm.studies.common.energy.ALLOWED`;
 - what it means: the comment beside the key in ``conf/analysis.yaml``.
 
 The docs' ``reference/configuration.md`` shows it (its mkdocs hook calls
@@ -21,8 +21,8 @@ from omegaconf import OmegaConf
 
 from neuroarm.config.compose import CONF
 from neuroarm.config.reference import file_comments, shown
+from neuroarm.studies.common import energy
 from neuroarm.studies.common.settings import RULES, AnalysisSettings
-from neuroarm.studies.controllers import energy
 
 
 def _keys(cls: type, prefix: str = "") -> list[tuple[str, str]]:

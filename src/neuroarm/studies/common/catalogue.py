@@ -34,7 +34,7 @@ from neuroarm.runs.records import (
 )
 from neuroarm.runs.reuse import stored_outcome
 from neuroarm.runs.saturation import UNMEASURED
-from neuroarm.studies.readings.names import input_map_of, reading_of, scaling_of
+from neuroarm.studies.common.reading_names import input_map_of, reading_of, scaling_of
 
 INDEX_FILE = "index.csv"
 COLUMNS = ("experiment", "run_name", "reading", "input_map", "input_scaling", "seed",

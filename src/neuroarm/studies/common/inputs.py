@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from neuroarm.studies.readings.names import SPEC_LEVELS
+from neuroarm.studies.common.reading_names import SPEC_LEVELS
 
 DEFAULT_SCALING = SPEC_LEVELS["scaling"]
 INPUT_SCALINGS = (DEFAULT_SCALING, "calibrate")

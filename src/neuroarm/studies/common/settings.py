@@ -21,7 +21,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
-from neuroarm.studies.controllers.energy import EnergyConstants
+from neuroarm.studies.common.energy import EnergyConstants
 
 SCHEMA_NAME = "analysis_schema"
 

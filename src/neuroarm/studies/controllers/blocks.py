@@ -1,4 +1,4 @@
-"""The controller comparison's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The controller comparison's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ protocol for the three controllers), grouped by reading, scale and controller, s
 pooled. Per group: the reach rate (all tasks, with each seed's), the mean time to target
 of each phase with its 95% bootstrap CI over the pooled tasks that did not diverge, the
 speed-up of test over training, the network's activity per step (step-weighted means of
-the per-task columns) and the energy estimate of :mod:`neuroarm.studies.controllers.energy`.
+the per-task columns) and the energy estimate of :mod:`neuroarm.studies.common.energy`.
 """
 
 from __future__ import annotations
@@ -21,15 +21,15 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.runs.records import diverged_mask, load_tasks
-from neuroarm.studies.common.experiments import finished_runs
-from neuroarm.studies.common.stats import bootstrap_mean, speedup_percent
-from neuroarm.studies.controllers.energy import (
+from neuroarm.studies.common.energy import (
     EnergyConstants,
     dense_macs_per_step,
     dense_uj_per_step,
     neuromorphic_uj_per_step,
 )
-from neuroarm.studies.readings.names import reading_of, scaling_of
+from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.reading_names import reading_of, scaling_of
+from neuroarm.studies.common.stats import bootstrap_mean, speedup_percent
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "controllers"

@@ -118,7 +118,7 @@ def report(table: pd.DataFrame, settings: Any, sweep: pd.DataFrame | None = None
         "Per step of 1 ms (so uJ/step is also the average power in mW) of the adaptive "
         "term alone, from the stored activity counts and the per-operation energies of "
         "`conf/analysis.yaml` (`energy`, each cited there; "
-        "`neuroarm/studies/controllers/energy.py` has the formulas):",
+        "`neuroarm/studies/common/energy.py` has the formulas):",
         "",
         "- Loihi-class hardware: every neuron updates each step, each spike is one "
         "synaptic operation per decoded output, each PES weight update one synaptic "

@@ -1,4 +1,4 @@
-"""The default-reading study's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The default-reading study's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 

@@ -27,9 +27,14 @@ from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns, collect
 from neuroarm.studies.common.inputs import INPUT_SCALINGS
+from neuroarm.studies.common.reading_names import (
+    SPEC_LEVELS,
+    reading_name,
+    spec_reading,
+    under_reading,
+)
 from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.readings.holdout import holdout_numbers
-from neuroarm.studies.readings.names import SPEC_LEVELS, reading_name, spec_reading, under_reading
 
 NEW_SEEDS = tuple(range(3, 10))
 PRECISION = 64  # bits

@@ -28,7 +28,7 @@ import statsmodels.api as sm
 from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
-from neuroarm.studies.readings.names import reading_of
+from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.task.schedule import TEST
 
 EXPERIMENTS = ("fig2_ensemble_size", "fig3_learning_rate", "fig4_target_count",

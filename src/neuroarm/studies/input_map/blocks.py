@@ -1,4 +1,4 @@
-"""The input-map study's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The input-map study's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 

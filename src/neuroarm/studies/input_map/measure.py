@@ -21,8 +21,8 @@ from scipy import stats
 
 from neuroarm.config.digest import config_digest
 from neuroarm.runs.records import CONFIG_FILE, STATUS_COMPLETE, find_runs, load_tasks, read_metadata
+from neuroarm.studies.common.reading_names import SPEC_LEVELS, reading_name, reading_of
 from neuroarm.studies.common.stats import CONFIDENCE
-from neuroarm.studies.readings.names import SPEC_LEVELS, reading_name, reading_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 # the rule's runs: experiment -> the key and values it is run at (lr 5e-5 throughout)

@@ -28,6 +28,7 @@ from neuroarm.runs.records import (
     read_metadata,
 )
 from neuroarm.runs.saturation import UNMEASURED, saturation_label
+from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.input_map.measure import (
     NUMBERS,
     READINGS,
@@ -35,7 +36,6 @@ from neuroarm.studies.input_map.measure import (
     judge_differences,
     phase_numbers,
 )
-from neuroarm.studies.readings.names import reading_of
 
 NEW, OLD = "joint_range", "calibrate"
 # the rule's conditions: name -> (experiment, key, value); 3 targets, 5000 neurons and

@@ -1,4 +1,4 @@
-"""The learning study's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The learning study's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.studies.readings.names import SPEC_LEVELS, map_of_reading
+from neuroarm.studies.common.reading_names import SPEC_LEVELS, map_of_reading
 
 
 def learning(root: Path) -> str:

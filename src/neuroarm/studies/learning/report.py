@@ -25,6 +25,7 @@ import pandas as pd
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import read_metadata
 from neuroarm.studies.common.experiments import EXPERIMENTS, collect, condition_label
+from neuroarm.studies.common.reading_names import map_of_reading, under_reading
 from neuroarm.studies.common.stats import Estimate
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.transitions import (
@@ -37,7 +38,6 @@ from neuroarm.studies.common.transitions import (
 )
 from neuroarm.studies.common.verdicts import fmt
 from neuroarm.studies.learning.measure import PARTS, across_runs, phase_split
-from neuroarm.studies.readings.names import map_of_reading, under_reading
 from neuroarm.task.schedule import TEST, TRAIN
 
 

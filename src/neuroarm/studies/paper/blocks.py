@@ -1,5 +1,5 @@
 """The README's and docs' generated blocks of the paper's comparison: the verdict counts
-and the default run (:mod:`neuroarm.studies.common.blocks` lists every block; each
+and the default run (:mod:`neuroarm.studies.blocks` lists every block; each
 computes its text from paper_figures/, conf/ and the run records)."""
 
 from __future__ import annotations

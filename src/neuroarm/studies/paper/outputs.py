@@ -21,6 +21,12 @@ from neuroarm.studies.common.experiments import (
     condition_label,
     published,
 )
+from neuroarm.studies.common.reading_names import (
+    factors_of_reading,
+    map_of_reading,
+    scaling_of_reading,
+    under_reading,
+)
 from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.paper import against
 from neuroarm.studies.paper.comparison import Comparison
@@ -33,12 +39,6 @@ from neuroarm.studies.paper.report import (
 )
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.studies.readings.names import (
-    factors_of_reading,
-    map_of_reading,
-    scaling_of_reading,
-    under_reading,
-)
 from neuroarm.viz import block_diagram, curves, figures
 
 log = logging.getLogger(__name__)

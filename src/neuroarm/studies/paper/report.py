@@ -19,6 +19,7 @@ from neuroarm.studies.common.experiments import (
     experiment,
     run_choices,
 )
+from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.stats import mean_sd
 from neuroarm.studies.common.tables import booktabs, markdown
@@ -26,7 +27,6 @@ from neuroarm.studies.common.verdicts import NOT_RUN, rules_text
 from neuroarm.studies.input_scaling.measure import saturation_of
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.table1 import FLAG_NOTE, seed_spread, table1_frame
-from neuroarm.studies.readings.names import reading_of
 
 
 def write_table1(comparison: Comparison, out: Path) -> list[Path]:

@@ -33,8 +33,8 @@ import pandas as pd
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_COMPLETE, load_tasks
 from neuroarm.studies.common.experiments import collect, finished_runs
+from neuroarm.studies.common.reading_names import reading_of, under_reading
 from neuroarm.studies.common.stats import TInterval, t_interval
-from neuroarm.studies.readings.names import reading_of, under_reading
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "pes_scaling"

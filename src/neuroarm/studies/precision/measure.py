@@ -20,8 +20,8 @@ from scipy import stats
 
 from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.stats import CONFIDENCE
-from neuroarm.studies.readings.names import reading_of
 
 EXPERIMENT = "precision"  # quick scale, seeds 0-2
 PAPER_SCALE = "precision_paper"  # the default run at paper scale, seed 0, both precisions

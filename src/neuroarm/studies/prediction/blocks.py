@@ -1,4 +1,4 @@
-"""The prediction column's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The prediction column's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
+from neuroarm.studies.common.reading_names import SPEC_LEVELS, map_of_reading
 from neuroarm.studies.common.settings import reading_folders
-from neuroarm.studies.readings.names import SPEC_LEVELS, map_of_reading
 
 
 def prediction(root: Path) -> str:

@@ -21,9 +21,9 @@ from statsmodels.stats.multitest import multipletests
 from neuroarm.runs.provenance import cpus_of, machines_of
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.reading_names import reading_of, scaling_of
 from neuroarm.studies.common.stats import CONFIDENCE
 from neuroarm.studies.common.verdicts import NOT_JUDGED
-from neuroarm.studies.readings.names import reading_of, scaling_of
 from neuroarm.task.schedule import RANDOM, TEST
 
 EXPERIMENT = "pretraining"

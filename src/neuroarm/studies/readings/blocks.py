@@ -1,4 +1,4 @@
-"""The readings study's hold-out block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The readings study's hold-out block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from neuroarm.studies.readings.names import SPEC_LEVELS
+from neuroarm.studies.common.reading_names import SPEC_LEVELS
 
 
 def study_scaling(scaling: str) -> str:

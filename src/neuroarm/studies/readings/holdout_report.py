@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import pandas as pd
 
+from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.verdicts import REPRODUCED
 from neuroarm.studies.readings.holdout import CONFIRM
 from neuroarm.studies.readings.measure import HOLDOUT_STAGE, is_measured
-from neuroarm.studies.readings.names import spec_reading
 
 
 def holdout_section(frame: pd.DataFrame, table: pd.DataFrame) -> list[str]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from neuroarm.studies.readings.names import map_of_reading
+from neuroarm.studies.common.reading_names import map_of_reading
 from neuroarm.viz.figures import values_label
 
 

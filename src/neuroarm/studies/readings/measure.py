@@ -23,8 +23,8 @@ from omegaconf import OmegaConf
 from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns
+from neuroarm.studies.common.reading_names import factor_levels, reading_name
 from neuroarm.studies.paper.comparison import Comparison
-from neuroarm.studies.readings.names import factor_levels, reading_name
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
 # the hold-out's runs (src/neuroarm/studies/readings/readings_holdout_rule.md) join the stage 3

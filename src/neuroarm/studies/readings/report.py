@@ -17,6 +17,7 @@ import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.verdicts import REPRODUCED, rules_text
@@ -26,7 +27,6 @@ from neuroarm.studies.readings.holdout import holdout_frame
 from neuroarm.studies.readings.holdout_report import holdout_section
 from neuroarm.studies.readings.measure import STAGES, Reading, collect_readings
 from neuroarm.studies.readings.measure import ranking as rank_readings
-from neuroarm.studies.readings.names import spec_reading
 from neuroarm.task.schedule import TEST
 from neuroarm.viz import figures
 

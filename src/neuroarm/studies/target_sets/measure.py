@@ -27,8 +27,8 @@ from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.reading_names import reading_of, scaling_of
 from neuroarm.studies.common.transitions import matched_speedup, paper_speedup, transitions
-from neuroarm.studies.readings.names import reading_of, scaling_of
 from neuroarm.studies.target_sets.features import FEATURES, drawn_targets, features
 from neuroarm.task.schedule import TEST
 

@@ -1,4 +1,4 @@
-"""The variance study's generated block (:mod:`neuroarm.studies.common.blocks`)."""
+"""The variance study's generated block (:mod:`neuroarm.studies.blocks`)."""
 
 from __future__ import annotations
 

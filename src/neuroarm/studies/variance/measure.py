@@ -20,8 +20,8 @@ from scipy import stats
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs, published
+from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.stats import CONFIDENCE, Estimate
-from neuroarm.studies.readings.names import reading_of
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXPERIMENT = "variance_components"

@@ -30,7 +30,7 @@ from neuroarm.studies.readings import blocks as readings_blocks
 from neuroarm.studies.target_sets import blocks as follow_on_blocks
 from neuroarm.studies.variance import blocks as variance_blocks
 
-ROOT = Path(__file__).resolve().parents[4]
+ROOT = Path(__file__).resolve().parents[3]
 PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end block -->)", re.S)
 
 
