@@ -133,8 +133,8 @@ def overheads(simulator, network, inputs, steps: int, repeats: int) -> dict[str,
 
     def kernel() -> None:
         x, u = next(stream)
-        simulator._x[:] = x  # what the step copies in, at the kernel's precision
-        np.negative(u, out=simulator._minus_training)
+        simulator.kernel_x[:] = x  # what the step copies in, at the kernel's precision
+        np.negative(u, out=simulator.kernel_minus_training)
         fused_step(*arguments)
 
     threads = numba.get_num_threads()
@@ -264,7 +264,7 @@ def footprint(simulator) -> int:
     """Bytes of the arrays the kernel streams every step."""
     arrays = (
         simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
-        simulator.pre, simulator.decoders, simulator.spiked, simulator._rare,
+        simulator.pre, simulator.decoders, simulator.spiked, simulator.rare,
     )  # fmt: skip
     return int(sum(array.nbytes for array in arrays))
 

@@ -115,6 +115,37 @@ def test_a_study_imported_by_common_is_caught(tmp_path):
     assert study_imports_from_common(tmp_path) == ["common/x.py:1: neuroarm.studies.readings"]
 
 
+def private_imports(roots: list[Path]) -> list[str]:
+    """``file:line: module.name`` for each import of another module's private name
+    (``from neuroarm.x import _name``) under ``roots``."""
+    found = []
+    for root in roots:
+        for path in sorted(root.rglob("*.py")):
+            for node, target, _ in imports_of(ast.parse(path.read_text())):
+                if not isinstance(node, ast.ImportFrom):
+                    continue
+                where = f"{path.relative_to(root.parent)}:{node.lineno}"
+                found += [f"{where}: {target}.{a.name}" for a in node.names
+                          if a.name.startswith("_") and not a.name.startswith("__")]  # fmt: skip
+    return found
+
+
+def test_no_module_imports_another_modules_private_name():
+    roots = [PACKAGE, ROOT / "tests", ROOT / "benchmarks", ROOT / "analysis", ROOT / "reproduce"]
+    assert private_imports(roots) == []
+
+
+def test_a_private_import_is_caught(tmp_path):
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "pkg" / "x.py").write_text(
+        "from neuroarm.task.compiled_step import _control_step, control_step\n"
+        "from neuroarm import __version__\n"
+    )
+    assert private_imports([tmp_path / "pkg"]) == [
+        "pkg/x.py:1: neuroarm.task.compiled_step._control_step"
+    ]
+
+
 def test_a_lazy_import_between_packages_says_why():
     silent = [f"{f}:{n}" for _, _, f, n, local, text in edges() if local and "#" not in text]
     assert silent == [], "a function-local import between packages needs a comment why"

@@ -151,14 +151,14 @@ def test_filter_states_flush_below_the_smallest_normal_only():
 def test_the_encoding_is_the_sum_over_dimensions_in_order_bit_for_bit(dtype, dimensions):
     """J = bias + sum_k enc[k] x[k], added k = 0, 1, ... one at a time (numpy, one IEEE
     operation per element each), exactly, whatever the kernel groups per pass."""
-    from neuroarm.adaptation.fused_kernel import _encode
+    from neuroarm.adaptation.fused_kernel import encode
 
     rng = np.random.default_rng(dimensions)
     enc = rng.normal(size=(2, dimensions, 37)).astype(dtype)
     bias = rng.normal(size=(2, 37)).astype(dtype)
     state = rng.normal(size=(2, dimensions)).astype(dtype)
     J = np.empty(17, dtype)
-    _encode(J, enc, bias, state, 1, 20)
+    encode(J, enc, bias, state, 1, 20)
     expected = np.zeros(17, dtype)
     for k in range(dimensions):
         expected = expected + enc[1, k, 20:37] * state[1, k]

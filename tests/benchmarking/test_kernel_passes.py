@@ -28,14 +28,14 @@ def test_all_four_passes_are_the_kernels_parallel_loop(precision):
         count = simulator.spike_count.copy()
         fused_step(*kernel)
         after_kernel = {key: getattr(simulator, key).copy() for key in LOOP_STATE}
-        weighted = simulator._partial_weighted.copy()
+        weighted = simulator.partial_weighted.copy()
         simulator.set_state(saved)
         simulator.spike_count[:] = count
-        simulator._partial_weighted[:] = 0.0  # as the kernel's serial head does
+        simulator.partial_weighted[:] = 0.0  # as the kernel's serial head does
         FIRST_PASSES[4](*prefix)
         for key in LOOP_STATE:
             np.testing.assert_array_equal(getattr(simulator, key), after_kernel[key], key)
-        np.testing.assert_array_equal(simulator._partial_weighted, weighted)
+        np.testing.assert_array_equal(simulator.partial_weighted, weighted)
         spiking += int(simulator.spiked.sum())
         simulator.set_state(saved)
         simulator.spike_count[:] = count

@@ -7,7 +7,7 @@ from stand_ins import inputs
 
 from neuroarm.adaptation import DynamicsAdaptation
 from neuroarm.benchmarking.kernel_passes import FIRST_PASSES, prefix_arguments
-from neuroarm.benchmarking.rare_pass import _rare_blocks, first_three_passes, function_arguments
+from neuroarm.benchmarking.rare_pass import first_three_passes, function_arguments, rare_blocks
 
 LOOP_STATE = ("voltage", "refractory", "pre", "decoders", "spiked", "spike_count")
 
@@ -22,26 +22,26 @@ def test_its_passes_are_the_kernels_and_its_arguments_the_calls_made(precision):
     spikes = mid_step_ends = 0
     for _ in range(50):
         saved, count = simulator.state(), simulator.spike_count.copy()
-        simulator._partial_weighted[:] = 0.0
+        simulator.partial_weighted[:] = 0.0
         FIRST_PASSES[4](*prefix_arguments(simulator))  # the kernel's parallel loop
         expected = {key: getattr(simulator, key).copy() for key in LOOP_STATE}
-        weighted = simulator._partial_weighted.copy()
+        weighted = simulator.partial_weighted.copy()
         simulator.set_state(saved)
         simulator.spike_count[:] = count
-        simulator._partial_weighted[:] = 0.0
+        simulator.partial_weighted[:] = 0.0
 
         currents = first_three_passes(simulator)
         refractory = simulator.refractory.copy()
         voltage = simulator.voltage.copy()
         expm1_args, log1p_args = function_arguments(simulator, currents)
-        _rare_blocks(
+        rare_blocks(
             currents, simulator.voltage, simulator.refractory, simulator.pre, simulator.spiked,
-            simulator._rare, simulator.spike_count, simulator.decoders,
-            simulator._partial_weighted, simulator.lif,
+            simulator.rare, simulator.spike_count, simulator.decoders,
+            simulator.partial_weighted, simulator.lif,
         )  # fmt: skip
         for key in LOOP_STATE:
             np.testing.assert_array_equal(getattr(simulator, key), expected[key], key)
-        np.testing.assert_array_equal(simulator._partial_weighted, weighted)
+        np.testing.assert_array_equal(simulator.partial_weighted, weighted)
         # one log1p per spike; one expm1 per neuron whose refractoriness ends mid-step
         # (worked from the refractory times alone: 0 < rt < dt after the decrement)
         dt, tau_rc, tau_ref, min_voltage = simulator.lif[:4]

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.studies.prediction.blocks import _unpaired_clause
+from neuroarm.studies.prediction.blocks import unpaired_clause
 from neuroarm.studies.prediction.measure import Target, prediction_cell, prediction_interval
 
 
@@ -88,8 +88,8 @@ def test_every_published_claim_of_a_value_has_its_target():
 
 def test_the_prediction_block_names_the_unpaired_cell_where_there_is_one():
     rows = pd.DataFrame({"prediction_unpaired": [None, "outside (2.0-12.0, n=10)", None]})
-    assert _unpaired_clause(rows) == (
+    assert unpaired_clause(rows) == (
         " Fig 2's deficit from unpaired draws (targets apart): outside (2.0-12.0, n=10)."
     )
-    assert _unpaired_clause(rows.iloc[[0, 2]]) == ""  # not run yet
-    assert _unpaired_clause(pd.DataFrame({"prediction": ["x"]})) == ""  # an older report
+    assert unpaired_clause(rows.iloc[[0, 2]]) == ""  # not run yet
+    assert unpaired_clause(pd.DataFrame({"prediction": ["x"]})) == ""  # an older report

@@ -19,7 +19,7 @@ from neuroarm.adaptation.sphere_maps import SCT, TFWW
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import ExtraGravity, NoLoad, PointMass
-from neuroarm.task.compiled_step import CompiledStep, _control_step
+from neuroarm.task.compiled_step import CompiledStep, control_step
 from neuroarm.task.loop import Adapter, ClosedLoop
 
 JOINTS = np.arange(5)
@@ -155,7 +155,7 @@ def test_applies_names_the_default_loop():
 
 
 def test_the_compiled_steps_first_call_is_not_timed():
-    """It compiles _control_step in the process (seconds): counted, not timed; every
+    """It compiles control_step in the process (seconds): counted, not timed; every
     later step, in this reach and the next, is timed."""
     loop = make_loop(ExtraGravity(4.0), True)
     log = StepLog()
@@ -192,11 +192,11 @@ def test_compiled_reaches_equal_the_python_steps_under_joint_range():
 def test_compiling_first_changes_no_number_and_leaves_nothing_to_compile():
     warmed, cold = joint_range_loop(True), joint_range_loop(True)
     warmed.compiled_step.compile()
-    signatures = len(_control_step.signatures)
+    signatures = len(control_step.signatures)
     assert warmed.compiled_step.compile() < 1.0, "compiled once per process"
     assert reach_all(warmed) == reach_all(cold)
     assert_same(warmed, cold)
-    assert len(_control_step.signatures) == signatures, "the reaches compiled nothing more"
+    assert len(control_step.signatures) == signatures, "the reaches compiled nothing more"
 
 
 WARM_START = """
@@ -207,7 +207,7 @@ from neuroarm.adaptation.sphere_maps import SCT
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import ExtraGravity
-from neuroarm.task.compiled_step import _control_step
+from neuroarm.task.compiled_step import control_step
 from neuroarm.task.loop import Adapter, ClosedLoop
 arm = Arm.load("jaco2")
 network = DynamicsAdaptation(10, 5, 200, 2, learning_rate=1e-3, seed=3, backend="fused")
@@ -215,7 +215,7 @@ scaling = InputScaling(np.full(10, 0.5), np.ones(10), SCT)
 loop = ClosedLoop(arm, OSC(arm), ExtraGravity(4.0), Adapter(network, np.arange(5), scaling),
                   max_joint_speed=float("inf"), compiled=True)
 loop.compiled_step.compile()
-print(sum(_control_step.stats.cache_misses.values()), sum(_control_step.stats.cache_hits.values()))
+print(sum(control_step.stats.cache_misses.values()), sum(control_step.stats.cache_hits.values()))
 """
 
 

@@ -109,18 +109,18 @@ class FusedSimulator:
         n_out = self.decoders.shape[1]
         self.pre = np.zeros((n_ens, n), dtype)
         self.spiked = np.zeros((n_ens, n), dtype=np.bool_)
-        self._rare = np.zeros((n_ens, n), dtype=np.bool_)
+        self.rare = np.zeros((n_ens, n), dtype=np.bool_)
         self.spike_count = np.zeros((n_ens, n), dtype=np.int64)  # since the last reset
         self._n_ensembles, self._n_output = n_ens, n_out
-        self._partial_weighted = np.zeros((n_ens * SPLIT, n_out), dtype)
+        self.partial_weighted = np.zeros((n_ens * SPLIT, n_out), dtype)
         self.input_state = np.zeros((n_ens, dims), dtype)
         self.output_state = np.zeros((n_ens, n_out), dtype)
         self.error_state = np.zeros(n_out, dtype)
         self.alpha_error = np.zeros((n_ens, n_out), dtype)
         # the nodes' outputs as nengo's signals hold them (float32 at 32 bits)
         same = dtype == self.io.x.dtype == self.io.minus_training.dtype
-        self._x = self.io.x if same else np.zeros(dims, dtype)
-        self._minus_training = self.io.minus_training if same else np.zeros(n_out, dtype)
+        self.kernel_x = self.io.x if same else np.zeros(dims, dtype)
+        self.kernel_minus_training = self.io.minus_training if same else np.zeros(n_out, dtype)
 
         input_synapses = {
             c.synapse for c in net.network.all_connections if c.pre_obj is net.input_node
@@ -155,9 +155,9 @@ class FusedSimulator:
     def step(self) -> None:
         io = self.io
         started = time.perf_counter()
-        if self._x is not io.x:  # 32 bits: the nodes' outputs rounded as nengo rounds them
-            self._x[:] = io.x
-            self._minus_training[:] = io.minus_training
+        if self.kernel_x is not io.x:  # 32 bits: the nodes' outputs rounded as nengo rounds them
+            self.kernel_x[:] = io.x
+            self.kernel_minus_training[:] = io.minus_training
         fused_step(*self.kernel_arguments())
         if self.chooser is None:
             return
@@ -172,9 +172,9 @@ class FusedSimulator:
         network's arrays, the node buffers and the learning gate's gain as it is now."""
         return (
             self.enc, self.bias, self.voltage, self.refractory, self.pre, self.decoders,
-            self.alpha_error, self.input_state, self.spiked, self._rare,
-            self._partial_weighted, self.lif, self.synapses, self.error_state,
-            self.output_state, self._x, self._minus_training,
+            self.alpha_error, self.input_state, self.spiked, self.rare,
+            self.partial_weighted, self.lif, self.synapses, self.error_state,
+            self.output_state, self.kernel_x, self.kernel_minus_training,
             self.dtype.type(self.io.learning_gain), self.alpha, self.io.output,
             self.spike_count,
         )  # fmt: skip

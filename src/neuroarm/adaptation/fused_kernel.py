@@ -52,7 +52,7 @@ def _flush(value: float, tiny: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
-def _block_bounds(block: int, n_neurons: int) -> tuple[int, int, int]:
+def block_bounds(block: int, n_neurons: int) -> tuple[int, int, int]:
     """Block ``block`` of the kernel's ``n_ensembles * SPLIT``: its ensemble and its
     neurons ``start:stop`` (SPLIT blocks per ensemble, the last one shorter)."""
     size = (n_neurons + SPLIT - 1) // SPLIT
@@ -61,7 +61,7 @@ def _block_bounds(block: int, n_neurons: int) -> tuple[int, int, int]:
 
 
 @numba.njit(cache=True, inline="always")
-def _encode(J, enc, bias, input_state, e, start):
+def encode(J, enc, bias, input_state, e, start):
     """J = bias + scaled_encoders @ xf for the block of ensemble ``e`` from neuron
     ``start`` (J's size), each neuron summed over k = 0, 1, ... in order.
 
@@ -95,7 +95,7 @@ def _encode(J, enc, bias, input_state, e, start):
 
 
 @numba.njit(cache=True, inline="always")
-def _pes_update(weights, alpha_error, p_b, e, start):
+def pes_update(weights, alpha_error, p_b, e, start):
     """The pending PES delta W += outer(alpha * e_prev, p_prev) for the block of ``p_b``
     (ensemble ``e``, from neuron ``start``): one pass over each learned row whose factor
     is not zero."""
@@ -109,10 +109,10 @@ def _pes_update(weights, alpha_error, p_b, e, start):
 
 
 @numba.njit(cache=True, inline="always")
-def _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny):
+def lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny):
     """The LIF update of the neurons not refractory this step and the PES pre-synapse as
     if no neuron spiked, in one vectorisable pass; ``r_b`` flags the rare neurons
-    (refractoriness ending mid-step, or a spike) that :func:`_lif_rare` finishes."""
+    (refractoriness ending mid-step, or a spike) that :func:`lif_rare` finishes."""
     zero, one = dt - dt, dt / dt
     for j in range(J.size):
         rt = rt_b[j] - dt
@@ -130,7 +130,7 @@ def _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre
 
 
 @numba.njit(cache=True, inline="always")
-def _lif_rare(
+def lif_rare(
     J, v_b, rt_b, p_b, s_b, r_b, count_b, weights, e, start, partial, dt, tau_rc, tau_ref,
     min_voltage, spike_height, b_pre,
 ):  # fmt: skip
@@ -177,11 +177,11 @@ def fused_step(
 ):  # fmt: skip
     """Advance every neuron one step, SPLIT blocks per ensemble in parallel.
 
-    Per block, in nengo's order: J (:func:`_encode`); the pending PES delta
-    (:func:`_pes_update`); one vectorisable pass doing the LIF update of neurons not
+    Per block, in nengo's order: J (:func:`encode`); the pending PES delta
+    (:func:`pes_update`); one vectorisable pass doing the LIF update of neurons not
     refractory this step and the PES pre-synapse as if no neuron spiked
-    (:func:`_lif_common`); then a pass over the rare neurons (refractoriness ending
-    mid-step, spikes) that finishes them (:func:`_lif_rare`). A block's spikes add into
+    (:func:`lif_common`); then a pass over the rare neurons (refractoriness ending
+    mid-step, spikes) that finishes them (:func:`lif_rare`). A block's spikes add into
     its own partial weighted sum in index order; the caller adds the blocks in order, so
     the result does not depend on the number of threads. ``spike_count`` counts each
     neuron's spikes (it changes no other number).
@@ -205,7 +205,7 @@ def fused_step(
         error_state[i] = _flush(error_state[i] * a_err + b_err * minus_training[i], tiny)
     partial_weighted[:] = 0.0
     for block in numba.prange(n_ensembles * SPLIT):
-        e, start, stop = _block_bounds(block, n_neurons)
+        e, start, stop = block_bounds(block, n_neurons)
         # 0-based loops over slices: numba then knows indices are >= 0 and vectorises
         J = np.empty(stop - start, dtype=enc.dtype)  # per block: stays in cache
         v_b = voltage[e, start:stop]
@@ -213,10 +213,10 @@ def fused_step(
         p_b = pre[e, start:stop]
         s_b = spikes[e, start:stop]
         r_b = rare[e, start:stop]
-        _encode(J, enc, bias, input_state, e, start)
-        _pes_update(weights, alpha_error, p_b, e, start)
-        _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny)
-        _lif_rare(
+        encode(J, enc, bias, input_state, e, start)
+        pes_update(weights, alpha_error, p_b, e, start)
+        lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny)
+        lif_rare(
             J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
             partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height, b_pre,
         )  # fmt: skip

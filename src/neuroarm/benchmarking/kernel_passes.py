@@ -4,10 +4,10 @@
 
 The roofline (``benchmarks/roofline.py``) gives the whole kernel's achieved fraction of
 its bound. This splits it. The kernel's parallel loop does four passes per block of
-neurons, in order (``neuroarm.adaptation.fused_kernel``): the encoding ``_encode``, the PES
-update ``_pes_update``, the LIF update of the common neurons with the pre-synapse
-``_lif_common``, and the rare neurons (spikes, the end of refractoriness mid-step)
-``_lif_rare``; around the loop, a serial head (output, gate, error synapse) and tail
+neurons, in order (``neuroarm.adaptation.fused_kernel``): the encoding ``encode``, the PES
+update ``pes_update``, the LIF update of the common neurons with the pre-synapse
+``lif_common``, and the rare neurons (spikes, the end of refractoriness mid-step)
+``lif_rare``; around the loop, a serial head (output, gate, error synapse) and tail
 (output and input synapses). A parallel loop over the same blocks runs the first k
 passes (the very functions the kernel inlines), k = 1 .. 4, and the whole kernel is
 timed beside them; each pass's time is the difference between consecutive prefixes,
@@ -35,12 +35,12 @@ import numpy as np
 
 from neuroarm.adaptation.fused_kernel import (
     SPLIT,
-    _block_bounds,
-    _encode,
-    _lif_common,
-    _lif_rare,
-    _pes_update,
+    block_bounds,
+    encode,
     fused_step,
+    lif_common,
+    lif_rare,
+    pes_update,
 )
 
 PASSES = ("encoding", "PES update", "LIF, common neurons", "LIF, rare neurons")
@@ -67,21 +67,21 @@ def _first_passes_kernel(passes: int):
         n_ensembles, _, n_neurons = enc.shape
         dt, tau_rc, tau_ref, min_voltage, spike_height, full_factor, a_pre, b_pre, _, pre_tiny = lif
         for block in numba.prange(n_ensembles * SPLIT):
-            e, start, stop = _block_bounds(block, n_neurons)
+            e, start, stop = block_bounds(block, n_neurons)
             J = np.empty(stop - start, dtype=enc.dtype)
             v_b = voltage[e, start:stop]
             rt_b = refractory[e, start:stop]
             p_b = pre[e, start:stop]
             s_b = spikes[e, start:stop]
             r_b = rare[e, start:stop]
-            _encode(J, enc, bias, input_state, e, start)
+            encode(J, enc, bias, input_state, e, start)
             if passes >= 2:
-                _pes_update(weights, alpha_error, p_b, e, start)
+                pes_update(weights, alpha_error, p_b, e, start)
             if passes >= 3:
-                _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre,
+                lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre,
                             pre_tiny)  # fmt: skip
             if passes >= 4:
-                _lif_rare(
+                lif_rare(
                     J, v_b, rt_b, p_b, s_b, r_b, spike_count[e, start:stop], weights, e, start,
                     partial_weighted[block], dt, tau_rc, tau_ref, min_voltage, spike_height,
                     b_pre,

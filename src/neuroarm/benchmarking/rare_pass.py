@@ -2,7 +2,7 @@
 
 ``benchmarks/rare_pass.py`` times it and writes ``benchmarks/results/rare_pass.md``.
 
-``kernel_passes.md`` finds the rare pass (``neuroarm.adaptation.fused_kernel._lif_rare``: the
+``kernel_passes.md`` finds the rare pass (``neuroarm.adaptation.fused_kernel.lif_rare``: the
 neurons whose refractory period ends mid-step, and the spikes) the slowest pass against
 its bytes: it reads a few cache lines per spike, yet takes as long as the encoding. This
 says where its time goes. From one network state (5 x 5000 neurons after a warm-up on
@@ -14,7 +14,7 @@ blocks, on one thread (the restore writes the state from the main thread, so a s
 thread would first fetch its blocks from the other core's cache, which the kernel, its
 blocks staying on their threads from pass to pass, does not):
 
-- ``rare pass``: ``_lif_rare`` on every block, as the kernel calls it;
+- ``rare pass``: ``lif_rare`` on every block, as the kernel calls it;
 - ``gathering alone``: the same, with every rare flag cleared (the branchless loop that
   gathers the flagged neurons' indices, none finished);
 - ``expm1 and log1p alone``: the very calls the rare pass makes, on the arguments it
@@ -40,15 +40,15 @@ import numpy as np
 
 from neuroarm.adaptation.fused_kernel import (
     SPLIT,
-    _block_bounds,
-    _encode,
-    _lif_common,
-    _lif_rare,
-    _pes_update,
+    block_bounds,
+    encode,
+    lif_common,
+    lif_rare,
+    pes_update,
 )
 
 # what the rare pass changes, restored before every timed call
-RESTORED = ("voltage", "refractory", "pre", "spiked", "_rare", "spike_count", "_partial_weighted")
+RESTORED = ("voltage", "refractory", "pre", "spiked", "rare", "spike_count", "partial_weighted")
 
 
 @numba.njit(fastmath=False, parallel=True)
@@ -60,26 +60,26 @@ def _first_three_passes(
     n_ensembles, _, n_neurons = enc.shape
     dt, _, _, min_voltage, _, full_factor, a_pre, _, _, pre_tiny = lif
     for block in numba.prange(n_ensembles * SPLIT):
-        e, start, stop = _block_bounds(block, n_neurons)
+        e, start, stop = block_bounds(block, n_neurons)
         J = currents[e, start:stop]
         v_b, rt_b, p_b = voltage[e, start:stop], refractory[e, start:stop], pre[e, start:stop]
         s_b, r_b = spikes[e, start:stop], rare[e, start:stop]
-        _encode(J, enc, bias, input_state, e, start)
-        _pes_update(weights, alpha_error, p_b, e, start)
-        _lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny)
+        encode(J, enc, bias, input_state, e, start)
+        pes_update(weights, alpha_error, p_b, e, start)
+        lif_common(J, v_b, rt_b, p_b, s_b, r_b, dt, min_voltage, full_factor, a_pre, pre_tiny)
 
 
 @numba.njit(fastmath=False, parallel=True)
-def _rare_blocks(
+def rare_blocks(
     currents, voltage, refractory, pre, spikes, rare, spike_count, weights, partial_weighted,
     lif,
 ):  # fmt: skip
-    """``_lif_rare`` on every block, with the kernel's blocks, slices and arguments."""
+    """``lif_rare`` on every block, with the kernel's blocks, slices and arguments."""
     n_ensembles, n_neurons = voltage.shape
     dt, tau_rc, tau_ref, min_voltage, spike_height, _, _, b_pre, _, _ = lif
     for block in numba.prange(n_ensembles * SPLIT):
-        e, start, stop = _block_bounds(block, n_neurons)
-        _lif_rare(
+        e, start, stop = block_bounds(block, n_neurons)
+        lif_rare(
             currents[e, start:stop], voltage[e, start:stop], refractory[e, start:stop],
             pre[e, start:stop], spikes[e, start:stop], rare[e, start:stop],
             spike_count[e, start:stop], weights, e, start, partial_weighted[block], dt,
@@ -119,19 +119,19 @@ def first_three_passes(simulator) -> np.ndarray:
     _first_three_passes(
         currents, simulator.enc, simulator.bias, simulator.voltage, simulator.refractory,
         simulator.pre, simulator.decoders, simulator.alpha_error, simulator.input_state,
-        simulator.spiked, simulator._rare, simulator.lif,
+        simulator.spiked, simulator.rare, simulator.lif,
     )  # fmt: skip
     return currents
 
 
 def function_arguments(simulator, currents: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The arguments of the rare pass's expm1 and log1p calls from the state after the
-    common pass, with ``_lif_rare``'s own conditions and expressions (numpy, in the
+    common pass, with ``lif_rare``'s own conditions and expressions (numpy, in the
     state's precision): expm1(-dlt / tau_rc) where refractoriness ends mid-step, then
     log1p(-(v - 1) / (J - 1)) where the updated voltage is above 1."""
     dt, tau_rc = simulator.lif[0], simulator.lif[1]
     min_voltage = simulator.lif[3]
-    rare = simulator._rare
+    rare = simulator.rare
     rt, v, J = simulator.refractory[rare], simulator.voltage[rare].copy(), currents[rare]
     delta_t = np.minimum(np.maximum(dt - rt, dt - dt), dt)
     mid = (delta_t != dt) & (delta_t > dt - dt)
@@ -168,13 +168,13 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
         for name, values in saved.items():
             getattr(simulator, name)[...] = values
         if clear_flags:
-            simulator._rare[...] = False
+            simulator.rare[...] = False
 
     def rare_pass() -> None:
-        _rare_blocks(
+        rare_blocks(
             currents, simulator.voltage, simulator.refractory, simulator.pre,
-            simulator.spiked, simulator._rare, simulator.spike_count, simulator.decoders,
-            simulator._partial_weighted, simulator.lif,
+            simulator.spiked, simulator.rare, simulator.spike_count, simulator.decoders,
+            simulator.partial_weighted, simulator.lif,
         )  # fmt: skip
 
     expm1_args, log1p_args = function_arguments(simulator, currents)
@@ -182,7 +182,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
     def functions() -> None:
         _functions_alone(expm1_args, log1p_args, sums)
 
-    blocks = simulator._partial_weighted.shape[0]
+    blocks = simulator.partial_weighted.shape[0]
     sums = np.zeros(blocks, simulator.dtype)
     indices = np.zeros(blocks, np.int64)
     numba.set_num_threads(1)
@@ -203,7 +203,7 @@ def rare_pass_times(simulator, calls: int, repeats: int) -> dict[str, float]:
         found["rare pass"] - found["gathering alone"] - found["expm1 and log1p alone"]
     )
     found["fork and join"] = fork
-    found["flags"] = float(saved["_rare"].sum())
+    found["flags"] = float(saved["rare"].sum())
     found["expm1 calls"] = float(len(expm1_args))
     found["log1p calls"] = float(len(log1p_args))
     return found

@@ -88,7 +88,7 @@ def per_step_parts() -> dict[str, tuple[Any, str]]:
         "MuJoCo mj_fullM": (mujoco, "mj_fullM"),
         "MuJoCo mj_step2": (mujoco, "mj_step2"),
         "MuJoCo mj_step1": (mujoco, "mj_step1"),
-        "control step (compiled)": (compiled_step, "_control_step"),
+        "control step (compiled)": (compiled_step, "control_step"),
         "thread chooser": (ThreadChooser, "record"),
     }
 

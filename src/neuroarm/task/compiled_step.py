@@ -6,7 +6,7 @@ neurons that calling costs about as much as the work of everything but the netwo
 (``benchmarks/results/loop_profile.md``). :class:`CompiledStep` does the same step as
 
     mj_jac, mj_fullM                       MuJoCo (C)
-    _control_step                          one compiled call: the OSC law, the adapted
+    control_step                          one compiled call: the OSC law, the adapted
                                            joints' training signal (clipped if set), the
                                            unit cube and nengo's sct map, the fused
                                            network kernel, u[adapted] += u_adapt, the
@@ -45,7 +45,7 @@ NO_CLIP = -1.0  # the clip argument when the loop clips nothing
 
 
 @numba.njit(cache=True)
-def _control_step(
+def control_step(
     jac, mass, qpos, qvel, ee_position, target, qfrc_bias, kp, kv, vmax, null_kd,
     torque, training_signal, joints, clip, means, variances, periodic, cube, clips, sphere,
     betaincinv, enc, bias, voltage, refractory, pre, weights, alpha_error, input_state,
@@ -96,7 +96,7 @@ def _control_step(
 
 
 class CompiledStep:
-    """Steps one closed loop with :func:`_control_step` (see the module docstring)."""
+    """Steps one closed loop with :func:`control_step` (see the module docstring)."""
 
     def __init__(self, loop) -> None:
         if not self.applies(loop):
@@ -122,11 +122,11 @@ class CompiledStep:
         self._clip = NO_CLIP if clip is None else float(clip)
         self._extra_gravity = isinstance(loop.load, ExtraGravity)
         self._load_factor = loop.load.factor if self._extra_gravity else 0.0
-        self._timed_before = False  # the first step compiles _control_step
+        self._timed_before = False  # the first step compiles control_step
 
     @staticmethod
     def applies(loop) -> bool:
-        """Whether this loop's step is one :func:`_control_step` computes exactly."""
+        """Whether this loop's step is one :func:`control_step` computes exactly."""
         adapter = loop.adapter
         return (
             type(loop.controller) is OSC
@@ -139,7 +139,7 @@ class CompiledStep:
         )
 
     def compile(self) -> float:
-        """Compile :func:`_control_step` for this loop's argument types by one call on
+        """Compile :func:`control_step` for this loop's argument types by one call on
         copies of every array (the loop's state is not touched); return the seconds it
         took (one step's time once compiled in this process)."""
         started = time.perf_counter()
@@ -150,12 +150,12 @@ class CompiledStep:
         mujoco.mj_fullM(arm.model, arm.data, mass)  # only reads the state
         copies = [a.copy() if isinstance(a, np.ndarray) else a
                   for a in self._arguments(ee_position.copy())]  # fmt: skip
-        _control_step(jac, mass, *copies)
+        control_step(jac, mass, *copies)
         self._timed_before = True  # the compile is done: every later call is a step
         return time.perf_counter() - started
 
     def _arguments(self, target: np.ndarray) -> tuple:
-        """The arguments of :func:`_control_step` after the Jacobian and mass matrix."""
+        """The arguments of :func:`control_step` after the Jacobian and mass matrix."""
         arm, osc, sim = self.loop.arm, self.loop.controller, self.simulator
         data = arm.data
         ee_position = data.xpos[arm.ee_body_id]
@@ -166,9 +166,9 @@ class CompiledStep:
             self._joints, self._clip, self._means, self._variances, self._periodic,
             self._cube, self.loop.input_clips, self._sphere, BETAINCINV,
             sim.enc, sim.bias, sim.voltage, sim.refractory, sim.pre, sim.decoders,
-            sim.alpha_error, sim.input_state, sim.spiked, sim._rare, sim._partial_weighted,
-            sim.lif, sim.synapses, sim.error_state, sim.output_state, sim._x,
-            sim._minus_training, gain, sim.alpha, sim.io.output, sim.spike_count,
+            sim.alpha_error, sim.input_state, sim.spiked, sim.rare, sim.partial_weighted,
+            sim.lif, sim.synapses, sim.error_state, sim.output_state, sim.kernel_x,
+            sim.kernel_minus_training, gain, sim.alpha, sim.io.output, sim.spike_count,
             self._extra_gravity, self._load_factor, data.ctrl,
         )  # fmt: skip
 
@@ -189,14 +189,14 @@ class CompiledStep:
             mujoco.mj_jac(model, data, jac, None, ee_position, ee_id)
             mujoco.mj_fullM(model, data, mass)
             if chooser is None:
-                _control_step(jac, mass, *arguments)
+                control_step(jac, mass, *arguments)
             elif not self._timed_before:  # the first call compiles (seconds): not a step time
-                _control_step(jac, mass, *arguments)
+                control_step(jac, mass, *arguments)
                 chooser.count_untimed()
                 self._timed_before = True
             else:
                 started = time.perf_counter()
-                _control_step(jac, mass, *arguments)
+                control_step(jac, mass, *arguments)
                 chooser.record(time.perf_counter() - started)
             mujoco.mj_step2(model, data)
             mujoco.mj_step1(model, data)

@@ -40,12 +40,12 @@ def prediction(root: Path) -> str:
             f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
             f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
             + (f"; outside: {named}." if named else "; none outside.")
-            + _unpaired_clause(rows)
+            + unpaired_clause(rows)
         )
     return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"
 
 
-def _unpaired_clause(rows: pd.DataFrame) -> str:
+def unpaired_clause(rows: pd.DataFrame) -> str:
     """' Fig 2's deficit from unpaired draws: <cell>.' where the comparison has the cell."""
     if "prediction_unpaired" not in rows:
         return ""
