@@ -9,6 +9,16 @@ theme:
     - content.code.copy
 hooks:
   - docs/hooks.py
+# the hooks' source is the build's, not a page of the site
+exclude_docs: |
+  hooks.py
+plugins:
+  - search
+  # the notebook tutorial as a page (its code and prose; it is committed without
+  # outputs, which running it makes: tests/test_notebook.py runs it)
+  - mkdocs-jupyter:
+      execute: false
+      include_source: true
 markdown_extensions:
   - tables
   - admonition
@@ -23,6 +33,7 @@ nav:
   - Tutorials:
       - Getting started: tutorials/getting-started.md
       - A worked example from Python: tutorials/worked-example.md
+      - Your first record (a notebook): tutorials/first-record.ipynb
   - How-to guides:
       - Run the protocol from Python: how-to/python-api.md
       - Run sweeps, launchers and SLURM: how-to/sweeps.md

@@ -1,8 +1,11 @@
 """The docs cannot rot: generated blocks are fresh, the worked example runs, the README
 stays short and the configuration reference covers every key."""
 
+import os
 import re
 import shutil
+import subprocess
+import sys
 
 import pandas as pd
 import pytest
@@ -295,3 +298,18 @@ def test_a_moved_path_or_module_is_found(tmp_path):
         "stale.md:1: tests/adaptation/test_kernel_passes.py",
         "stale.md:1: neuroarm.runs.nowhere",
     ]
+
+
+def test_the_site_renders_the_notebook_and_leaves_the_hooks_out(tmp_path):
+    """Built as CI builds it: the notebook tutorial is a page, not a raw JSON file, and
+    docs/hooks.py is the build's code, not a file of the site."""
+    site = tmp_path / "site"
+    built = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
+        cwd=ROOT, capture_output=True, text=True, check=False, timeout=600,
+        env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
+    )  # fmt: skip
+    assert built.returncode == 0, built.stderr[-2000:]
+    page = (site / "tutorials" / "first-record" / "index.html").read_text()
+    assert "from neuroarm.api import run" in page.replace("&quot;", '"')
+    assert not list(site.rglob("hooks.py"))
