@@ -45,7 +45,7 @@ def test_osc_matches_the_formulas_on_random_jaco2_states(offset):
         direction = rng.normal(size=3)
         target = arm.ee_position + offset * direction / np.linalg.norm(direction)
         saturated += offset > osc.vmax * osc.kv / osc.kp
-        u = osc.generate(target)
+        u = osc.generate(arm.q, arm.dq, target)
         expected_u, expected_train = reference_osc(
             arm.jacobian(),
             arm.inertia(),
@@ -68,8 +68,8 @@ def test_velocity_limit_caps_the_task_force():
     """Far from the target the task-space error is clipped to vmax / (kp / kv)."""
     arm = Arm.load("jaco2")
     osc = OSC(arm)
-    near = osc.generate(arm.ee_position + np.array([0.1, 0, 0]))
-    far = osc.generate(arm.ee_position + np.array([1.0, 0, 0]))
+    near = osc.generate(arm.q, arm.dq, arm.ee_position + np.array([0.1, 0, 0]))
+    far = osc.generate(arm.q, arm.dq, arm.ee_position + np.array([1.0, 0, 0]))
     np.testing.assert_allclose(near, far, rtol=1e-12)
 
 
@@ -86,13 +86,15 @@ def test_pinv_fallback_on_the_planar_arm():
         expected_u, expected_train = reference_osc(
             jac, mass, arm.gravity(), arm.data.qvel, arm.ee_position, target, 50.0, 7.0, 0.3, 2.0
         )
-        np.testing.assert_allclose(osc.generate(target), expected_u, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            osc.generate(arm.q, arm.dq, target), expected_u, rtol=1e-9, atol=1e-9
+        )
         np.testing.assert_allclose(osc.training_signal, expected_train, rtol=1e-9, atol=1e-9)
 
 
 def test_at_rest_on_target_the_osc_only_compensates_gravity():
     arm = Arm.load("jaco2")
-    u = OSC(arm).generate(arm.ee_position)
+    u = OSC(arm).generate(arm.q, arm.dq, arm.ee_position)
     np.testing.assert_allclose(u, -arm.gravity(), atol=1e-12)
 
 
@@ -108,3 +110,21 @@ def test_at_rest_on_target_the_osc_only_compensates_gravity():
 def test_bad_gains_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
         OSC(Arm.load("jaco2"), **kwargs)
+
+
+def test_a_state_given_is_the_state_set_bit_for_bit():
+    """generate(q, dq, target) at a state the arm is not in equals setting the arm to it
+    and asking at its own state, to the last bit; and it leaves the arm as it was."""
+    rng = np.random.default_rng(7)
+    given, moved = Arm.load("jaco2"), Arm.load("jaco2")
+    given_osc, moved_osc = OSC(given), OSC(moved)
+    for _ in range(20):
+        q = given.home_q + rng.uniform(-0.5, 0.5, given.n_joints)
+        dq = rng.uniform(-1.0, 1.0, given.n_joints)
+        target = given.forward_kinematics(q) + rng.uniform(-0.2, 0.2, 3)
+        before = given.get_state()["physics"].copy()
+        u = given_osc.generate(q, dq, target)
+        assert np.array_equal(given.get_state()["physics"], before), "the arm was touched"
+        moved.set_state(q, dq)
+        np.testing.assert_array_equal(u, moved_osc.generate(moved.q, moved.dq, target))
+        np.testing.assert_array_equal(given_osc.training_signal, moved_osc.training_signal)

@@ -128,8 +128,8 @@ def osc_outputs() -> tuple[np.ndarray, np.ndarray]:
               null_kd=f["null_kv"].item())  # fmt: skip
     torques, signals = [], []
     for q, dq, target in zip(f["q"], f["dq"], f["target"], strict=True):
-        arm.set_state(q, dq)
-        torques.append(osc.generate(target))
+        # as abr_control's generate(q, dq, target): the state given, the arm left at home
+        torques.append(osc.generate(q, dq, target))
         signals.append(osc.training_signal.copy())
     return np.array(torques), np.array(signals)
 

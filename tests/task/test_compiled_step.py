@@ -246,9 +246,9 @@ class DelegatingController:
     def training_signal(self) -> np.ndarray:
         return self.osc.training_signal
 
-    def generate(self, target: np.ndarray) -> np.ndarray:
+    def generate(self, q: np.ndarray, dq: np.ndarray, target: np.ndarray) -> np.ndarray:
         self.calls += 1
-        return self.osc.generate(target)
+        return self.osc.generate(q, dq, target)
 
 
 def test_another_controller_drives_the_loop_through_the_python_step():

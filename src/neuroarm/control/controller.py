@@ -1,11 +1,11 @@
 """What the closed loop asks of a controller: torques towards a target, and the signal the
 adaptive term learns from.
 
-Per step, :class:`~neuroarm.task.loop.ClosedLoop` calls ``u = generate(target)`` on the
-arm's current state, then hands the adaptive term ``training_signal`` (the controller's
-own correction of that step, [N m] per joint) and adds the term's torques to ``u``. Any
-object with these two members can drive the loop; :class:`~neuroarm.control.osc.OSC` is
-the paper's.
+Per step, :class:`~neuroarm.task.loop.ClosedLoop` calls ``u = generate(q, dq, target)``
+with the arm's current joint angles and velocities, then hands the adaptive term
+``training_signal`` (the controller's own correction of that step, [N m] per joint) and
+adds the term's torques to ``u``. Any object with these two members can drive the loop;
+:class:`~neuroarm.control.osc.OSC` is the paper's.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ class Controller(Protocol):
 
     training_signal: np.ndarray
 
-    def generate(self, target: np.ndarray) -> np.ndarray:
-        """Joint torques [N m] towards ``target`` [m] at the arm's current state."""
+    def generate(self, q: np.ndarray, dq: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Joint torques [N m] at joint angles ``q`` [rad] and velocities ``dq`` [rad/s]
+        towards ``target`` [m]."""
         ...

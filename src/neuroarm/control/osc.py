@@ -1,6 +1,6 @@
 """Operational space control of the end-effector position (Khatib 1987), position only.
 
-At the arm's current state, with J the 3 x n translational Jacobian, M the joint-space
+At the state (q, dq) it is given, with J the 3 x n translational Jacobian, M the joint-space
 inertia and g = -qfrc_bias (docs/explanation/the-paper.md#osc):
 
     Mx      = (J M^-1 J^T)^-1            (pinv, rcond 1e-4, if |det(J M^-1 J^T)| < 1e-3)
@@ -41,13 +41,12 @@ PINV_RCOND = 1e-4
 
 class OSC:
     """Operational space controller with velocity limiting and null-space damping: a
-    :class:`~neuroarm.control.controller.Controller` that reads the arm through
-    :class:`~neuroarm.plant.arm.Arm`'s accessors.
+    :class:`~neuroarm.control.controller.Controller` of one arm, given its state per call.
 
     Parameters
     ----------
     arm
-        The arm whose current state the controller reads.
+        The arm (its model) the controller drives.
     kp
         Task-space position gain [1/s^2].
     kv
@@ -74,16 +73,25 @@ class OSC:
         self.null_kd = float(null_kd)
         self.training_signal = np.zeros(arm.n_joints)
 
-    def generate(self, target: np.ndarray) -> np.ndarray:
-        """Joint torques [N m] that drive the end-effector towards ``target`` [m]."""
+    def generate(self, q: np.ndarray, dq: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Joint torques [N m] at joint angles ``q`` [rad] and velocities ``dq`` [rad/s]
+        that drive the end-effector towards ``target`` [m] (abr_control's
+        ``generate(q, dq, target)``). At the arm's own state the quantities MuJoCo has
+        computed for it are used; at any other they are computed for (q, dq)
+        (:meth:`~neuroarm.plant.arm.Arm.dynamics_at`), the arm left as it is."""
         arm = self.arm
+        if np.array_equal(q, arm.data.qpos) and np.array_equal(dq, arm.data.qvel):
+            ee, jacobian, mass = arm.ee_position, arm.jacobian(), arm.inertia()
+            bias = -arm.gravity()  # qfrc_bias (the negation is exact)
+        else:
+            ee, jacobian, mass, bias = arm.dynamics_at(q, dq)
         u = np.empty(arm.n_joints)
         osc_law(
-            arm.jacobian(),
-            arm.inertia(),
-            arm.dq,
-            arm.ee_position - np.asarray(target, dtype=float),
-            -arm.gravity(),  # qfrc_bias (the negation is exact)
+            jacobian,
+            mass,
+            np.array(dq, dtype=float),
+            ee - np.asarray(target, dtype=float),
+            bias,
             self.kp,
             self.kv,
             self.vmax,

@@ -215,6 +215,24 @@ class Arm:
         """g = -qfrc_bias: gravity plus Coriolis/centrifugal generalised force [N m]."""
         return -self.data.qfrc_bias.copy()
 
+    def dynamics_at(
+        self, q: np.ndarray, dq: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(end-effector position [m], 3 x n Jacobian [m/rad], M(q) [kg m^2], qfrc_bias
+        [N m]) at joint angles ``q`` and velocities ``dq``, computed as :meth:`set_state`
+        computes them (MuJoCo's ``mj_step1``) but in a scratch copy: this arm's state is
+        not touched."""
+        scratch = self._scratch
+        scratch.qpos[:] = q
+        scratch.qvel[:] = dq
+        mujoco.mj_step1(self.model, scratch)
+        jacobian = np.zeros((3, self.model.nv))
+        ee = scratch.xpos[self.ee_body_id]
+        mujoco.mj_jac(self.model, scratch, jacobian, None, ee, self.ee_body_id)
+        mass = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, scratch, mass)
+        return ee.copy(), jacobian, mass, scratch.qfrc_bias.copy()
+
     def forward_kinematics(self, q: np.ndarray) -> np.ndarray:
         """End-effector position [m] at joint angles ``q``, without touching this arm's state."""
         self._scratch.qpos[:] = q

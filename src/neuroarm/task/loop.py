@@ -1,7 +1,7 @@
 """The closed loop: one control step in the order of the-paper.md#control-step, and one reach.
 
 1. read q, dq                       (kept current by Arm.step)
-2. u = controller.generate(target) (the OSC's law); u_train = its training signal
+2. u = controller.generate(q, dq, target) (the OSC's law); u_train = its training signal
 3. u[adapted] += network.step(scale(q, dq)[adapted], u_train[adapted])
    (or the integral term's output; nothing for PD only)
 4. the load acts (extra torque, or the force it keeps on the end-effector)
@@ -118,7 +118,7 @@ class ClosedLoop:
     def step(self, target: np.ndarray) -> None:
         """Advance the arm one time step towards ``target`` [m]."""
         arm = self.arm
-        u = self.controller.generate(target)
+        u = self.controller.generate(arm.data.qpos, arm.data.qvel, target)
         if self.adapter is not None:
             joints = self.adapter.joints
             scaling = self.adapter.scaling
