@@ -30,6 +30,7 @@ NOT_JUDGED = "not judged yet"  # a study's verdict before all its rule's runs ar
 DIVERGED = "diverged"
 SEEDS_DISAGREE = "seeds disagree"  # pooled reproduced, but not in most seeds
 DEFAULT_MARGIN = 0.15
+DEFICIT_SLACK = 2.5  # percentage points either side of a published deficit range
 # each verdict's colour in every figure: the Okabe-Ito colour-blind-safe palette
 COLOURS = {
     REPRODUCED: "#009E73",
@@ -89,7 +90,8 @@ CI = 95% bootstrap CI of our mean; equivalence margin = ±{pct}):
 - **"~15% faster in test"**: `reproduced` if our speed-up is within 5 percentage points
   of 15%; `direction only` if it is positive; otherwise `not reproduced`.
 - **"10-15% fewer tasks"** (2500 vs 5000 neurons, relative completion rate):
-  `reproduced` if our deficit is within 10-15% (±2.5); `direction only` if positive;
+  `reproduced` if our deficit is within the published range widened by
+  {DEFICIT_SLACK:g} percentage points each side; `direction only` if positive;
   otherwise `not reproduced`.
 - **"under N steps"**: `reproduced` if our CI lies below N; `direction only` if our
   mean does; otherwise `not reproduced`.

@@ -257,8 +257,10 @@ class Comparison:
             c_small, c_large = completion(small, among), completion(large, among)
             return 100.0 * (c_large - c_small) / c_large if c_large else float("nan")
 
+        low, high = claim["range"]
+
         def verdict(d: float) -> str:
-            if 7.5 <= d <= 17.5:
+            if low - v.DEFICIT_SLACK <= d <= high + v.DEFICIT_SLACK:
                 return v.REPRODUCED
             return v.DIRECTION if d > 0 else v.NOT_REPRODUCED
 
