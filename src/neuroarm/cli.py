@@ -148,12 +148,16 @@ def _say_unfinished() -> None:
     (the failing one among them)."""
     unfinished = unfinished_points()
     if unfinished:
-        print(
-            f"neuroarm: the sweep stopped with {len(unfinished)} of {len(_sweep_planned)} "
-            "point(s) unfinished (the same command runs them): " + "; ".join(unfinished),
-            file=sys.stderr,
-            flush=True,
+        _say_points(
+            f"the sweep stopped with {len(unfinished)} of {len(_sweep_planned)} point(s) "
+            "unfinished (the same command runs them)",
+            unfinished,
         )
+
+
+def _say_points(what: str, points: list[str]) -> None:
+    """One stderr line: ``what``, then the sweep's ``points`` it names."""
+    print(f"neuroarm: {what}: " + "; ".join(points), file=sys.stderr, flush=True)
 
 
 def note_skipped(overrides: list[str]) -> None:
@@ -183,11 +187,10 @@ class SweepSummary(Callback):
         _sweep_skipped.extend(p.read_text() for p in sorted(where.iterdir()))
         shutil.rmtree(where, ignore_errors=True)
         if _sweep_skipped:
-            print(
-                f"neuroarm: the sweep skipped {len(_sweep_skipped)} point(s) another process "
-                "holds (rerun the same command once it is done): " + "; ".join(_sweep_skipped),
-                file=sys.stderr,
-                flush=True,
+            _say_points(
+                f"the sweep skipped {len(_sweep_skipped)} point(s) another process holds "
+                "(rerun the same command once it is done)",
+                _sweep_skipped,
             )
 
 

@@ -17,12 +17,11 @@ from neuroarm.runs.records import (
     METADATA_MISSING,
     TASKS_TABLE,
     DamagedRecord,
+    holds_record,
     metadata_problem,
     record_dirs,
     table_problem_of,
 )
-
-RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
 
 
 def damage_of(run_dir: Path) -> str | None:
@@ -70,7 +69,7 @@ def damaged_records(results_root: Path) -> list[tuple[Path, str]]:
     (``<experiment>/<run>/``), in path order."""
     found = []
     for run_dir in record_dirs(results_root):
-        if any((run_dir / name).exists() for name in RECORD_FILES):
+        if holds_record(run_dir):
             why = damage_of(run_dir)
             if why is not None:
                 found.append((run_dir, why))

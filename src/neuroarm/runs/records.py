@@ -57,6 +57,7 @@ STATUS_COMPLETE = "complete"
 STATUS_DIVERGED = "diverged"
 FINAL_STATUSES = (STATUS_COMPLETE, STATUS_DIVERGED)
 RUN_PLOTS = ("learning_curve.png", "paths.png")
+RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)  # any of them: a record is there
 
 
 @dataclass(frozen=True)
@@ -251,6 +252,11 @@ def readable(run_dir: Path) -> bool:
         logger.warning("skipping %s: damaged run record (%s)", run_dir, first)
         return False
     return True
+
+
+def holds_record(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds any of :data:`RECORD_FILES` (finished or not)."""
+    return any((Path(run_dir) / name).exists() for name in RECORD_FILES)
 
 
 def record_dirs(results_root: Path, experiment: str | None = None) -> list[Path]:

@@ -11,12 +11,11 @@ whose names start with ``.`` are never records (:func:`neuroarm.runs.records.rec
 
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 
 from neuroarm.runs.lock import remove_if_free
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, TASKS_TABLE
+from neuroarm.runs.records import FINAL_STATUSES, TASKS_TABLE, holds_record, read_metadata
 
 
 def staging_dir(run_dir: Path) -> Path:
@@ -27,12 +26,6 @@ def staging_dir(run_dir: Path) -> Path:
 def aside_dir(run_dir: Path) -> Path:
     """Where the old record waits, during a swap, to be deleted."""
     return run_dir.parent / f".{run_dir.name}.replaced"
-
-
-def holds_record(run_dir: Path) -> bool:
-    """Whether ``run_dir`` holds any file of a record (finished or not)."""
-    names = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)
-    return run_dir.is_dir() and any((run_dir / name).exists() for name in names)
 
 
 def fresh_staging(run_dir: Path) -> Path:
@@ -83,7 +76,7 @@ def recover(run_dir: Path) -> None:
 
 def _finished(run_dir: Path) -> bool:
     try:
-        status = json.loads((run_dir / METADATA_FILE).read_text()).get("status")
-    except (OSError, ValueError, AttributeError):
+        status = read_metadata(run_dir).get("status")
+    except (OSError, ValueError, AttributeError):  # none, or not JSON, or not a mapping
         return False
     return status in FINAL_STATUSES and (run_dir / TASKS_TABLE).is_file()

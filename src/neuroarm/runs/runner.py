@@ -15,7 +15,6 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import yaml
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
@@ -35,6 +34,7 @@ from neuroarm.runs.records import (
     TASKS_LOG,
     TASKS_TABLE,
     DamagedRecord,
+    holds_record,
     load_tasks,
     metadata_problem,
     read_metadata,
@@ -146,7 +146,7 @@ def run(
                 return reuse(twin, run_dir_of(cfg), cfg)
             built = build(cfg)
             built.metadata["overrides"] = list(overrides or [])
-            replaces = cfg.force and replacement.holds_record(built.run_dir)
+            replaces = cfg.force and holds_record(built.run_dir)
             target = built.run_dir
             if replaces:  # the record stays whole until the new run has finished
                 built = dataclasses.replace(built, run_dir=replacement.fresh_staging(target))
@@ -166,23 +166,14 @@ def _finished(run_dir: Path, cfg: DictConfig, after_run: AfterRun | None) -> Pat
     missing = [name for name in RUN_PLOTS if not (run_dir / name).exists()]
     if not (cfg.record.plots and after_run is not None and missing):
         return run_dir
-    tasks = load_tasks(run_dir)
+    targets = np.asarray(read_metadata(run_dir)["targets_xyz"], dtype=float)
     try:
-        after_run(run_dir, tasks, _targets_of(tasks))
+        after_run(run_dir, load_tasks(run_dir), targets)
     except OSError as error:  # a read-only record stays as it is
         log.warning("%s: its missing plots cannot be written (%s)", run_dir, error.strerror)
         return run_dir
     log.info("%s: wrote its missing plots %s", run_dir, ", ".join(missing))
     return run_dir
-
-
-def _targets_of(tasks: pd.DataFrame) -> np.ndarray:
-    """The run's targets [m], shape (max target index + 1, 3), from its task table (a
-    target no task visited is NaN)."""
-    targets = np.full((int(tasks.target.max()) + 1, 3), np.nan)
-    for index, xyz in zip(tasks.target, tasks.target_xyz, strict=True):
-        targets[int(index)] = np.asarray(xyz, dtype=float)
-    return targets
 
 
 FINISHED, REUSED, TO_RUN = "finished", "reused", "to run"
