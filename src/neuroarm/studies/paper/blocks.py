@@ -4,15 +4,14 @@ computes its text from paper_figures/, conf/ and the run records)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pandas as pd
 
+from neuroarm.blas import recorded_kernels
 from neuroarm.config.compose import compose
 from neuroarm.config.digest import outcome_digest
-from neuroarm.runs import provenance
-from neuroarm.runs.records import METADATA_FILE
+from neuroarm.runs.records import read_metadata
 from neuroarm.runs.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAME, VERIFICATIONS
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.catalogue import INDEX_FILE
@@ -55,13 +54,15 @@ def default_run(root: Path) -> str:
         return "No record of the default run yet.\n"
     row = chosen.iloc[0]
     name = f"{row.experiment}/{row.run_name}"
-    meta = json.loads((root / "runs" / name / METADATA_FILE).read_text())
+    record = root / "runs" / name
+    meta = read_metadata(record)
     saturation = meta.get("input_saturation", {})
     clipped = (f", input clipped on {100 * saturation['input_clipped_fraction']:.1f}% of steps"
                if "input_clipped_fraction" in saturation else "")  # fmt: skip
     threads = f"{meta['threads']} thread" + ("s" if meta["threads"] != 1 else "")
-    kernels = (provenance.last_segment(meta).get("machine") or {}).get("blas_kernels")
-    pin = " under the BLAS pin" if kernels else " before the BLAS pin"
+    pin = (
+        " under the BLAS pin" if recorded_kernels(root / "runs" / name) else " before the BLAS pin"
+    )
     return (
         f"{meta['n_tasks']} tasks in {meta['wall_s'] / 60:.1f} min "
         f"({meta['ms_per_step']:.3f} ms per step, {threads}{clipped}; `runs/{name}`, made "
