@@ -37,9 +37,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
+from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.adaptation.activity import COLUMNS as ACTIVITY_COLUMNS
-from neuroarm.runs import schema
+from neuroarm.runs import reads, schema
 from neuroarm.runs.saturation import SATURATION_COLUMNS
 
 logger = logging.getLogger(__name__)
@@ -161,7 +162,17 @@ def diverged_mask(tasks: pd.DataFrame) -> pd.Series:
 
 
 def read_metadata(run_dir: Path) -> dict[str, Any]:
-    return json.loads((Path(run_dir) / METADATA_FILE).read_text())
+    """A record's ``metadata.json`` (noted by :mod:`neuroarm.runs.reads`)."""
+    content = (Path(run_dir) / METADATA_FILE).read_bytes()
+    reads.note_file(Path(run_dir) / METADATA_FILE, content)
+    return json.loads(content)
+
+
+def read_config(run_dir: Path) -> DictConfig:
+    """A record's ``config.yaml`` as OmegaConf loads it (noted by :mod:`neuroarm.runs.reads`)."""
+    path = Path(run_dir) / CONFIG_FILE
+    reads.note_file(path)
+    return OmegaConf.load(path)
 
 
 METADATA_MISSING = "is missing"  # metadata_problem's word for a record without the file
@@ -220,6 +231,7 @@ def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:
     """(the file read, the task table with every column a record has held)."""
     table = run_dir / TASKS_TABLE
     if table.exists():
+        reads.note_file(table)
         try:
             tasks = pd.read_parquet(table)
         except (OSError, ValueError) as error:  # ArrowInvalid is a ValueError
@@ -228,6 +240,7 @@ def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:
                 f"{table}: cannot be read ({first}); rerun with force=true to compute the run again"
             ) from None
     elif (run_dir / TASKS_LOG).exists():
+        reads.note_file(run_dir / TASKS_LOG)
         tasks = read_task_log(run_dir)
     else:
         raise DamagedRecord(
@@ -262,14 +275,17 @@ def holds_record(run_dir: Path) -> bool:
 def record_dirs(results_root: Path, experiment: str | None = None) -> list[Path]:
     """Every ``<experiment>/<run>/`` folder under ``results_root`` (optionally one
     experiment's), in path order; a folder whose name starts with ``.`` is none."""
-    experiments = [Path(results_root) / experiment] if experiment else Path(results_root).glob("*")
-    return sorted(
-        run_dir
-        for folder in experiments
-        if folder.is_dir() and not folder.name.startswith(".")
-        for run_dir in folder.glob("*")
-        if run_dir.is_dir() and not run_dir.name.startswith(".")
-    )
+    if experiment:
+        folders = [Path(results_root) / experiment]
+    else:
+        folders = [Path(results_root) / name for name in reads.listed(results_root)]
+        reads.note_listing(Path(results_root), [folder.name for folder in folders])
+    found = []
+    for folder in folders:
+        names = reads.listed(folder)
+        reads.note_listing(folder, names)
+        found += [folder / name for name in names]
+    return sorted(found)
 
 
 def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:

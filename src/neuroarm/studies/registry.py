@@ -29,6 +29,7 @@ from pathlib import Path
 
 from joblib import Parallel, delayed
 
+from neuroarm.runs import reads
 from neuroarm.studies.causes import report as causes_report
 from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
 from neuroarm.studies.common.staging import STAGING, publish, remove_dead_staging
@@ -43,6 +44,7 @@ from neuroarm.studies.pes_scaling import report as pes_scaling_report
 from neuroarm.studies.precision import report as precision
 from neuroarm.studies.pretraining import report as pretraining_report
 from neuroarm.studies.readings import report as readings_report
+from neuroarm.studies.sources import claimed, manifest, problems, sources_path, unclaimed
 from neuroarm.studies.target_sets import report as target_sets_report
 from neuroarm.studies.variance import report as variance_report
 from neuroarm.viz import figures
@@ -102,8 +104,24 @@ def build(settings: AnalysisSettings) -> list[Path]:
 
 
 def _write_one(output: str, settings: AnalysisSettings, staging: Path) -> tuple[list[Path], float]:
-    """One study's files into ``staging`` (in whichever process runs it), and its time [s]."""
+    """One study's files into ``staging`` (in whichever process runs it), with its
+    sources file (:mod:`~neuroarm.studies.sources`), and its time [s]."""
     started = time.perf_counter()
     figures.set_style()
-    written = STUDIES[output](settings, staging)
-    return written, time.perf_counter() - started
+    with reads.logged() as read:
+        written = STUDIES[output](settings, staging)
+    kept = sources_path(staging, output)
+    kept.parent.mkdir(parents=True, exist_ok=True)
+    kept.write_text(manifest(STUDIES[output].__module__, staging, written, read))
+    return [*written, kept], time.perf_counter() - started
+
+
+def stale(out_dir: Path) -> list[str]:
+    """Why the files under ``out_dir`` may not be what the registry's studies would write
+    from the records and code as they are now, one line each (empty: they are), from the
+    sources files alone, no study run (:func:`~neuroarm.studies.sources.problems`)."""
+    found = [line for output, writer in STUDIES.items()
+             for line in problems(out_dir, output, writer.__module__)]  # fmt: skip
+    if all(sources_path(out_dir, output).is_file() for output in STUDIES):
+        found += unclaimed(out_dir, set().union(*(claimed(out_dir, o) for o in STUDIES)))
+    return found

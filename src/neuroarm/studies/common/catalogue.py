@@ -21,7 +21,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pandas as pd
-from omegaconf import OmegaConf
 
 from neuroarm.runs import provenance
 from neuroarm.runs.provenance import machines_of
@@ -29,6 +28,7 @@ from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
     METADATA_FILE,
+    read_config,
     read_metadata,
     record_dirs,
 )
@@ -52,7 +52,7 @@ def catalogue(results_root: Path) -> pd.DataFrame:
         meta = read_metadata(run_dir)
         if meta.get("status") not in FINAL_STATUSES:
             continue
-        cfg = OmegaConf.load(run_dir / CONFIG_FILE)
+        cfg = read_config(run_dir)
         machines = machines_of(meta)
         target_seed = cfg.task.get("target_seed")
         is_network = cfg.adaptation.get("name", "network") == "network"

@@ -19,11 +19,18 @@ from typing import Any
 import pandas as pd
 import yaml
 from hydra.core.override_parser.overrides_parser import OverridesParser
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from neuroarm.config.compose import CONF
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, find_runs, load_tasks, readable
+from neuroarm.runs.records import (
+    CONFIG_FILE,
+    FINAL_STATUSES,
+    find_runs,
+    load_tasks,
+    read_config,
+    readable,
+)
 
 PROFILE_PREFERENCE = ("paper", "quick")
 
@@ -120,7 +127,7 @@ class ConditionRuns:
 
     def config(self, seed: int | None = None) -> DictConfig:
         """The stored config of one seed's run (the lowest seed's by default)."""
-        return OmegaConf.load(self.runs[self.seeds[0] if seed is None else seed] / CONFIG_FILE)
+        return read_config(self.runs[self.seeds[0] if seed is None else seed])
 
     @property
     def max_steps(self) -> int:
@@ -174,8 +181,8 @@ def collect_unpaired(
 def _kept_runs(results_root: Path, keep: Callable[[DictConfig], bool] | None) -> pd.DataFrame:
     runs = find_runs(results_root)
     if keep is not None and not runs.empty:
-        configs = [Path(d) / CONFIG_FILE for d in runs.run_dir]
-        runs = runs[[c.exists() and keep(OmegaConf.load(c)) for c in configs]]
+        dirs = [Path(d) for d in runs.run_dir]
+        runs = runs[[(d / CONFIG_FILE).exists() and keep(read_config(d)) for d in dirs]]
     return runs
 
 
@@ -221,7 +228,7 @@ def finished_runs(
     runs = find_runs(results_root, experiment)
     for row in runs.itertuples() if not runs.empty else ():
         if row.status in FINAL_STATUSES and readable(row.run_dir):
-            yield row, OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
+            yield row, read_config(Path(row.run_dir))
 
 
 def published() -> dict[str, Any]:

@@ -16,11 +16,16 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from omegaconf import OmegaConf
 from scipy import stats
 
 from neuroarm.config.digest import config_digest
-from neuroarm.runs.records import CONFIG_FILE, STATUS_COMPLETE, find_runs, load_tasks, read_metadata
+from neuroarm.runs.records import (
+    STATUS_COMPLETE,
+    find_runs,
+    load_tasks,
+    read_config,
+    read_metadata,
+)
 from neuroarm.studies.common.reading_names import SPEC_LEVELS, reading_name, reading_of
 from neuroarm.studies.common.stats import CONFIDENCE
 from neuroarm.task.schedule import TEST, TRAIN
@@ -50,7 +55,7 @@ MATTERS, SMALL, NONE = "the map matters", "small but real", "no difference detec
 
 def twin_dir(run_dir: Path) -> Path:
     """Where the ``tfww`` twin of the stored ``sct`` run ``run_dir`` is recorded."""
-    cfg = OmegaConf.load(run_dir / CONFIG_FILE)
+    cfg = read_config(run_dir)
     cfg.adaptation.input_map = "tfww"
     prefix = run_dir.name.rsplit("_", 1)[0]
     return run_dir.parent / f"{prefix}_{config_digest(cfg)}"
@@ -78,7 +83,7 @@ def pairs(results_root: Path) -> tuple[pd.DataFrame, list[str]]:
     for row in runs.itertuples():
         if row.experiment not in RULE_RUNS or getattr(row, "input_map", None) != "sct":
             continue
-        cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
+        cfg = read_config(Path(row.run_dir))
         key, values = RULE_RUNS[row.experiment]
         reading = READINGS.get(reading_of(cfg))
         if (reading is None or cfg[key] not in values or int(cfg.seed) not in RULE_SEEDS

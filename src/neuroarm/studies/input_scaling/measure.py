@@ -20,11 +20,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config.digest import config_digest
 from neuroarm.runs.records import (
-    CONFIG_FILE,
     FINAL_STATUSES,
     STATUS_COMPLETE,
     find_runs,
     load_tasks,
+    read_config,
     read_metadata,
 )
 from neuroarm.runs.saturation import UNMEASURED, saturation_label
@@ -78,7 +78,7 @@ def calibrated(cfg: DictConfig) -> DictConfig:
 
 def twin_dir(run_dir: Path) -> Path:
     """Where the ``calibrate`` twin of the stored ``joint_range`` run ``run_dir`` is."""
-    cfg = OmegaConf.load(run_dir / CONFIG_FILE)
+    cfg = read_config(run_dir)
     prefix = run_dir.name.rsplit("_", 1)[0]
     return run_dir.parent / f"{prefix}_{config_digest(calibrated(cfg))}"
 
@@ -122,7 +122,7 @@ def rule_runs(results_root: Path) -> list[RuleRun]:
     for row in runs.itertuples() if not runs.empty else ():
         if getattr(row, "input_map", None) != "sct":
             continue
-        cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
+        cfg = read_config(Path(row.run_dir))
         if cfg.arm.input_scaling.mode != NEW or cfg.profile != "paper":
             continue
         condition = condition_of(cfg, row.experiment)
@@ -225,7 +225,7 @@ def size_pairs(runs: list[RuleRun]) -> pd.DataFrame:
             status = [str(_metadata(pick(r)).get("status")) for r in (small, large)]
             if status != [STATUS_COMPLETE, STATUS_COMPLETE]:
                 continue
-            max_steps = int(OmegaConf.load(pick(large) / CONFIG_FILE).task.max_steps)
+            max_steps = int(read_config(pick(large)).task.max_steps)
             identity = step_identity(load_tasks(pick(small)), load_tasks(pick(large)), max_steps)
             rows.append({"scaling": scaling, "reading": reading, "seed": seed, **identity})
     return pd.DataFrame(rows)

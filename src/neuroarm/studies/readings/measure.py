@@ -18,9 +18,8 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from omegaconf import OmegaConf
 
-from neuroarm.runs.records import CONFIG_FILE, find_runs, read_metadata, readable
+from neuroarm.runs.records import find_runs, read_config, read_metadata, readable
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.reading_names import factor_levels, reading_name
@@ -120,7 +119,7 @@ def collect_readings(results_root: Path) -> list[Reading]:
     if runs.empty:
         return []
     for row in runs[runs.experiment.isin([*STAGES, *JOINS])].itertuples():
-        cfg = OmegaConf.load(Path(row.run_dir) / CONFIG_FILE)
+        cfg = read_config(Path(row.run_dir))
         condition = condition_of(cfg)
         if condition is None or not readable(row.run_dir):
             continue
