@@ -70,3 +70,18 @@ def test_the_targets_and_schedule_are_the_runs(tmp_path):
 def test_one_config_or_strings_not_both():
     with pytest.raises(TypeError, match="not both"):
         neuroarm.run(neuroarm.compose(), "seed=1")
+
+
+def test_compose_works_inside_a_running_hydra_app_and_leaves_it_as_it_was():
+    """make figures (a Hydra app) composes the default config when a reading has no runs;
+    Hydra's compose API alone would refuse ("GlobalHydra is already initialized")."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from neuroarm.config.compose import CONF
+
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        running = GlobalHydra.instance().hydra
+        assert neuroarm.compose("seed=4").seed == 4
+        assert GlobalHydra.instance().hydra is running
+    assert not GlobalHydra.instance().is_initialized()
