@@ -77,8 +77,9 @@ def test_the_prediction_block_counts_inside_and_names_outside(tmp_path):
             "where": ["Table 1", "Table 1", "Fig 2", "Table 1", "Fig 3"],
             "quantity": ["mean test", "p", "deficit [%]", "mean train", "mean"],
             "published": ["750", "<0.05", "10-15", "870", "1400"],
-            "prediction": ["inside (700.0-800.0, n=10)", "9 of 10 on the published side",
-                           "outside (-6.0-4.6, n=10)", "inside (800.0-900.0, n=6)", "n < 3"],
+            "prediction": ["plausible draw (700.0-800.0, n=10)", "9 of 10 on the published side",
+                           "not a plausible draw (-6.0-4.6, n=10)",
+                           "uninformative (6 seeds) (300.0-1900.0, n=6)", "n < 3"],
         }
     ).to_csv(figures / "comparison.csv", index=False)  # fmt: skip
     few_seeds = {"where": ["Fig 3"], "quantity": ["mean"], "published": ["1400"],
@@ -86,8 +87,9 @@ def test_the_prediction_block_counts_inside_and_names_outside(tmp_path):
     pd.DataFrame(few_seeds).to_csv(figures / "reading_two" / "comparison.csv", index=False)
     (figures / "reading_one_tfww" / "comparison.csv").write_text("not read\n")
     assert blocks.BLOCKS["prediction"](tmp_path).splitlines() == [
-        "- `one`: inside for 2 of the 3 numbers with an interval (6-10 seeds); outside: "
-        "Fig 2: deficit [%], published 10-15, interval -6.0-4.6, n=10.",
+        "- `one`: of the 3 numbers with an interval (6-10 seeds), 1 a plausible draw, "
+        "1 uninformative; not a plausible draw: Fig 2: deficit [%], published 10-15, "
+        "interval -6.0-4.6, n=10.",
         "- `two`: no number has a prediction interval yet.",
     ]
 

@@ -13,7 +13,12 @@ from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.paper.comparison import Comparison, Row
-from neuroarm.studies.prediction.measure import MIN_SEEDS
+from neuroarm.studies.prediction.measure import (
+    MIN_SEEDS,
+    NOT_PLAUSIBLE,
+    PLAUSIBLE,
+    UNINFORMATIVE,
+)
 from neuroarm.studies.readings.holdout import holdout_ids, holdout_rows
 from neuroarm.studies.readings.measure import Reading, fit_claims, judge
 from neuroarm.task.schedule import TEST, TRAIN
@@ -248,7 +253,8 @@ def test_the_under_1000_rows_interval_is_the_same_on_every_build():
     row = Comparison({"fig3_learning_rate": {1e-3: condition}}, published(), 99, 0).claim_row(
         about, "fig3_learning_rate", 1e-3
     )
-    assert MIN_SEEDS <= 3 and row.prediction.split()[0] in ("inside", "outside")
+    assert MIN_SEEDS <= 3
+    assert row.prediction.startswith((PLAUSIBLE, NOT_PLAUSIBLE, UNINFORMATIVE)), row.prediction
 
 
 def test_the_tie_break_logs_every_positive_mean_and_leaves_out_the_others():

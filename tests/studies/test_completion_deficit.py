@@ -109,9 +109,11 @@ def test_three_seeds_pool_their_tasks_and_give_each_seeds_verdict():
     assert (got.ours, got.verdict) == ("8.3", v.REPRODUCED)
     assert got.seeds == "2/3 reproduced"
     assert got.spread == "8.3 ± 7.6"
-    # the 95% prediction interval for a new seed: 8.33 +- t(0.975, 2) 7.64 sqrt(1 + 1/3)
-    # = 8.33 +- 4.303 x 7.64 x 1.155 = 8.33 +- 37.95; the published 10-15 (centre 12.5) is in
-    assert got.prediction == "inside (-29.6-46.3, n=3)"
+    # the 95% prediction interval for a new seed, on y = ln(1 - d/100) (the ratios 0.85,
+    # 0.90, 1): mean -0.08929, sd 0.08244; -0.08929 +- t(0.975, 2) 0.08244 sqrt(1 + 1/3)
+    # = -0.08929 +- 4.303 x 0.08244 x 1.155 = -0.08929 +- 0.4096, back by d = 100 (1 - e^y):
+    # -37.8 to 39.3, 77 points wide (informative); the published centre 12.5 is in
+    assert got.prediction == "plausible draw (-37.8-39.3, n=3)"
     assert got.where == "text on Fig 2"
 
 
@@ -198,15 +200,26 @@ def _with_unpaired(unpaired, large: dict[int, tuple[int, int]]):
 @pytest.mark.parametrize(
     ("small", "large", "cell"),
     [
-        # deficits 10, 12, 14 (45, 44, 43 of 100 against 50 of 100): mean 12, sd 2;
-        # 12 +- t(0.975, 2) x 2 x sqrt(4/3) = 12 +- 4.3027 x 2.3094 = 12 +- 9.94; 12.5 inside
-        ({0: (45, 100), 1: (44, 100), 2: (43, 100)}, (50, 100), "inside (2.1-21.9, n=3)"),
-        # deficits 0, 1, 2 (100, 99, 98 of 200 against 100 of 200): 1 +- 4.97; 12.5 outside
-        ({0: (100, 200), 1: (99, 200), 2: (98, 200)}, (100, 200), "outside (-4.0-6.0, n=3)"),
+        # on y = ln(1 - d/100), back by d = 100 (1 - e^y), t(0.975, 2) = 4.3027:
+        # deficits 10, 12, 14 (45, 44, 43 of 100 against 50 of 100): y mean -0.12801, sd
+        # 0.02273, half-width 4.3027 x 0.02273 x sqrt(4/3) = 0.11294; 1.5-21.4, 12.5 inside
+        ({0: (45, 100), 1: (44, 100), 2: (43, 100)}, (50, 100), "plausible draw (1.5-21.4, n=3)"),
+        # deficits 0, 1, 2 (100, 99, 98 of 200 against 100 of 200): -0.01008 +- 0.05019;
+        # -4.1-5.8, 12.5 outside
+        (
+            {0: (100, 200), 1: (99, 200), 2: (98, 200)},
+            (100, 200),
+            "not a plausible draw (-4.1-5.8, n=3)",
+        ),
         # just inside and just outside at the published centre, 12.5: deficits 7, 8, 9
-        # give 8 +- 4.97, up to 12.97; deficits 6, 7, 8 give 7 +- 4.97, up to 11.97
-        ({0: (93, 200), 1: (92, 200), 2: (91, 200)}, (100, 200), "inside (3.0-13.0, n=3)"),
-        ({0: (94, 200), 1: (93, 200), 2: (92, 200)}, (100, 200), "outside (2.0-12.0, n=3)"),
+        # give -0.08342 +- 0.05401, up to 12.8; deficits 6, 7, 8 give -0.07261 +- 0.05342,
+        # up to 11.8
+        ({0: (93, 200), 1: (92, 200), 2: (91, 200)}, (100, 200), "plausible draw (2.9-12.8, n=3)"),
+        (
+            {0: (94, 200), 1: (93, 200), 2: (92, 200)},
+            (100, 200),
+            "not a plausible draw (1.9-11.8, n=3)",
+        ),
         ({0: (45, 100), 1: (44, 100)}, (50, 100), "n < 3"),  # two draws: no interval
     ],
 )

@@ -237,8 +237,10 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
 
 
 @pytest.mark.reports
-def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_root, tmp_path):
-    """jobs=2 (two processes) against jobs=1: the same files, byte for byte."""
+def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_root, tmp_path_factory):
+    """jobs=2 (two processes) against jobs=1: the same files, byte for byte (written
+    outside the results root, whose listing the sources files hold)."""
+    tmp_path = tmp_path_factory.mktemp("outputs")
     outputs = {"outputs": ["paper", "readings"]}
     serial = build(analysis_settings(fig4_root, tmp_path / "serial", n_resamples=200, **outputs))
     build(analysis_settings(fig4_root, tmp_path / "parallel", n_resamples=200, jobs=2, **outputs))
@@ -308,8 +310,13 @@ def no_runs_build(tmp_path_factory):
 def test_build_with_no_runs_at_all(no_runs_build):
     out, written = no_runs_build
     # Figs 1-5, load sensitivity and 5 learning-curve sets (png + pdf: 22), Table 1 (3),
-    # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1)
-    assert len(written) == 29
+    # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1); and
+    # in sources/ a file per study built (paper, readings)
+    assert len([p for p in written if p.parent.name != "sources"]) == 29
+    assert {p.name for p in written if p.parent.name == "sources"} == {
+        "paper.json",
+        "readings.json",
+    }
     assert set(pd.read_csv(out / "comparison.csv").verdict) == {NOT_RUN}
 
 
@@ -405,7 +412,7 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(
 def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_path, monkeypatch):
     out = tmp_path / "out"
     build(analysis_settings(fig4_root, out, n_resamples=200, outputs=["paper"]))
-    stored = {p.name: p.read_bytes() for p in out.iterdir()}
+    stored = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
     def broken(*args, **kwargs):
         raise RuntimeError("simulated failure after the figures")
@@ -413,7 +420,7 @@ def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_p
     monkeypatch.setattr(paper, "comparison_markdown", broken)
     with pytest.raises(RuntimeError, match="simulated failure"):
         build(analysis_settings(fig4_root, out, n_resamples=200, seed=1, outputs=["paper"]))
-    assert {p.name: p.read_bytes() for p in out.iterdir()} == stored, "no file replaced"
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == stored, "none replaced"
 
 
 def test_a_pooled_match_that_most_seeds_miss_is_seeds_disagree(tmp_path):

@@ -7,6 +7,7 @@ from neuroarm.studies.paper.plain_words import (
     DIVERGES,
     INSIDE,
     OUTSIDE,
+    UNINFORMATIVE_WORDS,
     reading_line,
     reason,
     seed_count,
@@ -26,7 +27,7 @@ def row(id_, where, quantity, published, ours, verdict, seeds="", spread=None, p
             "prediction": prediction}  # fmt: skip
 
 
-def table1(verdicts, prediction="inside (1-2, n=3)"):
+def table1(verdicts, prediction="plausible draw (1-2, n=3)"):
     names = ["mean test [steps]", "mean training [steps]", "test 95% CI [steps]",
              "training 95% CI [steps]", "t-test p"]  # fmt: skip
     published = ["757.3", "714.1", "743.9-770.7", "671.5-756.6", ">0.05"]
@@ -47,14 +48,15 @@ def test_the_seeds_a_row_pools(seeds, n):
 @pytest.mark.parametrize(
     ("verdict", "prediction", "expected"),
     [
-        ("reproduced", "outside (1-2, n=3)", ""),  # reproduced: no reason, whatever else
-        ("not reproduced", "outside (1-2, n=3)", OUTSIDE),
-        ("not reproduced", "inside (1-2, n=3)", INSIDE),
-        ("direction only", "inside (1-2, n=3)", INSIDE),
-        ("seeds disagree", "outside (1-2, n=3)", OUTSIDE),
+        ("reproduced", "not a plausible draw (1-2, n=3)", ""),  # reproduced: no reason at all
+        ("not reproduced", "not a plausible draw (1-2, n=3)", OUTSIDE),
+        ("not reproduced", "plausible draw (1-2, n=3)", INSIDE),
+        ("direction only", "plausible draw (1-2, n=3)", INSIDE),
+        ("seeds disagree", "not a plausible draw (1-2, n=3)", OUTSIDE),
+        ("not reproduced", "uninformative (3 seeds) (1-2000, n=3)", UNINFORMATIVE_WORDS),
         ("not reproduced", "", ""),  # no interval: no clause
         ("diverged", "", DIVERGES),
-        ("not run yet", "outside (1-2, n=3)", ""),
+        ("not run yet", "not a plausible draw (1-2, n=3)", ""),
     ],
 )
 def test_the_reason_clause_by_hand(verdict, prediction, expected):
@@ -66,7 +68,8 @@ def test_the_reason_clause_by_hand(verdict, prediction, expected):
 def test_one_claim_one_line_in_words():
     frame = pd.DataFrame([
         row("fewer_tasks_2500", "text on Fig 2", "fewer tasks completed [%]", "10-15", "-0.6",
-            "not reproduced", "0/10 reproduced; s0: ...", "-0.7 ± 2.3", "outside (-6.0-4.6, n=10)"),
+            "not reproduced", "0/10 reproduced; s0: ...", "-0.7 ± 2.3",
+            "not a plausible draw (-6.0-4.6, n=10)"),
         row("lr_1e-3_steps", "text on Fig 3", "mean steps per task", "~1400.0",
             "test task 807, step 1920 (3 diverged)", "diverged"),
     ])  # fmt: skip
@@ -90,7 +93,7 @@ def test_table_1s_five_numbers_are_one_claim_reproduced_only_if_all_are():
         ": 4 of 5 numbers reproduced; the paper's values within what another draw of targets "
         "and network gives."
     )
-    outside = table1(["not reproduced"] * 5, prediction="outside (1-2, n=3)")
+    outside = table1(["not reproduced"] * 5, prediction="not a plausible draw (1-2, n=3)")
     line = summary_lines(pd.DataFrame(outside), CLAIMS)[0]
     assert line.endswith(
         ": 0 of 5 numbers reproduced; the paper's mean test, mean training, test 95% CI, "

@@ -19,7 +19,16 @@ import pandas as pd
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
 from neuroarm.studies.common.stats import PhaseComparison, compare_phases, mean_sd
-from neuroarm.studies.prediction.measure import Target, prediction_cell, unpaired_deficit_cell
+from neuroarm.studies.prediction.measure import (
+    P_VALUE,
+    PERCENT,
+    RELATIVE,
+    STEPS,
+    Scale,
+    Target,
+    prediction_cell,
+    unpaired_deficit_cell,
+)
 from neuroarm.task.schedule import TEST, TRAIN
 
 POOLED = -1  # the "seed" of the pooled tasks of all seeds
@@ -48,16 +57,16 @@ class Row:
 
 
 def claim_target(claim: dict) -> Target | None:
-    """What the prediction column compares a single-condition claim with: its value, 100%
-    timeouts for "every task at 2000", log10 p for a p value; None for a bound ("under N")
-    or a shape ("peak at 2000")."""
+    """What the prediction column compares a single-condition claim with: its value in
+    steps, 100% timeouts (of its phase's tasks) for "every task at 2000", a p value; None
+    for a bound ("under N") or a shape ("peak at 2000")."""
     kind, value = claim["kind"], claim.get("value")
     if kind in ("approx_mean", "mean"):
-        return Target(value)
+        return Target(value, STEPS)
     if kind == "all_timeouts":
-        return Target(100.0)
+        return Target(100.0, PERCENT, phase=claim.get("phase"))
     if kind == "p_below":
-        return Target(value, log=True)
+        return Target(value, P_VALUE)
     return None
 
 
@@ -147,8 +156,21 @@ class Comparison:
             if len(values) > 1:
                 row.spread = mean_sd(values, digits)
             judged = [e.judged_value for e in per_seed.values() if e.verdict != v.DIVERGED]
-            row.prediction = prediction_cell(judged, target)
+            scale = None if target is None else self.scale(target, exp, value)
+            row.prediction = prediction_cell(judged, target, scale)
         return row
+
+    def scale(self, target: Target, exp: str, value: Any) -> Scale:
+        """The bounded scale of ``target``'s quantity in one condition: steps in [1, the
+        runs' max_steps], a percentage of the fewest tasks any seed's counts."""
+        condition = self.study[exp][value]
+        if target.scale == STEPS:
+            return Scale(STEPS, max_steps=condition.max_steps)
+        if target.scale == PERCENT:  # the tasks the timeout rule counts
+            counted = [len(v.all_steps(self.measured(exp, value, s).tasks, target.phase))
+                       for s in condition.seeds]  # fmt: skip
+            return Scale(PERCENT, n_tasks=max(min(counted), 1))
+        return Scale(target.scale)
 
     def _disagree(self, pooled: str, n_reproduced: int, n_seeds: int) -> bool:
         """A pooled ``reproduced`` that most seeds do not share (with the rule on)."""
@@ -229,7 +251,7 @@ class Comparison:
                   f"speed-up test vs training [%], {n_targets} targets", "~15")  # fmt: skip
         rule = v.speedup_rule(claim["value"])
         return self.evaluate(
-            row, claim["experiment"], n_targets, rule, target=Target(claim["value"])
+            row, claim["experiment"], n_targets, rule, target=Target(claim["value"], RELATIVE)
         )
 
     def completion_deficit_row(self, claim: dict) -> Row:
@@ -275,7 +297,9 @@ class Comparison:
                 row.verdict = v.SEEDS_DISAGREE
             row.spread = mean_sd(per_seed, 1)
             centre = float(np.mean(claim["range"]))  # the published "10-15%"
-            row.prediction = prediction_cell(per_seed.tolist(), Target(centre))
+            row.prediction = prediction_cell(
+                per_seed.tolist(), Target(centre, RELATIVE), Scale(RELATIVE)
+            )
             unpaired = self.study.get(UNPAIRED.name, {}).get(small)
             if unpaired is not None:
                 row.prediction_unpaired = unpaired_deficit_cell(conditions[large], unpaired, centre)

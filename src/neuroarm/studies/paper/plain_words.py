@@ -6,10 +6,11 @@ claim of the paper, written from ``paper_figures/comparison.csv`` (the compariso
 Each line says what the paper says, what we measure (the seeds' mean ± standard
 deviation, and how many seeds), the verdict in words and, where a number is not
 reproduced, the clause the records give for it, by the method's 95% prediction interval
-(``src/neuroarm/studies/prediction/prediction_rule.md``):
+(``src/neuroarm/studies/prediction/bounded_prediction_rule.md``):
 
-- the published value lies outside it: :data:`OUTSIDE`;
-- inside it: :data:`INSIDE`;
+- the published value is not a plausible draw (outside the interval): :data:`OUTSIDE`;
+- a plausible draw (inside it): :data:`INSIDE`;
+- the interval covers most of what the quantity can be: :data:`UNINFORMATIVE_WORDS`;
 - the runs diverged: :data:`DIVERGES`.
 
 A claim with several numbers (Table 1 at one target count: its means, CIs and p; the
@@ -36,9 +37,13 @@ from neuroarm.studies.common.reading_names import (
     map_of_reading,
     scaling_of_reading,
 )
+from neuroarm.studies.prediction.measure import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 
 OUTSIDE = "the paper's value is further from ours than another draw of targets and network goes"
 INSIDE = "the paper's value is within what another draw of targets and network gives"
+UNINFORMATIVE_WORDS = (
+    "too few seeds to say whether another draw of targets and network could give it"
+)
 DIVERGES = "the network's weights blow up"
 IN_WORDS = {
     v.REPRODUCED: "reproduced",
@@ -67,10 +72,12 @@ def reason(row: pd.Series) -> str:
         return DIVERGES
     prediction = row.get("prediction")
     prediction = prediction if isinstance(prediction, str) else ""
-    if prediction.startswith("outside"):
+    if prediction.startswith(NOT_PLAUSIBLE):
         return OUTSIDE
-    if prediction.startswith("inside"):
+    if prediction.startswith(PLAUSIBLE):
         return INSIDE
+    if prediction.startswith(UNINFORMATIVE):
+        return UNINFORMATIVE_WORDS
     return ""
 
 

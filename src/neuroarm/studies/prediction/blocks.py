@@ -9,13 +9,15 @@ from omegaconf import OmegaConf
 
 from neuroarm.studies.common.reading_names import SPEC_LEVELS, map_of_reading
 from neuroarm.studies.common.settings import reading_folders
+from neuroarm.studies.prediction.measure import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 
 
 def prediction(root: Path) -> str:
     """The prediction column of each comparison of a reading on the reference's input map
-    (prediction_rule.md) in a line: how many published values lie inside the method's 95%
-    prediction interval, and which lie outside it, with the seeds the interval rests on;
-    then Fig 2's deficit from unpaired draws (prediction_unpaired_rule.md), where run."""
+    (bounded_prediction_rule.md) in a line: of the published values with an interval, how
+    many are a plausible draw of the method, how many are not (named, with the interval)
+    and how many intervals are uninformative, with the seeds they rest on; then Fig 2's
+    deficit from unpaired draws (prediction_unpaired_rule.md), where run."""
     figures = root / "paper_figures"
     names = OmegaConf.load(root / "conf" / "analysis.yaml").paper_readings
     lines = []
@@ -25,21 +27,25 @@ def prediction(root: Path) -> str:
             continue
         rows = pd.read_csv(path)
         column = rows.prediction.fillna("")
-        judged = rows[column.str.match(r"(inside|outside) \(")]
+        words = rf"({PLAUSIBLE}|{NOT_PLAUSIBLE}|{UNINFORMATIVE} \(\d+ seeds\)) \("
+        judged = rows[column.str.match(words)]
         if judged.empty:
             lines.append(f"- `{key}`: no number has a prediction interval yet.")
             continue
         seeds = judged.prediction.str.extract(r"n=(\d+)")[0].astype(int)
-        outside = judged[judged.prediction.str.startswith("outside")]
+        outside = judged[judged.prediction.str.startswith(NOT_PLAUSIBLE)]
+        vague = judged.prediction.str.startswith(UNINFORMATIVE).sum()
         named = "; ".join(
             f"{r.where}: {r.quantity}, published {r.published}, "
-            f"interval {r.prediction.removeprefix('outside (').removesuffix(')')}"
+            f"interval {r.prediction.removeprefix(NOT_PLAUSIBLE + ' (').removesuffix(')')}"
             for r in outside.itertuples()
         )
+        plausible = len(judged) - len(outside) - vague
         lines.append(
-            f"- `{key}`: inside for {len(judged) - len(outside)} of the {len(judged)} numbers "
-            f"with an interval ({seeds.min()}-{seeds.max()} seeds)"
-            + (f"; outside: {named}." if named else "; none outside.")
+            f"- `{key}`: of the {len(judged)} numbers with an interval "
+            f"({seeds.min()}-{seeds.max()} seeds), {plausible} a plausible draw, "
+            f"{vague} uninformative"
+            + (f"; not a plausible draw: {named}." if named else "; none not a plausible draw.")
             + unpaired_clause(rows)
         )
     return "\n".join(lines) + "\n" if lines else "No comparison yet.\n"

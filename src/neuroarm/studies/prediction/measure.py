@@ -1,15 +1,21 @@
-"""The method's 95% prediction interval for a new draw (``prediction_rule.md``).
+"""The method's 95% prediction interval for a new draw, on a bounded scale
+(``prediction_rule.md``, its interval replaced by ``bounded_prediction_rule.md``).
 
 Another question than the verdict's: not "does our number land near theirs?" but
 "could the published number have come from this method with another draw of the targets
 and the network?". From the per-seed values x_1 ... x_n of one number (each seed judged
-alone), the interval for one new draw is
+alone), each moved to an unbounded scale y = f(x) (:class:`Scale`), the interval for one
+new draw is
 
-    mean(x) ± t(0.975, n - 1) sd(x) sqrt(1 + 1/n)         (sd with n - 1)
+    f⁻¹( mean(y) ± t(0.975, n - 1) sd(y) sqrt(1 + 1/n) )        (sd with n - 1)
 
-on log10 for a p value. A published p given as a class (``<0.05``) is instead answered by
-how many seeds fall on its side. Fig 2's deficit has a second interval, from draws whose
-2500- and 5000-neuron runs do not share their targets (:func:`unpaired_deficit_cell`).
+so no end leaves what the quantity can be: steps in [1, M], a percentage of tasks in
+[0, 100], a relative difference below 100%, a p value in [0, 1]. An interval that covers
+most of that range is ``uninformative (n seeds)`` and counts neither way; otherwise the
+published value is a ``plausible draw`` (inside) or ``not a plausible draw``. A
+published p given as a class (``<0.05``) is instead answered by how many seeds fall on
+its side. Fig 2's deficit has a second interval, from draws whose 2500- and 5000-neuron
+runs do not share their targets (:func:`unpaired_deficit_cell`).
 """
 
 from __future__ import annotations
@@ -26,31 +32,123 @@ from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.stats import CONFIDENCE, Estimate
 
 MIN_SEEDS = 3
+PLAUSIBLE = "plausible draw"
+NOT_PLAUSIBLE = "not a plausible draw"
+UNINFORMATIVE = "uninformative"
+STEPS, PERCENT, RELATIVE, P_VALUE = "steps", "percent", "relative", "p"
+SCALES = (STEPS, PERCENT, RELATIVE, P_VALUE)
+MIN_RATIO = 1e-6  # a relative difference's ratio is held at >= this
+P_RANGE = (1e-300, 1 - 1e-12)  # a p value is held in this range
+# uninformative: an interval at least this wide (steps: this fraction of [1, M]; a
+# percentage or a relative difference: these percentage points), or for p, one holding both
+UNINFORMATIVE_STEPS_FRACTION = 0.5
+UNINFORMATIVE_PERCENT_POINTS = 50.0
+UNINFORMATIVE_RELATIVE_POINTS = 100.0
+UNINFORMATIVE_P = (0.001, 0.5)
 
 
 @dataclass(frozen=True)
 class Target:
-    """What a published number is, for the prediction column: a value (``log``: compared
-    on log10, a p value), a p class (``"<0.05"``), or nothing to predict (a bound)."""
+    """What a published number is, for the prediction column: a value on its ``scale``
+    (one of :data:`SCALES`; a percentage's ``phase`` names the tasks it counts, None for
+    both phases), a p class (``"<0.05"``), or nothing to predict (a bound)."""
 
     value: float | None = None
-    log: bool = False
+    scale: str = STEPS
     p_class: str | None = None
+    phase: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.scale not in SCALES:
+            raise ValueError(f"scale {self.scale!r} is none of {SCALES}")
 
 
-def prediction_interval(values: list[float]) -> Estimate | None:
-    """The 95% prediction interval for one new value (None below MIN_SEEDS values)."""
+@dataclass(frozen=True)
+class Scale:
+    """The unbounded scale y = f(x) of one quantity (``bounded_prediction_rule.md``):
+
+    - steps in [1, M]: y = logit((x - 1)/(M - 1)), the fraction held in [h, 1 - h] with
+      h = 0.5/(M - 1), half a step (``max_steps`` = M);
+    - a percentage of N tasks: y = logit(x/100), held in [h, 1 - h], h = 0.5/N;
+    - a relative difference x [%] = 100 (1 - ratio): y = log(1 - x/100), the ratio held
+      at >= :data:`MIN_RATIO`;
+    - a p value: y = log10(p/(1 - p)), p held in :data:`P_RANGE`.
+    """
+
+    kind: str
+    max_steps: int | None = None
+    n_tasks: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind == STEPS and (self.max_steps is None or self.max_steps < 2):
+            raise ValueError(f"steps need max_steps >= 2, not {self.max_steps}")
+        if self.kind == PERCENT and (self.n_tasks is None or self.n_tasks < 1):
+            raise ValueError(f"a percentage needs the tasks it counts, not {self.n_tasks}")
+
+    def to(self, x: float) -> float:
+        if self.kind == STEPS:
+            h = 0.5 / (self.max_steps - 1)
+            return _logit(min(max((x - 1) / (self.max_steps - 1), h), 1 - h))
+        if self.kind == PERCENT:
+            h = 0.5 / self.n_tasks
+            return _logit(min(max(x / 100, h), 1 - h))
+        if self.kind == RELATIVE:
+            return math.log(max(1 - x / 100, MIN_RATIO))
+        p = min(max(x, P_RANGE[0]), P_RANGE[1])
+        return math.log10(p / (1 - p))
+
+    def back(self, y: float) -> float:
+        if self.kind == STEPS:
+            return 1 + (self.max_steps - 1) * _expit(y)
+        if self.kind == PERCENT:
+            return 100 * _expit(y)
+        if self.kind == RELATIVE:
+            return 100 * (1 - math.exp(y))
+        return 1 / (1 + 10 ** (-y))
+
+    def uninformative(self, low: float, high: float) -> bool:
+        """Whether the interval [low, high] covers most of what the quantity can be."""
+        if self.kind == STEPS:
+            return high - low >= UNINFORMATIVE_STEPS_FRACTION * (self.max_steps - 1)
+        if self.kind == PERCENT:
+            return high - low >= UNINFORMATIVE_PERCENT_POINTS
+        if self.kind == RELATIVE:
+            return high - low >= UNINFORMATIVE_RELATIVE_POINTS
+        return all(low <= p <= high for p in UNINFORMATIVE_P)
+
+    def shown(self, x: float) -> str:
+        return f"{x:.3g}" if self.kind == P_VALUE else f"{x:.1f}"
+
+
+def _logit(f: float) -> float:
+    return math.log(f / (1 - f))
+
+
+def _expit(y: float) -> float:
+    return 1 / (1 + math.exp(-y)) if y >= 0 else math.exp(y) / (1 + math.exp(y))
+
+
+def prediction_interval(values: list[float], scale: Scale | None = None) -> Estimate | None:
+    """The 95% prediction interval for one new value, computed on ``scale`` and moved
+    back (None below MIN_SEEDS values; no scale: on the values as they are)."""
     x = np.asarray([v for v in values if np.isfinite(v)], dtype=float)
     n = len(x)
     if n < MIN_SEEDS:
         return None
-    mean = float(x.mean())
-    half = stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1) * x.std(ddof=1) * math.sqrt(1 + 1 / n)
-    return Estimate(mean, mean - half, mean + half)
+    y = x if scale is None else np.array([scale.to(float(v)) for v in x])
+    mean = float(y.mean())
+    half = stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1) * y.std(ddof=1) * math.sqrt(1 + 1 / n)
+    if scale is None:
+        return Estimate(mean, mean - half, mean + half)
+    low, high = sorted((scale.back(mean - half), scale.back(mean + half)))  # f may fall
+    return Estimate(scale.back(mean), low, high)
 
 
-def prediction_cell(values: list[float], target: Target | None) -> str:
-    """The comparison's ``prediction`` cell for one number's per-seed values."""
+def prediction_cell(values: list[float], target: Target | None, scale: Scale | None) -> str:
+    """The comparison's ``prediction`` cell for one number's per-seed values:
+    ``plausible draw (low-high, n=3)``, ``not a plausible draw (...)``,
+    ``uninformative (3 seeds) (...)``, ``k of n on the published side`` (a p class),
+    ``n < 3``, or empty (nothing to predict)."""
     if target is None or (target.value is None and target.p_class is None):
         return ""
     finite = [v for v in values if np.isfinite(v)]
@@ -59,23 +157,14 @@ def prediction_cell(values: list[float], target: Target | None) -> str:
         below = target.p_class.startswith("<")
         k = sum((p < 0.05) == below for p in finite)
         return f"{k} of {n} on the published side"
-    if n < MIN_SEEDS:
-        return f"n < {MIN_SEEDS}"
-    if target.log:
-        finite = [math.log10(v) for v in finite if v > 0]
-        published = math.log10(target.value)
-    else:
-        published = target.value
-    interval = prediction_interval(finite)
+    interval = prediction_interval(finite, scale)
     if interval is None:
         return f"n < {MIN_SEEDS}"
-    where = "inside" if interval.contains(published) else "outside"
-    shown = (
-        f"10^{interval.low:.2f}-10^{interval.high:.2f}"
-        if target.log
-        else f"{interval.low:.1f}-{interval.high:.1f}"
-    )
-    return f"{where} ({shown}, n={len(finite)})"
+    shown = f"({scale.shown(interval.low)}-{scale.shown(interval.high)}, n={n})"
+    if scale.uninformative(interval.low, interval.high):
+        return f"{UNINFORMATIVE} ({n} seeds) {shown}"
+    where = PLAUSIBLE if interval.contains(target.value) else NOT_PLAUSIBLE
+    return f"{where} {shown}"
 
 
 def completion_rate(tasks: pd.DataFrame) -> float:
@@ -102,7 +191,7 @@ def unpaired_deficit_cell(large: ConditionRuns, unpaired: ConditionRuns, centre:
         c_large = completion_rate(large.tasks(seed))
         c_small = completion_rate(unpaired.tasks(seed))
         draws.append(100.0 * (c_large - c_small) / c_large if c_large else float("nan"))
-    cell = prediction_cell(draws, Target(centre))
+    cell = prediction_cell(draws, Target(centre, RELATIVE), Scale(RELATIVE))
     if left_out:
         cell += "; diverged, left out: seed " + ", ".join(str(s) for s in left_out)
     return cell
