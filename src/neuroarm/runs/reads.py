@@ -51,14 +51,16 @@ def noting() -> bool:
     return bool(_ACTIVE)
 
 
-def note_file(path: Path, content: bytes | None = None) -> None:
-    """Note ``path`` as read; ``content``: its bytes where the reader already holds them."""
+def note_file(path: Path, content: bytes | None = None, digest: str | None = None) -> None:
+    """Note ``path`` as read; ``content`` (its bytes) or ``digest`` (their SHA-256), where
+    the reader already holds them."""
     if not _ACTIVE:
         return
     name = shown(path)
     if all(name in log.files for log in _ACTIVE):
         return
-    digest = hashlib.sha256(Path(path).read_bytes() if content is None else content).hexdigest()
+    if digest is None:
+        digest = hashlib.sha256(Path(path).read_bytes() if content is None else content).hexdigest()
     for log in _ACTIVE:
         log.files[name] = digest
 

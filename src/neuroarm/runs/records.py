@@ -28,6 +28,8 @@ This module describes the files and reads them; :mod:`neuroarm.runs.recorder` wr
 
 from __future__ import annotations
 
+import hashlib
+import io
 import json
 import logging
 import math
@@ -40,7 +42,7 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.adaptation.activity import COLUMNS as ACTIVITY_COLUMNS
-from neuroarm.runs import reads, schema
+from neuroarm.runs import parsed_cache, reads, schema
 from neuroarm.runs.saturation import SATURATION_COLUMNS
 
 logger = logging.getLogger(__name__)
@@ -59,6 +61,8 @@ STATUS_DIVERGED = "diverged"
 FINAL_STATUSES = (STATUS_COMPLETE, STATUS_DIVERGED)
 RUN_PLOTS = ("learning_curve.png", "paths.png")
 RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)  # any of them: a record is there
+# what a kept parse of a record file also depends on: this reader, the schema, the libraries
+_READER_KEY = parsed_cache.code_key(Path(__file__), Path(schema.__file__))
 
 
 @dataclass(frozen=True)
@@ -169,10 +173,14 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
 
 
 def read_config(run_dir: Path) -> DictConfig:
-    """A record's ``config.yaml`` as OmegaConf loads it (noted by :mod:`neuroarm.runs.reads`)."""
+    """A record's ``config.yaml`` as OmegaConf loads it, parsed once per content
+    (:mod:`neuroarm.runs.parsed_cache`) and noted by :mod:`neuroarm.runs.reads`."""
     path = Path(run_dir) / CONFIG_FILE
-    reads.note_file(path)
-    return OmegaConf.load(path)
+    content = path.read_bytes()
+    digest = hashlib.sha256(content).hexdigest()
+    reads.note_file(path, digest=digest)
+    key = f"{digest[:32]}-{_READER_KEY}"
+    return parsed_cache.kept("configs", key, lambda: OmegaConf.load(io.StringIO(content.decode())))
 
 
 METADATA_MISSING = "is missing"  # metadata_problem's word for a record without the file
@@ -209,8 +217,22 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     exists (a finished record whose table was lost: the committed layout keeps no log),
     the table cannot be read (truncated, not parquet), or it breaks the schema (a NaN,
     negative or repeated task, a gap, phases out of order)."""
-    source, tasks = _read_tasks(Path(run_dir))
-    max_steps = schema.max_steps_in(Path(run_dir) / CONFIG_FILE)
+    run_dir = Path(run_dir)
+    max_steps = schema.max_steps_in(run_dir / CONFIG_FILE)
+    table = run_dir / TASKS_TABLE
+    if not table.exists():  # a live log grows: read and checked every time
+        return _checked(run_dir, max_steps)
+    content = table.read_bytes()
+    digest = hashlib.sha256(content).hexdigest()
+    reads.note_file(table, digest=digest)
+    key = f"{digest[:32]}-{max_steps}-{_READER_KEY}"
+    return parsed_cache.kept("tasks", key, lambda: _checked(run_dir, max_steps, content))
+
+
+def _checked(run_dir: Path, max_steps: int | None, content: bytes | None = None) -> pd.DataFrame:
+    """The task table read (from ``content``, the table's bytes, where given) and checked
+    against the schema; DamagedRecord where it breaks it."""
+    source, tasks = _read_tasks(run_dir, content)
     if (problem := schema.checked_problem(source, tasks, max_steps)) is not None:
         raise DamagedRecord(f"{source}: {problem}; repair it, or rerun with force=true")
     return tasks
@@ -227,13 +249,16 @@ def table_problem_of(run_dir: Path) -> str | None:
     return schema.checked_problem(source, lambda: _read_tasks(run_dir)[1], max_steps)
 
 
-def _read_tasks(run_dir: Path) -> tuple[Path, pd.DataFrame]:
-    """(the file read, the task table with every column a record has held)."""
+def _read_tasks(run_dir: Path, content: bytes | None = None) -> tuple[Path, pd.DataFrame]:
+    """(the file read, the task table with every column a record has held); ``content``:
+    the table's bytes, where the caller has read them."""
     table = run_dir / TASKS_TABLE
     if table.exists():
-        reads.note_file(table)
+        if content is None:
+            content = table.read_bytes()
+            reads.note_file(table, content)
         try:
-            tasks = pd.read_parquet(table)
+            tasks = pd.read_parquet(io.BytesIO(content))
         except (OSError, ValueError) as error:  # ArrowInvalid is a ValueError
             first = str(error).strip().splitlines()[0] if str(error).strip() else "unreadable"
             raise DamagedRecord(
