@@ -63,6 +63,10 @@ RUN_PLOTS = ("learning_curve.png", "paths.png")
 RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)  # any of them: a record is there
 # what a kept parse of a record file also depends on: this reader, the schema, the libraries
 _READER_KEY = parsed_cache.code_key(Path(__file__), Path(schema.__file__))
+# the configs read_config gave in this process, by content; each one's id -> its digest
+# (held for the process, so no id is reused by another object)
+_CONFIGS: dict[str, DictConfig] = {}
+_DIGESTS: dict[int, str] = {}
 
 
 @dataclass(frozen=True)
@@ -174,13 +178,27 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
 
 def read_config(run_dir: Path) -> DictConfig:
     """A record's ``config.yaml`` as OmegaConf loads it, parsed once per content
-    (:mod:`neuroarm.runs.parsed_cache`) and noted by :mod:`neuroarm.runs.reads`."""
+    (:mod:`neuroarm.runs.parsed_cache`) and noted by :mod:`neuroarm.runs.reads`. It is
+    read-only: one object per content serves every reader in the process."""
     path = Path(run_dir) / CONFIG_FILE
     content = path.read_bytes()
     digest = hashlib.sha256(content).hexdigest()
     reads.note_file(path, digest=digest)
-    key = f"{digest[:32]}-{_READER_KEY}"
-    return parsed_cache.kept("configs", key, lambda: OmegaConf.load(io.StringIO(content.decode())))
+    if digest not in _CONFIGS:
+        key = f"{digest[:32]}-{_READER_KEY}"
+        cfg = parsed_cache.kept(
+            "configs", key, lambda: OmegaConf.load(io.StringIO(content.decode()))
+        )
+        OmegaConf.set_readonly(cfg, True)  # shared by every reader in this process
+        _CONFIGS[digest], _DIGESTS[id(cfg)] = cfg, digest
+    return _CONFIGS[digest]
+
+
+def config_digest(cfg: Any) -> str | None:
+    """The SHA-256 of the ``config.yaml`` that :func:`read_config` gave ``cfg`` from (None
+    for any other config), so that what is derived from a record's config can be kept
+    by its content."""
+    return _DIGESTS.get(id(cfg))
 
 
 METADATA_MISSING = "is missing"  # metadata_problem's word for a record without the file

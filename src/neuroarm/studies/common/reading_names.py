@@ -15,6 +15,7 @@ import yaml
 from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.config.compose import CONF
+from neuroarm.runs.records import config_digest
 from neuroarm.studies.common.experiments import EXPERIMENTS
 
 
@@ -69,7 +70,20 @@ def region_words(perturbation: float, separation: float, box: float | None) -> s
 
 
 def factor_levels(cfg: Any) -> dict[str, Any]:
-    """The reading a run's config is under: one value per factor of the study."""
+    """The reading a run's config is under: one value per factor of the study (worked
+    out once per record's config in a process: :func:`~neuroarm.runs.records.config_digest`)."""
+    digest = config_digest(cfg)
+    if digest is None:
+        return _factor_levels(cfg)
+    if digest not in _LEVELS:
+        _LEVELS[digest] = _factor_levels(cfg)
+    return dict(_LEVELS[digest])
+
+
+_LEVELS: dict[str, dict[str, Any]] = {}  # a record config's digest -> its factor levels
+
+
+def _factor_levels(cfg: Any) -> dict[str, Any]:
     region = _region_key(cfg.arm.targets)
     c, a = cfg.controller, cfg.adaptation
     return {
