@@ -194,7 +194,7 @@ def read_config(run_dir: Path) -> DictConfig:
     return _CONFIGS[digest]
 
 
-def config_digest(cfg: Any) -> str | None:
+def record_config_digest(cfg: Any) -> str | None:
     """The SHA-256 of the ``config.yaml`` that :func:`read_config` gave ``cfg`` from (None
     for any other config), so that what is derived from a record's config can be kept
     by its content."""

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from omegaconf import OmegaConf
 from scipy import stats
 
 from neuroarm.config.digest import config_digest
@@ -55,8 +56,7 @@ MATTERS, SMALL, NONE = "the map matters", "small but real", "no difference detec
 
 def twin_dir(run_dir: Path) -> Path:
     """Where the ``tfww`` twin of the stored ``sct`` run ``run_dir`` is recorded."""
-    cfg = read_config(run_dir)
-    cfg.adaptation.input_map = "tfww"
+    cfg = OmegaConf.merge(read_config(run_dir), {"adaptation": {"input_map": "tfww"}})
     prefix = run_dir.name.rsplit("_", 1)[0]
     return run_dir.parent / f"{prefix}_{config_digest(cfg)}"
 
