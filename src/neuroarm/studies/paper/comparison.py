@@ -19,16 +19,8 @@ import pandas as pd
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
 from neuroarm.studies.common.stats import PhaseComparison, compare_phases, mean_sd
-from neuroarm.studies.prediction.measure import (
-    P_VALUE,
-    PERCENT,
-    RELATIVE,
-    STEPS,
-    Scale,
-    Target,
-    prediction_cell,
-    unpaired_deficit_cell,
-)
+from neuroarm.studies.prediction import measure as predict
+from neuroarm.studies.prediction.measure import Target, prediction_cell
 from neuroarm.task.schedule import TEST, TRAIN
 
 POOLED = -1  # the "seed" of the pooled tasks of all seeds
@@ -62,11 +54,11 @@ def claim_target(claim: dict) -> Target | None:
     for a bound ("under N") or a shape ("peak at 2000")."""
     kind, value = claim["kind"], claim.get("value")
     if kind in ("approx_mean", "mean"):
-        return Target(value, STEPS)
+        return Target(value, predict.STEPS)
     if kind == "all_timeouts":
-        return Target(100.0, PERCENT, phase=claim.get("phase"))
+        return Target(100.0, predict.PERCENT, phase=claim.get("phase"))
     if kind == "p_below":
-        return Target(value, P_VALUE)
+        return Target(value, predict.P_VALUE)
     return None
 
 
@@ -156,21 +148,12 @@ class Comparison:
             if len(values) > 1:
                 row.spread = mean_sd(values, digits)
             judged = [e.judged_value for e in per_seed.values() if e.verdict != v.DIVERGED]
-            scale = None if target is None else self.scale(target, exp, value)
+            phase = getattr(target, "phase", None)  # the tasks a timeout rate counts
+            counted = [len(v.all_steps(self.measured(exp, value, s).tasks, phase))
+                       for s in condition.seeds]  # fmt: skip
+            scale = target and predict.scale_of(target, condition.max_steps, counted)
             row.prediction = prediction_cell(judged, target, scale)
         return row
-
-    def scale(self, target: Target, exp: str, value: Any) -> Scale:
-        """The bounded scale of ``target``'s quantity in one condition: steps in [1, the
-        runs' max_steps], a percentage of the fewest tasks any seed's counts."""
-        condition = self.study[exp][value]
-        if target.scale == STEPS:
-            return Scale(STEPS, max_steps=condition.max_steps)
-        if target.scale == PERCENT:  # the tasks the timeout rule counts
-            counted = [len(v.all_steps(self.measured(exp, value, s).tasks, target.phase))
-                       for s in condition.seeds]  # fmt: skip
-            return Scale(PERCENT, n_tasks=max(min(counted), 1))
-        return Scale(target.scale)
 
     def _disagree(self, pooled: str, n_reproduced: int, n_seeds: int) -> bool:
         """A pooled ``reproduced`` that most seeds do not share (with the rule on)."""
@@ -250,9 +233,8 @@ class Comparison:
         row = Row(f"{claim['id']}_{n_targets}", claim["where"],
                   f"speed-up test vs training [%], {n_targets} targets", "~15")  # fmt: skip
         rule = v.speedup_rule(claim["value"])
-        return self.evaluate(
-            row, claim["experiment"], n_targets, rule, target=Target(claim["value"], RELATIVE)
-        )
+        speedup = Target(claim["value"], predict.RELATIVE)
+        return self.evaluate(row, claim["experiment"], n_targets, rule, target=speedup)
 
     def completion_deficit_row(self, claim: dict) -> Row:
         """Fig 2: how many fewer tasks the smaller ensembles complete [%]."""
@@ -298,11 +280,12 @@ class Comparison:
             row.spread = mean_sd(per_seed, 1)
             centre = float(np.mean(claim["range"]))  # the published "10-15%"
             row.prediction = prediction_cell(
-                per_seed.tolist(), Target(centre, RELATIVE), Scale(RELATIVE)
+                per_seed.tolist(), Target(centre, predict.RELATIVE), predict.Scale(predict.RELATIVE)
             )
             unpaired = self.study.get(UNPAIRED.name, {}).get(small)
             if unpaired is not None:
-                row.prediction_unpaired = unpaired_deficit_cell(conditions[large], unpaired, centre)
+                unpaired_cell = predict.unpaired_deficit_cell(conditions[large], unpaired, centre)
+                row.prediction_unpaired = unpaired_cell
         return row
 
     def rows(self) -> list[Row]:

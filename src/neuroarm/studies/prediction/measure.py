@@ -120,6 +120,17 @@ class Scale:
         return f"{x:.3g}" if self.kind == P_VALUE else f"{x:.1f}"
 
 
+def scale_of(target: Target, max_steps: int, counted: list[int]) -> Scale:
+    """The bounded scale of ``target``'s quantity in one condition: steps in [1, the runs'
+    ``max_steps``], a percentage of the fewest tasks any seed's counts (``counted``, one
+    count per seed), or the target's own kind."""
+    if target.scale == STEPS:
+        return Scale(STEPS, max_steps=max_steps)
+    if target.scale == PERCENT:
+        return Scale(PERCENT, n_tasks=max(min(counted, default=1), 1))
+    return Scale(target.scale)
+
+
 def _logit(f: float) -> float:
     return math.log(f / (1 - f))
 
