@@ -53,7 +53,8 @@ import neuroarm.config.schema  # noqa: F401  (registers the schemas)
 from neuroarm.config.digest import outcome_digest
 from neuroarm.config.validation import training_cycles
 from neuroarm.runs.build import run_dir_of
-from neuroarm.runs.records import FINAL_STATUSES, find_runs, load_tasks, read_metadata
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import FINAL_STATUSES, load_tasks, read_metadata
 from neuroarm.runs.reuse import stored_outcome
 from neuroarm.sweep import sweep_points
 

@@ -294,7 +294,7 @@ def test_a_moved_path_or_module_is_found(tmp_path):
     page = tmp_path / "stale.md"
     page.write_text(
         "see `tests/adaptation/test_kernel_passes.py` and `neuroarm.runs.nowhere`, "
-        "not `tests/benchmarking/test_kernel_passes.py` or `neuroarm.runs.records.find_runs`\n"
+        "not `tests/benchmarking/test_kernel_passes.py` or `neuroarm.runs.listing.find_runs`\n"
     )
     assert stale_names([page]) == [
         "stale.md:1: tests/adaptation/test_kernel_passes.py",

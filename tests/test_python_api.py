@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import neuroarm
-from neuroarm.runs.records import find_runs, load_tasks, read_metadata
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.runs.same_tasks import task_differences
 
 ROOT = Path(__file__).resolve().parents[1]

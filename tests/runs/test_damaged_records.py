@@ -14,8 +14,9 @@ from test_runner import run_cli
 
 from neuroarm.config.validation import ConfigError
 from neuroarm.runs import runner
+from neuroarm.runs.listing import find_runs
 from neuroarm.runs.lock import run_lock
-from neuroarm.runs.records import CONFIG_FILE, TASKS_LOG, TASKS_TABLE, DamagedRecord, find_runs
+from neuroarm.runs.records import CONFIG_FILE, TASKS_LOG, TASKS_TABLE, DamagedRecord
 from neuroarm.runs.runner import run
 from neuroarm.runs.size import MAX_STEPS_PER_TASK, MAX_TASKS, refuse_huge
 from neuroarm.studies.common.staging import STAGING, remove_dead_staging

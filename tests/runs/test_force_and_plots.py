@@ -12,7 +12,8 @@ import neuroarm.runs.execute
 from neuroarm.api import write_plots
 from neuroarm.runs import replacement
 from neuroarm.runs.damage import damaged_records
-from neuroarm.runs.records import RUN_PLOTS, find_runs, load_tasks, read_metadata
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import RUN_PLOTS, load_tasks, read_metadata
 from neuroarm.runs.runner import run
 from neuroarm.studies.common.catalogue import catalogue
 

@@ -9,7 +9,8 @@ import pytest
 from conftest import CONF_DIR, ROOT, TINY
 from hydra import compose, initialize_config_dir
 
-from neuroarm.runs.records import find_runs, read_metadata
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import read_metadata
 
 SHARE_OF_CORES = max(1, len(os.sched_getaffinity(0)) // 2)
 

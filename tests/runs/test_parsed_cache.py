@@ -8,13 +8,8 @@ from omegaconf import OmegaConf
 from synthetic import task_table
 
 from neuroarm.runs import parsed_cache
-from neuroarm.runs.records import (
-    CONFIG_FILE,
-    TASKS_TABLE,
-    DamagedRecord,
-    load_tasks,
-    read_config,
-)
+from neuroarm.runs.record_configs import read_config
+from neuroarm.runs.records import CONFIG_FILE, TASKS_TABLE, DamagedRecord, load_tasks
 
 CONFIG = "seed: 3\nlearning_rate: 5.0e-05\ntask: {max_steps: 2000}\narm: {joints: [0, 1]}\n"
 

@@ -14,13 +14,8 @@ from conftest import ROOT, TINY
 
 from neuroarm.api import write_plots
 from neuroarm.config.digest import outcome_digest
-from neuroarm.runs.records import (
-    SATURATION_COLUMNS,
-    TASK_COLUMNS,
-    find_runs,
-    load_tasks,
-    read_metadata,
-)
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import SATURATION_COLUMNS, TASK_COLUMNS, load_tasks, read_metadata
 from neuroarm.runs.runner import FINISHED, REUSED, planned, run
 from neuroarm.startup import was_interrupted
 from neuroarm.studies.common.summary import summarize_runs

@@ -12,7 +12,9 @@ from conftest import ROOT, analysis_settings
 from test_paper import normal_steps, write_run
 
 from neuroarm.runs import reads
-from neuroarm.runs.records import load_tasks, read_config, read_metadata, record_dirs
+from neuroarm.runs.listing import record_dirs
+from neuroarm.runs.record_configs import read_config
+from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies import registry, sources
 from neuroarm.studies.registry import build
 

@@ -10,6 +10,7 @@ import pyarrow.parquet as pq
 import yaml
 
 from neuroarm.runs import schema
+from neuroarm.runs.listing import record_dirs
 from neuroarm.runs.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
@@ -19,7 +20,6 @@ from neuroarm.runs.records import (
     DamagedRecord,
     holds_record,
     metadata_problem,
-    record_dirs,
     table_problem_of,
 )
 

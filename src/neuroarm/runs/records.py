@@ -1,4 +1,6 @@
-"""Run records on disk: what one run wrote, and how later stages find all runs.
+"""Run records on disk: what one run wrote, and how its files are read (later stages
+find the records with :mod:`neuroarm.runs.listing`; a config is read by
+:mod:`neuroarm.runs.record_configs`).
 
 A run directory ``<results_root>/<experiment_name>/<run_name>/`` holds
 
@@ -39,7 +41,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
-from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.adaptation.activity import COLUMNS as ACTIVITY_COLUMNS
 from neuroarm.runs import parsed_cache, reads, schema
@@ -63,10 +64,6 @@ RUN_PLOTS = ("learning_curve.png", "paths.png")
 RECORD_FILES = (CONFIG_FILE, METADATA_FILE, TASKS_TABLE)  # any of them: a record is there
 # what a kept parse of a record file also depends on: this reader, the schema, the libraries
 _READER_KEY = parsed_cache.code_key(Path(__file__), Path(schema.__file__))
-# the configs read_config gave in this process, by content; each one's id -> its digest
-# (held for the process, so no id is reused by another object)
-_CONFIGS: dict[str, DictConfig] = {}
-_DIGESTS: dict[int, str] = {}
 
 
 @dataclass(frozen=True)
@@ -174,31 +171,6 @@ def read_metadata(run_dir: Path) -> dict[str, Any]:
     content = (Path(run_dir) / METADATA_FILE).read_bytes()
     reads.note_file(Path(run_dir) / METADATA_FILE, content)
     return json.loads(content)
-
-
-def read_config(run_dir: Path) -> DictConfig:
-    """A record's ``config.yaml`` as OmegaConf loads it, parsed once per content
-    (:mod:`neuroarm.runs.parsed_cache`) and noted by :mod:`neuroarm.runs.reads`. It is
-    read-only: one object per content serves every reader in the process."""
-    path = Path(run_dir) / CONFIG_FILE
-    content = path.read_bytes()
-    digest = hashlib.sha256(content).hexdigest()
-    reads.note_file(path, digest=digest)
-    if digest not in _CONFIGS:
-        key = f"{digest[:32]}-{_READER_KEY}"
-        cfg = parsed_cache.kept(
-            "configs", key, lambda: OmegaConf.load(io.StringIO(content.decode()))
-        )
-        OmegaConf.set_readonly(cfg, True)  # shared by every reader in this process
-        _CONFIGS[digest], _DIGESTS[id(cfg)] = cfg, digest
-    return _CONFIGS[digest]
-
-
-def record_config_digest(cfg: Any) -> str | None:
-    """The SHA-256 of the ``config.yaml`` that :func:`read_config` gave ``cfg`` from (None
-    for any other config), so that what is derived from a record's config can be kept
-    by its content."""
-    return _DIGESTS.get(id(cfg))
 
 
 METADATA_MISSING = "is missing"  # metadata_problem's word for a record without the file
@@ -313,45 +285,3 @@ def readable(run_dir: Path) -> bool:
 def holds_record(run_dir: Path) -> bool:
     """Whether ``run_dir`` holds any of :data:`RECORD_FILES` (finished or not)."""
     return any((Path(run_dir) / name).exists() for name in RECORD_FILES)
-
-
-def record_dirs(results_root: Path, experiment: str | None = None) -> list[Path]:
-    """Every ``<experiment>/<run>/`` folder under ``results_root`` (optionally one
-    experiment's), in path order; a folder whose name starts with ``.`` is none."""
-    if experiment:
-        folders = [Path(results_root) / experiment]
-    else:
-        folders = [Path(results_root) / name for name in reads.listed(results_root)]
-        reads.note_listing(Path(results_root), [folder.name for folder in folders])
-    found = []
-    for folder in folders:
-        names = reads.listed(folder)
-        reads.note_listing(folder, names)
-        found += [folder / name for name in names]
-    return sorted(found)
-
-
-def find_runs(results_root: Path, experiment: str | None = None) -> pd.DataFrame:
-    """One row per run under ``results_root`` (optionally one experiment's), in path order.
-
-    Columns: experiment, run_name, run_dir, status, plus the metadata's flat summary.
-    """
-    rows = []
-    for run_dir in record_dirs(results_root, experiment):
-        path = run_dir / METADATA_FILE
-        if not path.is_file():
-            continue
-        try:
-            meta = read_metadata(path.parent)
-        except (OSError, ValueError) as error:  # JSONDecodeError is a ValueError
-            logger.warning("skipping %s: its metadata.json cannot be read (%s)", path.parent, error)
-            continue
-        rows.append(
-            {
-                "experiment": path.parent.parent.name,
-                "run_name": path.parent.name,
-                "run_dir": path.parent,
-                **{k: v for k, v in meta.items() if not isinstance(v, dict | list)},
-            }
-        )
-    return pd.DataFrame(rows)

@@ -6,7 +6,7 @@ record moves aside to ``.<run_name>.replaced/``, the staging folder takes its na
 old record is deleted. An interrupted forced run therefore leaves the old record whole
 (its staging folder is started again by the next ``force=true``). A kill between the
 swap's two renames is undone at the next start of that run (:func:`recover`). Folders
-whose names start with ``.`` are never records (:func:`neuroarm.runs.records.record_dirs`).
+whose names start with ``.`` are never records (:func:`neuroarm.runs.listing.record_dirs`).
 """
 
 from __future__ import annotations

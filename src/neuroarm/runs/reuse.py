@@ -3,7 +3,7 @@
 Fig 2's 5000 neurons, Fig 3's learning rate 5e-5 and Fig 5 D are the same config under
 three experiment names. The first of them to finish is run; the others find it by
 :func:`neuroarm.config.digest.outcome_digest` (the config without the experiment's
-name) and get a record of their own that :func:`neuroarm.runs.records.find_runs` sees
+name) and get a record of their own that :func:`neuroarm.runs.listing.find_runs` sees
 like any other: their own ``config.yaml``, the twin's ``tasks.parquet`` (a hard link
 where the filesystem allows, else a copy) and the twin's ``metadata.json`` with this
 run's names and ``reused_from`` (the twin's directory, relative to the results root).
@@ -21,6 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config.digest import outcome_digest
 from neuroarm.runs.atomic_files import write_text
+from neuroarm.runs.listing import record_dirs
 from neuroarm.runs.recorder import write_metadata
 from neuroarm.runs.records import (
     CONFIG_FILE,
@@ -28,7 +29,6 @@ from neuroarm.runs.records import (
     METADATA_FILE,
     TASKS_TABLE,
     read_metadata,
-    record_dirs,
 )
 
 OUTCOME_KEY = "outcome_digest"  # in metadata.json since runs record it

@@ -19,7 +19,8 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from neuroarm.config.validation import ConfigError, training_cycles
-from neuroarm.runs.records import FINAL_STATUSES, find_runs
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.records import FINAL_STATUSES
 from neuroarm.task.schedule import ScheduledTask
 
 MAX_TASKS = 50_000  # ~40 times the paper's largest run (9 targets: 1180 tasks)

@@ -23,14 +23,9 @@ from omegaconf import DictConfig
 
 from neuroarm.config.compose import CONF
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.records import (
-    CONFIG_FILE,
-    FINAL_STATUSES,
-    find_runs,
-    load_tasks,
-    read_config,
-    readable,
-)
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.record_configs import read_config
+from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, load_tasks, readable
 
 PROFILE_PREFERENCE = ("paper", "quick")
 

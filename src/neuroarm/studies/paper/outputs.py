@@ -10,7 +10,7 @@ import pandas as pd
 
 from neuroarm.config.compose import compose
 from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.records import find_runs
+from neuroarm.runs.listing import find_runs
 from neuroarm.studies.causes import claims
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,

@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import find_runs, read_config, read_metadata, readable
+from neuroarm.runs.listing import find_runs
+from neuroarm.runs.record_configs import read_config
+from neuroarm.runs.records import read_metadata, readable
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.reading_names import factor_levels, reading_name
