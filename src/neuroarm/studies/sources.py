@@ -26,6 +26,7 @@ import ast
 import hashlib
 import json
 from collections import defaultdict
+from functools import cache
 from pathlib import Path
 
 from neuroarm.runs import reads
@@ -116,11 +117,26 @@ def _record_now(run: str, stored: str) -> str | None:
     (None where one is gone)."""
     parts = []
     for name in stored.split()[0].split("+"):
-        digest = reads.digest_of(Path(run) / name)
+        digest = _digest_now(Path(run) / name)
         if digest is None:
             return None
         parts.append(f"{name}:{digest}")
     return _files_and_digest(parts)
+
+
+def _digest_now(path: Path) -> str | None:
+    """:func:`~neuroarm.runs.reads.digest_of` once per version of the file in a process (the
+    studies read most records alike, so the check meets each file once per study)."""
+    try:
+        stat = path.stat()
+    except OSError:
+        return None
+    return _digest(str(path), stat.st_size, stat.st_mtime_ns)
+
+
+@cache
+def _digest(path: str, size: int, mtime_ns: int) -> str | None:
+    return reads.digest_of(Path(path))
 
 
 def _some(names: list[str], shown: int = 3) -> str:
@@ -178,7 +194,7 @@ def imported_closure(module: str) -> set[Path]:
         seen.add(source)
         parts = name.split(".")
         todo += [".".join(parts[:i]) for i in range(2, len(parts))]
-        todo += _imports(ast.parse(source.read_text()))
+        todo += _imports_of(source)
     return seen
 
 
@@ -195,15 +211,23 @@ def source_of(module: str) -> Path | None:
     return None
 
 
-def _imports(tree: ast.AST) -> list[str]:
+def _imports_of(source: Path) -> list[str]:
+    """:func:`_imports` of a source file, parsed once per version of it in a process (the
+    check reads each study's closure, and the studies share most of theirs)."""
+    stat = source.stat()
+    return list(_imports(str(source), stat.st_size, stat.st_mtime_ns))
+
+
+@cache
+def _imports(source: str, size: int, mtime_ns: int) -> tuple[str, ...]:
     """The neuroarm modules a module's source imports (``from a import b``: ``a`` and
     ``a.b``, which :func:`source_of` drops where ``b`` is no module)."""
     found = []
-    for node in ast.walk(tree):
+    for node in ast.walk(ast.parse(Path(source).read_text())):
         if isinstance(node, ast.Import):
             found += [a.name for a in node.names if a.name.startswith("neuroarm.")]
         elif isinstance(node, ast.ImportFrom) and node.level == 0:
             if (node.module or "").startswith("neuroarm."):
                 found.append(node.module)
                 found += [f"{node.module}.{a.name}" for a in node.names]
-    return found
+    return tuple(found)
