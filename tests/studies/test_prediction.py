@@ -137,6 +137,43 @@ def test_just_inside_and_just_outside_the_interval():
     assert prediction_cell(values, Target(high + 1e-6), STEPS_2000).startswith(NOT_PLAUSIBLE)
 
 
+N_TASKS = 200
+HALF_A_TASK = 100 * 0.5 / N_TASKS  # h of a percentage of 200 tasks, in points
+
+
+@pytest.mark.parametrize(
+    ("seeds", "published", "where"),
+    [
+        ([100.0] * 3, 100.0, PLAUSIBLE),  # Fig 5 A: every seed and the paper at 100%
+        ([100.0] * 3, 100.0 - HALF_A_TASK, PLAUSIBLE),  # the hold itself
+        ([100.0] * 3, 100.0 - 2 * HALF_A_TASK, NOT_PLAUSIBLE),  # one step inside it
+        ([0.0] * 3, 0.0, PLAUSIBLE),
+        ([0.0] * 3, 2 * HALF_A_TASK, NOT_PLAUSIBLE),
+    ],
+)
+def test_a_published_percentage_at_a_bound_is_held_as_the_seeds_are(seeds, published, where):
+    """bounded_prediction_bounds_rule.md: the seeds' 100% are held at 100 (1 - h), so the
+    interval is that one point; the published value is held the same way."""
+    cell = prediction_cell(seeds, Target(published, PERCENT), Scale(PERCENT, n_tasks=N_TASKS))
+    assert cell.startswith(where + " ("), cell
+
+
+@pytest.mark.parametrize(("published", "where"), [(2000.0, PLAUSIBLE), (1999.0, NOT_PLAUSIBLE)])
+def test_a_published_mean_at_the_step_cap_is_held_as_the_seeds_are(published, where):
+    """Seeds at the M-step cap: held at 1 + (M - 1)(1 - h) = M - 1/2; M - 1 is below it."""
+    cell = prediction_cell([2000.0] * 3, Target(published), STEPS_2000)
+    assert cell.startswith(where + " ("), cell
+
+
+def test_the_bound_amendment_leaves_a_value_inside_the_hold_unchanged():
+    """Inside the hold, the moved-back ends judge as y does, just inside and outside each."""
+    values = [800.0, 820.0, 850.0, 880.0, 900.0]
+    got = prediction_interval(values, STEPS_2000)
+    for published in (got.low + 1e-6, got.high - 1e-6, got.low - 1e-6, got.high + 1e-6):
+        where = PLAUSIBLE if got.low <= published <= got.high else NOT_PLAUSIBLE
+        assert prediction_cell(values, Target(published), STEPS_2000).startswith(where)
+
+
 def test_a_wide_interval_is_uninformative_never_plausible():
     """Three seeds spread over much of [1, 2000] (Fig 3's lr 1e-3 in the old rule)."""
     cell = prediction_cell([300.0, 700.0, 1500.0], Target(650.0), STEPS_2000)

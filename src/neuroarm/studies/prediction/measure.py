@@ -1,5 +1,6 @@
 """The method's 95% prediction interval for a new draw, on a bounded scale
-(``prediction_rule.md``, its interval replaced by ``bounded_prediction_rule.md``).
+(``prediction_rule.md``, its interval replaced by ``bounded_prediction_rule.md``, a
+published value at a bound held by ``bounded_prediction_bounds_rule.md``).
 
 Another question than the verdict's: not "does our number land near theirs?" but
 "could the published number have come from this method with another draw of the targets
@@ -12,7 +13,8 @@ new draw is
 so no end leaves what the quantity can be: steps in [1, M], a percentage of tasks in
 [0, 100], a relative difference below 100%, a p value in [0, 1]. An interval that covers
 most of that range is ``uninformative (n seeds)`` and counts neither way; otherwise the
-published value is a ``plausible draw`` (inside) or ``not a plausible draw``. A
+published value x_p is a ``plausible draw`` when f(x_p), held as the seeds' values are,
+lies in the interval on y, or ``not a plausible draw``. A
 published p given as a class (``<0.05``) is instead answered by how many seeds fall on
 its side. Fig 2's deficit has a second interval, from draws whose 2500- and 5000-neuron
 runs do not share their targets (:func:`unpaired_deficit_cell`).
@@ -139,20 +141,42 @@ def _expit(y: float) -> float:
     return 1 / (1 + math.exp(-y)) if y >= 0 else math.exp(y) / (1 + math.exp(y))
 
 
+def _interval_on_scale(x: np.ndarray, scale: Scale | None) -> tuple[float, float, float]:
+    """(mean, low, high) of the interval for one new value on ``scale``'s y (the values
+    themselves without a scale). The mean and sd are taken of y - y_1 and shifted back,
+    so that values which agree give exactly their own y and a zero width."""
+    y = x if scale is None else np.array([scale.to(float(v)) for v in x])
+    shifted = y - y[0]
+    mean = float(y[0] + shifted.mean())
+    half = stats.t.ppf(0.5 + CONFIDENCE / 2, len(y) - 1) * shifted.std(ddof=1)
+    half *= math.sqrt(1 + 1 / len(y))
+    return mean, mean - half, mean + half
+
+
+def _finite(values: list[float]) -> np.ndarray:
+    return np.asarray([v for v in values if np.isfinite(v)], dtype=float)
+
+
 def prediction_interval(values: list[float], scale: Scale | None = None) -> Estimate | None:
     """The 95% prediction interval for one new value, computed on ``scale`` and moved
     back (None below MIN_SEEDS values; no scale: on the values as they are)."""
-    x = np.asarray([v for v in values if np.isfinite(v)], dtype=float)
-    n = len(x)
-    if n < MIN_SEEDS:
+    x = _finite(values)
+    if len(x) < MIN_SEEDS:
         return None
-    y = x if scale is None else np.array([scale.to(float(v)) for v in x])
-    mean = float(y.mean())
-    half = stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1) * y.std(ddof=1) * math.sqrt(1 + 1 / n)
+    mean, low, high = _interval_on_scale(x, scale)
     if scale is None:
-        return Estimate(mean, mean - half, mean + half)
-    low, high = sorted((scale.back(mean - half), scale.back(mean + half)))  # f may fall
+        return Estimate(mean, low, high)
+    low, high = sorted((scale.back(low), scale.back(high)))  # f may fall
     return Estimate(scale.back(mean), low, high)
+
+
+def plausible(values: list[float], published: float, scale: Scale) -> bool:
+    """Whether ``published`` lies in the interval, judged on the unbounded scale with the
+    published value held as the seeds' values are (``bounded_prediction_bounds_rule.md``):
+    a published 100% beside seeds that all timed out is a plausible draw, though the
+    interval moved back ends at 100 (1 - h)."""
+    _, low, high = _interval_on_scale(_finite(values), scale)
+    return min(low, high) <= scale.to(published) <= max(low, high)
 
 
 def prediction_cell(values: list[float], target: Target | None, scale: Scale | None) -> str:
@@ -174,7 +198,7 @@ def prediction_cell(values: list[float], target: Target | None, scale: Scale | N
     shown = f"({scale.shown(interval.low)}-{scale.shown(interval.high)}, n={n})"
     if scale.uninformative(interval.low, interval.high):
         return f"{UNINFORMATIVE} ({n} seeds) {shown}"
-    where = PLAUSIBLE if interval.contains(target.value) else NOT_PLAUSIBLE
+    where = PLAUSIBLE if plausible(finite, target.value, scale) else NOT_PLAUSIBLE
     return f"{where} {shown}"
 
 
