@@ -11,8 +11,8 @@ checkout does; without it the cache is whatever this machine holds (run once fir
 fill it). Per study, the table splits its time into what a reader asks (by the
 functions' cumulative time, so a part that calls another counts for both):
 
-- reading: the record readers of :mod:`neuroarm.runs.records` (configs, task tables,
-  metadata, the folder listings) and the parse cache;
+- reading: the record readers of :mod:`neuroarm.runs` (configs, task tables, metadata,
+  the folder listings) and the parse cache;
 - per-record measures: :mod:`neuroarm.studies.common.transitions` (the transitions and
   matched pairs each run's frame is cut into);
 - resampling: scipy's bootstrap and statsmodels' fits;
@@ -38,8 +38,8 @@ from results import REPOSITORY, Recorder
 
 # part -> the functions (file suffix, function name) whose cumulative time it is
 PARTS = {
-    "reading": [("runs/records.py", "read_config"), ("runs/records.py", "load_tasks"),
-                ("runs/records.py", "read_metadata"), ("runs/records.py", "record_dirs")],
+    "reading": [("runs/record_configs.py", "read_config"), ("runs/records.py", "load_tasks"),
+                ("runs/records.py", "read_metadata"), ("runs/listing.py", "record_dirs")],
     "per-record measures": [("common/transitions.py", "transitions"),
                             ("common/transitions.py", "matched_pairs")],
     "resampling": [("scipy/stats/_resampling.py", "bootstrap"),
