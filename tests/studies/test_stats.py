@@ -133,3 +133,35 @@ def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
         for seed in range(120)
     )
     assert 107 <= hits <= 119
+
+
+def test_a_bootstrap_is_kept_by_its_values_and_computed_once(tmp_path, monkeypatch):
+    """The same values, resamples and seed give the kept CI, equal to the first to the
+    last bit; another value, seed or resample count computes anew."""
+    from neuroarm.runs import parsed_cache
+    from neuroarm.studies.common import stats as module
+
+    monkeypatch.setattr(parsed_cache, "MEASURES", tmp_path)
+    calls = []
+    real = module.stats.bootstrap
+
+    def counted(*args, **kwargs):
+        calls.append(kwargs["n_resamples"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(module.stats, "bootstrap", counted)
+    values = np.arange(50, dtype=float) ** 1.5
+    first = bootstrap_mean(values, 999, 0)
+    assert bootstrap_mean(values.copy(), 999, 0) == first and len(calls) == 1
+    train, test = values + 100, values
+    speedup = bootstrap_speedup(train, test, 999, 2)
+    assert bootstrap_speedup(train, test, 999, 2) == speedup and len(calls) == 2
+    changed = values.copy()
+    changed[7] += 1e-9
+    for args in ((changed, 999, 0), (values, 999, 1), (values, 998, 0)):
+        bootstrap_mean(*args)
+    assert bootstrap_speedup(test, train, 999, 2) != speedup  # the samples' order counts
+    assert len(calls) == 6
+    monkeypatch.setattr(module.stats, "bootstrap", real)
+    monkeypatch.setattr(parsed_cache, "MEASURES", tmp_path / "cold")
+    assert bootstrap_mean(values, 999, 0) == first  # computed cold: the same CI

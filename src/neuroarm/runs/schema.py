@@ -23,7 +23,6 @@ say what is wrong in one phrase, or None.
 from __future__ import annotations
 
 import hashlib
-import os
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -34,6 +33,8 @@ import pandas as pd
 import pandera.pandas as pa
 import yaml
 from pandera.errors import SchemaError
+
+from neuroarm.runs import parsed_cache
 
 PHASES = ("train", "test")  # the schedule's order (neuroarm.task.schedule)
 COUNT_COLUMNS = ("spikes_per_step", "rate_hz", "weight_updates_per_step",
@@ -155,7 +156,7 @@ def max_steps_in(config: Path) -> int | None:
 
 _CHECKED: dict[tuple[str, int, int, int | None], str | None] = {}
 # where tables found valid are remembered across processes, by content
-CACHE = Path(os.environ.get("NEUROARM_CACHE", Path.home() / ".cache" / "neuroarm")) / "valid_tables"
+CACHE = parsed_cache.ROOT / "valid_tables"
 _SCHEMA_SOURCE = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
 
 

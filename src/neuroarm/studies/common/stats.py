@@ -13,22 +13,32 @@ paper. For one run:
 
 A diverged task (``diverged`` column) has no time to target: it is left out of the
 means and counted on its own; it counts as not completed.
+
+A bootstrap is most of a study's time (9999 resamples of a thousand tasks, for every
+phase of every run, in several studies). Each CI is therefore kept across processes
+(:func:`neuroarm.runs.parsed_cache.kept`, under ``MEASURES``), named by the SHA-256 of
+the values' bytes, the resamples, the seed, this module's source and the numpy and scipy
+versions: the same values give the same CI, computed once; anything else computes anew.
 """
 
 from __future__ import annotations
 
+import hashlib
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy import stats
 
+from neuroarm.runs import parsed_cache
 from neuroarm.runs.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 
 CONFIDENCE = 0.95
+_CODE = parsed_cache.code_key(Path(__file__), libraries=("numpy", "scipy"))
 
 
 @dataclass(frozen=True)
@@ -43,6 +53,18 @@ class Estimate:
         return bool(self.low <= x <= self.high)
 
 
+def _kept_estimate(
+    kind: str, samples: tuple[np.ndarray, ...], n_resamples: int, seed: int,
+    compute: Callable[[], Estimate],
+) -> Estimate:  # fmt: skip
+    """``compute()``'s CI of ``samples``, kept by their content (see the module's text)."""
+    digest = hashlib.sha256(f"{kind}|{n_resamples}|{seed}|{_CODE}".encode())
+    for sample in samples:
+        digest.update(f"|{sample.dtype.str}{sample.shape}|".encode())
+        digest.update(np.ascontiguousarray(sample).tobytes())
+    return parsed_cache.kept(kind, digest.hexdigest(), compute, root=parsed_cache.MEASURES)
+
+
 def bootstrap_mean(values: np.ndarray, n_resamples: int, seed: int) -> Estimate:
     """Mean and its 95% bootstrap (BCa) CI."""
     values = np.asarray(values, dtype=float)
@@ -50,15 +72,19 @@ def bootstrap_mean(values: np.ndarray, n_resamples: int, seed: int) -> Estimate:
         return Estimate(float("nan"))
     if len(values) < 2 or np.all(values == values[0]):
         return Estimate(float(values.mean()), float(values.mean()), float(values.mean()))
-    result = stats.bootstrap(
-        (values,),
-        np.mean,
-        confidence_level=CONFIDENCE,
-        n_resamples=n_resamples,
-        rng=np.random.default_rng(seed),
-    )
-    ci = result.confidence_interval
-    return Estimate(float(values.mean()), float(ci.low), float(ci.high))
+
+    def compute() -> Estimate:
+        result = stats.bootstrap(
+            (values,),
+            np.mean,
+            confidence_level=CONFIDENCE,
+            n_resamples=n_resamples,
+            rng=np.random.default_rng(seed),
+        )
+        ci = result.confidence_interval
+        return Estimate(float(values.mean()), float(ci.low), float(ci.high))
+
+    return _kept_estimate("bootstrap_mean", (values,), n_resamples, seed, compute)
 
 
 def speedup_percent(train: np.ndarray, test: np.ndarray) -> float:
@@ -73,16 +99,22 @@ def bootstrap_speedup(train: np.ndarray, test: np.ndarray, n_resamples: int, see
     value = speedup_percent(train, test)
     if np.all(train == train[0]) and np.all(test == test[0]):
         return Estimate(value, value, value)
-    result = stats.bootstrap(
-        (train, test),
-        lambda a, b, axis=-1: 100.0 * (a.mean(axis=axis) - b.mean(axis=axis)) / a.mean(axis=axis),
-        confidence_level=CONFIDENCE,
-        n_resamples=n_resamples,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    ci = result.confidence_interval
-    return Estimate(value, float(ci.low), float(ci.high))
+
+    def compute() -> Estimate:
+        result = stats.bootstrap(
+            (train, test),
+            lambda a, b, axis=-1: (
+                100.0 * (a.mean(axis=axis) - b.mean(axis=axis)) / a.mean(axis=axis)
+            ),
+            confidence_level=CONFIDENCE,
+            n_resamples=n_resamples,
+            method="percentile",
+            rng=np.random.default_rng(seed),
+        )
+        ci = result.confidence_interval
+        return Estimate(value, float(ci.low), float(ci.high))
+
+    return _kept_estimate("bootstrap_speedup", (train, test), n_resamples, seed, compute)
 
 
 def mean_sd(values: Sequence[float] | np.ndarray, digits: int) -> str:
