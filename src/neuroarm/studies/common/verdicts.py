@@ -31,14 +31,24 @@ DIVERGED = "diverged"
 SEEDS_DISAGREE = "seeds disagree"  # pooled reproduced, but not in most seeds
 DEFAULT_MARGIN = 0.15
 DEFICIT_SLACK = 2.5  # percentage points either side of a published deficit range
-# each verdict's colour in every figure: the Okabe-Ito colour-blind-safe palette
+# each verdict's colour and marker in every figure: the Okabe-Ito colour-blind-safe
+# palette, one hue family per verdict (green, blues, vermillion, purple, grey), and a
+# marker shape of its own, so no two verdicts are told apart by colour alone
 COLOURS = {
     REPRODUCED: "#009E73",
     SEEDS_DISAGREE: "#56B4E9",
-    DIRECTION: "#E69F00",
+    DIRECTION: "#0072B2",
     NOT_REPRODUCED: "#D55E00",
     DIVERGED: "#CC79A7",
     NOT_RUN: "#999999",
+}
+MARKERS = {
+    REPRODUCED: "o",
+    SEEDS_DISAGREE: "D",
+    DIRECTION: "s",
+    NOT_REPRODUCED: "X",
+    DIVERGED: "v",
+    NOT_RUN: ".",
 }
 
 

@@ -2,9 +2,12 @@
 comparison's rows (``comparison.csv``).
 
 Each number is a row: the published value as a black mark (a bar for an interval, a
-caret for a bound), ours as a dot with the seeds' standard deviation, the method's 95%
-prediction interval as a grey band, the dot coloured by its verdict (the Okabe-Ito
-colour-blind-safe palette). Steps, percentages and p values have a panel each.
+triangle for a bound: pointing right, at least; left, at most), ours as a marker with
+the seeds' standard deviation cut at what the quantity can be (steps at 1 and the
+timeout, a percentage of tasks at 0 and 100, a relative difference at 100%), and the
+method's 95% prediction interval as a grey band, hatched where it is uninformative
+(it counts neither way). Each verdict has its colour (Okabe-Ito, colour-blind safe) and
+its marker shape. Steps, percentages and p values have a panel each.
 """
 
 from __future__ import annotations
@@ -14,8 +17,10 @@ import re
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.patches import Patch
 
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.prediction.measure import UNINFORMATIVE
 
 NUMBER = r"-?\d+(?:\.\d+)?(?:e-?\d+)?"
 PAIR = re.compile(rf"^({NUMBER})-({NUMBER})")
@@ -24,6 +29,7 @@ PREDICTION = re.compile(rf"\(({NUMBER})-({NUMBER}), n=")
 # the published claims in words that set a level of the timeout rate [%]
 WORDS = {"every task at 2000": (99.0, ">"), "not completed, peak at 2000": (50.0, ">")}
 PANELS = ("steps", "%", "p")
+BAND, HATCHED = "0.82", "0.93"  # an informative prediction interval; an uninformative one
 
 
 def published_mark(text: str) -> tuple[float, float, str]:
@@ -55,9 +61,22 @@ def panel_of(quantity: str) -> str:
     return "%" if "[%]" in quantity else "steps"
 
 
-def points(rows: pd.DataFrame) -> pd.DataFrame:
+def possible_range(quantity: str, max_steps: float) -> tuple[float, float]:
+    """What a quantity can be: steps in [1, ``max_steps``], a percentage of tasks in
+    [0, 100], a relative difference of two phases or sizes below 100%, a p in [0, 1]."""
+    panel = panel_of(quantity)
+    if panel == "steps":
+        return 1.0, float(max_steps)
+    if panel == "p":
+        return 0.0, 1.0
+    return (0.0, 100.0) if "timeouts" in quantity or "reached" in quantity else (-np.inf, 100.0)
+
+
+def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
     """One row per published number: label, panel, the published mark, ours (the seeds'
-    mean and sd, or the pooled value), the prediction interval and the verdict."""
+    mean and sd, or the pooled value) with the sd's ends cut at :func:`possible_range`
+    (the runs' timeout ``max_steps``), the prediction interval, whether it is
+    uninformative, and the verdict."""
     out = []
     for row in rows.itertuples():
         low, high, kind = published_mark(row.published)
@@ -69,6 +88,7 @@ def points(rows: pd.DataFrame) -> pd.DataFrame:
         ours, sd = (float(spread[1]), float(spread[2])) if spread else (pooled, 0.0)
         if panel_of(row.quantity) == "p":
             ours, sd = pooled, 0.0  # the pooled test's p; the seeds' mean of p says little
+        bottom, top = possible_range(row.quantity, max_steps)
         prediction = PREDICTION.search(str(row.prediction))
         where = str(row.where).removeprefix("text on ")
         quantity = re.sub(r" \[[^\]]*\]", "", row.quantity)
@@ -78,12 +98,21 @@ def points(rows: pd.DataFrame) -> pd.DataFrame:
             "label": f"{where}: {quantity}",
             "panel": panel_of(row.quantity),
             "published_low": low, "published_high": high, "published_kind": kind,
-            "ours": ours, "ours_sd": sd,
+            "ours": ours,
+            "ours_low": max(ours - sd, bottom), "ours_high": min(ours + sd, top),
             "prediction_low": float(prediction[1]) if prediction else np.nan,
             "prediction_high": float(prediction[2]) if prediction else np.nan,
+            "uninformative": str(row.prediction).startswith(UNINFORMATIVE),
             "verdict": row.verdict,
         })  # fmt: skip
     return pd.DataFrame(out)
+
+
+MARKS = {"point": "|", "above": ">", "below": "<"}
+MARK_NAMES = {
+    "point": "the paper", "interval": "the paper's interval",
+    "above": "the paper: at least", "below": "the paper: at most",
+}  # fmt: skip
 
 
 def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
@@ -99,35 +128,56 @@ def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
         y = np.arange(len(mine))[::-1]
         for yi, row in zip(y, mine.itertuples(), strict=True):
             if np.isfinite(row.prediction_low):
-                ax.plot([row.prediction_low, row.prediction_high], [yi, yi], color="0.85",
-                        lw=7, solid_capstyle="butt", zorder=1)  # fmt: skip
+                ax.fill_between([row.prediction_low, row.prediction_high], yi - 0.22, yi + 0.22,
+                                facecolor=HATCHED if row.uninformative else BAND, lw=0,
+                                hatch="////" if row.uninformative else None,
+                                edgecolor="0.7", zorder=1)  # fmt: skip
             if row.published_kind == "interval":
                 ax.plot([row.published_low, row.published_high], [yi, yi], color="k", lw=2.5,
                         zorder=2)  # fmt: skip
             elif row.published_kind != "none":
-                marker = {"point": "|", "above": ">", "below": "<"}[row.published_kind]
-                ax.plot(row.published_low, yi, marker=marker, color="k", ms=10, mew=2, zorder=2)
-            colour = v.COLOURS.get(row.verdict, "#999999")
+                ax.plot(row.published_low, yi, marker=MARKS[row.published_kind], color="k",
+                        ms=10 if row.published_kind == "point" else 8, mew=2, ls="",
+                        zorder=2)  # fmt: skip
+            colour = v.COLOURS.get(row.verdict, v.COLOURS[v.NOT_RUN])
             if np.isfinite(row.ours):
-                ax.errorbar(row.ours, yi, xerr=row.ours_sd, fmt="o", color=colour, ms=6,
-                            capsize=2, zorder=3)  # fmt: skip
+                ax.plot([row.ours_low, row.ours_high], [yi, yi], color=colour, lw=1.2, zorder=3)
+                ax.plot(row.ours, yi, marker=v.MARKERS.get(row.verdict, "o"), color=colour,
+                        ms=6, ls="", zorder=4)  # fmt: skip
             else:
                 ax.text(0.99, yi, row.verdict, color=colour, ha="right", va="center",
                         transform=ax.get_yaxis_transform(), fontsize=8)  # fmt: skip
         ax.set_yticks(y, mine.label, fontsize=7)
         ax.set_ylim(-0.7, len(mine) - 0.3)
         if panel == "steps":
-            ax.set_xlim(left=0)  # a prediction interval of few seeds can reach below 0
+            ax.set_xlim(left=0)
         if panel == "p":
             ax.set_xscale("log")
             ax.axvline(0.05, color="k", ls=":", lw=1)
         ax.set_xlabel({"steps": "time to target [steps of 1 ms]", "%": "[%]",
                        "p": "t-test p (log; dotted: 0.05)"}[panel])  # fmt: skip
-    shown = [k for k in v.COLOURS if (frame.verdict == k).any()]
-    handles = [plt.Line2D([], [], color=v.COLOURS[k], marker="o", ls="", label=k) for k in shown]
-    paper = plt.Line2D([], [], color="k", marker="|", ls="", ms=10, mew=2, label="the paper")
-    band = plt.Line2D([], [], color="0.85", lw=7, label="95% prediction interval")
-    handles += [paper, band]
-    fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
+    fig.legend(handles=_legend(frame), loc="outside lower center", ncol=3, fontsize=8,
+               frameon=False)  # fmt: skip
     fig.suptitle(f"The paper against us: every published number\n{title}", fontsize=10)
     return fig
+
+
+def _legend(frame: pd.DataFrame) -> list[plt.Artist]:
+    """An entry for every verdict, published mark and band the figure shows."""
+    handles = [
+        plt.Line2D([], [], color=v.COLOURS[k], marker=v.MARKERS[k], ls="-", lw=1.2,
+                   label=f"ours, {k} (bar: the seeds' sd)")
+        for k in v.COLOURS if (frame.verdict == k).any()
+    ]  # fmt: skip
+    for kind, name in MARK_NAMES.items():
+        if (frame.published_kind == kind).any():
+            style = {"ls": "-", "lw": 2.5} if kind == "interval" else {
+                "marker": MARKS[kind], "ls": "", "ms": 8, "mew": 2}  # fmt: skip
+            handles.append(plt.Line2D([], [], color="k", label=name, **style))
+    banded = frame[np.isfinite(frame.prediction_low)]
+    if (~banded.uninformative).any():
+        handles.append(Patch(color=BAND, label="95% prediction interval"))
+    if banded.uninformative.any():
+        handles.append(Patch(facecolor=HATCHED, edgecolor="0.7", hatch="////",
+                             label="uninformative interval (counts neither way)"))  # fmt: skip
+    return handles
