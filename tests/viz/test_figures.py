@@ -30,9 +30,20 @@ def test_histogram_panels_axes_and_missing_runs():
     # one legend for the figure, none on a panel's data
     assert first.get_legend() is None
     (legend,) = figure.legends
-    assert [t.get_text() for t in legend.get_texts()] == ["training", "test"]
-    colors = {p.get_facecolor()[:3] for p in first.patches}
-    assert len(colors) == 2, "blue training bars and orange test bars"
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "training", "test", "training mean", "test mean"]  # fmt: skip
+    outlines = [line for line in first.lines if len(line.get_xdata()) > 2]
+    means = [line for line in first.lines if len(line.get_xdata()) == 2]
+    assert not first.patches, "outlines, no filled bars: the phases never mix"
+    colors = {tuple(line.get_color()[:3]) for line in outlines}
+    assert len(outlines) == len(colors) == 2, "a blue training and an orange test outline"
+    # the timed tasks' means by hand: (2000 + 1500 + 900 + 800 + 700) / 5 = 1180 and
+    # (650 + 600 + 2000 + 500) / 4 = 937.5, as lines and in numbers
+    assert sorted(line.get_xdata()[0] for line in means) == [937.5, 1180.0]
+    assert "training mean 1180\ntest mean 938" in [t.get_text() for t in first.texts]
+    # one y axis: the tallest bar is two test tasks in four (600 and 650 share the bin
+    # 600-700): 50%, with 30% headroom
+    assert first.get_ylim() == second.get_ylim() == pytest.approx((0, 65.0))
     assert any(t.get_text() == figures.NOT_RUN for t in second.texts)
 
 
@@ -54,8 +65,17 @@ def test_a_learning_curve_of_several_seeds_is_their_mean_at_each_task():
     assert list(curves.task_numbers(tasks)) == [0, 1, 2, 3, 0, 1, 2, 3]
     ax = curves.learning_curves("two seeds", [("run", tasks)], 2000, window=2).axes[0]
     (line,) = ax.get_lines()
-    assert list(line.get_xdata()) == [0, 1, 2, 3]
+    assert list(line.get_xdata()) == [1, 2, 3, 4]  # the first task is 1, on a log axis
+    assert ax.get_xscale() == "log"
     assert list(line.get_ydata()) == [150.0, 200.0, 300.0, 400.0]
+    assert ax.get_xlabel() == "task (training, then test; log scale)"
+
+
+def test_a_run_without_training_is_not_labelled_training_then_test():
+    """Fig 5 C has no training phase: its task axis says test only."""
+    tasks = pd.DataFrame({"phase": ["test"] * 3, "steps": [300, 400, 500]})
+    ax = curves.learning_curves("test only", [("run", tasks)], 2000).axes[0]
+    assert ax.get_xlabel() == "task (test only; log scale)"
 
 
 def test_the_same_figure_gives_the_same_pdf_bytes(tmp_path):

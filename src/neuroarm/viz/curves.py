@@ -1,6 +1,8 @@
 """Learning curves, drawn from run records with matplotlib: time to target against task
-number with a rolling mean, the training phase shaded, one lettered panel per condition:
-the paper's claim is about learning over time, which histograms hide. With several
+number (1 for the first, on a log axis, so the training phase's few tens of tasks take as
+much room as the test's thousand) with a rolling mean, the training phase shaded, one
+lettered panel per condition: the paper's claim is about learning over time, which
+histograms hide. With several
 seeds, every seed's tasks are drawn and the line is the rolling mean of the seeds' mean
 at each task. A run's own plot adds its network's spikes per step below.
 """
@@ -67,13 +69,13 @@ def learning_curve_with_activity(
     _learning_curve(top, tasks, window, max_steps)
     top.set_xlabel("")
     _shade_training(bottom, tasks)
-    order = np.arange(len(tasks))
+    order = np.arange(1, len(tasks) + 1)
     for phase in (TRAIN, TEST):
         mask = (tasks.phase == phase).to_numpy()
         bottom.scatter(order[mask], tasks.spikes_per_step[mask], s=4,
                        color=PHASE_COLORS[phase], alpha=0.5, label=PHASE_NAMES[phase])  # fmt: skip
     bottom.set_ylabel("spikes per step (task mean)")
-    bottom.set_xlabel("task (training, then test)")
+    bottom.set_xlabel(task_axis_label(tasks))
     bottom.set_ylim(bottom=0)
     figure.suptitle(title)
     figure.tight_layout()
@@ -82,28 +84,36 @@ def learning_curve_with_activity(
 
 
 def task_numbers(tasks: pd.DataFrame) -> np.ndarray:
-    """Each task's number in its run (0, 1, ...): its row within its seed's rows when
-    ``tasks`` holds several seeds (a ``seed`` column), else its row."""
+    """Each task's place in its run (0, 1, ...; drawn one higher): its row within its
+    seed's rows when ``tasks`` holds several seeds (a ``seed`` column), else its row."""
     if "seed" in tasks:
         return tasks.groupby("seed", sort=False).cumcount().to_numpy()
     return np.arange(len(tasks))
 
 
+def task_axis_label(tasks: pd.DataFrame | None) -> str:
+    """The task axis's label: it names the training phase only where the runs had one."""
+    trained = tasks is not None and (tasks.phase == TRAIN).any()
+    return f"task ({'training, then test; ' if trained else 'test only; '}log scale)"
+
+
 def _shade_training(ax: plt.Axes, tasks: pd.DataFrame) -> None:
+    """The training phase's tasks (1 ... n_train on the task axis) shaded."""
     train = tasks.phase == TRAIN
     n_train = int(train.sum() if "seed" not in tasks else train.groupby(tasks.seed).sum().max())
     if n_train:
-        ax.axvspan(-0.5, n_train - 0.5, color=PHASE_COLORS[TRAIN], alpha=0.08)
+        ax.axvspan(0.5, n_train + 0.5, color=PHASE_COLORS[TRAIN], alpha=0.08)
+    ax.set_xscale("log")
 
 
 def _learning_curve(ax: plt.Axes, tasks: pd.DataFrame | None, window: int, max_steps: int) -> None:
-    ax.set_xlabel("task (training, then test)")
+    ax.set_xlabel(task_axis_label(tasks))
     ax.set_ylabel(STEPS_LABEL)
     ax.set_ylim(0, max_steps * 1.05)
     if tasks is None or tasks.empty:
         ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
         return
-    order = task_numbers(tasks)
+    order = task_numbers(tasks) + 1
     n_seeds = tasks.seed.nunique() if "seed" in tasks else 1
     _shade_training(ax, tasks)
     diverged = diverged_mask(tasks).to_numpy()

@@ -1,9 +1,9 @@
 """The paper's figures, drawn from run records with seaborn and matplotlib.
 
 - Figs 2-5 (and the load sensitivity): time-to-target histograms, one lettered panel per
-  condition (the paper's order), training phase blue and test phase orange (seaborn's
-  colour-blind-safe palette), every seed of a condition pooled; a missing run's panel
-  says so.
+  condition (the paper's order) on one shared y axis, training phase blue and test
+  phase orange as outlines (seaborn's colour-blind-safe palette) with each phase's mean,
+  the seeds of a condition pooled; a missing run's panel says so.
 - Steps against the targets' geometry (one point per run).
 
 The learning curves are :mod:`neuroarm.viz.curves`; both share the helpers here.
@@ -145,15 +145,26 @@ def save(
     return paths
 
 
-def panel_grid(n: int, width: float = HISTOGRAM_WIDTH, height: float = 2.8):
+def panel_grid(n: int, width: float = HISTOGRAM_WIDTH, height: float = 3.8, sharey: bool = False):
     columns = 2 if n == 4 else min(n, 3)  # four panels (Fig 5) as 2 x 2, none left empty
     rows = -(-n // columns)
     figure, axes = plt.subplots(
-        rows, columns, figsize=(width * columns, height * rows), squeeze=False
+        rows, columns, figsize=(width * columns, height * rows), squeeze=False, sharey=sharey
     )
     for ax in axes.ravel()[n:]:
         ax.remove()
     return figure, axes.ravel()[:n]
+
+
+MEAN_STYLE = {"ls": "--", "lw": 1.3}  # a phase's mean steps, in its colour
+HEADROOM = 1.3  # the shared y axis reaches this far above the tallest bar (room for the means)
+
+
+def phase_means(tasks: pd.DataFrame) -> dict[str, float]:
+    """Each phase's mean steps over its timed (not diverged) tasks, phases that ran only."""
+    timed = tasks[~diverged_mask(tasks)]
+    means = timed.groupby("phase").steps.mean()
+    return {phase: float(means[phase]) for phase in (TRAIN, TEST) if phase in means}
 
 
 def histograms(
@@ -165,9 +176,12 @@ def histograms(
     """One lettered histogram panel per (label, tasks), in the given order, on 0 to the
     runs' timeout ``max_steps`` (their configs' ``task.max_steps``); tasks None marks a
     condition not run. Each phase is a percentage of its own tasks (60 training
-    against 1000 test), its counts in the panel's title; one legend, below the panels."""
-    figure, axes = panel_grid(len(panels))
+    against 1000 test), drawn as an outline so the phases never mix, with its mean
+    as a dashed line and in numbers; the panels share one y axis; the counts are in
+    each panel's title; one legend, below the panels."""
+    figure, axes = panel_grid(len(panels), sharey=True)
     bins = np.arange(0, max_steps + bin_width, bin_width)
+    tallest = 0.0
     for index, (ax, (label, tasks)) in enumerate(zip(axes, panels, strict=True)):
         heading = panel_title(label, HISTOGRAM_WIDTH)
         if tasks is None or tasks.empty:
@@ -177,10 +191,19 @@ def histograms(
             for phase in (TRAIN, TEST):
                 steps = timed.loc[timed.phase == phase, "steps"]
                 if len(steps):
-                    sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, alpha=0.5,
-                                 color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
-            counts = phase_counts(tasks, title_chars(HISTOGRAM_WIDTH))
-            heading = f"{heading}\n{counts}"
+                    counts, _ = np.histogram(steps, bins=bins)
+                    tallest = max(tallest, 100 * counts.max() / len(steps))
+                    sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, element="step",
+                                 fill=False, lw=1.6, color=PHASE_COLORS[phase],
+                                 label=PHASE_NAMES[phase])  # fmt: skip
+            means = phase_means(tasks)
+            for phase, mean in means.items():
+                ax.axvline(mean, color=PHASE_COLORS[phase], **MEAN_STYLE)
+            ax.text(0.97, 0.96, "\n".join(f"{PHASE_NAMES[p]} mean {m:.0f}" for p, m in
+                                           means.items()),
+                    transform=ax.transAxes, ha="right", va="top", fontsize="small")  # fmt: skip
+            counts_line = phase_counts(tasks, title_chars(HISTOGRAM_WIDTH))
+            heading = f"{heading}\n{counts_line}"
         # after seaborn, which sets its own labels
         ax.set_title(heading)
         ax.set_xlabel(STEPS_LABEL)
@@ -188,6 +211,9 @@ def histograms(
         ax.set_xlim(0, max_steps + bin_width)
         if len(panels) > 1:
             letter_panel(ax, index)
+    axes[0].set_ylim(0, max(tallest, 1.0) * HEADROOM)
+    for ax in axes:
+        ax.yaxis.set_tick_params(labelleft=True)  # a shared axis keeps its numbers per panel
     figure.suptitle(title)
     figure.tight_layout()
     _phase_legend(figure)
@@ -196,9 +222,12 @@ def histograms(
 
 def _phase_legend(figure: plt.Figure) -> None:
     """One legend for the whole figure, below its panels, outside every panel's data."""
-    handles = [plt.Rectangle((0, 0), 1, 1, color=PHASE_COLORS[p], alpha=0.5) for p in (TRAIN, TEST)]
-    figure.legend(handles, [PHASE_NAMES[p] for p in (TRAIN, TEST)], loc="upper center",
-                  ncol=2, frameon=False, bbox_to_anchor=(0.5, 0.0))  # fmt: skip
+    handles = [plt.Line2D([], [], color=PHASE_COLORS[p], lw=1.6) for p in (TRAIN, TEST)]
+    handles += [plt.Line2D([], [], color=PHASE_COLORS[p], **MEAN_STYLE) for p in (TRAIN, TEST)]
+    names = [PHASE_NAMES[p] for p in (TRAIN, TEST)]
+    names += [f"{name} mean" for name in names]
+    figure.legend(handles, names, loc="upper center", ncol=4, frameon=False,
+                  bbox_to_anchor=(0.5, 0.0))  # fmt: skip
 
 
 def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Figure:

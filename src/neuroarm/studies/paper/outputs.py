@@ -88,7 +88,7 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     for key, name in others:
         if any(studies[key][exp.name] for exp in EXPERIMENTS):
             where = out / f"reading_{key}"
-            files, counts[name] = _outputs_of(settings, studies[key], where, {}, name)
+            files, counts[name] = _outputs_of(settings, studies[key], where, {}, name, main=False)
             written += files
     main_name = settings.paper_readings[main]
     causes = claims.gather(settings)  # the cause column: the default reading's alone
@@ -136,20 +136,27 @@ def _outputs_of(
     other_readings: dict[str, pd.DataFrame],
     reading: str | None,
     causes: claims.Evidence | None = None,
+    main: bool = True,
 ) -> tuple[list[Path], pd.DataFrame]:
     """The paper's outputs of one study into ``out``, and its comparison's rows; every
     figure's title names the ``reading`` (None: every run) and its input. With the causes
     study's evidence (the default reading's report), each row that does not reproduce
-    gets its measured cause (``cause``; :func:`~neuroarm.studies.causes.claims.cause_cell`)."""
+    gets its measured cause (``cause``; :func:`~neuroarm.studies.causes.claims.cause_cell`).
+    ``main``: the first reading's outputs, with Fig 1 (the block diagram, the same for
+    every reading) and a "not run yet" figure for an experiment without runs; another
+    reading's outputs draw only the experiments it ran."""
     label = _label(reading)
     comparison = Comparison(
         study, published(), settings.n_resamples, settings.seed, settings.margin
     )
-    written = figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
+    written = []
+    if main:
+        written += figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
     for exp in EXPERIMENTS:
-        panels = [_panel(exp, value, study[exp.name].get(value)) for value in exp.values]
-        ran = any(study[exp.name].values())
-        shown = "each panel: every seed of its condition pooled" if ran else "not run yet"
+        if not main and not any(study[exp.name].values()):
+            continue
+        seeds, shown = _shared_seeds(study[exp.name].values())
+        panels = [_panel(exp, value, study[exp.name].get(value), seeds) for value in exp.values]
         # an experiment that varies the load shows it per panel, not the reading's own
         named = _label(reading, load_per_panel="load" in exp.keys)
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
@@ -168,7 +175,8 @@ def _outputs_of(
     if causes is not None:
         rows["cause"] = [claims.cause_cell(row, causes) for row in rows.itertuples()]
     markdown_text = comparison_markdown(rows, study, comparison, other_readings)
-    against_us = against.figure(against.points(rows), label)
+    timeout = _max_steps(c for exp in EXPERIMENTS for c in study[exp.name].values())
+    against_us = against.figure(against.points(rows, timeout), label)
     written += figures.save(against_us, out, "paper_vs_us", formats=("png",))
     written += [
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
@@ -185,13 +193,31 @@ def _max_steps(conditions) -> int:
     return max(ran) if ran else int(compose().task.max_steps)
 
 
-def _panel(exp, value, condition: ConditionRuns | None) -> tuple[str, pd.DataFrame | None]:
-    """One condition's panel: its label, and every seed's tasks (a ``seed`` column)."""
+def _shared_seeds(conditions) -> tuple[set[int] | None, str]:
+    """The seeds a figure's panels pool, and the line saying so: every seed of each
+    condition where the conditions that ran have the same seeds; else only the seeds
+    they all have, so no panel pools more draws than another (None: no condition ran)."""
+    ran = [set(condition.seeds) for condition in conditions if condition]
+    if not ran:
+        return None, "not run yet"
+    shared = set.intersection(*ran)
+    if all(seeds == shared for seeds in ran) or not shared:
+        return None, "each panel: every seed of its condition pooled"
+    return shared, (f"each panel: {figures.seeds_label(shared)} pooled, the seeds every "
+                    "condition has (Table 1 and the comparison use every seed)")  # fmt: skip
+
+
+def _panel(
+    exp, value, condition: ConditionRuns | None, seeds: set[int] | None = None
+) -> tuple[str, pd.DataFrame | None]:
+    """One condition's panel: its label, and the tasks of its seeds (of ``seeds`` only,
+    if given) with a ``seed`` column."""
     if not condition:
         return condition_label(exp, value), None
+    pooled = [seed for seed in condition.seeds if seeds is None or seed in seeds]
     tasks = pd.concat(
-        [condition.tasks(seed).assign(seed=seed) for seed in condition.seeds], ignore_index=True
+        [condition.tasks(seed).assign(seed=seed) for seed in pooled], ignore_index=True
     )
-    label = f"{condition_label(exp, value)} [{figures.shown_of(condition.seeds)}, " \
+    label = f"{condition_label(exp, value)} [{figures.shown_of(pooled)}, " \
             f"{condition.profile} scale]"  # fmt: skip
     return label, tasks
