@@ -2,6 +2,7 @@
 
 import json
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
@@ -621,3 +622,30 @@ def test_a_dwell_is_a_factor_of_the_reading(compose_config):
     assert factor_levels(OmegaConf.create(
         {**OmegaConf.to_container(compose_config()), "task": {"threshold": 0.02}}
     ))["dwell"] == 0  # fmt: skip
+
+
+def test_the_sensitivity_bars_stay_in_range_and_levels_are_points():
+    """Three seeds at 0, 0, 30% timeouts: the t interval reaches below 0 and is cut there;
+    three test means near the timeout reach past it and are cut at 2000 steps; the
+    levels (categories) are markers, never joined by a line."""
+    from neuroarm.studies.readings.figures import bounded_bar, sensitivity
+
+    assert bounded_bar(10.0, 37.0, 0.0, 100.0) == (10.0, 37.0)  # 10 - 0 below, 47 - 10 above
+    assert bounded_bar(98.0, 5.0, 0.0, 100.0) == (5.0, 2.0)
+    rows = [
+        {"study": "s", "factor": "load", "level": level, "group": "mid", "stage": "screen",
+         "profile": "quick", "seed": seed, "timeouts_lr0": timeouts,
+         "test_mean_lr5e-5": mean, "max_steps": 2000}
+        for level, values in (("gravity x1", [(0, 1900), (0, 1990), (30, 2000)]),
+                              ("gravity x4", [(100, 500), (100, 600), (100, 700)]))
+        for seed, (timeouts, mean) in enumerate(values)
+    ]  # fmt: skip
+    fig = sensitivity(pd.DataFrame(rows), 650.0)
+    timeouts_ax, steps_ax = fig.axes[:2]
+    for ax, (low, high) in ((timeouts_ax, (0, 100)), (steps_ax, (1, 2000))):
+        for container in ax.containers:
+            (bars,) = container.lines[2]
+            ends = np.concatenate([segment[:, 1] for segment in bars.get_segments()])
+            assert ends.min() >= low and ends.max() <= high
+            assert container.lines[0].get_linestyle() == "None"
+    plt.close(fig)

@@ -65,19 +65,33 @@ def mean_and_halfwidth(values: np.ndarray) -> tuple[float, float]:
     return float(values.mean()), float(stats.t.ppf(0.975, len(values) - 1) * sem)
 
 
+GROUP_SPREAD = 0.5  # the groups of one level sit side by side over this width [levels]
+
+
+def bounded_bar(mean: float, half: float, low: float, high: float) -> tuple[float, float]:
+    """(below, above): the lengths of a mean's error bar, its ends cut at what the
+    quantity can be, [low, high]."""
+    return mean - max(mean - half, low), min(mean + half, high) - mean
+
+
 def sensitivity(per_seed: pd.DataFrame, published_test_mean: float) -> plt.Figure:
     """Each factor's effect on the lr-0 timeout rate and the lr-5e-5 test mean, one pair
     of rows per study (the network's input).
 
     ``per_seed``: one row per reading and seed with columns ``study``, ``factor``,
-    ``level``, ``group`` (the line a point belongs to), ``stage`` and ``profile`` (named
-    in the title), ``seed``, ``timeouts_lr0`` [%] and ``test_mean_lr5e-5`` [steps].
-    Points are means over seeds with 95% t intervals; the dotted line is the paper's
-    Fig 5 D test mean, ``published_test_mean`` [steps].
+    ``level``, ``group`` (the points a marker belongs to), ``stage`` and ``profile``
+    (named in the title), ``seed``, ``timeouts_lr0`` [%], ``test_mean_lr5e-5`` [steps]
+    and ``max_steps`` (the runs' timeout [steps]). Each factor's levels are categories:
+    each group's points are markers, side by side, never joined by a line. A point is
+    the mean over seeds with its 95% t interval, cut at what the quantity can be (0-100%
+    of tasks; 1 step to the timeout); the dotted line is the paper's Fig 5 D test mean,
+    ``published_test_mean`` [steps].
     """
     studies = list(dict.fromkeys(per_seed.study))
     width = max(per_seed.groupby("study").factor.nunique().max(), 1)
-    metrics = [("timeouts_lr0", "lr 0: timeouts [%]"), ("test_mean_lr5e-5", "lr 5e-5: test mean")]
+    timeout = float(per_seed.max_steps.max())
+    metrics = [("timeouts_lr0", "lr 0: timeouts [%]", (0.0, 100.0)),
+               ("test_mean_lr5e-5", "lr 5e-5: test mean [steps]", (1.0, timeout))]  # fmt: skip
     rows = len(metrics) * len(studies)
     fig, axes = plt.subplots(
         rows, width, figsize=(4.5 * width, 3.3 * rows), squeeze=False, layout="constrained"
@@ -91,20 +105,27 @@ def sensitivity(per_seed: pd.DataFrame, published_test_mean: float) -> plt.Figur
         for col, factor in enumerate(factors):
             mine = of_study[of_study.factor == factor]
             levels = sorted(dict.fromkeys(mine.level), key=level_order)
-            for row, (metric, label) in enumerate(metrics):
+            groups = sorted(dict.fromkeys(mine.group), key=level_order)
+            offsets = np.linspace(-GROUP_SPREAD / 2, GROUP_SPREAD / 2, len(groups) + 2)[1:-1]
+            for row, (metric, label, (low, high)) in enumerate(metrics):
                 ax = axes[block * len(metrics) + row, col]
-                for group in sorted(dict.fromkeys(mine.group), key=level_order):
+                for group, offset in zip(groups, offsets, strict=True):
                     points = mine[mine.group == group]
-                    xs, ys, errs = [], [], []
+                    xs, ys, below, above = [], [], [], []
                     for i, level in enumerate(levels):
                         values = points[points.level == level][metric].to_numpy()
                         if len(values):
                             mean, half = mean_and_halfwidth(values)
-                            xs.append(i)
+                            down, up = bounded_bar(mean, half, low, high)
+                            xs.append(i + offset)
                             ys.append(mean)
-                            errs.append(half)
-                    ax.errorbar(xs, ys, yerr=errs, marker="o", capsize=3, label=str(group))
+                            below.append(down)
+                            above.append(up)
+                    ax.errorbar(xs, ys, yerr=[below, above], marker="o", ls="", capsize=3,
+                                label=str(group))  # fmt: skip
                 ax.set_xticks(range(len(levels)), levels, rotation=30, ha="right", fontsize=8)
+                ax.set_xlim(-0.6, len(levels) - 0.4)
+                ax.set_ylim(low - 0.05 * (high - low), high + 0.05 * (high - low))
                 ax.set_ylabel(label)
                 if row == 0:
                     ax.set_title(f"{study}\n{factor}", fontsize=9)
@@ -115,6 +136,7 @@ def sensitivity(per_seed: pd.DataFrame, published_test_mean: float) -> plt.Figur
     scales = ", ".join(sorted(set(per_seed.profile)))
     fig.suptitle(
         f"Sensitivity of the readings ({stages}; {scales} scale; mean over "
-        f"{seeds_label(per_seed.seed)}, 95% t interval; dotted: the paper's Fig 5 D test mean)"
+        f"{seeds_label(per_seed.seed)}, 95% t interval cut at what is possible; dotted: "
+        "the paper's Fig 5 D test mean)"
     )
     return fig

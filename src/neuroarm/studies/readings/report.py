@@ -34,7 +34,8 @@ FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3
 
 
 def per_seed_metrics(reading: Reading) -> pd.DataFrame:
-    """Per seed: % timeouts at lr 0 and the test mean [steps] at lr 5e-5."""
+    """Per seed: % timeouts at lr 0 and the test mean [steps] at lr 5e-5, and the longest
+    timeout of the two runs (``max_steps`` [steps], the bound of a mean)."""
     rows: dict[int, dict[str, float]] = {}
     for metric, name in FIT_CONDITIONS.items():
         condition = reading.conditions.get(name)
@@ -42,6 +43,8 @@ def per_seed_metrics(reading: Reading) -> pd.DataFrame:
             continue
         for seed in condition.seeds:
             tasks = condition.tasks(seed)
+            row = rows.setdefault(seed, {})
+            row["max_steps"] = max(row.get("max_steps", 0), condition.max_steps)
             if metric == "timeouts_lr0":
                 value = 100.0 * float(np.mean(tasks.steps >= condition.max_steps))
             else:
