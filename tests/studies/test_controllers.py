@@ -205,3 +205,29 @@ def test_the_readme_block_reads_the_default_input_with_its_clipped_twin(tmp_path
         "reached, test mean 867 steps: the integral term does better than the SNN (one seed).\n"
     )
     assert "not run yet" in controllers(tmp_path / "elsewhere")
+
+
+def test_the_figure_keeps_a_readings_controllers_side_by_side():
+    """One row per reading and scale with more than one controller, one column per
+    controller in the table's order; a reading run with one controller stays out."""
+    from types import SimpleNamespace
+
+    import matplotlib.pyplot as plt
+    from synthetic import task_table
+
+    from neuroarm.studies.controllers.report import _figure
+
+    def run(reading, controller, seed):
+        config = SimpleNamespace(task=SimpleNamespace(max_steps=2000))
+        return SimpleNamespace(reading=reading, scale="quick", controller=controller,
+                               seed=seed, tasks=task_table([300, 2000], [250, 400]),
+                               config=config)  # fmt: skip
+
+    runs = [run("mid", c, s) for c in ("network", "none", "integral") for s in (0, 1)]
+    runs.append(run("spec / map tfww", "network", 0))
+    fig = _figure(runs)
+    assert len(fig.axes) == 3  # one row: mid's three; tfww's lone SNN run is left out
+    assert [ax.get_title().split("\n")[0] for ax in fig.axes] == [
+        "PD only", "PD + integral term", "PD + SNN (the paper's)"]  # fmt: skip
+    assert fig.axes[0].get_ylabel().startswith("mid, quick scale")
+    plt.close(fig)

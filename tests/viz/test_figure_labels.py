@@ -104,6 +104,7 @@ def _sensitivity_points(study: str) -> pd.DataFrame:
             "seed": [0, 1, 0, 1],
             "timeouts_lr0": [10.0, 20.0, 100.0, 100.0],
             "test_mean_lr5e-5": [500.0, 600.0, 700.0, 800.0],
+            "max_steps": [2000] * 4,
         }
     )
 
@@ -112,7 +113,7 @@ def test_the_sensitivity_title_names_stages_scale_and_seeds():
     figure = readings_figures.sensitivity(_sensitivity_points("input map sct"), 612.5)
     assert figure.get_suptitle() == (
         "Sensitivity of the readings (screen; quick scale; mean over seeds 0-1, 95% t "
-        "interval; dotted: the paper's Fig 5 D test mean)"
+        "interval cut at what is possible; dotted: the paper's Fig 5 D test mean)"
     )
     dotted = [line for line in figure.axes[1].get_lines() if line.get_linestyle() == ":"]
     assert [tuple(line.get_ydata()) for line in dotted] == [(612.5, 612.5)]

@@ -6,6 +6,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.config.compose import compose
@@ -13,6 +14,8 @@ from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.controllers.measure import (
     CONTROLLERS,
+    SCALES,
+    ControllerRun,
     collect,
     findings,
     gain_sweep,
@@ -56,21 +59,40 @@ def write(settings: Any, out: Path) -> list[Path]:
         return []
     runs = collect(root)
     table = summary(runs, settings.energy, settings.n_resamples, settings.seed)
-    panels = []
-    for (reading, scale, controller), group in grouped(runs).items():
-        seeds = figures.seeds_label([r.seed for r in group])
-        label = f"{CONTROLLERS.get(controller, controller)}\n{reading}, {scale}, {seeds}"
-        panels.append((label, pd.concat([r.tasks for r in group], ignore_index=True)))
-    figure = figures.histograms(
-        "Time to target by controller (each panel: its seeds' tasks pooled)",
-        panels or [("controllers", None)],
-        max(int(r.config.task.max_steps) for r in runs) if runs else int(compose().task.max_steps),
-    )
+    figure = _figure(runs)
     written = figures.save(figure, out, "controllers", formats=("png",))
     written.append(write_text(out / "controllers.csv", table.to_csv(index=False)))
     sweep = gain_sweep(root)
     written.append(write_text(out / "controllers.md", report(table, settings, sweep)))
     return written
+
+
+def _figure(runs: list[ControllerRun]) -> plt.Figure:
+    """One row per (reading, scale) that ran more than one controller, one column per
+    controller: a reading's controllers side by side, each cell its seeds' tasks pooled.
+    A reading run with one controller only is in the table, not the figure."""
+    groups = grouped(runs)
+    ran: dict[str, list[str]] = {}
+    for reading, scale, controller in groups:
+        ran.setdefault(f"{reading}, {SCALES.get(scale, scale)}", []).append(controller)
+    rows = [row for row, controllers in ran.items() if len(controllers) > 1]
+    columns = [name for key, name in CONTROLLERS.items() if any(k[2] == key for k in groups)]
+    cells = {
+        (f"{reading}, {SCALES.get(scale, scale)}", CONTROLLERS.get(c, c)): (
+            figures.seeds_label([r.seed for r in group]),
+            pd.concat([r.tasks for r in group], ignore_index=True),
+        )
+        for (reading, scale, c), group in groups.items()
+    }
+    timeout = max(int(r.config.task.max_steps) for r in runs) if runs else None
+    return figures.histogram_grid(
+        "Time to target by controller: a row per reading and scale that ran more than one "
+        "controller (the rest: controllers.md)\neach cell: its seeds' tasks pooled",
+        rows or ["no runs"],
+        columns or ["controllers"],
+        cells,
+        timeout or int(compose().task.max_steps),
+    )
 
 
 def report(table: pd.DataFrame, settings: Any, sweep: pd.DataFrame | None = None) -> str:
