@@ -178,7 +178,7 @@ def test_the_report_writes_one_row_per_experiment_and_reading(tmp_path):
     out.mkdir()
     written = learning_report.write(settings, out)
     assert {p.name for p in written} == {"learning.md", "learning.csv", "learning_runs.csv",
-                                         "learning.png"}  # fmt: skip
+                                         "learning_curves.csv", "learning.png"}  # fmt: skip
     summary = pd.read_csv(out / "learning.csv")
     assert list(summary.experiment) == ["fig4_target_count"]
     assert summary.runs.iloc[0] == 2 and summary.seeds.iloc[0] == 2

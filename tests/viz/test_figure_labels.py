@@ -202,10 +202,11 @@ def test_a_learning_panel_title_counts_seeds_per_line(counts, expected):
     assert seed_counts(pd.Series(counts, dtype=int)) == expected
 
 
-def test_a_learning_panel_without_runs_is_left_blank_and_titles_fit():
-    """Two readings, one with runs of both experiments and one of the first only: three
-    panels drawn, the fourth place blank (axes off, no "not run yet" text), and each
-    title's lines short enough to stay above its own panel."""
+def test_the_learning_figure_draws_one_reading_and_titles_fit():
+    """Two readings: only the one asked for is drawn, a panel per experiment it ran,
+    no interval band, and each title's lines short enough to stay above its panel."""
+    from matplotlib.collections import PolyCollection
+
     from neuroarm.studies.learning.figures import TITLE_WIDTH, learning_figure
 
     def rows(experiment, reading):
@@ -213,15 +214,19 @@ def test_a_learning_panel_without_runs_is_left_blank_and_titles_fit():
                              "cycle": [0, 1], "mean": [900.0, 700.0], "low": [800.0, 600.0],
                              "high": [1000.0, 800.0], "test_mean": 650.0, "seeds": 3})  # fmt: skip
 
-    long_reading = "gravity x4 / spec / scaling calibrate / map tfww / dwell 50 / radius 1.0"
+    other = "gravity x4 / spec / scaling calibrate / map tfww / dwell 50 / radius 1.0"
     curves = pd.concat([rows("fig2_ensemble_size", "gravity x4 / mid"),
                         rows("fig3_learning_rate", "gravity x4 / mid"),
-                        rows("fig2_ensemble_size", long_reading)])  # fmt: skip
-    figure = learning_figure(curves)
-    axes = figure.axes
-    assert [axis.axison for axis in axes] == [True, True, True, False]
-    texts = [t.get_text() for axis in axes for t in axis.texts]
-    assert "not run yet" not in texts
-    for axis in axes[:3]:
+                        rows("fig4_target_count", other)])  # fmt: skip
+    figure = learning_figure(curves, "gravity x4 / mid")
+    drawn = [axis for axis in figure.axes if axis.axison]
+    assert [axis.get_title().split(" (")[0] for axis in drawn] == [
+        "fig2_ensemble_size", "fig3_learning_rate"]  # fmt: skip
+    assert not any(isinstance(c, PolyCollection) for a in drawn for c in a.collections)
+    for axis in drawn:
         assert all(len(line) <= TITLE_WIDTH for line in axis.get_title().splitlines())
+        assert axis.get_ylim() == (0, 1.05 * 900.0)
     plt.close(figure)
+    empty = learning_figure(curves, "gravity x1 / tight")
+    assert [t.get_text() for t in empty.axes[0].texts] == ["not run yet under gravity x1 / tight / map sct"]
+    plt.close(empty)

@@ -5,7 +5,7 @@ paper             Figs 1-5, learning curves, Table 1, comparison.md|csv, steps_v
 readings          readings.md|csv, readings.png, sensitivity.png (the readings study)
 controllers       controllers.md|csv|png (PD / integral / SNN)
 precision         precision.md|csv (32 bits against 64)
-learning          learning.md|csv, learning_runs.csv, learning.png
+learning          learning.md|csv, learning_runs.csv, learning_curves.csv, learning.png
 input_map         input_map.md|csv (sct against tfww, paired)
 input_scaling     input_scaling.md|csv (joint_range against calibrate)
 variance          variance.md|csv (targets against network)

@@ -1,10 +1,12 @@
-"""learning.png: mean steps per training cycle, with the seeds' 95% interval, and each
-condition's test-phase level beside its curve.
+"""learning.png: mean steps per training cycle under one reading, and each condition's
+test-phase level beside its curve.
 
-One panel per experiment and reading that has runs (rows: readings, columns:
-experiments; a reading without runs of an experiment leaves its place blank); one line
-per condition; the test phase's mean is drawn as a marker at the cycle after the last,
-joined to the curve by a dotted line, so the eye compares it with late training.
+One panel per experiment that has runs under the reading (the default one), in the
+paper's order; one line per condition, the mean over seeds of each cycle; the test
+phase's mean is drawn as a marker at the cycle after the last, joined to the curve by a
+dotted line, so the eye compares it with late training. Every reading's curves, with
+each cycle's 95% t interval across seeds, are in ``learning_curves.csv``: with three
+seeds that interval spans most of the axis, so drawn it would hide the curves.
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from neuroarm.studies.common.experiments import EXPERIMENTS
 from neuroarm.studies.readings.labels import with_map
 from neuroarm.viz.figures import PALETTE, STEPS_LABEL, wrapped
 
-Y_LIMITS = (0, 2100)  # a timeout counts 2000 steps: no mean lies outside
 TITLE_WIDTH = 48  # characters per title line: a title stays above its own panel
 
 
@@ -31,57 +32,50 @@ def seed_counts(counts: pd.Series) -> str:
     return f"{low}-{high} seeds per line"
 
 
-def learning_figure(curves: pd.DataFrame | None) -> plt.Figure:
-    """The figure from :func:`neuroarm.studies.learning.report.curves` rows (with a
-    ``reading`` column); a figure saying "not run yet" without any."""
-    if curves is None or curves.empty:
+def learning_figure(curves: pd.DataFrame | None, reading: str) -> plt.Figure:
+    """The figure of ``reading``'s rows of :func:`neuroarm.studies.learning.report.curves`
+    (with a ``reading`` column); a figure saying "not run yet" without any."""
+    mine = pd.DataFrame() if curves is None else curves[curves.reading == reading]
+    if mine.empty:
         figure, axis = plt.subplots(figsize=(6, 3))
-        axis.text(0.5, 0.5, "not run yet", ha="center", va="center")
+        axis.text(0.5, 0.5, f"not run yet under {with_map(reading)}", ha="center", va="center")
         axis.set_axis_off()
         return figure
-    readings = list(dict.fromkeys(curves.reading))
-    present = set(curves.experiment)
+    present = set(mine.experiment)
     experiments = [e.name for e in EXPERIMENTS if e.name in present]  # the paper's order
+    columns = min(len(experiments), 3)
+    rows = -(-len(experiments) // columns)
     figure, axes = plt.subplots(
-        len(readings), len(experiments), figsize=(4.2 * len(experiments), 3.6 * len(readings)),
-        sharey=True, squeeze=False, layout="constrained",
+        rows, columns, figsize=(5.0 * columns, 4.2 * rows), sharey=True, squeeze=False,
+        layout="constrained",
     )  # fmt: skip
-    for column, experiment in enumerate(experiments):
-        # one colour per condition in every reading's panel, so one legend serves the column
-        conditions = list(dict.fromkeys(curves.condition[curves.experiment == experiment]))
-        colors = dict(zip(conditions, itertools.cycle(PALETTE)))
-        for row, reading in enumerate(readings):
-            axis = axes[row][column]
-            mine = curves[(curves.reading == reading) & (curves.experiment == experiment)]
-            if mine.empty:
-                axis.set_axis_off()
-                continue
-            _panel(axis, mine, colors)
-            scale = f", {int(mine.cycle.max()) + 1} training cycles"
-            label = f"{with_map(reading)} ({seed_counts(mine.seeds)}{scale})"
-            axis.set_title(f"{experiment}\n{wrapped(label, TITLE_WIDTH)}", fontsize=8)
-            if column == 0:
-                axis.set_ylabel(f"mean {STEPS_LABEL}")
-        handles = [plt.Line2D([], [], color=colors[c]) for c in conditions]
-        axes[-1][column].legend(handles, conditions, fontsize=7, ncol=2, frameon=False,
-                                loc="upper center", bbox_to_anchor=(0.5, -0.22))  # fmt: skip
+    for axis in axes.ravel()[len(experiments) :]:
+        axis.set_axis_off()
+    for axis, experiment in zip(axes.ravel(), experiments, strict=False):
+        lines = mine[mine.experiment == experiment]
+        colors = dict(zip(dict.fromkeys(lines.condition), itertools.cycle(PALETTE)))
+        _panel(axis, lines, colors)
+        scale = f"{int(lines.cycle.max()) + 1} training cycles"
+        axis.set_title(wrapped(f"{experiment} ({seed_counts(lines.seeds)}, {scale})",
+                               TITLE_WIDTH), fontsize=9)  # fmt: skip
+        axis.set_ylabel(f"mean {STEPS_LABEL}")
+        axis.legend(fontsize=7, ncol=2, frameon=False, loc="upper right")
     figure.suptitle(
-        "Learning curves per training cycle: mean over seeds, 95% t interval across seeds "
-        "(cut at the axes), and the test phase's level (square); a blank place: no runs of "
-        "that experiment under that reading",
+        f"Learning curves per training cycle under reading {with_map(reading)}: the mean "
+        "over seeds,\nand the test phase's level (square); every reading's curves, with "
+        "their 95% intervals across seeds, are in learning_curves.csv",
         fontsize=10,
     )
     return figure
 
 
 def _panel(axis: plt.Axes, mine: pd.DataFrame, colors: dict[str, object]) -> None:
-    """One experiment's curves under one reading (``mine``: its rows, at least one)."""
+    """One experiment's curves (``mine``: its rows, at least one)."""
     axis.set_xlabel("training cycle (square: test phase)")
-    axis.set_ylim(*Y_LIMITS)
+    axis.set_ylim(0, 1.05 * max(mine["mean"].max(), mine.test_mean.max()))
     for condition, lines in mine.groupby("condition", sort=False):
         color = colors[condition]
-        axis.plot(lines.cycle, lines["mean"], color=color)
-        axis.fill_between(lines.cycle, lines.low, lines.high, alpha=0.2, color=color, linewidth=0)
+        axis.plot(lines.cycle, lines["mean"], color=color, label=condition)
         after = lines.cycle.max() + 1.5
         axis.plot([lines.cycle.max(), after], [lines["mean"].iloc[-1],
                   lines.test_mean.iloc[0]], ":", color=color)  # fmt: skip

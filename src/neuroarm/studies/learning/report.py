@@ -1,4 +1,5 @@
-"""learning.md, learning.csv, learning_runs.csv and learning.png: the paper's "faster in
+"""learning.md, learning.csv, learning_runs.csv, learning_curves.csv and learning.png:
+the paper's "faster in
 test" as a claim about the method, from the stored runs.
 
 For every experiment of the paper and every reading of ``paper_readings``, over the runs
@@ -39,6 +40,7 @@ from neuroarm.studies.common.transitions import (
 from neuroarm.studies.common.verdicts import fmt
 from neuroarm.studies.learning.measure import PARTS, across_runs, phase_split
 from neuroarm.task.schedule import TEST, TRAIN
+from neuroarm.viz import figures
 
 
 def run_frames(results_root: Path, reading: str) -> dict[str, dict[Any, dict[int, pd.DataFrame]]]:
@@ -178,8 +180,10 @@ training and a test phase:
   training mean with its 95% CI (t with runs - 1 degrees of freedom).
 
 A timeout counts as its 2000 steps; diverged tasks and each run's first task (from the
-home pose) are left out. `learning_runs.csv` has every run's numbers, `learning.png`
-the learning curves. Written by `make figures` from the run records.
+home pose) are left out. `learning_runs.csv` has every run's numbers,
+`learning_curves.csv` every reading's mean per training cycle with its 95% interval
+across seeds, and `learning.png` the default reading's curves. Written by
+`make figures` from the run records.
 """
 
 
@@ -223,6 +227,9 @@ def write(settings: Any, out: Path) -> list[Path]:
         write_text(out / "learning.csv", summary.to_csv(index=False)),
         write_text(out / "learning_runs.csv", runs.to_csv(index=False)),
     ]
-    figure = learning_figure(pd.concat(all_curves, ignore_index=True) if all_curves else None)
-    figure.savefig(out / "learning.png", dpi=120)
-    return [*written, out / "learning.png"]
+    every_curve = pd.concat(all_curves, ignore_index=True) if all_curves else None
+    if every_curve is not None:
+        written.append(write_text(out / "learning_curves.csv", every_curve.to_csv(index=False)))
+    default = next(iter(settings.paper_readings.values()), "")
+    figure = learning_figure(every_curve, default)
+    return [*written, *figures.save(figure, out, "learning", formats=("png",))]
