@@ -242,3 +242,28 @@ def test_an_input_no_report_names_is_refused():
     assert reported_scalings(pd.Series(["calibrate"])) == ["joint_range", "calibrate"]
     with pytest.raises(ValueError, match="records on an input no report names: fixed"):
         reported_scalings(pd.Series(["fixed", "calibrate"]))
+
+
+def test_a_panel_says_which_part_of_the_rule_its_feature_fails():
+    """The variance inflation factor against 1 / (1 - R^2) by numpy's least squares, and
+    the three titles: kept, nothing beats chance, or shared with the other features."""
+    from neuroarm.studies.target_sets.features import FEATURES
+    from neuroarm.studies.target_sets.report import inflation, shown_feature
+
+    rng = np.random.default_rng(0)
+    frame = pd.DataFrame(rng.normal(size=(200, len(FEATURES))), columns=list(FEATURES))
+    first, second = FEATURES[:2]
+    frame[second] = frame[first] + 0.1 * rng.normal(size=200)
+    others = np.column_stack([np.ones(200), frame.drop(columns=second).to_numpy()])
+    fit, *_ = np.linalg.lstsq(others, frame[second].to_numpy(), rcond=None)
+    residual = frame[second].to_numpy() - others @ fit
+    r2 = 1 - residual.var() / frame[second].var(ddof=0)
+    assert inflation(frame, second) == pytest.approx(1 / (1 - r2), rel=1e-9)
+    assert inflation(frame, FEATURES[4]) < 1.2  # independent of the rest
+    effects = pd.DataFrame({"feature": [first, second], "coefficient": [0.4, -0.9],
+                            "p (Holm)": [1.0, 0.31]})  # fmt: skip
+    assert shown_feature(effects, [first], frame, 0.001) == (first, f"kept by the rule: {first}")
+    feature, why = shown_feature(effects, [], frame, 0.2)
+    assert feature == second and "no better than chance (permutation p = 0.2)" in why
+    feature, why = shown_feature(effects, [], frame, 0.001)
+    assert "Holm p = 0.31" in why and f"(VIF {inflation(frame, second):.0f})" in why

@@ -69,6 +69,9 @@ def test_steps_against_distance_names_scale_seeds_and_every_map():
     assert "paper scale" in title and "seeds 0-1" in title
     legend = {t.get_text() for t in figure.axes[-1].get_legend().get_texts()}
     assert {"gravity x4 / mid / map sct", "gravity x4 / mid / map tfww"} <= legend
+    # one x label under both panels: two side by side ran into each other
+    assert [ax.get_xlabel() for ax in figure.axes] == ["", ""]
+    assert figure.get_supxlabel() == figures.DISTANCE_LABEL
     plt.close(figure)
 
 
@@ -228,5 +231,7 @@ def test_the_learning_figure_draws_one_reading_and_titles_fit():
         assert axis.get_ylim() == (0, 1.05 * 900.0)
     plt.close(figure)
     empty = learning_figure(curves, "gravity x1 / tight")
-    assert [t.get_text() for t in empty.axes[0].texts] == ["not run yet under gravity x1 / tight / map sct"]
+    assert [t.get_text() for t in empty.axes[0].texts] == [
+        "not run yet under gravity x1 / tight / map sct"
+    ]
     plt.close(empty)

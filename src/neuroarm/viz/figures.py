@@ -32,6 +32,7 @@ PALETTE = sns.color_palette("colorblind")
 PHASE_COLORS = {TRAIN: PALETTE[0], TEST: PALETTE[1]}
 PHASE_NAMES = {TRAIN: "training", TEST: "test"}
 STEPS_LABEL = "time to target [steps of 1 ms]"
+DISTANCE_LABEL = "mean distance between consecutive targets [m]"
 DIVERGED_COLOR = PALETTE[4]  # apart from both phase colours
 TASKS_LABEL = "tasks [% of the phase]"
 NOT_RUN = "not run yet"  # an empty panel (the studies' verdict for a condition not run)
@@ -284,7 +285,7 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
     """Mean steps of each run against the mean distance between its consecutive targets:
     one panel per phase, one colour per reading, one marker per experiment; ``r2``: per
     phase column, the R² of a line through Table 1's runs."""
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True, layout="constrained")
     for ax, (phase, column) in zip(axes, ((TRAIN, "train_mean"), (TEST, "test_mean")), strict=True):
         if frame.empty:
             ax.text(0.5, 0.5, NOT_RUN, ha="center", va="center", transform=ax.transAxes)
@@ -293,8 +294,9 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
                             style="experiment", ax=ax, s=40, legend=ax is axes[-1])  # fmt: skip
         fit = r2.get(column, float("nan"))
         ax.set_title(f"{PHASE_NAMES[phase]} phase (R² over Table 1's runs: {fit:.2f})")
-        ax.set_xlabel("mean distance between consecutive targets [m]")
+        ax.set_xlabel("")
         ax.set_ylabel("mean time to target [steps]")
+    figure.supxlabel(DISTANCE_LABEL)  # one label for both panels: two would run together
     if not frame.empty:  # one legend, beside the data rather than on it
         axes[-1].legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
     scales = ", ".join(sorted(set(frame.profile))) or "no"
@@ -302,5 +304,4 @@ def steps_against_distance(frame: pd.DataFrame, r2: dict[str, float]) -> plt.Fig
         "How much of the time to target is the targets' geometry\n"
         f"one point per run: {scales} scale, {seeds_label(frame.seed)}, no seeds pooled"
     )
-    figure.tight_layout()
     return figure

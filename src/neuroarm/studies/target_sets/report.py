@@ -10,15 +10,17 @@ from pathlib import Path
 from typing import Any
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 import seaborn as sns
+from statsmodels.stats.outliers_influence import variance_inflation_factor
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.readings.labels import runs_label
-from neuroarm.studies.target_sets.features import FEATURE_LABELS
+from neuroarm.studies.target_sets.features import FEATURE_LABELS, FEATURES
 from neuroarm.studies.target_sets.measure import (
     N_SETS,
     NOTHING_MATTERS,
@@ -44,18 +46,37 @@ def protocol_label(frame: pd.DataFrame) -> str:
     return runs_label(frame, PROTOCOL)
 
 
-def shown_feature(mine: pd.DataFrame, kept: list[str]) -> tuple[str, str]:
+def shown_feature(
+    mine: pd.DataFrame, kept: list[str], frame: pd.DataFrame, linear_p: float
+) -> tuple[str, str]:
     """The feature an outcome's panel plots, and why: of the features the rule keeps, the
     one with the largest |standardized coefficient|; where it keeps none, the largest of
-    all, said to be shown to matter by nothing."""
+    all, with the part of the rule it fails. Either the nine features together predict
+    the held-out half no better than chance (``linear_p``, the linear model's
+    permutation p), or the feature's trend is shared with others it moves with: its
+    coefficient with them held fixed has a Holm p of at least 0.05, and its variance
+    inflation factor over ``frame``'s features says how much it moves with them."""
     pool = mine[mine.feature.isin(kept)] if kept else mine
     row = pool.loc[pool.coefficient.abs().idxmax()]
     if kept:
         return row.feature, "kept by the rule: " + ", ".join(kept)
-    return (
-        row.feature,
-        f"nothing shown to matter (largest |coefficient|, Holm p = {row['p (Holm)']:.2g})",
+    if linear_p >= 0.05:
+        return row.feature, (
+            "nothing shown to matter: the features together predict the held-out sets no "
+            f"better than chance (permutation p = {linear_p:.2g})"
+        )
+    return row.feature, (
+        f"nothing shown to matter alone: with the other features held fixed, Holm p = "
+        f"{row['p (Holm)']:.2g}; it moves with them (VIF {inflation(frame, row.feature):.0f})"
     )
+
+
+def inflation(frame: pd.DataFrame, feature: str) -> float:
+    """The variance inflation factor of ``feature`` among :data:`FEATURES` in ``frame``:
+    1 / (1 - R^2) of it regressed on the others (statsmodels)."""
+    data = frame[list(FEATURES)].dropna()
+    design = np.column_stack([np.ones(len(data)), data.to_numpy(float)])
+    return float(variance_inflation_factor(design, 1 + list(FEATURES).index(feature)))
 
 
 @dataclass(frozen=True)
@@ -134,7 +155,8 @@ def figure(sections: list[Judged]) -> plt.Figure:
                 axis.text(0.5, 0.5, "not judged yet", ha="center", va="center",
                           transform=axis.transAxes)  # fmt: skip
                 continue
-            feature, why = shown_feature(mine, judged.chosen[outcome])
+            linear = [x.p for x in judged.scores if x.outcome == outcome and x.model == "linear"]
+            feature, why = shown_feature(mine, judged.chosen[outcome], frame, linear[0])
             line = {"color": "black", "linewidth": 1}
             sns.regplot(x=frame[feature], y=frame[outcome], ax=axis, ci=None,
                         scatter_kws={"s": 10}, line_kws=line)  # fmt: skip
