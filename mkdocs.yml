@@ -49,6 +49,7 @@ nav:
       - abr_control, the reference: explanation/abr-control.md
       - Speed and reliability: explanation/speed-and-reliability.md
   - Results:
+      - The paper's claims: results/claims.md
       - Does the paper hold?: results/comparison.md
       - Table 1: results/table1.md
       - Learning, transient and geometry: results/learning.md

@@ -31,6 +31,7 @@ DIVERGED = "diverged"
 SEEDS_DISAGREE = "seeds disagree"  # pooled reproduced, but not in most seeds
 DEFAULT_MARGIN = 0.15
 DEFICIT_SLACK = 2.5  # percentage points either side of a published deficit range
+SPEEDUP_SLACK = 5.0  # percentage points either side of a published "~15% faster"
 # each verdict's colour and marker in every figure: the Okabe-Ito colour-blind-safe
 # palette, one hue family per verdict (green, blues, vermillion, purple, grey), and a
 # marker shape of its own, so no two verdicts are told apart by colour alone
@@ -211,7 +212,7 @@ def speedup_rule(value: float) -> Evaluator:
 
     def evaluate(m: Measured) -> Evaluation:
         s = m.comparison.speedup
-        if abs(s.value - value) <= 5.0:
+        if abs(s.value - value) <= SPEEDUP_SLACK:
             verdict = REPRODUCED
         elif s.value > 0:
             verdict = DIRECTION

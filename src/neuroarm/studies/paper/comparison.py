@@ -87,6 +87,8 @@ class Comparison:
         self.seed = seed
         self.margin = margin
         self._cache: dict[tuple, v.Measured] = {}
+        # row id -> the per-seed values its prediction cell came from (filled by rows())
+        self.draws: dict[str, predict.Draws] = {}
 
     def measured(self, exp: str, value: Any, seed: int) -> v.Measured:
         """The tasks of one seed of a condition (or all pooled: ``seed=POOLED``)."""
@@ -153,6 +155,8 @@ class Comparison:
                        for s in condition.seeds]  # fmt: skip
             scale = target and predict.scale_of(target, condition.max_steps, counted)
             row.prediction = prediction_cell(judged, target, scale)
+            if target is not None:
+                self.draws[row.id] = predict.Draws(tuple(judged), target, scale)
         return row
 
     def _disagree(self, pooled: str, n_reproduced: int, n_seeds: int) -> bool:
@@ -279,9 +283,10 @@ class Comparison:
                 row.verdict = v.SEEDS_DISAGREE
             row.spread = mean_sd(per_seed, 1)
             centre = float(np.mean(claim["range"]))  # the published "10-15%"
-            row.prediction = prediction_cell(
-                per_seed.tolist(), Target(centre, predict.RELATIVE), predict.Scale(predict.RELATIVE)
-            )
+            draws = predict.Draws(tuple(per_seed.tolist()), Target(centre, predict.RELATIVE),
+                                  predict.Scale(predict.RELATIVE))  # fmt: skip
+            row.prediction = prediction_cell(list(draws.values), draws.target, draws.scale)
+            self.draws[row.id] = draws
             unpaired = self.study.get(UNPAIRED.name, {}).get(small)
             if unpaired is not None:
                 unpaired_cell = predict.unpaired_deficit_cell(conditions[large], unpaired, centre)

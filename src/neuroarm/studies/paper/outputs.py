@@ -12,6 +12,7 @@ from neuroarm.config.compose import compose
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.listing import find_runs
 from neuroarm.studies.causes import claims
+from neuroarm.studies.causes.measure import EXPECTED_RUNS
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -28,7 +29,7 @@ from neuroarm.studies.common.reading_names import (
     under_reading,
 )
 from neuroarm.studies.common.settings import AnalysisSettings
-from neuroarm.studies.paper import against
+from neuroarm.studies.paper import against, claim_table
 from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.geometry import distance_frame, explained
 from neuroarm.studies.paper.report import (
@@ -85,13 +86,14 @@ def _paper_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     }
     (main, _), *others = settings.paper_readings.items()
     written, counts = _geometry_outputs(settings, out), {}
+    causes = claims.gather(settings)  # the cause column: the default reading's alone
     for key, name in others:
         if any(studies[key][exp.name] for exp in EXPERIMENTS):
             where = out / f"reading_{key}"
-            files, counts[name] = _outputs_of(settings, studies[key], where, {}, name, main=False)
+            files, counts[name] = _outputs_of(settings, studies[key], where, {}, name,
+                                              causes, main=False)  # fmt: skip
             written += files
     main_name = settings.paper_readings[main]
-    causes = claims.gather(settings)  # the cause column: the default reading's alone
     return written + _outputs_of(settings, studies[main], out, counts, main_name, causes)[0]
 
 
@@ -172,7 +174,7 @@ def _outputs_of(
     written += write_table1(comparison, out)
     rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
     rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
-    if causes is not None:
+    if causes is not None and main:
         rows["cause"] = [claims.cause_cell(row, causes) for row in rows.itertuples()]
     markdown_text = comparison_markdown(rows, study, comparison, other_readings)
     timeout = _max_steps(c for exp in EXPERIMENTS for c in study[exp.name].values())
@@ -182,8 +184,30 @@ def _outputs_of(
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),
         write_text(out / RUNS_FILE, runs_markdown(study)),
+        *_claims_outputs(rows, comparison, causes, reading, out),
     ]
     return written, rows
+
+
+def _claims_outputs(
+    rows: pd.DataFrame,
+    comparison: Comparison,
+    causes: claims.Evidence | None,
+    reading: str | None,
+    out: Path,
+) -> list[Path]:
+    """claims.md (and claims.csv once it applies): the claims rule's table, applied to
+    the comparison as regenerated once the causes study has all its runs, as the rule
+    names its data; until then claims.md says how many runs it waits for."""
+    if causes is None or not causes.finished:
+        done = 0 if causes is None else len(causes.runs)
+        waiting = claim_table.waiting_markdown(done, EXPECTED_RUNS, reading)
+        return [write_text(out / "claims.md", waiting)]
+    table = claim_table.table(rows, comparison.draws, published())
+    return [
+        write_text(out / "claims.csv", table.to_csv(index=False)),
+        write_text(out / "claims.md", claim_table.markdown_text(table, reading)),
+    ]
 
 
 def _max_steps(conditions) -> int:

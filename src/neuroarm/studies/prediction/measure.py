@@ -122,6 +122,16 @@ class Scale:
         return f"{x:.3g}" if self.kind == P_VALUE else f"{x:.1f}"
 
 
+@dataclass(frozen=True)
+class Draws:
+    """One published number's per-seed values (each seed judged alone), what they are
+    compared with and on which scale: what a prediction cell is computed from."""
+
+    values: tuple[float, ...]
+    target: Target
+    scale: Scale
+
+
 def scale_of(target: Target, max_steps: int, counted: list[int]) -> Scale:
     """The bounded scale of ``target``'s quantity in one condition: steps in [1, the runs'
     ``max_steps``], a percentage of the fewest tasks any seed's counts (``counted``, one
@@ -141,14 +151,16 @@ def _expit(y: float) -> float:
     return 1 / (1 + math.exp(-y)) if y >= 0 else math.exp(y) / (1 + math.exp(y))
 
 
-def _interval_on_scale(x: np.ndarray, scale: Scale | None) -> tuple[float, float, float]:
-    """(mean, low, high) of the interval for one new value on ``scale``'s y (the values
-    themselves without a scale). The mean and sd are taken of y - y_1 and shifted back,
-    so that values which agree give exactly their own y and a zero width."""
+def _interval_on_scale(
+    x: np.ndarray, scale: Scale | None, confidence: float = CONFIDENCE
+) -> tuple[float, float, float]:
+    """(mean, low, high) of the ``confidence`` interval for one new value on ``scale``'s y
+    (the values themselves without a scale). The mean and sd are taken of y - y_1 and
+    shifted back, so that values which agree give exactly their own y and a zero width."""
     y = x if scale is None else np.array([scale.to(float(v)) for v in x])
     shifted = y - y[0]
     mean = float(y[0] + shifted.mean())
-    half = stats.t.ppf(0.5 + CONFIDENCE / 2, len(y) - 1) * shifted.std(ddof=1)
+    half = stats.t.ppf(0.5 + confidence / 2, len(y) - 1) * shifted.std(ddof=1)
     half *= math.sqrt(1 + 1 / len(y))
     return mean, mean - half, mean + half
 
@@ -157,25 +169,30 @@ def _finite(values: list[float]) -> np.ndarray:
     return np.asarray([v for v in values if np.isfinite(v)], dtype=float)
 
 
-def prediction_interval(values: list[float], scale: Scale | None = None) -> Estimate | None:
-    """The 95% prediction interval for one new value, computed on ``scale`` and moved
-    back (None below MIN_SEEDS values; no scale: on the values as they are)."""
+def prediction_interval(
+    values: list[float], scale: Scale | None = None, confidence: float = CONFIDENCE
+) -> Estimate | None:
+    """The prediction interval (95% unless ``confidence`` says) for one new value,
+    computed on ``scale`` and moved back (None below MIN_SEEDS values; no scale: on the
+    values as they are)."""
     x = _finite(values)
     if len(x) < MIN_SEEDS:
         return None
-    mean, low, high = _interval_on_scale(x, scale)
+    mean, low, high = _interval_on_scale(x, scale, confidence)
     if scale is None:
         return Estimate(mean, low, high)
     low, high = sorted((scale.back(low), scale.back(high)))  # f may fall
     return Estimate(scale.back(mean), low, high)
 
 
-def plausible(values: list[float], published: float, scale: Scale) -> bool:
+def plausible(
+    values: list[float], published: float, scale: Scale, confidence: float = CONFIDENCE
+) -> bool:
     """Whether ``published`` lies in the interval, judged on the unbounded scale with the
     published value held as the seeds' values are (``bounded_prediction_bounds_rule.md``):
     a published 100% beside seeds that all timed out is a plausible draw, though the
     interval moved back ends at 100 (1 - h)."""
-    _, low, high = _interval_on_scale(_finite(values), scale)
+    _, low, high = _interval_on_scale(_finite(values), scale, confidence)
     return min(low, high) <= scale.to(published) <= max(low, high)
 
 
