@@ -16,29 +16,26 @@ means and counted on its own; it counts as not completed.
 
 A bootstrap is most of a study's time (9999 resamples of a thousand tasks, for every
 phase of every run, in several studies). Each CI is therefore kept across processes
-(:func:`neuroarm.runs.parsed_cache.kept`, under ``MEASURES``), named by the SHA-256 of
-the values' bytes, the resamples, the seed, this module's source and the numpy and scipy
-versions: the same values give the same CI, computed once; anything else computes anew.
+(:mod:`neuroarm.studies.common.kept`), named by the values' content, the resamples, the
+seed, this module's source and the numpy and scipy versions: the same values give the
+same CI, computed once; anything else computes anew.
 """
 
 from __future__ import annotations
 
-import hashlib
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy import stats
 
-from neuroarm.runs import parsed_cache
 from neuroarm.runs.records import diverged_mask
+from neuroarm.studies.common.kept import kept
 from neuroarm.task.schedule import TEST, TRAIN
 
 CONFIDENCE = 0.95
-_CODE = parsed_cache.code_key(Path(__file__), libraries=("numpy", "scipy"))
 
 
 @dataclass(frozen=True)
@@ -58,11 +55,7 @@ def _kept_estimate(
     compute: Callable[[], Estimate],
 ) -> Estimate:  # fmt: skip
     """``compute()``'s CI of ``samples``, kept by their content (see the module's text)."""
-    digest = hashlib.sha256(f"{kind}|{n_resamples}|{seed}|{_CODE}".encode())
-    for sample in samples:
-        digest.update(f"|{sample.dtype.str}{sample.shape}|".encode())
-        digest.update(np.ascontiguousarray(sample).tobytes())
-    return parsed_cache.kept(kind, digest.hexdigest(), compute, root=parsed_cache.MEASURES)
+    return kept(kind, compute, (*samples, n_resamples, seed), __file__, ("numpy", "scipy"))
 
 
 def bootstrap_mean(values: np.ndarray, n_resamples: int, seed: int) -> Estimate:

@@ -12,6 +12,7 @@ baseline (p < 0.05) and the feature's Holm-adjusted p < 0.05.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +28,7 @@ from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.plant.arm import Arm
 from neuroarm.runs.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
+from neuroarm.studies.common.kept import kept
 from neuroarm.studies.common.reading_names import reading_of, scaling_of
 from neuroarm.studies.common.transitions import matched_speedup, paper_speedup, transitions
 from neuroarm.studies.target_sets.features import FEATURES, drawn_targets, features
@@ -127,10 +129,19 @@ class Score:
     p: float
 
 
+LIBRARIES = ("numpy", "pandas", "scikit-learn")  # what the kept results depend on
+
+
 def held_out_scores(
     frame: pd.DataFrame, permutations: dict[str, int] = PERMUTATIONS
 ) -> list[Score]:
-    """Held-out R^2 of both models per outcome, with the permutation baseline."""
+    """Held-out R^2 of both models per outcome, with the permutation baseline (1200
+    model fits per outcome, kept by the frame's content: :mod:`~neuroarm.studies.common.kept`)."""
+    compute = partial(_held_out_scores, frame, permutations)
+    return kept("target_sets_scores", compute, (frame, permutations), __file__, LIBRARIES)
+
+
+def _held_out_scores(frame: pd.DataFrame, permutations: dict[str, int]) -> list[Score]:
     scores = []
     for outcome, f, j in outcome_halves(frame):
         x_fit, x_judge = _standardize(f, j)
@@ -174,7 +185,13 @@ def effects(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def importances(frame: pd.DataFrame) -> pd.DataFrame:
-    """The forest's permutation importance on the judging half (reported, not judged)."""
+    """The forest's permutation importance on the judging half (reported, not judged;
+    kept by the frame's content)."""
+    compute = partial(_importances, frame)
+    return kept("target_sets_importances", compute, (frame,), __file__, LIBRARIES)
+
+
+def _importances(frame: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for outcome, f, j in outcome_halves(frame):
         model = forest().fit(f[list(FEATURES)].to_numpy(), f[outcome].to_numpy())

@@ -1,0 +1,62 @@
+"""A study's results kept by their inputs' content (neuroarm.studies.common.kept): the same
+content gives the kept value, any change computes anew, and a cold cache computes the
+same value."""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from neuroarm.runs import parsed_cache
+from neuroarm.studies.common import kept as module
+from neuroarm.studies.common.kept import content_digest, kept
+
+FRAME = pd.DataFrame({"x": [1.0, 2.0, 3.0], "run_dir": [Path("a"), Path("b"), Path("c")]})
+
+
+@pytest.mark.parametrize(
+    "changed",
+    [
+        FRAME.assign(x=[1.0, 2.0, 3.0000001]),  # a value
+        FRAME.rename(columns={"x": "y"}),  # a column's name
+        FRAME.astype({"x": "float32"}),  # a dtype
+        FRAME.set_axis([0, 1, 5]),  # the index
+        FRAME.assign(run_dir=[Path("a"), Path("b"), Path("d")]),  # an object column
+        FRAME.iloc[::-1],  # the order
+    ],
+)
+def test_any_change_of_a_frame_changes_its_digest(changed):
+    assert content_digest(changed) != content_digest(FRAME)
+
+
+def test_equal_content_gives_one_digest_and_kinds_stay_apart():
+    assert content_digest(FRAME.copy()) == content_digest(FRAME)
+    array = np.arange(4.0)
+    assert content_digest(array.copy()) == content_digest(array)
+    assert content_digest(array) != content_digest(array.astype(np.float32))
+    assert content_digest(array) != content_digest(array.reshape(2, 2))
+    assert content_digest({"a": 1}) != content_digest({"a": 2})
+
+
+def test_a_result_is_computed_once_per_content_and_module_source(tmp_path, monkeypatch):
+    monkeypatch.setattr(parsed_cache, "MEASURES", tmp_path / "measures")
+    source = tmp_path / "study.py"
+    source.write_text("x = 1\n")
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"value": float(FRAME.x.sum())}
+
+    first = kept("k", compute, (FRAME,), str(source), ("numpy",))
+    assert kept("k", compute, (FRAME.copy(),), str(source), ("numpy",)) == first
+    assert len(calls) == 1
+    kept("k", compute, (FRAME.assign(x=0.0),), str(source), ("numpy",))
+    assert len(calls) == 2
+    source.write_text("x = 2\n")  # another version of the computing module
+    module._code.cache_clear()
+    kept("k", compute, (FRAME,), str(source), ("numpy",))
+    assert len(calls) == 3
+    monkeypatch.setattr(parsed_cache, "MEASURES", tmp_path / "cold")
+    assert kept("k", compute, (FRAME,), str(source), ("numpy",)) == first
