@@ -123,3 +123,13 @@ def test_long_panel_titles_stay_over_their_panel_and_clear_of_its_letter(draw):
         )
         assert (title.x0 + title.x1) / 2 - width / 2 > letter.x1, last_line
     plt.close(figure)
+
+
+def test_coinciding_phases_both_show():
+    """Fig 5 A: both phases all at the timeout; the wider training outline lies under the
+    test one, so both colours are drawn."""
+    tasks = pd.DataFrame({"phase": ["train"] * 3 + ["test"] * 3, "steps": [2000] * 6})
+    (ax,) = figures.histograms("A", [("lr 0", tasks)], 2000).axes
+    train, test = (line for line in ax.lines if len(line.get_xdata()) > 2)
+    assert train.get_linewidth() > test.get_linewidth()
+    assert train.get_zorder() <= test.get_zorder()

@@ -158,6 +158,9 @@ def panel_grid(n: int, width: float = HISTOGRAM_WIDTH, height: float = 3.8, shar
 
 
 MEAN_STYLE = {"ls": "--", "lw": 1.3}  # a phase's mean steps, in its colour
+# the training outline is drawn wider, under the test one, so where the two coincide
+# (Fig 5 A: every task of both phases at the timeout) both colours show
+OUTLINE_WIDTHS = {TRAIN: 3.0, TEST: 1.4}
 HEADROOM = 1.3  # the shared y axis reaches this far above the tallest bar (room for the means)
 
 
@@ -245,7 +248,7 @@ def _histogram(
                 counts, _ = np.histogram(steps, bins=bins)
                 tallest = max(tallest, 100 * counts.max() / len(steps))
                 sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, element="step",
-                             fill=False, lw=1.6, color=PHASE_COLORS[phase],
+                             fill=False, lw=OUTLINE_WIDTHS[phase], color=PHASE_COLORS[phase],
                              label=PHASE_NAMES[phase])  # fmt: skip
         means = phase_means(tasks)
         for phase, mean in means.items():
@@ -273,7 +276,9 @@ def _share_y(axes: Iterable[plt.Axes], tallest: float) -> None:
 
 def _phase_legend(figure: plt.Figure) -> None:
     """One legend for the whole figure, below its panels, outside every panel's data."""
-    handles = [plt.Line2D([], [], color=PHASE_COLORS[p], lw=1.6) for p in (TRAIN, TEST)]
+    handles = [
+        plt.Line2D([], [], color=PHASE_COLORS[p], lw=OUTLINE_WIDTHS[p]) for p in (TRAIN, TEST)
+    ]
     handles += [plt.Line2D([], [], color=PHASE_COLORS[p], **MEAN_STYLE) for p in (TRAIN, TEST)]
     names = [PHASE_NAMES[p] for p in (TRAIN, TEST)]
     names += [f"{name} mean" for name in names]

@@ -59,7 +59,7 @@ def learning_figure(curves: pd.DataFrame | None, reading: str) -> plt.Figure:
         axis.set_title(wrapped(f"{experiment} ({seed_counts(lines.seeds)}, {scale})",
                                TITLE_WIDTH), fontsize=9)  # fmt: skip
         axis.set_ylabel(f"mean {STEPS_LABEL}")
-        axis.legend(fontsize=7, ncol=2, frameon=False, loc="upper right")
+        axis.legend(fontsize=7, ncol=2, frameon=False, loc="best")
     figure.suptitle(
         f"Learning curves per training cycle under reading {with_map(reading)}: the mean "
         "over seeds,\nand the test phase's level (square); every reading's curves, with "
