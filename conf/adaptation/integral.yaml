@@ -6,7 +6,5 @@ defaults:
   - default
   - _self_
 name: integral
-integral:
-  ki: 20.0              # 1/s: u_I grows by ki * u_train per second; chosen by
-                        # +experiment=integral_gain (quick scale, seed 0; rule in that file)
-  limit: 30.5           # N m per joint: anti-wind-up clamp, the Jaco2's largest peak torque
+integral: {}            # the gains at their declared defaults (neuroarm.adaptation.integral.PARAMS):
+                        # ki chosen by +experiment=integral_gain, limit the Jaco2's peak torque

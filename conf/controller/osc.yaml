@@ -1,9 +1,7 @@
-# Operational space control (the-paper.md#osc). The paper's "Kd = 10" is read as the
-# null-space damping gain (null_kd); the other reading is `controller.kv=10`.
+# Operational space control (the-paper.md#osc). Its gains are declared with the OSC
+# (neuroarm.control.osc.PARAMS: the paper's Kp = 200 and Kd = 10, the latter read as the
+# null-space damping null_kd; the other reading is `controller.kv=10`); every key, its
+# default and its rule: docs/reference/configuration.md.
 defaults:
   - base_controller
   - _self_
-kp: 200.0        # 1/s^2
-kv: null         # 1/s; null -> sqrt(2 kp) = 20
-vmax: 0.5        # m/s
-null_kd: 10.0    # 1/s

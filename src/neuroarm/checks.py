@@ -95,3 +95,34 @@ def check_all(owner: str, rules: dict[str, Rule], **values: Any) -> None:
     """Check each named value against its rule (``owner`` names the object)."""
     for name, value in values.items():
         rules[name].check(name, value, owner)
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter, declared once, as nengo declares a ``Parameter``: its default
+    (:data:`REQUIRED` where each config file must give it), the rule its value follows
+    and one line saying what it is, with its unit.
+
+    The object that takes the parameter uses ``default`` as its Python default and
+    ``rule`` to check it; :mod:`neuroarm.config.schema` makes the config field (type
+    and default) from it, :mod:`neuroarm.config.validation` checks the config key with
+    its rule, and the configuration reference prints its doc. A config file holds the
+    key only where its value differs from the default.
+    """
+
+    default: Any
+    rule: Rule | None  # None: its type alone (checked by the schema)
+    doc: str
+
+
+REQUIRED = "???"  # OmegaConf's MISSING: a parameter each config file must set
+
+
+def rules_of(params: dict[str, Param]) -> dict[str, Rule]:
+    """Each parameter's rule, by name (those with one)."""
+    return {name: param.rule for name, param in params.items() if param.rule is not None}
+
+
+def defaults_of(params: dict[str, Param]) -> dict[str, Any]:
+    """Each parameter's default, by name (those with one)."""
+    return {name: p.default for name, p in params.items() if p.default != REQUIRED}

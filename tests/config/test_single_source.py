@@ -70,10 +70,34 @@ def test_a_differing_default_is_caught():
     ]
 
 
-def test_the_backend_has_no_second_default():
-    """The simulator a network uses comes from the config (or the caller), never from a
-    class default that could disagree with it."""
-    assert "backend" not in defaults(DynamicsAdaptation)
+def test_every_declared_parameter_defaults_to_its_declaration():
+    """An object's Python default for a declared parameter is the declaration's default,
+    for every object that declares its parameters."""
+    from neuroarm.adaptation import dynamics
+    from neuroarm.adaptation.network import INTERCEPT_PARAMS
+    from neuroarm.checks import defaults_of
+    from neuroarm.control import osc
+    from neuroarm.task import loop
+
+    cases = [
+        (osc.OSC, osc.PARAMS),
+        (dynamics.DynamicsAdaptation, dynamics.PARAMS),
+        (InterceptTriangle, INTERCEPT_PARAMS),
+        (ExtraGravity, ExtraGravity.PARAMS),
+        (PointMass, PointMass.PARAMS),
+        (loop.ClosedLoop, loop.PARAMS),
+        (loop.ClosedLoop.reach, loop.REACH_PARAMS),
+    ]
+    for callable_, params in cases:
+        given = defaults(callable_)
+        assert {k: given[k] for k in params if k in given} == defaults_of(params), callable_
+
+
+def test_the_backend_defaults_to_its_declaration():
+    """The simulator a network uses when none is named is the declared one, the config's."""
+    from neuroarm.adaptation.dynamics import PARAMS
+
+    assert defaults(DynamicsAdaptation)["backend"] == PARAMS["backend"].default == "fused"
 
 
 # the packages whose functions and classes a run's config feeds (the studies read their

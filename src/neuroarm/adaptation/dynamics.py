@@ -37,32 +37,48 @@ from neuroarm.adaptation.network import (
 from neuroarm.adaptation.precision import PRECISIONS, nengo_precision
 from neuroarm.adaptation.reference import ReferenceSimulator
 from neuroarm.checks import (
+    Param,
     check_all,
     integer_at_least,
     number_above,
     number_at_least,
     one_of,
     optional,
+    rules_of,
 )
 
 BACKENDS = ("nengo", "fused")
 SECONDS = "seconds"
+# the network's parameters a run's config sets (DeWolf et al. 2016; the-paper.md#network)
+PARAMS = {
+    "n_neurons": Param(5000, integer_at_least(1), "neurons per ensemble: the paper's "
+                       "\"ensemble size\" (Fig 2: 2500, 5000, 10000)"),
+    "n_ensembles": Param(5, integer_at_least(1), "ensembles, each seeing the whole input "
+                         "(the reference example's 5; 1 is the \"one SNN of 5000\" reading)"),
+    "learning_rate": Param(5e-5, number_at_least(0), "PES learning rate (Fig 3: 1e-3, 1e-4, "
+                           "5e-5, 1e-5); nengo divides its step by n_neurons"),
+    "pes_reference_neurons": Param(None, optional(integer_at_least(1), "nengo's rule, divided "
+                                   "by n_neurons"), "n_ref: divide the PES step by n_ref, not "
+                                   "n_neurons (a hypothesis test of the ensemble-size claim, "
+                                   "src/neuroarm/studies/pes_scaling/; never the paper's method)"),
+    "radius": Param(None, optional(number_above(0), "sqrt of the dimensions"),
+                    "ensemble radius; null: sqrt(n_input + 1), sqrt(11) for the Jaco2"),
+    "tau_input": Param(0.012, number_above(0, SECONDS), "lowpass of the input [s]"),
+    "tau_output": Param(0.2, number_above(0, SECONDS), "lowpass of the output [s]"),
+    "tau_training": Param(0.012, number_above(0, SECONDS), "lowpass of the training signal [s]"),
+    "pes_pre_synapse": Param(0.005, number_above(0, SECONDS),
+                             "lowpass of the PES rule's presynaptic activity [s]"),
+    "tau_rc": Param(0.02, number_above(0, SECONDS), "LIF membrane time constant [s]"),
+    "tau_ref": Param(0.002, number_at_least(0, SECONDS), "LIF refractory period [s]"),
+    "backend": Param("fused", one_of(BACKENDS), "the simulator: fused (one compiled kernel, "
+                     "tested equal to nengo) or nengo (the reference simulator)"),
+    "precision": Param(64, one_of(PRECISIONS), "bits of the network's floats, 64 or 32 "
+                       "(nengo's precision setting; both backends)"),
+}  # fmt: skip
 RULES = {
     "n_input": integer_at_least(1),
     "n_output": integer_at_least(1),
-    "n_neurons": integer_at_least(1),
-    "n_ensembles": integer_at_least(1),
-    "learning_rate": number_at_least(0),
-    "pes_reference_neurons": optional(integer_at_least(1), "nengo's rule, divided by n_neurons"),
-    "radius": optional(number_above(0), "sqrt of the dimensions"),
-    "tau_input": number_above(0, SECONDS),
-    "tau_output": number_above(0, SECONDS),
-    "tau_training": number_above(0, SECONDS),
-    "pes_pre_synapse": number_above(0, SECONDS),
-    "tau_rc": number_above(0, SECONDS),
-    "tau_ref": number_at_least(0, SECONDS),
-    "backend": one_of(BACKENDS),
-    "precision": one_of(PRECISIONS),
+    **rules_of(PARAMS),
 }
 
 
@@ -105,8 +121,7 @@ class DynamicsAdaptation:
         Lowpass time constants [s] of the input, output, error and PES pre-synapses;
         LIF membrane and refractory time constants [s].
     backend
-        Which simulator steps the network, :data:`BACKENDS`; no default: a run's comes
-        from its config (``adaptation.backend``), a script says which it means.
+        Which simulator steps the network, :data:`BACKENDS`.
     adaptive_threads
         ``fused`` only: choose its thread count from its step times (1 or numba's).
     precision
@@ -119,14 +134,14 @@ class DynamicsAdaptation:
         self,
         n_input: int,
         n_output: int,
-        n_neurons: int,
-        n_ensembles: int = 5,
-        learning_rate: float = 5e-5,
+        n_neurons: int = PARAMS["n_neurons"].default,
+        n_ensembles: int = PARAMS["n_ensembles"].default,
+        learning_rate: float = PARAMS["learning_rate"].default,
         seed: int = 0,
         *,
-        pes_reference_neurons: int | None = None,
+        pes_reference_neurons: int | None = PARAMS["pes_reference_neurons"].default,
         dt: float = 0.001,
-        radius: float | None = None,
+        radius: float | None = PARAMS["radius"].default,
         intercepts: Sequence[np.ndarray] | None = None,
         encoders: Sequence[np.ndarray] | None = None,
         max_rates: Sequence[np.ndarray] | None = None,
@@ -134,15 +149,15 @@ class DynamicsAdaptation:
         initial_refractory_time: Sequence[np.ndarray] | None = None,
         initial_weights: Sequence[np.ndarray] | None = None,
         intercept_triangle: InterceptTriangle | None = None,
-        tau_input: float = 0.012,
-        tau_output: float = 0.2,
-        tau_training: float = 0.012,
-        pes_pre_synapse: float = 0.005,
-        tau_rc: float = 0.02,
-        tau_ref: float = 0.002,
-        backend: str,
+        tau_input: float = PARAMS["tau_input"].default,
+        tau_output: float = PARAMS["tau_output"].default,
+        tau_training: float = PARAMS["tau_training"].default,
+        pes_pre_synapse: float = PARAMS["pes_pre_synapse"].default,
+        tau_rc: float = PARAMS["tau_rc"].default,
+        tau_ref: float = PARAMS["tau_ref"].default,
+        backend: str = PARAMS["backend"].default,
         adaptive_threads: bool = False,
-        precision: int = 64,
+        precision: int = PARAMS["precision"].default,
     ) -> None:
         arguments = locals()
         check_all("DynamicsAdaptation", RULES, **{name: arguments[name] for name in RULES})

@@ -25,12 +25,25 @@ from __future__ import annotations
 
 import numpy as np
 
-from neuroarm.checks import check_all, integer_at_least, number_above, number_at_least
+from neuroarm.checks import (
+    Param,
+    check_all,
+    integer_at_least,
+    number_above,
+    number_at_least,
+    rules_of,
+)
 
+# the integral term's gains a run's config sets (adaptation=integral)
+PARAMS = {
+    "ki": Param(20.0, number_at_least(0, "1/s"), "integral gain [1/s]: u_I grows by ki * "
+                "u_train per second; chosen by +experiment=integral_gain (quick scale, seed 0)"),
+    "limit": Param(30.5, number_above(0, "N m"), "anti-wind-up clamp per joint [N m]: the "
+                   "Jaco2's largest peak torque"),
+}  # fmt: skip
 RULES = {
     "n_output": integer_at_least(1),
-    "ki": number_at_least(0, "1/s"),
-    "limit": number_above(0, "N m"),
+    **rules_of(PARAMS),
     "dt": number_above(0, "seconds"),
     "learning_rate": number_at_least(0),
 }

@@ -33,14 +33,25 @@ import nengo
 import numpy as np
 from nengo.dists import CosineSimilarity, ScatteredHypersphere
 
+from neuroarm.checks import Param, Rule
+
+FRACTION = Rule(lambda v: 0.0 <= v <= 1.0, "a fraction in [0, 1] (left <= mode <= right)")
+# the triangle each neuron's active proportion u of the sphere is drawn from; the
+# intercept is CosineSimilarity(d + 2).ppf(1 - u)
+INTERCEPT_PARAMS = {
+    "left": Param(0.35, FRACTION, "the triangle's lowest active proportion u"),
+    "mode": Param(0.45, FRACTION, "its most likely u"),
+    "right": Param(0.55, FRACTION, "its highest u"),
+}
+
 
 @dataclass(frozen=True)
 class InterceptTriangle:
     """Triangular distribution of u = the active proportion of the sphere per neuron."""
 
-    left: float = 0.35
-    mode: float = 0.45
-    right: float = 0.55
+    left: float = INTERCEPT_PARAMS["left"].default
+    mode: float = INTERCEPT_PARAMS["mode"].default
+    right: float = INTERCEPT_PARAMS["right"].default
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.left <= self.mode <= self.right <= 1.0 or self.left == self.right:

@@ -42,7 +42,16 @@ import numba
 import numpy as np
 
 from neuroarm.adaptation.sphere_maps import BETAINCINV, INPUT_MAP, SCT, sct_map, tfww_odd
-from neuroarm.checks import Rule, check_all, finite_numbers, number_above
+from neuroarm.checks import (
+    REQUIRED,
+    Param,
+    Rule,
+    check_all,
+    finite_numbers,
+    integer_at_least,
+    number_above,
+    one_of,
+)
 
 MEANS = finite_numbers()
 VARIANCES = Rule(
@@ -53,6 +62,31 @@ VELOCITY_BOUNDS = Rule(
     lambda values: MEANS.holds(values) and all(v > 0 for v in values), "rad/s, finite, all > 0"
 )
 RANGE_MARGIN = Rule(lambda v: v >= 0 and math.isfinite(v), "rad, finite, >= 0")
+SCALING_MODES = ("joint_range", "calibrate", "fixed")
+CALIBRATION_LOADS = ("none", "run")
+# how a run scales the joint state to the network's input (``arm.input_scaling``); the
+# mode and the velocity bounds are each arm's (its conf/arm/ file)
+PARAMS = {
+    "mode": Param(REQUIRED, one_of(SCALING_MODES), "joint_range: continuous joints wrap "
+                  "into one turn around home, limited joints span their MJCF range, velocities "
+                  "span ±velocity_bounds, so no joint angle clips; calibrate: fitted to a "
+                  "PD-only visit, then clipped (every record before joint_range); fixed: the "
+                  "means and variances given"),
+    "velocity_bounds": Param(REQUIRED, None, "|dq| [rad/s] per adapted joint spanning the "
+                             "input (mode=joint_range); only faster velocities clip"),
+    "range_margin": Param(0.1, RANGE_MARGIN, "how far past each limited joint's MJCF range "
+                          "[rad] the input still spans (mode=joint_range): MuJoCo's limits "
+                          "are soft, and the load presses joints against them"),
+    "means": Param(None, None, "[q..., dq...] of the adapted joints (mode=fixed)"),
+    "variances": Param(None, None, "their variances (mode=fixed)"),
+    "calibration_cycles": Param(1, integer_at_least(1), "PD-only visits of the targets the "
+                                "scaling is fitted to (mode=calibrate)"),
+    "calibration_load": Param("run", one_of(CALIBRATION_LOADS), "run: calibrate under the "
+                              "run's load; none: the unloaded PD reach"),
+    "n_std": Param(2.0, FIT_RULES["n_std"], "variances = n_std * std of the calibration states"),
+    "min_variance": Param(1e-3, FIT_RULES["min_variance"], "the least variance a fitted "
+                          "input gets"),
+}  # fmt: skip
 # the counters each call of the scaling advances: calls with any coordinate clipped, and
 # calls with a joint-angle coordinate clipped
 ANY_CLIPPED, ANGLE_CLIPPED = 0, 1
@@ -151,7 +185,7 @@ def joint_range_scaling(
     limits: np.ndarray,
     velocity_bounds: np.ndarray,
     input_map: str,
-    range_margin: float,
+    range_margin: float = PARAMS["range_margin"].default,
 ) -> InputScaling:
     """The scaling under which no joint angle leaves the cube (``mode=joint_range``).
 
@@ -187,7 +221,10 @@ def joint_range_scaling(
 
 
 def fit_scaling(
-    states: np.ndarray, n_std: float = 2.0, min_variance: float = 1e-3, input_map: str = SCT
+    states: np.ndarray,
+    n_std: float = PARAMS["n_std"].default,
+    min_variance: float = PARAMS["min_variance"].default,
+    input_map: str = SCT,
 ) -> InputScaling:
     """Fit means and scales to recorded joint states (rows: time, columns: [q, dq]).
 

@@ -41,7 +41,7 @@ import numba
 import numpy as np
 from numba.extending import get_cython_function_address
 
-from neuroarm.checks import one_of
+from neuroarm.checks import Param, one_of
 
 TWO_PI = 2 * np.pi  # nengo's factor of the angles phi_k, k >= 1
 
@@ -56,6 +56,9 @@ INPUT_MAPS = (SCT, TFWW)
 
 
 INPUT_MAP = one_of(INPUT_MAPS)
+INPUT_MAP_PARAM = Param(SCT, INPUT_MAP, "the map of the scaled joint state onto the sphere: "
+                        "sct (the reference library's, nengo's spherical_transform_sct) or "
+                        "tfww (the records made before it was corrected)")  # fmt: skip
 
 
 # scipy's betaincinv(a, b, y) for doubles, as compiled code can call it; the last argument

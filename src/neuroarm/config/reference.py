@@ -2,10 +2,12 @@
 is allowed and what it means, from the one source each comes from.
 
 - the keys and their types: the structured schema (:mod:`neuroarm.config.schema`);
-- the defaults: ``conf/config.yaml`` composed as ``reproduce/run.py`` composes it;
+- the defaults: ``conf/config.yaml`` composed as ``reproduce/run.py`` composes it (a
+  key's declared default unless the default reading's files choose another value);
 - what is allowed: the rule the key is checked with
   (:data:`neuroarm.config.validation.KEYED_RULES`);
-- what it means: the comment beside the key in its ``conf/`` file.
+- what it means: the key's declaration (:class:`neuroarm.checks.Param`), declared with
+  the object that takes it.
 
 The docs site's ``reference/configuration.md`` is this module's output (its mkdocs hook
 calls :func:`reference_markdown`), so the page cannot drift from the code.
@@ -24,24 +26,18 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.config import digest, schema  # noqa: F401  (digest: the run_name resolvers)
 from neuroarm.config.compose import CONF
 from neuroarm.config.validation import KEYED_RULES
+from neuroarm.plant.loads import LOADS
 
 COMMENT = re.compile(r"^(?P<indent>\s*)(?P<key>[\w+-]+):[^#\n]*#\s?(?P<comment>.*)$")
-# the conf/ file of each group a key lives in (the default choice of the group)
-GROUP_FILES = {
-    "arm": "arm/jaco2.yaml",
-    "load": "load/extra_gravity.yaml",
-    "controller": "controller/osc.yaml",
-    "adaptation": "adaptation/default.yaml",
-    "task": "task/paper.yaml",
-}
 
 
-def comments() -> dict[str, str]:
-    """Dotted key -> the comment beside it in a run's conf/ files."""
-    found: dict[str, str] = {}
-    files = [("", CONF / "config.yaml")] + [(g, CONF / f) for g, f in GROUP_FILES.items()]
-    for group, path in files:
-        found |= file_comments(path, group)
+def meanings() -> dict[str, str]:
+    """Dotted key -> what it means: its declaration's doc (the loads' keys from each
+    load's own declarations)."""
+    found = {key: param.doc for key, param in schema.declarations(schema.RunConfig).items()}
+    found["load"] = schema.LOAD_PARAM.doc
+    for load in LOADS.values():
+        found |= {f"load.{name}": param.doc for name, param in getattr(load, "PARAMS", {}).items()}
     return found
 
 
@@ -109,7 +105,7 @@ def shown(value: Any) -> str:
 def reference_markdown() -> str:
     """The reference page: one table row per key."""
     cfg = default_config()
-    notes = comments()
+    notes = meanings()
     lines = [
         "| key | type | default | allowed | meaning |",
         "|---|---|---|---|---|",
@@ -118,7 +114,7 @@ def reference_markdown() -> str:
         if key == "load":  # a group whose keys depend on its choice
             rule = KEYED_RULES.get("load")
             allowed = rule.allowed if rule is not None else ""
-            lines.append(f"| `load` | group | `{cfg.load.name}` | {allowed} | the load (`load=`) |")
+            lines.append(f"| `load` | group | `{cfg.load.name}` | {allowed} | {notes['load']} |")
             for sub in cfg.load:
                 value = OmegaConf.select(cfg, f"load.{sub}")
                 meaning = notes.get(f"load.{sub}", "")

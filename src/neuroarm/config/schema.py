@@ -1,63 +1,185 @@
-"""Typed schemas of every config group, registered in Hydra's ConfigStore.
+"""Typed schemas of every config group, registered in Hydra's ConfigStore, each key made
+from its one declaration.
 
-Each YAML file in ``conf/`` names its schema first in its defaults list (``config.yaml``
-names ``neuroarm_schema``, ``conf/arm/jaco2.yaml`` names ``base_arm``, ...), so Hydra
-type-checks every value and rejects unknown keys while it composes, before any code of
-ours runs. The schemas hold types only; every value, with its comment, is in the YAML.
-What a type cannot say (ranges, known names, keys that must agree) is checked by
-:func:`neuroarm.config.validation.validate`, also before any simulation.
+A key's declaration (:class:`neuroarm.checks.Param`: default, rule, doc) lives with the
+object that takes it: the OSC's gains in :mod:`neuroarm.control.osc`, the network's in
+:mod:`neuroarm.adaptation.dynamics`, the protocol's in :mod:`neuroarm.task.schedule` and
+:mod:`neuroarm.task.loop`, and so on; the keys only a config has (the seed, where runs
+go, checkpoints, ...) are declared here. :func:`declared` turns a declaration into the
+schema's field (its default, and the declaration kept in the field's metadata), so that
+the validation (:mod:`neuroarm.config.validation`), the configuration reference
+(:mod:`neuroarm.config.reference`) and the objects' Python defaults all read the same
+declaration. A YAML file in ``conf/`` names its schema first in its defaults list and
+holds a key only where its value differs from the declared default (or the key has
+none: an arm's model, joints and region floor are each arm's own).
 
-Units: lengths [m], angles [rad], times [s], torques [N m].
+Hydra type-checks every value and rejects unknown keys while it composes, before any
+code of ours runs. Units: lengths [m], angles [rad], times [s], torques [N m].
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import copy
+import dataclasses
+from dataclasses import dataclass, field
 from typing import Any
 
+import numba
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
+
+from neuroarm.adaptation import dynamics, integral, network, scaling
+from neuroarm.adaptation.sphere_maps import INPUT_MAP_PARAM
+from neuroarm.checks import (
+    REQUIRED,
+    Param,
+    Rule,
+    integer_at_least,
+    integer_in,
+    one_of,
+    optional,
+)
+from neuroarm.control import osc
+from neuroarm.plant.loads import LOAD_NAME, ExtraGravity, PointMass
+from neuroarm.task import loop, schedule, targets
+
+PARAM = "param"  # the metadata key of a field's declaration
+PROGRESS_MODES = ("auto", "bar", "off")
+PROFILES = ("paper", "quick")
+ON_DIVERGENCE = ("stop", "reset")
+ADAPTIVE_TERMS = ("network", "integral", "none")  # conf/adaptation/: default, integral, none
+MAX_THREADS = numba.config.NUMBA_NUM_THREADS
+SEED_MAX = 2**32 - 1  # numpy's SeedSequence and nengo take seeds up to this
+SEED = integer_in(0, SEED_MAX)
+_NET, _TASK = dynamics.PARAMS, schedule.PARAMS
+assert REQUIRED == MISSING, "a required parameter is OmegaConf's missing value"
+
+
+def declared(param: Param) -> Any:
+    """The schema field of ``param``: its default (a fresh copy of a list per config) and
+    the declaration itself in the field's metadata under :data:`PARAM`."""
+    if isinstance(param.default, list | dict):
+        return field(default_factory=lambda: copy.deepcopy(param.default),
+                     metadata={PARAM: param})  # fmt: skip
+    return field(default=param.default, metadata={PARAM: param})
+
+
+def declarations(cls: type, prefix: str = "") -> dict[str, Param]:
+    """Dotted key -> declaration, of every declared leaf of a schema dataclass."""
+    found: dict[str, Param] = {}
+    for f in dataclasses.fields(cls):
+        if PARAM in f.metadata:
+            found[f"{prefix}{f.name}"] = f.metadata[PARAM]
+        target = globals().get(str(f.type).split(" |")[0])
+        if dataclasses.is_dataclass(target):
+            found |= declarations(target, f"{prefix}{f.name}.")
+    return found
+
+
+# the keys only a run's config has, each declared once here (every other key is declared
+# with the object that takes it)
+OWN = {
+    "arm.name": Param(REQUIRED, None, "the arm's name, in its runs' names"),
+    "arm.model": Param(REQUIRED, None, "a shipped model name or a path to an MJCF file (its "
+                       "content enters the run's digest)"),
+    "arm.ee_body": Param(REQUIRED, None, "the end-effector body of the model"),
+    "arm.home_keyframe": Param(REQUIRED, None, "the model's keyframe the arm starts at"),
+    "arm.adapted_joints": Param(REQUIRED, None, "the joints the network adapts (its output "
+                                "torques)"),
+    "arm.torque_limits": Param(REQUIRED, None, "each joint's peak torque [N m], used only "
+                               "with guards.torque_limits=true"),
+    "adaptation.name": Param("network", one_of(ADAPTIVE_TERMS), "network: the paper's SNN; "
+                             "integral: a classical integral term; none: PD only"),
+    "adaptation.integral": Param(None, None, "the integral term's gains (adaptation=integral "
+                                 "only)"),
+    "adaptation.threads": Param(None, optional(integer_in(1, MAX_THREADS), "all cores"),
+                                "numba threads of the fused kernel; null: all cores or 1, "
+                                "whichever steps faster (1 per job in parallel sweeps)"),
+    "task.name": Param(REQUIRED, None, "the protocol's name, in its runs' names"),
+    "task.train_learning_rate": Param("${learning_rate}", _NET["learning_rate"].rule,
+                                      "the training phase's learning rate"),
+    "task.test_learning_rate": Param("${learning_rate}", _NET["learning_rate"].rule,
+                                     "the test phase's learning rate (Fig 5 B: 0)"),
+    "task.target_seed": Param(None, optional(SEED, "the run's seed"), "seeds the targets "
+                              "alone; null: the run's seed (which seeds the network, the "
+                              "schedule and every other draw)"),
+    "record.trajectories.first": Param(2, integer_at_least(0), "per-step trajectories "
+                                       "(trajectories/) of the first tasks of each phase"),
+    "record.trajectories.last": Param(2, integer_at_least(0), "... and of its last tasks"),
+    "record.plots": Param(True, None, "learning_curve.png and paths.png in the run's folder"),
+    "checkpoint.every_tasks": Param(10, integer_at_least(1), "tasks between full-state "
+                                    "checkpoints a killed run resumes from (and one at every "
+                                    "phase boundary)"),
+    "checkpoint.resume": Param(True, None, "false: a rerun of an unfinished run starts over"),
+    "checkpoint.allow_code_change": Param(False, None, "true: resume under other code or "
+                                          "package versions (each segment's code is recorded); "
+                                          "false: such a resume is refused"),
+    "divergence.on_divergence": Param("stop", one_of(ON_DIVERGENCE), "stop: end the run, "
+                                      "keeping every task; reset: arm back home, go on"),
+    "guards.torque_limits": Param(False, None, "true: MuJoCo's ctrlrange = ±arm.torque_limits"),
+    "seed": Param(0, SEED, "seeds the network, the targets (unless task.target_seed), the "
+                  "schedule and every other draw"),
+    "profile": Param("paper", one_of(PROFILES), "paper: the paper's scale; quick: the reduced "
+                     "grid of make reproduce-quick"),
+    "experiment_name": Param("default", None, "the folder of the runs under results_root"),
+    "results_root": Param("results", Rule(lambda v: isinstance(v, str) and v.strip() != "",
+                                          "a non-empty path (where runs go)"),
+                          "where runs go: <results_root>/<experiment_name>/<run_name>/"),
+    "run_name": Param(REQUIRED, None, "the run's folder; it ends in a digest of the "
+                      "run-defining config, so a changed setting never reuses a folder"),
+    "force": Param(False, None, "rerun even if a complete record of this config exists"),
+    "reuse": Param(True, None, "a finished run of the same config under another experiment "
+                   "is reused, not rerun"),
+    "allow_huge": Param(False, None, "true: start a run of more than runs.size.MAX_TASKS tasks "
+                        "(refused otherwise)"),
+    "progress": Param("auto", one_of(PROGRESS_MODES), "auto: a bar in a terminal, one line per "
+                      "run otherwise; bar; off"),
+    "load": Param("extra_gravity", LOAD_NAME, "the unmodelled load (load=): extra_gravity, its "
+                  "weaker _x1 ... _x3, point_mass, none"),
+}  # fmt: skip
 
 
 @dataclass
 class TargetRegionConfig:
     """Where random targets are drawn (the-paper.md#task); see :class:`TargetRegion`."""
 
-    perturbed_joints: list[int] = MISSING
-    perturbation: float = MISSING
-    limit_margin: float = MISSING
-    z_min: float = MISSING
-    radius_min: float = MISSING
-    min_separation: float = MISSING
-    max_draws: int = MISSING
-    box_half_width: float | None = MISSING
+    perturbed_joints: list[int] = declared(targets.PARAMS["perturbed_joints"])
+    perturbation: float = declared(targets.PARAMS["perturbation"])
+    limit_margin: float = declared(targets.PARAMS["limit_margin"])
+    z_min: float | None = declared(targets.PARAMS["z_min"])
+    radius_min: float | None = declared(targets.PARAMS["radius_min"])
+    min_separation: float = declared(targets.PARAMS["min_separation"])
+    max_draws: int = declared(targets.PARAMS["max_draws"])
+    box_half_width: float | None = declared(targets.PARAMS["box_half_width"])
 
 
 @dataclass
 class InputScalingConfig:
     """How joint states are scaled to the network's input (the-paper.md#network)."""
 
-    mode: str = MISSING
-    velocity_bounds: list[float] | None = MISSING
-    range_margin: float = MISSING
-    means: list[float] | None = MISSING
-    variances: list[float] | None = MISSING
-    calibration_cycles: int = MISSING
-    calibration_load: str = MISSING
-    n_std: float = MISSING
-    min_variance: float = MISSING
+    mode: str = declared(scaling.PARAMS["mode"])
+    velocity_bounds: list[float] | None = declared(scaling.PARAMS["velocity_bounds"])
+    range_margin: float = declared(scaling.PARAMS["range_margin"])
+    means: list[float] | None = declared(scaling.PARAMS["means"])
+    variances: list[float] | None = declared(scaling.PARAMS["variances"])
+    calibration_cycles: int = declared(scaling.PARAMS["calibration_cycles"])
+    calibration_load: str = declared(scaling.PARAMS["calibration_load"])
+    n_std: float = declared(scaling.PARAMS["n_std"])
+    min_variance: float = declared(scaling.PARAMS["min_variance"])
 
 
 @dataclass
 class ArmConfig:
-    name: str = MISSING
-    model: str = MISSING
-    ee_body: str = MISSING
-    home_keyframe: str = MISSING
-    adapted_joints: list[int] = MISSING
-    torque_limits: list[float] | None = MISSING
-    targets: TargetRegionConfig = MISSING
-    input_scaling: InputScalingConfig = MISSING
+    """One arm: its model and the choices that are its own (conf/arm/)."""
+
+    name: str = declared(OWN["arm.name"])
+    model: str = declared(OWN["arm.model"])
+    ee_body: str = declared(OWN["arm.ee_body"])
+    home_keyframe: str = declared(OWN["arm.home_keyframe"])
+    adapted_joints: list[int] = declared(OWN["arm.adapted_joints"])
+    torque_limits: list[float] | None = declared(OWN["arm.torque_limits"])
+    targets: TargetRegionConfig = field(default_factory=TargetRegionConfig)
+    input_scaling: InputScalingConfig = field(default_factory=InputScalingConfig)
 
 
 @dataclass
@@ -68,38 +190,38 @@ class NoLoadConfig:
 @dataclass
 class ExtraGravityConfig:
     name: str = MISSING
-    factor: float = MISSING
+    factor: float = declared(ExtraGravity.PARAMS["factor"])
 
 
 @dataclass
 class PointMassConfig:
     name: str = MISSING
-    mass_kg: float = MISSING
+    mass_kg: float = declared(PointMass.PARAMS["mass_kg"])
 
 
 @dataclass
 class ControllerConfig:
     """Operational space control gains (the-paper.md#osc)."""
 
-    kp: float = MISSING
-    kv: float | None = MISSING
-    vmax: float = MISSING
-    null_kd: float = MISSING
+    kp: float = declared(osc.PARAMS["kp"])
+    kv: float | None = declared(osc.PARAMS["kv"])
+    vmax: float = declared(osc.PARAMS["vmax"])
+    null_kd: float = declared(osc.PARAMS["null_kd"])
 
 
 @dataclass
 class InterceptsConfig:
-    left: float = MISSING
-    mode: float = MISSING
-    right: float = MISSING
+    left: float = declared(network.INTERCEPT_PARAMS["left"])
+    mode: float = declared(network.INTERCEPT_PARAMS["mode"])
+    right: float = declared(network.INTERCEPT_PARAMS["right"])
 
 
 @dataclass
 class IntegralConfig:
     """The classical integral term ``adaptation=integral`` (:mod:`neuroarm.adaptation.integral`)."""
 
-    ki: float = MISSING
-    limit: float = MISSING
+    ki: float = declared(integral.PARAMS["ki"])
+    limit: float = declared(integral.PARAMS["limit"])
 
 
 @dataclass
@@ -107,77 +229,77 @@ class AdaptationConfig:
     """What adds the integral branch: the spiking network of the-paper.md#network (its
     simulator and parameters), a classical integral term, or nothing (PD only)."""
 
-    name: str = MISSING
-    integral: IntegralConfig | None = MISSING
-    backend: str = MISSING
-    precision: int = MISSING
-    input_map: str = MISSING
-    threads: int | None = MISSING
-    n_ensembles: int = MISSING
-    radius: float | None = MISSING
-    intercepts: InterceptsConfig = MISSING
-    tau_input: float = MISSING
-    tau_output: float = MISSING
-    tau_training: float = MISSING
-    pes_pre_synapse: float = MISSING
-    pes_reference_neurons: int | None = MISSING
-    tau_rc: float = MISSING
-    tau_ref: float = MISSING
+    name: str = declared(OWN["adaptation.name"])
+    integral: IntegralConfig | None = declared(OWN["adaptation.integral"])
+    backend: str = declared(_NET["backend"])
+    precision: int = declared(_NET["precision"])
+    input_map: str = declared(INPUT_MAP_PARAM)
+    threads: int | None = declared(OWN["adaptation.threads"])
+    n_ensembles: int = declared(_NET["n_ensembles"])
+    radius: float | None = declared(_NET["radius"])
+    intercepts: InterceptsConfig = field(default_factory=InterceptsConfig)
+    tau_input: float = declared(_NET["tau_input"])
+    tau_output: float = declared(_NET["tau_output"])
+    tau_training: float = declared(_NET["tau_training"])
+    pes_pre_synapse: float = declared(_NET["pes_pre_synapse"])
+    pes_reference_neurons: int | None = declared(_NET["pes_reference_neurons"])
+    tau_rc: float = declared(_NET["tau_rc"])
+    tau_ref: float = declared(_NET["tau_ref"])
 
 
 @dataclass
 class TaskConfig:
     """The protocol (the-paper.md#task): phases, timeout, reach criterion."""
 
-    name: str = MISSING
-    train_phase: bool = MISSING
-    train_cycles: int = MISSING
-    n_test_tasks: int = MISSING
-    max_steps: int = MISSING
-    threshold: float = MISSING
-    dwell_steps: int = MISSING
-    train_learning_rate: float = MISSING
-    test_learning_rate: float = MISSING
-    target_seed: int | None = MISSING
-    train_order: str = MISSING
-    test_targets: int | None = MISSING
+    name: str = declared(OWN["task.name"])
+    train_phase: bool = declared(_TASK["train_phase"])
+    train_cycles: int = declared(_TASK["train_cycles"])
+    n_test_tasks: int = declared(_TASK["n_test_tasks"])
+    max_steps: int = declared(loop.REACH_PARAMS["max_steps"])
+    threshold: float = declared(loop.REACH_PARAMS["threshold"])
+    dwell_steps: int = declared(loop.REACH_PARAMS["dwell_steps"])
+    train_learning_rate: float = declared(OWN["task.train_learning_rate"])
+    test_learning_rate: float = declared(OWN["task.test_learning_rate"])
+    target_seed: int | None = declared(OWN["task.target_seed"])
+    train_order: str = declared(_TASK["train_order"])
+    test_targets: int | None = declared(_TASK["test_targets"])
 
 
 @dataclass
 class TrajectoriesConfig:
-    first: int = MISSING
-    last: int = MISSING
+    first: int = declared(OWN["record.trajectories.first"])
+    last: int = declared(OWN["record.trajectories.last"])
 
 
 @dataclass
 class RecordConfig:
-    trajectories: TrajectoriesConfig = MISSING
-    plots: bool = MISSING
+    trajectories: TrajectoriesConfig = field(default_factory=TrajectoriesConfig)
+    plots: bool = declared(OWN["record.plots"])
 
 
 @dataclass
 class CheckpointConfig:
     """Full-state checkpoints a killed run resumes from."""
 
-    every_tasks: int = MISSING
-    resume: bool = MISSING
-    allow_code_change: bool = MISSING
+    every_tasks: int = declared(OWN["checkpoint.every_tasks"])
+    resume: bool = declared(OWN["checkpoint.resume"])
+    allow_code_change: bool = declared(OWN["checkpoint.allow_code_change"])
 
 
 @dataclass
 class DivergenceConfig:
     """When a task counts as diverged, and what the run does then."""
 
-    max_joint_speed: float = MISSING
-    on_divergence: str = MISSING
+    max_joint_speed: float = declared(loop.PARAMS["max_joint_speed"])
+    on_divergence: str = declared(OWN["divergence.on_divergence"])
 
 
 @dataclass
 class GuardsConfig:
     """Optional limits that change the dynamics; all off by default."""
 
-    torque_limits: bool = MISSING
-    training_signal_clip: float | None = MISSING
+    torque_limits: bool = declared(OWN["guards.torque_limits"])
+    training_signal_clip: float | None = declared(loop.PARAMS["training_signal_clip"])
 
 
 @dataclass
@@ -189,23 +311,25 @@ class RunConfig:
     controller: ControllerConfig = MISSING
     adaptation: AdaptationConfig = MISSING
     task: TaskConfig = MISSING
-    n_neurons: int = MISSING
-    learning_rate: float = MISSING
-    n_targets: int = MISSING
-    seed: int = MISSING
-    profile: str = MISSING
-    experiment_name: str = MISSING
-    results_root: str = MISSING
-    run_name: str = MISSING
-    force: bool = MISSING
-    reuse: bool = MISSING
-    allow_huge: bool = MISSING
-    progress: str = MISSING
-    record: RecordConfig = MISSING
-    checkpoint: CheckpointConfig = MISSING
-    divergence: DivergenceConfig = MISSING
-    guards: GuardsConfig = MISSING
+    n_neurons: int = declared(_NET["n_neurons"])
+    learning_rate: float = declared(_NET["learning_rate"])
+    n_targets: int = declared(_TASK["n_targets"])
+    seed: int = declared(OWN["seed"])
+    profile: str = declared(OWN["profile"])
+    experiment_name: str = declared(OWN["experiment_name"])
+    results_root: str = declared(OWN["results_root"])
+    run_name: str = declared(OWN["run_name"])
+    force: bool = declared(OWN["force"])
+    reuse: bool = declared(OWN["reuse"])
+    allow_huge: bool = declared(OWN["allow_huge"])
+    progress: str = declared(OWN["progress"])
+    record: RecordConfig = field(default_factory=RecordConfig)
+    checkpoint: CheckpointConfig = field(default_factory=CheckpointConfig)
+    divergence: DivergenceConfig = field(default_factory=DivergenceConfig)
+    guards: GuardsConfig = field(default_factory=GuardsConfig)
 
+
+LOAD_PARAM = OWN["load"]  # the load's name: checked at load.name, chosen by load=
 
 SCHEMAS: dict[tuple[str | None, str], type] = {
     (None, "neuroarm_schema"): RunConfig,

@@ -1,11 +1,11 @@
 """Every rule a config must follow, checked before the first simulation step.
 
 The schemas of :mod:`neuroarm.config.schema` give each key its type while Hydra composes;
-this module checks what types cannot: ranges, known names, keys that must agree. A rule
-about an object's parameter is the object's own (``OSC``'s ``RULES``, the loads',
-the network's, the target region's, ...): :data:`KEYED_RULES` only says which config
-key feeds which of them, so each rule is stated once. The rules only a config has
-(profile, seed, record, checkpoint, ...) are stated here. Each broken rule is one
+this module checks what types cannot: ranges, known names, keys that must agree. Each
+key's rule is part of its one declaration (:class:`neuroarm.checks.Param`, declared with
+the object that takes the parameter, or in the schema for a key only a config has):
+:data:`KEYED_RULES` is read from the schema, so each rule is stated once. The rules
+between keys are stated here. Each broken rule is one
 :class:`ConfigError` whose message is one line naming the key, the value and what is
 allowed. :func:`neuroarm.config.arm_checks.checked_arm` adds the rules that need the arm
 model (loaded, not simulated); the sweep check runs it for every point of a sweep.
@@ -17,85 +17,35 @@ import dataclasses
 import os
 from typing import Any
 
-import numba
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from neuroarm.adaptation import dynamics, integral
+from neuroarm.adaptation import integral
 from neuroarm.adaptation.network import InterceptTriangle
-from neuroarm.adaptation.scaling import FIT_RULES, RANGE_MARGIN
-from neuroarm.adaptation.sphere_maps import INPUT_MAP
-from neuroarm.checks import (
-    Rule,
-    boolean,
-    integer_at_least,
-    integer_in,
-    is_int,
-    number_above,
-    one_of,
-    optional,
+from neuroarm.checks import Rule, is_int
+from neuroarm.config.schema import (  # noqa: F401  (the constants, for their importers)
+    ADAPTIVE_TERMS,
+    LOAD_PARAM,
+    MAX_THREADS,
+    PROFILES,
+    PROGRESS_MODES,
+    RunConfig,
+    declarations,
 )
-from neuroarm.control import osc
-from neuroarm.plant.loads import LOAD_NAME, LOADS
-from neuroarm.task import loop, targets
-from neuroarm.task.schedule import TEST_PHASE_TARGETS, TRAIN_ORDERS
+from neuroarm.plant.loads import LOADS
+from neuroarm.task.schedule import TEST_PHASE_TARGETS
 
-PROGRESS_MODES = ("auto", "bar", "off")  # runs.progress: a bar, none, or a bar on a terminal
-PROGRESS_MODE = one_of(PROGRESS_MODES)
+PROGRESS_MODE = RunConfig.__dataclass_fields__["progress"].metadata["param"].rule
 
-MAX_THREADS = numba.config.NUMBA_NUM_THREADS
-SCALING_MODES = ("joint_range", "calibrate", "fixed")
-CALIBRATION_LOADS = ("none", "run")
-PROFILES = ("paper", "quick")
-ON_DIVERGENCE = ("stop", "reset")
-ADAPTIVE_TERMS = ("network", "integral", "none")  # conf/adaptation/: default, integral, none
-_NET = dynamics.RULES
-SEED_MAX = 2**32 - 1  # numpy's SeedSequence and nengo take seeds up to this
-
-# config key -> the rule its value must follow (objects' rules by reference)
+# keys checked as a whole below: the intercept triangle (its three values together) and
+# the integral term's gains (only when it runs)
+CHECKED_TOGETHER = ("adaptation.intercepts.", "adaptation.integral.")
+# config key -> the rule its value must follow: every declared key's own rule (each
+# object's parameters are declared with the object; :mod:`neuroarm.config.schema`), and
+# the load's name; the load's own parameters are checked by the load chosen
 KEYED_RULES: dict[str, Rule] = {
-    "profile": one_of(PROFILES),
-    "n_neurons": _NET["n_neurons"],
-    "learning_rate": _NET["learning_rate"],
-    "n_targets": integer_at_least(1),
-    "seed": integer_in(0, SEED_MAX),
-    "task.target_seed": optional(integer_in(0, SEED_MAX), "the run's seed"),
-    "task.train_order": one_of(TRAIN_ORDERS),
-    "adaptation.name": one_of(ADAPTIVE_TERMS),
-    "adaptation.n_ensembles": _NET["n_ensembles"],
-    "adaptation.backend": _NET["backend"],
-    "adaptation.precision": _NET["precision"],
-    "adaptation.input_map": INPUT_MAP,
-    "adaptation.threads": optional(integer_in(1, MAX_THREADS), "all cores"),
-    "adaptation.radius": _NET["radius"],
-    **{f"adaptation.{k}": _NET[k] for k in ("tau_input", "tau_output", "tau_training")},
-    **{f"adaptation.{k}": _NET[k] for k in ("pes_pre_synapse", "tau_rc", "tau_ref")},
-    "adaptation.pes_reference_neurons": _NET["pes_reference_neurons"],
-    "task.train_cycles": integer_at_least(0),
-    "task.n_test_tasks": integer_at_least(0),
-    "task.train_phase": boolean(),
-    "task.max_steps": integer_at_least(1),
-    "task.threshold": number_above(0, "metres"),
-    "task.dwell_steps": integer_at_least(0),
-    "task.train_learning_rate": _NET["learning_rate"],
-    "task.test_learning_rate": _NET["learning_rate"],
-    "load": LOAD_NAME,
-    **{f"controller.{k}": rule for k, rule in osc.RULES.items()},
-    "progress": PROGRESS_MODE,
-    "results_root": Rule(
-        lambda v: isinstance(v, str) and v.strip() != "", "a non-empty path (where runs go)"
-    ),
-    "record.trajectories.first": integer_at_least(0),
-    "record.trajectories.last": integer_at_least(0),
-    "checkpoint.every_tasks": integer_at_least(1),
-    "divergence.max_joint_speed": loop.RULES["max_joint_speed"],
-    "divergence.on_divergence": one_of(ON_DIVERGENCE),
-    "guards.training_signal_clip": loop.RULES["training_signal_clip"],
-    **{f"arm.targets.{k}": rule for k, rule in targets.RULES.items()},
-    "arm.input_scaling.mode": one_of(SCALING_MODES),
-    "arm.input_scaling.calibration_load": one_of(CALIBRATION_LOADS),
-    "arm.input_scaling.range_margin": RANGE_MARGIN,
-    "arm.input_scaling.calibration_cycles": integer_at_least(1),
-    **{f"arm.input_scaling.{k}": rule for k, rule in FIT_RULES.items()},
+    key: param.rule
+    for key, param in {**declarations(RunConfig), "load": LOAD_PARAM}.items()
+    if param.rule is not None and not key.startswith(CHECKED_TOGETHER)
 }
 KEY_OF_VALUE = {"load": "load.name"}  # where a rule's value lives, if not at its key
 # a name that becomes one directory of a run's path

@@ -25,15 +25,19 @@ import math
 import numba
 import numpy as np
 
-from neuroarm.checks import check_all, number_above, number_at_least, optional
+from neuroarm.checks import Param, check_all, number_above, number_at_least, optional, rules_of
 from neuroarm.plant.arm import Arm
 
-RULES = {
-    "kp": number_above(0),
-    "kv": optional(number_above(0), "sqrt(2 kp)"),
-    "vmax": number_above(0, "m/s"),
-    "null_kd": number_at_least(0),
-}
+PARAMS = {
+    "kp": Param(200.0, number_above(0), "task-space position gain [1/s^2] (the paper's Kp = 200)"),
+    "kv": Param(None, optional(number_above(0), "sqrt(2 kp)"),
+                "task-space velocity gain [1/s]; null: sqrt(2 kp), 20 for kp = 200"),
+    "vmax": Param(0.5, number_above(0, "m/s"),
+                  "end-effector speed limit of the velocity-limited error [m/s]"),
+    "null_kd": Param(10.0, number_at_least(0), "null-space joint damping gain [1/s] (the "
+                     "paper's Kd = 10, read as this; the other reading is controller.kv=10)"),
+}  # fmt: skip
+RULES = rules_of(PARAMS)
 
 SINGULAR_DET = 1e-3
 PINV_RCOND = 1e-4
@@ -60,10 +64,10 @@ class OSC:
     def __init__(
         self,
         arm: Arm,
-        kp: float = 200.0,
-        kv: float | None = None,
-        vmax: float = 0.5,
-        null_kd: float = 10.0,
+        kp: float = PARAMS["kp"].default,
+        kv: float | None = PARAMS["kv"].default,
+        vmax: float = PARAMS["vmax"].default,
+        null_kd: float = PARAMS["null_kd"].default,
     ) -> None:
         check_all("OSC", RULES, kp=kp, kv=kv, vmax=vmax, null_kd=null_kd)
         self.arm = arm

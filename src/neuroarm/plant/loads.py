@@ -14,7 +14,7 @@ from typing import ClassVar, Protocol
 
 import numpy as np
 
-from neuroarm.checks import Rule, check_all, number_at_least, one_of
+from neuroarm.checks import Param, Rule, check_all, number_at_least, one_of, rules_of
 from neuroarm.plant.arm import Arm
 
 
@@ -43,9 +43,13 @@ class ExtraGravity:
     """u += factor * g(q) at the current state."""
 
     name = "extra_gravity"
-    RULES: ClassVar[dict[str, Rule]] = {"factor": number_at_least(0)}
+    PARAMS: ClassVar[dict[str, Param]] = {
+        "factor": Param(4.0, number_at_least(0), "u += factor * g(q); 4: the reference "
+                        "example's extra gravity, the paper's experiments' load"),
+    }  # fmt: skip
+    RULES: ClassVar[dict[str, Rule]] = rules_of(PARAMS)
 
-    def __init__(self, factor: float = 4.0) -> None:
+    def __init__(self, factor: float = PARAMS["factor"].default) -> None:
         check_all("ExtraGravity", self.RULES, factor=factor)
         self.factor = float(factor)
 
@@ -60,9 +64,13 @@ class PointMass:
     """A mass [kg] hanging at the end-effector point: force mass * gravity there."""
 
     name = "point_mass"
-    RULES: ClassVar[dict[str, Rule]] = {"mass_kg": number_at_least(0, "kg")}
+    PARAMS: ClassVar[dict[str, Param]] = {
+        "mass_kg": Param(1.0, number_at_least(0, "kg"), "the mass hanging at the end-effector "
+                         "[kg] (the paper's 'equivalent weight of 1kg')"),
+    }  # fmt: skip
+    RULES: ClassVar[dict[str, Rule]] = rules_of(PARAMS)
 
-    def __init__(self, mass_kg: float = 1.0) -> None:
+    def __init__(self, mass_kg: float = PARAMS["mass_kg"].default) -> None:
         check_all("PointMass", self.RULES, mass_kg=mass_kg)
         self.mass_kg = float(mass_kg)
 

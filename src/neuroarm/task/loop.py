@@ -25,7 +25,7 @@ import numpy as np
 
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import ANGLE_CLIPPED, ANY_CLIPPED, N_CLIP_COUNTERS
-from neuroarm.checks import Rule, check_all, number_above, optional
+from neuroarm.checks import Param, Rule, check_all, integer_at_least, number_above, optional
 from neuroarm.control.controller import Controller
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load
@@ -37,10 +37,24 @@ INSTABILITY_WARNINGS = tuple(
     int(getattr(mujoco.mjtWarning, f"mjWARN_{name}"))
     for name in ("BADCTRL", "BADQPOS", "BADQVEL", "BADQACC")
 )
-RULES = {
-    "max_joint_speed": Rule(lambda v: v > 0 and v == v, "rad/s > 0 (inf: no speed check)"),
-    "training_signal_clip": optional(number_above(0, "N m"), "off"),
-}
+PARAMS = {
+    "max_joint_speed": Param(50.0, Rule(lambda v: v > 0 and v == v, "rad/s > 0 (inf: no "
+                             "speed check)"), "a task diverges when a joint speed exceeds this "
+                             "[rad/s] (a choice: the default run's reaches peak at 4 rad/s)"),
+    "training_signal_clip": Param(None, optional(number_above(0, "N m"), "off"), "clip each "
+                                  "joint's training signal to ±this [N m]; null: off"),
+}  # fmt: skip
+RULES = {name: PARAMS[name].rule for name in PARAMS}
+# how a task is judged (``task``): its timeout and reach criterion
+REACH_PARAMS = {
+    "max_steps": Param(2000, integer_at_least(1), "timeout [steps of dt = 1 ms]; a timeout "
+                       "counts its full max_steps"),
+    "threshold": Param(0.02, number_above(0, "metres"), "reach criterion [m]: the hand within "
+                       "this of the target"),
+    "dwell_steps": Param(0, integer_at_least(0), "a reach needs this many consecutive steps "
+                         "within the threshold; 0 or 1: the first step inside (the reference's "
+                         "random-target example waits 50)"),
+}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -86,8 +100,8 @@ class ClosedLoop:
         load: Load,
         adapter: Adapter | None = None,
         *,
-        max_joint_speed: float,
-        training_signal_clip: float | None = None,
+        max_joint_speed: float = PARAMS["max_joint_speed"].default,
+        training_signal_clip: float | None = PARAMS["training_signal_clip"].default,
         compiled: bool = True,
     ) -> None:
         check_all(
@@ -140,10 +154,10 @@ class ClosedLoop:
     def reach(
         self,
         target: np.ndarray,
-        max_steps: int,
-        threshold: float,
+        max_steps: int = REACH_PARAMS["max_steps"].default,
+        threshold: float = REACH_PARAMS["threshold"].default,
         observe: Callable[[Arm], None] | None = None,
-        dwell_steps: int = 0,
+        dwell_steps: int = REACH_PARAMS["dwell_steps"].default,
     ) -> Reach:
         """Step until the end-effector has been within ``threshold`` [m] for
         ``dwell_steps`` consecutive steps (0 or 1: the first step inside), or

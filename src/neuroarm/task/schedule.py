@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from neuroarm.checks import Rule
+from neuroarm.checks import Param, Rule, boolean, integer_at_least, one_of
 
 TRAIN = "train"
 TEST = "test"
@@ -32,6 +32,19 @@ class ScheduledTask:
 
 CYCLIC, RANDOM = "cyclic", "random"
 TRAIN_ORDERS = (CYCLIC, RANDOM)
+# the protocol a run's config sets (``task``, and the top-level ``n_targets``)
+PARAMS = {
+    "n_targets": Param(3, integer_at_least(1), "targets per run (Table 1 and Fig 4: 4 to 9)"),
+    "train_phase": Param(True, boolean(), "false: the test phase only (Fig 5 C)"),
+    "train_cycles": Param(20, integer_at_least(0), "training cycles 1 -> 2 -> ... -> N over "
+                          "the targets (the paper's 20)"),
+    "n_test_tasks": Param(1000, integer_at_least(0), "test tasks, each to a random training "
+                          "target (the paper's 1000)"),
+    "train_order": Param(CYCLIC, one_of(TRAIN_ORDERS), "cyclic: the paper's 1 -> 2 -> ... -> "
+                         "N; random: as many training tasks, each drawn as the test phase draws"),
+    "test_targets": Param(None, None, "the test phase visits targets 0..k-1 only; null: all "
+                          "n_targets"),
+}  # fmt: skip
 
 
 def schedule(

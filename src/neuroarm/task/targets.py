@@ -20,24 +20,38 @@ from dataclasses import dataclass
 import numpy as np
 
 from neuroarm.checks import (
+    REQUIRED,
+    Param,
     check_all,
     finite_number,
     integer_at_least,
     number_above,
     number_at_least,
     optional,
+    rules_of,
 )
 from neuroarm.plant.arm import Arm
 
-RULES = {
-    "perturbation": number_above(0, "rad"),
-    "limit_margin": number_at_least(0, "rad"),
-    "z_min": optional(finite_number("metres"), "no floor"),
-    "radius_min": optional(finite_number("metres"), "no minimum"),
-    "min_separation": number_at_least(0, "metres"),
-    "max_draws": integer_at_least(1),
-    "box_half_width": optional(number_above(0, "metres"), "no box"),
-}
+# where a run draws its targets (``arm.targets``; the geometry group changes the region);
+# the joints and the floor are each arm's (its conf/arm/ file)
+PARAMS = {
+    "perturbed_joints": Param(REQUIRED, None, "the joints perturbed around the start pose"),
+    "perturbation": Param(0.6, number_above(0, "rad"), "each perturbed joint's uniform ± "
+                          "around the start pose [rad] (the spec region; mid and tight: 0.4)"),
+    "limit_margin": Param(0.2, number_at_least(0, "rad"), "how far inside each limited "
+                          "joint's range a drawn angle stays [rad]"),
+    "z_min": Param(REQUIRED, optional(finite_number("metres"), "no floor"),
+                   "the lowest target [m]"),
+    "radius_min": Param(REQUIRED, optional(finite_number("metres"), "no minimum"),
+                        "the least horizontal distance from the base axis [m]"),
+    "min_separation": Param(0.15, number_at_least(0, "metres"), "the least distance from the "
+                            "previous target [m] (mid and tight: 0.10)"),
+    "max_draws": Param(100000, integer_at_least(1), "draws before the region is refused"),
+    "box_half_width": Param(None, optional(number_above(0, "metres"), "no box"), "keep only "
+                            "targets within this of the home pose's end-effector position on "
+                            "every axis [m] (conf/geometry/reference.yaml)"),
+}  # fmt: skip
+RULES = rules_of(PARAMS)
 
 
 @dataclass(frozen=True)
