@@ -73,7 +73,7 @@ def test_a_differing_default_is_caught():
 def test_every_declared_parameter_defaults_to_its_declaration():
     """An object's Python default for a declared parameter is the declaration's default,
     for every object that declares its parameters."""
-    from neuroarm.adaptation import dynamics
+    from neuroarm.adaptation import dynamics, network_params
     from neuroarm.adaptation.network import INTERCEPT_PARAMS
     from neuroarm.checks import defaults_of
     from neuroarm.control import osc
@@ -81,7 +81,7 @@ def test_every_declared_parameter_defaults_to_its_declaration():
 
     cases = [
         (osc.OSC, osc.PARAMS),
-        (dynamics.DynamicsAdaptation, dynamics.PARAMS),
+        (dynamics.DynamicsAdaptation, network_params.PARAMS),
         (InterceptTriangle, INTERCEPT_PARAMS),
         (ExtraGravity, ExtraGravity.PARAMS),
         (PointMass, PointMass.PARAMS),
@@ -95,7 +95,7 @@ def test_every_declared_parameter_defaults_to_its_declaration():
 
 def test_the_backend_defaults_to_its_declaration():
     """The simulator a network uses when none is named is the declared one, the config's."""
-    from neuroarm.adaptation.dynamics import PARAMS
+    from neuroarm.adaptation.network_params import PARAMS
 
     assert defaults(DynamicsAdaptation)["backend"] == PARAMS["backend"].default == "fused"
 

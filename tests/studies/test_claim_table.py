@@ -175,15 +175,15 @@ def test_the_table_waits_for_the_causes_study_and_then_applies(tmp_path):
     claims.csv holds one row per claim and claims.md the answer above the table."""
     from types import SimpleNamespace
 
-    from neuroarm.studies.paper.outputs import _claims_outputs
+    from neuroarm.studies.paper.outputs import claims_outputs
 
     rows = pd.read_csv(ROOT / "paper_figures" / "comparison.csv", dtype=str).fillna("")
     comparison = SimpleNamespace(draws={})
     waiting = SimpleNamespace(finished=False, runs=[0] * 7)
-    (md,) = _claims_outputs(rows, comparison, waiting, "gravity x4 / mid", tmp_path)
+    (md,) = claims_outputs(rows, comparison, waiting, "gravity x4 / mid", tmp_path)
     assert "Not applied yet" in md.read_text() and "(7 of 234 finished)" in md.read_text()
     done = SimpleNamespace(finished=True, runs=[0] * 234)
-    csv, md = _claims_outputs(rows, comparison, done, "gravity x4 / mid", tmp_path)
+    csv, md = claims_outputs(rows, comparison, done, "gravity x4 / mid", tmp_path)
     table = pd.read_csv(csv)
     assert list(table.claim) == [f"C{i}" for i in range(1, 12)]
     assert ct.overall(table.fillna("")) in md.read_text()

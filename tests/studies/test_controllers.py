@@ -215,7 +215,7 @@ def test_the_figure_keeps_a_readings_controllers_side_by_side():
     import matplotlib.pyplot as plt
     from synthetic import task_table
 
-    from neuroarm.studies.controllers.report import _figure
+    from neuroarm.studies.controllers.report import controller_figure
 
     def run(reading, controller, seed):
         config = SimpleNamespace(task=SimpleNamespace(max_steps=2000))
@@ -225,7 +225,7 @@ def test_the_figure_keeps_a_readings_controllers_side_by_side():
 
     runs = [run("mid", c, s) for c in ("network", "none", "integral") for s in (0, 1)]
     runs.append(run("spec / map tfww", "network", 0))
-    fig = _figure(runs)
+    fig = controller_figure(runs)
     assert len(fig.axes) == 3  # one row: mid's three; tfww's lone SNN run is left out
     assert [ax.get_title().split("\n")[0] for ax in fig.axes] == [
         "PD only", "PD + integral term", "PD + SNN (the paper's)"]  # fmt: skip

@@ -310,9 +310,10 @@ def no_runs_build(tmp_path_factory):
 def test_build_with_no_runs_at_all(no_runs_build):
     out, written = no_runs_build
     # Figs 1-5, load sensitivity and 5 learning-curve sets (png + pdf: 22), Table 1 (3),
-    # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1); and
-    # in sources/ a file per study built (paper, readings)
-    assert len([p for p in written if p.parent.name != "sources"]) == 29
+    # comparison.md, comparison_runs.md and comparison.csv (3), paper_vs_us.png (1),
+    # claims.md (1: the claims rule waits for the causes study); and in sources/ a file
+    # per study built (paper, readings)
+    assert len([p for p in written if p.parent.name != "sources"]) == 30
     assert {p.name for p in written if p.parent.name == "sources"} == {
         "paper.json",
         "readings.json",

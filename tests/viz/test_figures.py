@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
-from neuroarm.viz import curves, figures
+from neuroarm.viz import curves, figures, histograms
 
 
 def test_histogram_panels_axes_and_missing_runs():
@@ -17,7 +17,7 @@ def test_histogram_panels_axes_and_missing_runs():
         }
     )
     tasks["diverged"] = [False] * 9 + [True]
-    figure = figures.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)], 2000)
+    figure = histograms.histograms("Fig 2", [("2500 neurons", tasks), ("5000 neurons", None)], 2000)
     first, second = figure.axes
     # the counts under the label (the diverged test task is not timed), broken after the
     # comma where a line would pass the panel's 32 characters; the letters left
@@ -49,7 +49,7 @@ def test_histogram_panels_axes_and_missing_runs():
 
 def test_a_one_panel_figure_has_no_letter_and_letters_end_at_z():
     tasks = pd.DataFrame({"phase": ["train", "test"], "steps": [900, 500]})
-    (only,) = figures.histograms("one", [("run", tasks)], 2000).axes
+    (only,) = histograms.histograms("one", [("run", tasks)], 2000).axes
     assert only.get_title(loc="left") == ""
     assert figures.panel_letter(0) == "A" and figures.panel_letter(25) == "Z"
     with pytest.raises(ValueError, match="no letter for panel 26"):
@@ -107,7 +107,7 @@ def test_long_panel_titles_stay_over_their_panel_and_clear_of_its_letter(draw):
                           "task": range(n_train + n_test),
                           "diverged": [False] * (n_train + n_test - 12) + [True] * 12})  # fmt: skip
     panels = [(label, tasks) for label in LONG_LABELS]
-    figure = getattr(figures, draw, None) or getattr(curves, draw)
+    figure = getattr(histograms, draw, None) or getattr(curves, draw)
     figure = figure("title", panels, 2000)
     figure.canvas.draw()
     renderer = figure.canvas.get_renderer()
@@ -129,7 +129,7 @@ def test_coinciding_phases_both_show():
     """Fig 5 A: both phases all at the timeout; the wider training outline lies under the
     test one, so both colours are drawn."""
     tasks = pd.DataFrame({"phase": ["train"] * 3 + ["test"] * 3, "steps": [2000] * 6})
-    (ax,) = figures.histograms("A", [("lr 0", tasks)], 2000).axes
+    (ax,) = histograms.histograms("A", [("lr 0", tasks)], 2000).axes
     train, test = (line for line in ax.lines if len(line.get_xdata()) > 2)
     assert train.get_linewidth() > test.get_linewidth()
     assert train.get_zorder() <= test.get_zorder()

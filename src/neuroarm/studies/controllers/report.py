@@ -22,7 +22,7 @@ from neuroarm.studies.controllers.measure import (
     grouped,
     summary,
 )
-from neuroarm.viz import figures
+from neuroarm.viz import figures, histograms
 
 COMMANDS = (
     "python reproduce/run.py -m +experiment=controllers seed=0 results_root=runs",
@@ -59,7 +59,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         return []
     runs = collect(root)
     table = summary(runs, settings.energy, settings.n_resamples, settings.seed)
-    figure = _figure(runs)
+    figure = controller_figure(runs)
     written = figures.save(figure, out, "controllers", formats=("png",))
     written.append(write_text(out / "controllers.csv", table.to_csv(index=False)))
     sweep = gain_sweep(root)
@@ -67,7 +67,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     return written
 
 
-def _figure(runs: list[ControllerRun]) -> plt.Figure:
+def controller_figure(runs: list[ControllerRun]) -> plt.Figure:
     """One row per (reading, scale) that ran more than one controller, one column per
     controller: a reading's controllers side by side, each cell its seeds' tasks pooled.
     A reading run with one controller only is in the table, not the figure."""
@@ -85,7 +85,7 @@ def _figure(runs: list[ControllerRun]) -> plt.Figure:
         for (reading, scale, c), group in groups.items()
     }
     timeout = max(int(r.config.task.max_steps) for r in runs) if runs else None
-    return figures.histogram_grid(
+    return histograms.histogram_grid(
         "Time to target by controller: a row per reading and scale that ran more than one "
         "controller (the rest: controllers.md)\neach cell: its seeds' tasks pooled",
         rows or ["no runs"],

@@ -40,7 +40,7 @@ from neuroarm.studies.paper.report import (
 )
 from neuroarm.studies.readings.holdout import holdout_ids
 from neuroarm.studies.readings.labels import with_map
-from neuroarm.viz import block_diagram, curves, figures
+from neuroarm.viz import block_diagram, curves, figures, histograms
 
 log = logging.getLogger(__name__)
 
@@ -163,7 +163,7 @@ def _outputs_of(
         named = _label(reading, load_per_panel="load" in exp.keys)
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
         max_steps = _max_steps(study[exp.name].values())
-        written += figures.save(figures.histograms(title, panels, max_steps), out, exp.name)
+        written += figures.save(histograms.histograms(title, panels, max_steps), out, exp.name)
         learning = curves.learning_curves(
             f"{exp.figure}: learning over time\n{named}\n{shown}",
             panels,
@@ -184,12 +184,12 @@ def _outputs_of(
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),
         write_text(out / RUNS_FILE, runs_markdown(study)),
-        *_claims_outputs(rows, comparison, causes, reading, out),
+        *claims_outputs(rows, comparison, causes, reading, out),
     ]
     return written, rows
 
 
-def _claims_outputs(
+def claims_outputs(
     rows: pd.DataFrame,
     comparison: Comparison,
     causes: claims.Evidence | None,
