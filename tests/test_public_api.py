@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 import neuroarm
+from neuroarm.adaptation.network_params import PARAMS as NETWORK
 
 
 @pytest.mark.parametrize("name", neuroarm.__all__)
@@ -88,9 +88,6 @@ def test_an_installed_wheel_imports_the_objects_and_composes_the_default_config(
     package_file, conf, n_neurons, rule_length = done.stdout.split()
     assert Path(package_file).is_relative_to(installed)
     assert Path(conf).is_relative_to(installed) and (Path(conf) / "config.yaml").is_file()
-    assert (
-        int(n_neurons)
-        == yaml.safe_load((checkout / "conf" / "config.yaml").read_text())["n_neurons"]
-    )
+    assert int(n_neurons) == NETWORK["n_neurons"].default  # its one declaration
     rule = checkout / "src" / "neuroarm" / "studies" / "readings" / "readings_holdout_rule.md"
     assert int(rule_length) == len(rule.read_text())
