@@ -81,3 +81,48 @@ def test_a_dead_builds_assembly_folder_is_removed_and_a_live_ones_kept(tmp_path)
         f"{ASSEMBLY}{os.getpid()}-def",
         "paper_figures",
     ]
+
+
+@pytest.mark.parametrize("atomic", [True, False])
+def test_a_retired_file_leaves_with_the_exchange_and_a_rewritten_one_stays(
+    tmp_path, monkeypatch, atomic
+):
+    """b.md is retired (its study no longer writes it); a.md, retired too but written
+    anew, stays; both with the atomic exchange and with the file-by-file fallback."""
+    out, stage, staged = outputs(tmp_path)
+
+    def unsupported(a, b):
+        raise OSError(errno.EINVAL, "not on this file system")
+
+    if not atomic:
+        monkeypatch.setattr(staging, "exchange", unsupported)
+    publish(out, stage, staged, retired=[out / "reading_spec" / "b.md", out / "a.md"])
+    assert contents(out) == {"a.md": "new a", "reading_spec/c.md": "new c"}
+
+
+def test_a_rebuilt_study_retires_only_its_own_old_files(tmp_path):
+    """Build the paper study alone over an output folder where it once wrote a file it no
+    longer writes, beside another study's file: the first goes, the second stays."""
+    import json
+
+    from conftest import analysis_settings
+
+    from neuroarm.studies.registry import build
+    from neuroarm.studies.sources import sources_path
+
+    out = tmp_path / "out"
+    settings = analysis_settings(
+        tmp_path / "none", out, n_resamples=200, outputs=["paper"], replace_with_empty=True
+    )
+    build(settings)
+    paper = sources_path(out, "paper")
+    claimed = json.loads(paper.read_text())
+    (out / "reading_x").mkdir()
+    (out / "reading_x" / "old.png").write_text("a figure the paper study drew once")
+    claimed["outputs"]["reading_x/old.png"] = "0" * 16
+    paper.write_text(json.dumps(claimed))
+    (out / "sources" / "other.json").write_text(json.dumps({"outputs": {"other.md": "0"}}))
+    (out / "other.md").write_text("another study's")
+    build(settings)
+    assert not (out / "reading_x" / "old.png").exists()
+    assert (out / "other.md").read_text() == "another study's"

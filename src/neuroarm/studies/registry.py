@@ -82,14 +82,16 @@ def build(settings: AnalysisSettings) -> list[Path]:
     All or nothing: every file is written into a staging folder inside ``out_dir`` first
     and published only once all of them are written, in one atomic exchange of the whole
     folder (:func:`~neuroarm.studies.common.staging.publish`), so an error or a kill
-    leaves the stored outputs as they were, never old and new mixed.
+    leaves the stored outputs as they were, never old and new mixed. A rebuilt study's
+    files that it no longer writes (those its old sources file names, and it did not
+    write now) leave with the exchange; another study's files stay.
     """
     settings.out_dir.mkdir(parents=True, exist_ok=True)
     remove_dead_staging(settings.out_dir)
     staging = Path(tempfile.mkdtemp(prefix=f"{STAGING}{os.getpid()}-", dir=settings.out_dir))
     chosen = [output for output in STUDIES if output in settings.outputs]
     try:
-        staged = []
+        staged, retired = [], set()
         jobs = Parallel(n_jobs=min(settings.jobs, max(len(chosen), 1)), return_as="generator")
         for output, (written, seconds) in zip(
             chosen,
@@ -98,7 +100,9 @@ def build(settings: AnalysisSettings) -> list[Path]:
         ):
             log.info("%s: %d files in %.1f s", output, len(written), seconds)
             staged += written
-        return publish(settings.out_dir, staging, staged)
+            now = {p.relative_to(staging).as_posix() for p in written}
+            retired |= {settings.out_dir / old for old in claimed(settings.out_dir, output) - now}
+        return publish(settings.out_dir, staging, staged, retired)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
 

@@ -15,6 +15,7 @@ import logging
 import os
 import shutil
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 
 STAGING = ".staging-"  # <out_dir>/.staging-<pid>-<random>/: a build's files before the move
@@ -55,14 +56,14 @@ def exchange(a: Path, b: Path) -> None:
         raise OSError(code, os.strerror(code))
 
 
-def _assemble(out_dir: Path, staging: Path, staged: list[Path]) -> Path:
-    """A new folder beside ``out_dir``: its files (not its staging folders) hard-linked,
-    then the staged files moved over them."""
+def _assemble(out_dir: Path, staging: Path, staged: list[Path], retired: set[Path]) -> Path:
+    """A new folder beside ``out_dir``: its files (not its staging folders, nor the
+    ``retired`` ones) hard-linked, then the staged files moved over them."""
     new = Path(tempfile.mkdtemp(prefix=f"{ASSEMBLY}{os.getpid()}-", dir=out_dir.parent))
     new.chmod(out_dir.stat().st_mode & 0o7777)  # mkdtemp's 0700 would become out_dir's
     for path in out_dir.rglob("*"):
         relative = path.relative_to(out_dir)
-        if relative.parts[0].startswith(STAGING) or not path.is_file():
+        if relative.parts[0].startswith(STAGING) or not path.is_file() or path in retired:
             continue
         (new / relative).parent.mkdir(parents=True, exist_ok=True)
         os.link(path, new / relative)
@@ -73,27 +74,39 @@ def _assemble(out_dir: Path, staging: Path, staged: list[Path]) -> Path:
     return new
 
 
-def publish(out_dir: Path, staging: Path, staged: list[Path]) -> list[Path]:
+def publish(
+    out_dir: Path, staging: Path, staged: list[Path], retired: Iterable[Path] = ()
+) -> list[Path]:
     """Put the ``staged`` files (under ``staging``, inside ``out_dir``) into ``out_dir`` at
-    their relative paths, all at once; return their final paths."""
+    their relative paths, and take the ``retired`` files (in ``out_dir``: a rebuilt
+    study's outputs it no longer writes) out, all at once; return the staged files' final
+    paths."""
     final = [out_dir / path.relative_to(staging) for path in staged]
+    retired = {Path(path) for path in retired} - set(final)
     try:
-        new = _assemble(out_dir, staging, staged)
+        new = _assemble(out_dir, staging, staged, retired)
     except OSError as error:  # no hard links here: one move per file
         log.warning(
             "cannot assemble the new outputs beside %s (%s): moving each file", out_dir, error
         )
-        return [_move(path, target) for path, target in zip(staged, final, strict=True)]
+        return _move_each(staged, final, retired)
     try:
         exchange(new, out_dir)
     except OSError as error:
         log.warning("cannot exchange %s in one rename (%s): moving each file", out_dir, error)
         moved = [new / target.relative_to(out_dir) for target in final]
-        return [_move(path, target) for path, target in zip(moved, final, strict=True)]
+        return _move_each(moved, final, retired)
     finally:
         with contextlib.suppress(OSError):
             shutil.rmtree(new)  # after the exchange: the old folder
     return final
+
+
+def _move_each(staged: list[Path], final: list[Path], retired: set[Path]) -> list[Path]:
+    moved = [_move(path, target) for path, target in zip(staged, final, strict=True)]
+    for path in retired:
+        path.unlink(missing_ok=True)
+    return moved
 
 
 def _move(staged: Path, target: Path) -> Path:
