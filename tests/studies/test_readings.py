@@ -649,3 +649,24 @@ def test_the_sensitivity_bars_stay_in_range_and_levels_are_points():
             assert ends.min() >= low and ends.max() <= high
             assert container.lines[0].get_linestyle() == "None"
     plt.close(fig)
+
+
+def test_the_conditions_are_read_from_conf_condition():
+    """Each condition as its conf/condition/ file composes it, against the study's rule
+    (readings_rule.md's fit set and the hold-out's three), by hand."""
+    from neuroarm.studies.readings.measure import conditions
+
+    expected = {
+        "fig5a_no_learning": ("no_learning", None, 5000, 3),
+        "fig5b_frozen_test": ("frozen_test", 5e-5, 5000, 3),
+        "fig5c_test_only": ("test_only", 5e-5, 5000, 3),
+        "fig3d_lr5e-5": ("paper", 5e-5, 5000, 3),
+        "fig3b_lr1e-5": ("paper", 1e-5, 5000, 3),
+        "fig3a_lr1e-3": ("paper", 1e-3, 5000, 3),
+        "fig2_n2500": ("paper", 5e-5, 2500, 3),
+        "table1_t5": ("paper", 5e-5, 5000, 5),
+        "table1_t9": ("paper", 5e-5, 5000, 9),
+    }
+    found = {n: (c.task, c.rate, c.n_neurons, c.n_targets) for n, c in conditions().items()}
+    assert found == expected
+    assert {p.stem for p in (ROOT / "conf" / "condition").glob("*.yaml")} == set(expected)

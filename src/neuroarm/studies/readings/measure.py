@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from neuroarm.config.compose import compose
 from neuroarm.runs.listing import find_runs
 from neuroarm.runs.record_configs import read_config
 from neuroarm.runs.records import read_metadata, readable
@@ -36,14 +38,15 @@ JOINS = {HOLDOUT_STAGE: "readings_confirm"}
 
 @dataclass(frozen=True)
 class Condition:
-    """A condition of the study (``conf/condition/``) as its stored config shows it, and
-    where the published claims look for it: (experiment of published.yaml, value)."""
+    """A condition of the study as its stored config shows it (read from its
+    ``conf/condition/<name>.yaml``, :func:`from_conf`), and where the published claims
+    look for it: (experiment of published.yaml, value)."""
 
     task: str
-    rate: float | None  # None: any learning rate (lr 0 throughout)
+    rate: float | None  # None: any learning rate (lr 0 in both phases)
     places: tuple[tuple[str, Any], ...]
-    n_neurons: int = 5000
-    n_targets: int = 3
+    n_neurons: int
+    n_targets: int
 
     def matches(self, cfg: Any) -> bool:
         return (
@@ -54,23 +57,37 @@ class Condition:
         )
 
 
+def from_conf(name: str, places: tuple[tuple[str, Any], ...]) -> Condition:
+    """The condition ``+condition=<name>`` composes (its task, learning rate, ensemble
+    size and target count; no learning rate where both phases learn at 0)."""
+    cfg = compose(f"+condition={name}")
+    frozen = cfg.task.train_learning_rate == 0 and cfg.task.test_learning_rate == 0
+    rate = None if frozen else float(cfg.learning_rate)
+    return Condition(cfg.task.name, rate, places, int(cfg.n_neurons), int(cfg.n_targets))
+
+
 FIG5 = "fig5_training_variants"
-CONDITIONS = {
-    "fig5a_no_learning": Condition("no_learning", None, ((FIG5, "no_learning"),)),
-    "fig5b_frozen_test": Condition("frozen_test", 5e-5, ((FIG5, "frozen_test"),)),
-    "fig5c_test_only": Condition("test_only", 5e-5, ((FIG5, "test_only"),)),
-    "fig3d_lr5e-5": Condition(
-        "paper", 5e-5,
-        (("fig3_learning_rate", 5e-5), (FIG5, "paper"),
-         ("fig2_ensemble_size", 5000)),
-    ),
-    "fig3b_lr1e-5": Condition("paper", 1e-5, (("fig3_learning_rate", 1e-5),)),
-    "fig3a_lr1e-3": Condition("paper", 1e-3, (("fig3_learning_rate", 1e-3),)),
+# each condition of conf/condition/ and where the published claims look for it
+PLACES = {
+    "fig5a_no_learning": ((FIG5, "no_learning"),),
+    "fig5b_frozen_test": ((FIG5, "frozen_test"),),
+    "fig5c_test_only": ((FIG5, "test_only"),),
+    "fig3d_lr5e-5": (("fig3_learning_rate", 5e-5), (FIG5, "paper"), ("fig2_ensemble_size", 5000)),
+    "fig3b_lr1e-5": (("fig3_learning_rate", 1e-5),),
+    "fig3a_lr1e-3": (("fig3_learning_rate", 1e-3),),
     # the hold-out's conditions
-    "fig2_n2500": Condition("paper", 5e-5, (("fig2_ensemble_size", 2500),), n_neurons=2500),
-    "table1_t5": Condition("paper", 5e-5, (("fig4_target_count", 5),), n_targets=5),
-    "table1_t9": Condition("paper", 5e-5, (("fig4_target_count", 9),), n_targets=9),
+    "fig2_n2500": (("fig2_ensemble_size", 2500),),
+    "table1_t5": (("fig4_target_count", 5),),
+    "table1_t9": (("fig4_target_count", 9),),
 }  # fmt: skip
+
+
+@cache
+def conditions() -> dict[str, Condition]:
+    """Every condition of the study, by its conf/condition/ name."""
+    return {name: from_conf(name, places) for name, places in PLACES.items()}
+
+
 FIT_MEANS = ("fig5c_test_mean", "fig5d_train_mean", "fig5d_test_mean", "lr_1e-3_steps")
 
 
@@ -81,7 +98,7 @@ def is_measured(verdict: str) -> bool:
 
 def condition_of(cfg: Any) -> str | None:
     """The fit-set condition a run's config is, or None."""
-    for name, condition in CONDITIONS.items():
+    for name, condition in conditions().items():
         if condition.matches(cfg):
             return name
     return None
@@ -108,7 +125,7 @@ class Reading:
         """The reading's runs where the published claims look for them."""
         found: dict[str, dict[Any, ConditionRuns]] = {}
         for name, condition in self.conditions.items():
-            for exp, value in CONDITIONS[name].places:
+            for exp, value in conditions()[name].places:
                 found.setdefault(exp, {})[value] = condition
         return found
 
