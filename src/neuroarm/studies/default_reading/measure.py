@@ -25,6 +25,7 @@ from typing import Any
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.default_condition import LEARNING_RATE, N_NEURONS, N_TARGETS
 from neuroarm.studies.common.experiments import ConditionRuns, collect
 from neuroarm.studies.common.inputs import INPUT_SCALINGS
 from neuroarm.studies.common.reading_names import (
@@ -44,7 +45,7 @@ SCALINGS = INPUT_SCALINGS
 BEST_FIT_LEVELS = {"load": "gravity x4", "geometry": "mid"}
 # (experiment, the run key it varies, value): the hold-out's four conditions
 CONDITIONS = (
-    ("fig2_ensemble_size", "n_neurons", 5000),
+    ("fig2_ensemble_size", "n_neurons", N_NEURONS),
     ("fig2_ensemble_size", "n_neurons", 2500),
     ("fig4_target_count", "n_targets", 5),
     ("fig4_target_count", "n_targets", 9),
@@ -73,11 +74,11 @@ def in_rule(cfg: Any) -> bool:
         return False
     if targets_seed_of(cfg) != int(cfg.seed) or cfg.task.name != "paper":
         return False
-    if abs(float(cfg.learning_rate) - 5e-5) > 1e-12:
+    if abs(float(cfg.learning_rate) - LEARNING_RATE) > 1e-12:
         return False
     for experiment, key, value in CONDITIONS:
         if cfg.experiment_name == experiment and int(cfg[key]) == value:
-            other = ("n_targets", 3) if key == "n_neurons" else ("n_neurons", 5000)
+            other = ("n_targets", N_TARGETS) if key == "n_neurons" else ("n_neurons", N_NEURONS)
             return int(cfg[other[0]]) == other[1]
     return False
 

@@ -23,6 +23,7 @@ from neuroarm.runs.listing import find_runs
 from neuroarm.runs.record_configs import read_config
 from neuroarm.runs.records import FINAL_STATUSES, STATUS_COMPLETE, load_tasks, read_metadata
 from neuroarm.runs.saturation import UNMEASURED, saturation_label
+from neuroarm.studies.common.default_condition import DEFAULT, N_NEURONS
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.input_map.measure import (
     NUMBERS,
@@ -33,16 +34,16 @@ from neuroarm.studies.input_map.measure import (
 )
 
 NEW, OLD = "joint_range", "calibrate"
-# the rule's conditions: name -> (experiment, key, value); 3 targets, 5000 neurons and
-# lr 5e-5 unless the condition's key says otherwise
+# the rule's conditions: name -> (experiment, key, value); the default condition (3
+# targets, 5000 neurons, lr 5e-5) unless the condition's key says otherwise
 CONDITIONS = {
-    "default": ("fig2_ensemble_size", "n_neurons", 5000),
+    "default": ("fig2_ensemble_size", "n_neurons", N_NEURONS),
     "2500 neurons": ("fig2_ensemble_size", "n_neurons", 2500),
     "lr 1e-3": ("fig3_learning_rate", "learning_rate", 1e-3),
     "5 targets": ("fig4_target_count", "n_targets", 5),
     "9 targets": ("fig4_target_count", "n_targets", 9),
 }
-BASE = {"n_neurons": 5000, "learning_rate": 5e-5, "n_targets": 3}
+BASE = DEFAULT
 # the seeds, readings, numbers and thresholds are the input-map rule's, restated by this rule
 MATTERS, SMALL, NONE = "the scaling matters", "small but real", "no difference detected"
 SIZE_MATTERS, SIZE_DOES_NOT, SIZE_MIXED = "size matters", "size does not matter", "mixed"

@@ -32,6 +32,7 @@ import pandas as pd
 
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_COMPLETE, load_tasks
+from neuroarm.studies.common.default_condition import LEARNING_RATE, N_TARGETS
 from neuroarm.studies.common.experiments import collect, finished_runs
 from neuroarm.studies.common.reading_names import reading_of, under_reading
 from neuroarm.studies.common.stats import TInterval, t_interval
@@ -67,8 +68,8 @@ def in_side_test(cfg: Any, reading: str, reference_neurons: int | None) -> bool:
         cfg.profile == "paper"
         and cfg.adaptation.get("pes_reference_neurons") == reference_neurons
         and reading_of(cfg) == reading
-        and int(cfg.n_targets) == 3
-        and bool(np.isclose(float(cfg.learning_rate), 5e-5))
+        and int(cfg.n_targets) == N_TARGETS
+        and bool(np.isclose(float(cfg.learning_rate), LEARNING_RATE))
         and cfg.task.name == "paper"
         and int(cfg.adaptation.get("precision", 64)) == 64
         and int(cfg.seed) in SEEDS
