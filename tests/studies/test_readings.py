@@ -23,12 +23,12 @@ from neuroarm.studies.common.reading_names import (
     reading_of,
     under_reading,
 )
+from neuroarm.studies.common.transitions import consecutive_distance
 from neuroarm.studies.common.verdicts import NOT_RUN, REPRODUCED
 from neuroarm.studies.readings.grouping import assign_studies
 from neuroarm.studies.readings.measure import (
     Reading,
     collect_readings,
-    consecutive_distance,
     is_measured,
     ranking,
     score,

@@ -7,9 +7,9 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
+from neuroarm.studies.common.labels import with_map
 from neuroarm.studies.pretraining import report as pretraining_report
 from neuroarm.studies.readings import figures as readings_figures
-from neuroarm.studies.readings.labels import with_map
 from neuroarm.studies.target_sets import report as target_sets_report
 from neuroarm.viz import figures
 

@@ -66,6 +66,12 @@ def transitions(
     )
 
 
+def consecutive_distance(targets_xyz: list[list[float]]) -> float:
+    """Mean distance [m] between consecutive targets of the training cycle 1..N, 1."""
+    t = np.asarray(targets_xyz, dtype=float)
+    return float(np.mean(np.linalg.norm(t - np.roll(t, -1, axis=0), axis=1)))
+
+
 def comparable(frame: pd.DataFrame) -> pd.DataFrame:
     """The tasks a matched comparison may use: a known origin, a reached start, not
     diverged."""

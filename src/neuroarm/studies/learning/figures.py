@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.studies.common.experiments import EXPERIMENTS
-from neuroarm.studies.readings.labels import with_map
+from neuroarm.studies.common.labels import with_map
 from neuroarm.viz.figures import PALETTE, STEPS_LABEL, wrapped
 
 TITLE_WIDTH = 48  # characters per title line: a title stays above its own panel

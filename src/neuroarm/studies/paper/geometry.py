@@ -18,7 +18,7 @@ import pandas as pd
 from neuroarm.runs.records import diverged_mask, load_tasks, read_metadata
 from neuroarm.studies.common.experiments import EXPERIMENTS, finished_runs
 from neuroarm.studies.common.reading_names import reading_of
-from neuroarm.studies.readings.measure import consecutive_distance
+from neuroarm.studies.common.transitions import consecutive_distance
 from neuroarm.task.schedule import TEST, TRAIN
 
 COLUMNS = ["experiment", "run_name", "reading", "profile", "seed", "n_targets",

@@ -13,6 +13,7 @@ from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.listing import find_runs
 from neuroarm.studies.causes import claims
 from neuroarm.studies.causes.measure import EXPECTED_RUNS
+from neuroarm.studies.common.claim_sets import holdout_ids
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -22,6 +23,7 @@ from neuroarm.studies.common.experiments import (
     condition_label,
     published,
 )
+from neuroarm.studies.common.labels import with_map
 from neuroarm.studies.common.reading_names import (
     factors_of_reading,
     map_of_reading,
@@ -38,8 +40,6 @@ from neuroarm.studies.paper.report import (
     runs_markdown,
     write_table1,
 )
-from neuroarm.studies.readings.holdout import holdout_ids
-from neuroarm.studies.readings.labels import with_map
 from neuroarm.viz import block_diagram, curves, figures, histograms
 
 log = logging.getLogger(__name__)

@@ -9,6 +9,7 @@ from typing import Any
 import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
+from neuroarm.studies.common.labels import with_map
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.precision.measure import (
     PAPER_SCALE,
@@ -16,7 +17,6 @@ from neuroarm.studies.precision.measure import (
     paired,
     runs_by_precision,
 )
-from neuroarm.studies.readings.labels import with_map
 from neuroarm.viz.figures import seeds_label
 
 PAPER_SCALE_NOTE = (

@@ -11,6 +11,7 @@ import pandas as pd
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
+from neuroarm.studies.common.labels import runs_label
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.machine_check import measure as machine_check
@@ -24,7 +25,6 @@ from neuroarm.studies.pretraining.measure import (
     judged,
     outcomes,
 )
-from neuroarm.studies.readings.labels import runs_label
 from neuroarm.viz.figures import seeds_label, wrapped
 
 UNITS = {"test_mean": "steps", "test_reach": "points"}

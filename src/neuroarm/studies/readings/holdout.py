@@ -17,13 +17,6 @@ CONFIRM = "readings_confirm"
 HOLDOUT_CONDITIONS = ("fig2_n2500", "table1_t5", "table1_t9")
 
 
-def holdout_ids(target_counts: tuple[int, ...]) -> set[str]:
-    """The ids of the published numbers :func:`holdout_rows` judges."""
-    table1 = ("mean_test", "mean_train", "test_ci", "train_ci", "p_value")
-    ids = {f"table1_{n}_{key}" for n in target_counts for key in table1}
-    return ids | {f"speedup_5_6_9_{n}" for n in target_counts} | {"fewer_tasks_2500"}
-
-
 def holdout_rows(
     reading: Reading, published: dict, target_counts: tuple[int, ...], **args: Any
 ) -> list[Row]:

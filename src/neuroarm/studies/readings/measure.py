@@ -27,6 +27,7 @@ from neuroarm.runs.records import read_metadata, readable
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.reading_names import factor_levels, reading_name
+from neuroarm.studies.common.transitions import consecutive_distance
 from neuroarm.studies.paper.comparison import Comparison
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
@@ -102,12 +103,6 @@ def condition_of(cfg: Any) -> str | None:
         if condition.matches(cfg):
             return name
     return None
-
-
-def consecutive_distance(targets_xyz: list[list[float]]) -> float:
-    """Mean distance [m] between consecutive targets of the training cycle 1..N, 1."""
-    t = np.asarray(targets_xyz, dtype=float)
-    return float(np.mean(np.linalg.norm(t - np.roll(t, -1, axis=0), axis=1)))
 
 
 @dataclass

@@ -17,9 +17,9 @@ from statsmodels.stats.outliers_influence import variance_inflation_factor
 
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
+from neuroarm.studies.common.labels import runs_label
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
-from neuroarm.studies.readings.labels import runs_label
 from neuroarm.studies.target_sets.features import FEATURE_LABELS, FEATURES
 from neuroarm.studies.target_sets.measure import (
     N_SETS,
