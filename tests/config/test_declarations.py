@@ -9,6 +9,7 @@ from conftest import ROOT
 
 from neuroarm.checks import REQUIRED
 from neuroarm.config import schema
+from neuroarm.config.own_params import OWN
 from neuroarm.config.reference import meanings
 from neuroarm.config.validation import CHECKED_TOGETHER, KEYED_RULES
 
@@ -66,7 +67,7 @@ def test_every_declared_key_has_its_rule_and_meaning():
 
 def test_every_own_declaration_is_a_field_of_the_schema():
     declared = schema.declarations(schema.RunConfig)
-    assert set(schema.OWN) - {"load"} <= set(declared)
+    assert set(OWN) - {"load"} <= set(declared)
     for cls in (schema.RunConfig, schema.AdaptationConfig, schema.TaskConfig):
         for field in dataclasses.fields(cls):
             assert schema.PARAM in field.metadata or field.name in (

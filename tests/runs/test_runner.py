@@ -359,7 +359,7 @@ def test_force_leaves_no_trajectory_of_the_earlier_run(tiny_config):
 
 
 def test_every_adaptive_term_the_config_allows_has_a_builder():
-    from neuroarm.config.validation import ADAPTIVE_TERMS
+    from neuroarm.config.own_params import ADAPTIVE_TERMS
     from neuroarm.runs.build import TERM_BUILDERS
 
     assert sorted(TERM_BUILDERS) == sorted(ADAPTIVE_TERMS)

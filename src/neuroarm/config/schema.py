@@ -30,13 +30,7 @@ from omegaconf import MISSING
 from neuroarm.adaptation import integral, network, network_params, scaling
 from neuroarm.adaptation.sphere_maps import INPUT_MAP_PARAM
 from neuroarm.checks import REQUIRED, Param
-from neuroarm.config.own_params import (  # noqa: F401  (the constants, for their importers)
-    ADAPTIVE_TERMS,
-    MAX_THREADS,
-    OWN,
-    PROFILES,
-    PROGRESS_MODES,
-)
+from neuroarm.config.own_params import OWN
 from neuroarm.control import osc
 from neuroarm.plant.loads import ExtraGravity, PointMass
 from neuroarm.task import loop, schedule, targets

@@ -22,19 +22,9 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 from neuroarm.adaptation import integral
 from neuroarm.adaptation.network import InterceptTriangle
 from neuroarm.checks import Rule, is_int
-from neuroarm.config.schema import (  # noqa: F401  (the constants, for their importers)
-    ADAPTIVE_TERMS,
-    LOAD_PARAM,
-    MAX_THREADS,
-    PROFILES,
-    PROGRESS_MODES,
-    RunConfig,
-    declarations,
-)
+from neuroarm.config.schema import LOAD_PARAM, RunConfig, declarations
 from neuroarm.plant.loads import LOADS
 from neuroarm.task.schedule import TEST_PHASE_TARGETS
-
-PROGRESS_MODE = RunConfig.__dataclass_fields__["progress"].metadata["param"].rule
 
 # keys checked as a whole below: the intercept triangle (its three values together) and
 # the integral term's gains (only when it runs)

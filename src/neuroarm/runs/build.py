@@ -29,7 +29,8 @@ from neuroarm.adaptation.none import NoAdaptiveTerm
 from neuroarm.adaptation.scaling import InputScaling, joint_range_scaling
 from neuroarm.config.arm_checks import CheckedRun, checked_arm, seed_streams
 from neuroarm.config.digest import outcome_digest
-from neuroarm.config.validation import MAX_THREADS, ConfigError, training_cycles
+from neuroarm.config.own_params import MAX_THREADS
+from neuroarm.config.validation import ConfigError, training_cycles
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load, NoLoad, make_load
@@ -187,7 +188,7 @@ def spiking_network(
 
 
 # adaptation.name -> the builder of its integral branch (the names
-# config.validation.ADAPTIVE_TERMS allows; a test keeps the two equal)
+# config.own_params.ADAPTIVE_TERMS allows; a test keeps the two equal)
 TERM_BUILDERS: dict[str, TermBuilder] = {
     "network": spiking_network,
     "integral": integral_term,

@@ -14,11 +14,11 @@ from collections import deque
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
-from neuroarm.config.validation import PROGRESS_MODE
+from neuroarm.config.own_params import OWN
 
 
 def wants_bar(mode: str, multirun: bool) -> bool:
-    PROGRESS_MODE.check("progress", mode)
+    OWN["progress"].rule.check("progress", mode)
     if mode == "auto":
         return sys.stdout.isatty() and not multirun
     return mode == "bar"

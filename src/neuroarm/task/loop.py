@@ -25,7 +25,15 @@ import numpy as np
 
 from neuroarm.adaptation.adapter import Adapter
 from neuroarm.adaptation.scaling import ANGLE_CLIPPED, ANY_CLIPPED, N_CLIP_COUNTERS
-from neuroarm.checks import Param, Rule, check_all, integer_at_least, number_above, optional
+from neuroarm.checks import (
+    Param,
+    Rule,
+    check_all,
+    integer_at_least,
+    number_above,
+    optional,
+    rules_of,
+)
 from neuroarm.control.controller import Controller
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import Load
@@ -44,7 +52,7 @@ PARAMS = {
     "training_signal_clip": Param(None, optional(number_above(0, "N m"), "off"), "clip each "
                                   "joint's training signal to ±this [N m]; null: off"),
 }  # fmt: skip
-RULES = {name: PARAMS[name].rule for name in PARAMS}
+RULES = rules_of(PARAMS)
 # how a task is judged (``task``): its timeout and reach criterion
 REACH_PARAMS = {
     "max_steps": Param(2000, integer_at_least(1), "timeout [steps of dt = 1 ms]; a timeout "
