@@ -91,28 +91,132 @@ def test_an_upward_import_is_caught(tmp_path):
     assert upward(edges(tmp_path / "neuroarm")) == ["checks/x.py:1: checks -> runs"]
 
 
-def study_imports_from_common(studies: Path) -> list[str]:
-    """``file:line: module`` for each import, in ``<studies>/common/``, of another study
-    (common/ is the floor every study stands on: it imports none of them)."""
-    found = []
-    for path in sorted((studies / "common").rglob("*.py")):
+STUDIES = PACKAGE / "studies"
+# the floors inside studies/, bottom first: what every study stands on (common/ and the
+# sources files); the studies that use no other; those that use one of them; the paper's
+# study, which names each number's measured cause; the registry and the README's blocks,
+# which gather every study
+STUDY_FLOORS = [
+    {"common", "sources"},
+    {"controllers", "distance", "input_map", "learning", "pes_scaling", "precision",
+     "prediction", "pretraining", "readings", "variance"},
+    {"causes", "default_reading", "input_scaling", "target_sets"},
+    {"paper"},
+    {"registry", "blocks"},
+]  # fmt: skip
+STUDY_FLOOR = {name: level for level, names in enumerate(STUDY_FLOORS) for name in names}
+GATHERING = STUDY_FLOORS[-1]  # these import every study's writers and blocks
+
+
+def study_edges(studies: Path) -> list[tuple[str, str, str, str]]:
+    """(importing unit, imported unit, imported module within it, ``file:line``) for each
+    import between two units of ``studies`` (a unit: a study's folder, or a module beside
+    them); the module is the one below the unit (``measure`` of ``distance.measure``), or
+    ``""`` for the unit's package itself."""
+    rows = []
+    for path in sorted(studies.rglob("*.py")):
+        rel = path.relative_to(studies)
+        unit = rel.parts[0] if len(rel.parts) > 1 else rel.stem
         for node, target, _ in imports_of(ast.parse(path.read_text())):
             parts = target.split(".")
-            if parts[:2] == ["neuroarm", "studies"] and len(parts) > 2 and parts[2] != "common":
-                found.append(f"{path.relative_to(studies)}:{node.lineno}: {target}")
-    return found
+            if parts[:2] != ["neuroarm", "studies"]:
+                continue
+            if len(parts) > 2:
+                found = [(parts[2], parts[3] if len(parts) > 3 else "")]
+                if len(parts) == 3 and isinstance(node, ast.ImportFrom):
+                    found = [(parts[2], a.name) for a in node.names]
+            else:  # from neuroarm.studies import registry
+                found = [(a.name, "") for a in node.names]
+            rows += [(unit, other, module, f"{rel}:{node.lineno}")
+                     for other, module in found if other != unit]  # fmt: skip
+    return rows
 
 
-def test_the_studies_common_floor_imports_no_study():
-    assert study_imports_from_common(PACKAGE / "studies") == []
+def upward_in_studies(rows, floors: dict[str, int]) -> list[str]:
+    """Each import between units that does not run down a floor (up, or beside)."""
+    return [f"{where}: {a} -> {b}" for a, b, _, where in rows
+            if floors.get(b, len(floors)) >= floors.get(a, -1)]  # fmt: skip
 
 
-def test_a_study_imported_by_common_is_caught(tmp_path):
-    """By hand: common/x.py importing a study's module, and one importing common only."""
-    (tmp_path / "common").mkdir()
-    (tmp_path / "common" / "x.py").write_text("from neuroarm.studies.readings import names\n")
-    (tmp_path / "common" / "y.py").write_text("from neuroarm.studies.common import stats\n")
-    assert study_imports_from_common(tmp_path) == ["common/x.py:1: neuroarm.studies.readings"]
+def offered(studies: Path, unit: str) -> tuple[str, ...]:
+    """The modules a study offers the others: ``OFFERS`` in its ``__init__.py``."""
+    init = studies / unit / "__init__.py"
+    if not init.is_file():
+        return ()
+    for node in ast.parse(init.read_text()).body:
+        if isinstance(node, ast.Assign) and [t.id for t in node.targets] == ["OFFERS"]:
+            return tuple(ast.literal_eval(node.value))
+    return ()
+
+
+def undeclared(rows, studies: Path, free: set[str]) -> list[str]:
+    """Each import of a study's module that the study does not offer, by any unit but
+    those of ``free`` (the common floor is open to all; the gathering floor reads all)."""
+    return [f"{where}: {a} -> {b}.{module}" for a, b, module, where in rows
+            if b not in free and a not in free and module not in offered(studies, b)]  # fmt: skip
+
+
+def test_every_study_has_a_floor():
+    units = {p.parent.name for p in STUDIES.glob("*/__init__.py")}
+    units |= {p.stem for p in STUDIES.glob("*.py") if p.stem != "__init__"}
+    assert units == set(STUDY_FLOOR), "a new study needs its floor in STUDY_FLOORS"
+
+
+def test_no_import_inside_studies_runs_back_up():
+    assert upward_in_studies(study_edges(STUDIES), STUDY_FLOOR) == []
+
+
+def test_a_study_imports_another_only_through_what_it_offers():
+    free = STUDY_FLOORS[0] | GATHERING
+    assert undeclared(study_edges(STUDIES), STUDIES, free) == []
+
+
+def test_every_offered_module_exists():
+    for unit in STUDY_FLOOR:
+        for module in offered(STUDIES, unit):
+            assert (STUDIES / unit / f"{module}.py").is_file(), f"{unit} offers {module}"
+
+
+def _tree(tmp_path: Path, files: dict[str, str]) -> Path:
+    for name, text in files.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text(text)
+    return tmp_path
+
+
+def test_imports_against_the_floors_are_caught(tmp_path):
+    """By hand: common importing a study, a study importing one beside it and one above
+    it, against a study importing common and one below it."""
+    studies = _tree(tmp_path, {
+        "common/x.py": "from neuroarm.studies.readings import names\n",
+        "common/y.py": "from neuroarm.studies.common import stats\n",
+        "distance/a.py": "from neuroarm.studies.readings.holdout import f\n",
+        "readings/b.py": "from neuroarm.studies.paper import comparison\n",
+        "causes/c.py": "from neuroarm.studies.distance.measure import Law\n"
+                       "from neuroarm.studies.common.stats import mean_sd\n",
+        "registry.py": "from neuroarm.studies.paper import outputs\n",
+    })  # fmt: skip
+    assert upward_in_studies(study_edges(studies), STUDY_FLOOR) == [
+        "common/x.py:1: common -> readings",
+        "distance/a.py:1: distance -> readings",
+        "readings/b.py:1: readings -> paper",
+    ]
+
+
+def test_a_module_a_study_does_not_offer_is_caught(tmp_path):
+    """By hand: distance offers measure, not report; the registry may read either."""
+    studies = _tree(tmp_path, {
+        "distance/__init__.py": 'OFFERS = ("measure",)\n',
+        "causes/a.py": "from neuroarm.studies.distance.measure import Law\n"
+                       "from neuroarm.studies.distance import measure\n"
+                       "from neuroarm.studies.distance.report import write\n"
+                       "from neuroarm.studies.distance import report\n",
+        "registry.py": "from neuroarm.studies.distance import report\n",
+    })  # fmt: skip
+    assert undeclared(study_edges(studies), studies, {"common", "registry"}) == [
+        "causes/a.py:3: causes -> distance.report",
+        "causes/a.py:4: causes -> distance.report",
+    ]
 
 
 def private_imports(roots: list[Path]) -> list[str]:

@@ -9,10 +9,10 @@ import pytest
 from conftest import ROOT
 from scipy import stats
 
+from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.paper import claim_table as ct
-from neuroarm.studies.prediction import measure as predict
 
 RULE = ROOT / "src" / "neuroarm" / "studies" / "paper" / "claims_rule.md"
 

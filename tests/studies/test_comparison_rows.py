@@ -11,15 +11,15 @@ from test_completion_deficit import InMemory, table
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.claim_sets import holdout_ids
+from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.experiments import published
-from neuroarm.studies.common.reading_names import spec_reading
-from neuroarm.studies.paper.comparison import Comparison, Row
-from neuroarm.studies.prediction.measure import (
+from neuroarm.studies.common.prediction import (
     MIN_SEEDS,
     NOT_PLAUSIBLE,
     PLAUSIBLE,
     UNINFORMATIVE,
 )
+from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.readings.holdout import holdout_rows
 from neuroarm.studies.readings.measure import Reading, fit_claims, judge
 from neuroarm.task.schedule import TEST, TRAIN

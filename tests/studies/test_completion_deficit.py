@@ -17,8 +17,8 @@ import pandas as pd
 import pytest
 
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
-from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.task.schedule import TEST, TRAIN
 
 EXP = "fig2_ensemble_size"

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.studies.machine_check import measure as mc
+from neuroarm.studies.pretraining import machine_check as mc
 
 
 def frames(shifts: list[float]) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -59,7 +59,7 @@ def test_the_readme_sentence():
          "records' CPU": ["Xeon"] * 2, "reruns' CPU": ["AMD"] * 2}
     )  # fmt: skip
     assert machine_check_sentence(check, "on input A") == (
-        "- The machines' part (`src/neuroarm/studies/machine_check/machine_check_rule.md`), "
+        "- The machines' part (`src/neuroarm/studies/pretraining/machine_check_rule.md`), "
         "on input A: "
         "cyclic training "
         "again on AMD against its records on Xeon: test mean [steps] +5.5 [-4.0, +15.0], "

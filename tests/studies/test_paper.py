@@ -13,6 +13,7 @@ from scipy import stats
 from synthetic import task_table
 
 from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
 from neuroarm.studies.common.stats import (
     compare_phases,
@@ -25,7 +26,6 @@ from neuroarm.studies.common.verdicts import (
     SEEDS_DISAGREE,
 )
 from neuroarm.studies.paper import outputs as paper
-from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.outputs import NoRuns
 from neuroarm.studies.paper.table1 import table1_frame
 from neuroarm.studies.registry import build

@@ -7,8 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from neuroarm.studies.prediction.blocks import unpaired_clause
-from neuroarm.studies.prediction.measure import (
+from neuroarm.studies.common.prediction import (
     NOT_PLAUSIBLE,
     P_VALUE,
     PERCENT,
@@ -21,6 +20,7 @@ from neuroarm.studies.prediction.measure import (
     prediction_cell,
     prediction_interval,
 )
+from neuroarm.studies.prediction.blocks import unpaired_clause
 
 
 def test_the_raw_interval_by_hand():
@@ -228,14 +228,14 @@ def test_an_unknown_scale_or_a_scale_without_its_bound_is_refused():
     ],
 )
 def test_what_a_claims_prediction_compares_with(claim, expected):
-    from neuroarm.studies.paper.comparison import claim_target
+    from neuroarm.studies.common.comparison import claim_target
 
     assert claim_target(claim) == expected
 
 
 def test_every_published_claim_of_a_value_has_its_target():
+    from neuroarm.studies.common.comparison import claim_target
     from neuroarm.studies.common.experiments import published
-    from neuroarm.studies.paper.comparison import claim_target
 
     targets = {c["id"]: claim_target(c) for c in published()["claims"]}
     assert targets["fig5d_p"] == Target(0.011, P_VALUE)

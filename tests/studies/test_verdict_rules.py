@@ -10,6 +10,7 @@ import pytest
 from scipy import stats
 
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.stats import (
     Estimate,
     PhaseComparison,
@@ -17,7 +18,6 @@ from neuroarm.studies.common.stats import (
     bootstrap_speedup,
     welch_p,
 )
-from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.readings.measure import best_first, is_measured, score, tie_break
 from neuroarm.task.schedule import TEST, TRAIN
 

@@ -33,10 +33,10 @@ import pandas as pd
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.experiments import ConditionRuns, published
 from neuroarm.studies.distance import measure as distance
 from neuroarm.studies.distance.measure import Law, implied_spacing
-from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.pes_scaling import measure as pes
 from neuroarm.studies.readings.holdout import holdout_numbers
 

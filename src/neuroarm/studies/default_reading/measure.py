@@ -25,6 +25,7 @@ from typing import Any
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.default_condition import LEARNING_RATE, N_NEURONS, N_TARGETS
 from neuroarm.studies.common.experiments import ConditionRuns, collect
 from neuroarm.studies.common.inputs import INPUT_SCALINGS
@@ -34,7 +35,6 @@ from neuroarm.studies.common.reading_names import (
     spec_reading,
     under_reading,
 )
-from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.readings.holdout import holdout_numbers
 
 NEW_SEEDS = tuple(range(3, 10))

@@ -20,7 +20,7 @@ import pandas as pd
 from matplotlib.patches import Patch
 
 from neuroarm.studies.common import verdicts as v
-from neuroarm.studies.prediction.measure import UNINFORMATIVE
+from neuroarm.studies.common.prediction import UNINFORMATIVE
 
 NUMBER = r"-?\d+(?:\.\d+)?(?:e-?\d+)?"
 PAIR = re.compile(rf"^({NUMBER})-({NUMBER})")

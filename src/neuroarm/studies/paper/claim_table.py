@@ -28,9 +28,9 @@ from importlib import resources
 import pandas as pd
 import yaml
 
+from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.tables import markdown
-from neuroarm.studies.prediction import measure as predict
 
 ALPHA = 0.05  # a claim's chance of a false "not a plausible draw"
 NOT_YET = "not yet judged"

@@ -14,6 +14,7 @@ from neuroarm.runs.listing import find_runs
 from neuroarm.studies.causes import claims
 from neuroarm.studies.causes.measure import EXPECTED_RUNS
 from neuroarm.studies.common.claim_sets import holdout_ids
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -32,7 +33,6 @@ from neuroarm.studies.common.reading_names import (
 )
 from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.paper import against, claim_table
-from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.geometry import distance_frame, explained
 from neuroarm.studies.paper.report import (
     RUNS_FILE,

@@ -32,12 +32,12 @@ from omegaconf import OmegaConf
 
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
+from neuroarm.studies.common.prediction import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 from neuroarm.studies.common.reading_names import (
     factors_of_reading,
     map_of_reading,
     scaling_of_reading,
 )
-from neuroarm.studies.prediction.measure import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 
 OUTSIDE = "the paper's value is further from ours than another draw of targets and network goes"
 INSIDE = "the paper's value is within what another draw of targets and network gives"

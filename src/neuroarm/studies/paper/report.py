@@ -11,6 +11,7 @@ from neuroarm.config.validation import training_cycles
 from neuroarm.runs.atomic_files import write_text
 from neuroarm.runs.records import STATUS_DIVERGED
 from neuroarm.runs.saturation import SATURATED, input_line
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -25,7 +26,6 @@ from neuroarm.studies.common.stats import mean_sd
 from neuroarm.studies.common.tables import booktabs, markdown
 from neuroarm.studies.common.verdicts import NOT_RUN, rules_text
 from neuroarm.studies.input_scaling.measure import saturation_of
-from neuroarm.studies.paper.comparison import Comparison
 from neuroarm.studies.paper.table1 import FLAG_NOTE, seed_spread, table1_frame
 
 

@@ -7,8 +7,8 @@ import math
 import pandas as pd
 
 from neuroarm.runs.records import STATUS_DIVERGED
+from neuroarm.studies.common.comparison import POOLED, Comparison
 from neuroarm.studies.common.experiments import experiment
-from neuroarm.studies.paper.comparison import POOLED, Comparison
 
 EXPERIMENT = "fig4_target_count"
 FLAG_NOTE = "\\* printed in the paper as 854.61-853.07: the upper bound is below the mean.\n"

@@ -7,9 +7,9 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import OmegaConf
 
+from neuroarm.studies.common.prediction import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 from neuroarm.studies.common.reading_names import SPEC_LEVELS, map_of_reading
 from neuroarm.studies.common.settings import reading_folders
-from neuroarm.studies.prediction.measure import NOT_PLAUSIBLE, PLAUSIBLE, UNINFORMATIVE
 
 
 def prediction(root: Path) -> str:

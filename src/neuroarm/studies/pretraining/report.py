@@ -14,7 +14,7 @@ from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, ro
 from neuroarm.studies.common.labels import runs_label
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
-from neuroarm.studies.machine_check import measure as machine_check
+from neuroarm.studies.pretraining import machine_check
 from neuroarm.studies.pretraining.measure import (
     EXPECTED_SEEDS,
     OUTCOMES,
@@ -68,10 +68,10 @@ def machine_check_section(
     table: pd.DataFrame, diverged: pd.DataFrame, study: pd.DataFrame, complete: bool
 ) -> list[str]:
     """The machine-check rule, its reruns' state and its table
-    (:func:`neuroarm.studies.machine_check.measure.check`); where it has no reruns and
+    (:func:`neuroarm.studies.pretraining.machine_check.check`); where it has no reruns and
     the ``study``'s runs (:func:`outcomes`' frame, one input's), all ``complete``, share
     one machine, that it is not needed there."""
-    parts = [rule_text("machine_check", "machine_check_rule.md")]
+    parts = [rule_text("pretraining", "machine_check_rule.md")]
     if table.empty:
         used = sorted(set(study.machine)) if complete and not study.empty else []
         if len(used) == 1 and used[0] != "not recorded":

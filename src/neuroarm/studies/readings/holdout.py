@@ -9,8 +9,8 @@ from typing import Any
 
 import pandas as pd
 
+from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.experiments import published
-from neuroarm.studies.paper.comparison import Comparison, Row
 from neuroarm.studies.readings.measure import Reading
 
 CONFIRM = "readings_confirm"

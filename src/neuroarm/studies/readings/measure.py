@@ -25,10 +25,10 @@ from neuroarm.runs.listing import find_runs
 from neuroarm.runs.record_configs import read_config
 from neuroarm.runs.records import read_metadata, readable
 from neuroarm.studies.common import verdicts as v
+from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.reading_names import factor_levels, reading_name
 from neuroarm.studies.common.transitions import consecutive_distance
-from neuroarm.studies.paper.comparison import Comparison
 
 STAGES = ("readings_screen", "readings_ofat", "readings_confirm")
 # the hold-out's runs (src/neuroarm/studies/readings/readings_holdout_rule.md) join the stage 3

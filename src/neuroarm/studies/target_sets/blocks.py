@@ -19,7 +19,7 @@ from neuroarm.studies.pretraining import measure as pretraining
 from neuroarm.studies.target_sets.measure import NOTHING_MATTERS
 from neuroarm.studies.target_sets.measure import OUTCOME_LABELS as TARGET_SET_OUTCOMES
 
-MACHINE_RULE = "src/neuroarm/studies/machine_check/machine_check_rule.md"
+MACHINE_RULE = "src/neuroarm/studies/pretraining/machine_check_rule.md"
 PRETRAINING_OUTCOMES = {"test_mean": "test mean [steps]", "test_reach": "test reach rate [points]"}
 
 

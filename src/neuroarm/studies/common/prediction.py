@@ -1,6 +1,7 @@
 """The method's 95% prediction interval for a new draw, on a bounded scale
-(``prediction_rule.md``, its interval replaced by ``bounded_prediction_rule.md``, a
-published value at a bound held by ``bounded_prediction_bounds_rule.md``).
+(``studies/prediction/prediction_rule.md``, its interval replaced by
+``bounded_prediction_rule.md``, a published value at a bound held by
+``bounded_prediction_bounds_rule.md``, both beside it).
 
 Another question than the verdict's: not "does our number land near theirs?" but
 "could the published number have come from this method with another draw of the targets

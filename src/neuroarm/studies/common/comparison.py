@@ -16,11 +16,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import UNPAIRED, ConditionRuns
+from neuroarm.studies.common.prediction import Target, prediction_cell
 from neuroarm.studies.common.stats import PhaseComparison, compare_phases, mean_sd
-from neuroarm.studies.prediction import measure as predict
-from neuroarm.studies.prediction.measure import Target, prediction_cell
 from neuroarm.task.schedule import TEST, TRAIN
 
 POOLED = -1  # the "seed" of the pooled tasks of all seeds

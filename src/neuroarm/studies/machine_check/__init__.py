@@ -1,2 +1,0 @@
-"""The machines' part in the pre-training comparison
-(``machine_check_rule.md``)."""
