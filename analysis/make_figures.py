@@ -18,7 +18,7 @@ import hydra
 from omegaconf import DictConfig
 
 from neuroarm.cli import EXIT_DAMAGED_RECORD, EXIT_INVALID_CONFIG, run_app
-from neuroarm.runs.damage import damage_line, damaged_records
+from neuroarm.recording.damage import damage_line, damaged_records
 from neuroarm.studies.common.experiments import DuplicateRuns
 from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.paper.outputs import NoRuns

@@ -17,8 +17,8 @@ from neuroarm.startup import interrupt_at_ctrl_c, leave_at_ctrl_c
 leave_at_ctrl_c()  # until the work begins, Ctrl-C is one line and status 130
 
 from neuroarm.cli import EXIT_DAMAGED_RECORD
-from neuroarm.runs.records import DamagedRecord, load_tasks
-from neuroarm.runs.same_tasks import task_differences
+from neuroarm.recording.records import DamagedRecord, load_tasks
+from neuroarm.recording.same_tasks import task_differences
 
 
 def main() -> int:

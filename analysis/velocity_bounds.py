@@ -24,7 +24,7 @@ import numpy as np
 
 from neuroarm.api import compose
 from neuroarm.config.arm_checks import checked_arm
-from neuroarm.runs.build import controller_factory, load_of
+from neuroarm.recording.build import controller_factory, load_of
 from neuroarm.task.loop import ClosedLoop
 
 QUANTILES = (0.5, 0.9, 0.99, 0.999, 1.0)

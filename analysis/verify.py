@@ -26,11 +26,11 @@ if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
     use_kernels_of(Path(sys.argv[1]))
 
 from neuroarm.cli import EXIT_DAMAGED_RECORD
-from neuroarm.runs import provenance
-from neuroarm.runs.build import run_dir_of
-from neuroarm.runs.records import DamagedRecord
-from neuroarm.runs.runner import run
-from neuroarm.runs.verify import (
+from neuroarm.recording import provenance
+from neuroarm.recording.build import run_dir_of
+from neuroarm.recording.records import DamagedRecord
+from neuroarm.recording.runner import run
+from neuroarm.recording.verify import (
     append_verification,
     compare,
     rerun_config,

@@ -16,7 +16,7 @@ A run's numbers can depend on the CPU through the code chosen for it at run time
 Each setting below runs the default config's first ``--tasks`` tasks (60 training tasks,
 then test tasks) in a fresh process, with its own numba cache, and compares its task
 table with the host's (every column but ``wall_s``,
-:func:`neuroarm.runs.records.task_differences`). A setting that emulates another CPU
+:func:`neuroarm.recording.records.task_differences`). A setting that emulates another CPU
 and changes a bit shows that the records of two such machines differ; a pinned setting
 that gives the same table wherever it runs is what makes records equal across CPUs.
 Beside it, the closed loop's step time under each setting
@@ -25,7 +25,7 @@ Beside it, the closed loop's step time under each setting
 ``benchmarks/results/cpu_equality.md``. Run it on an otherwise idle machine.
 
 Across machines: each row gives its table's digest
-(:func:`neuroarm.runs.table_digest.tasks_digest`), so the pinned row's digest in two
+(:func:`neuroarm.recording.table_digest.tasks_digest`), so the pinned row's digest in two
 machines' files (``--host``) says whether two real CPU kinds computed the same tasks.
 A setting that needs AVX-512 is not run on a CPU without it (its row says so): OpenBLAS
 would run instructions the CPU does not have.
@@ -45,9 +45,9 @@ from results import Recorder
 
 from neuroarm.benchmarking.run_parts import last_line
 from neuroarm.blas import cpu_flags
-from neuroarm.runs.records import load_tasks
-from neuroarm.runs.same_tasks import task_differences
-from neuroarm.runs.table_digest import tasks_digest
+from neuroarm.recording.records import load_tasks
+from neuroarm.recording.same_tasks import task_differences
+from neuroarm.recording.table_digest import tasks_digest
 
 # numpy's dispatched sets above x86-64-v3 (numpy 2's names): off, numpy runs the loops an
 # AVX2 machine runs

@@ -6,12 +6,12 @@
 
 Each study is written once, one after another in this process, into a temporary folder
 from the committed records (``runs/``), under :mod:`cProfile`. ``--cold`` starts from an
-empty parse cache (:mod:`neuroarm.runs.parsed_cache`, in a temporary folder), as a clean
+empty parse cache (:mod:`neuroarm.recording.parsed_cache`, in a temporary folder), as a clean
 checkout does; without it the cache is whatever this machine holds (run once first to
 fill it). Per study, the table splits its time into what a reader asks (by the
 functions' cumulative time, so a part that calls another counts for both):
 
-- reading: the record readers of :mod:`neuroarm.runs` (configs, task tables, metadata,
+- reading: the record readers of :mod:`neuroarm.recording` (configs, task tables, metadata,
   the folder listings) and the parse cache;
 - per-record measures: :mod:`neuroarm.studies.common.transitions` (the transitions and
   matched pairs each run's frame is cut into);
@@ -38,8 +38,10 @@ from results import REPOSITORY, Recorder
 
 # part -> the functions (file suffix, function name) whose cumulative time it is
 PARTS = {
-    "reading": [("runs/record_configs.py", "read_config"), ("runs/records.py", "load_tasks"),
-                ("runs/records.py", "read_metadata"), ("runs/listing.py", "record_dirs")],
+    "reading": [("recording/record_configs.py", "read_config"),
+                ("recording/records.py", "load_tasks"),
+                ("recording/records.py", "read_metadata"),
+                ("recording/listing.py", "record_dirs")],
     "per-record measures": [("common/transitions.py", "transitions"),
                             ("common/transitions.py", "matched_pairs")],
     "resampling": [("scipy/stats/_resampling.py", "bootstrap"),
@@ -89,7 +91,7 @@ def main() -> int:
     cache = tempfile.mkdtemp(prefix="neuroarm-cache-") if args.cold else None
     if cache:
         os.environ["NEUROARM_CACHE"] = cache  # before the readers are imported
-    from neuroarm.runs.damage import damaged_records
+    from neuroarm.recording.damage import damaged_records
     from neuroarm.studies.registry import STUDIES
 
     studies = args.studies or list(STUDIES)

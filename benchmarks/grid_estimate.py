@@ -7,7 +7,7 @@
 
 The grid is the runs of ``make reproduce`` (the four experiments of the Makefile's
 EXPERIMENTS with their sweeps), each config counted once (a config that two
-experiments share is run once and reused, ``neuroarm.runs.reuse``). For each run:
+experiments share is run once and reused, ``neuroarm.recording.reuse``). For each run:
 
     predicted [s] = tasks x steps per task x time per step + start-up
 
@@ -52,10 +52,10 @@ from omegaconf import DictConfig, OmegaConf
 import neuroarm.config.schema  # noqa: F401  (registers the schemas)
 from neuroarm.config.digest import outcome_digest
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.build import run_dir_of
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.records import FINAL_STATUSES, load_tasks, read_metadata
-from neuroarm.runs.reuse import stored_outcome
+from neuroarm.recording.build import run_dir_of
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.records import FINAL_STATUSES, load_tasks, read_metadata
+from neuroarm.recording.reuse import stored_outcome
 from neuroarm.sweep import sweep_points
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

@@ -35,7 +35,7 @@ from hydra import compose, initialize_config_dir
 
 import neuroarm.config.digest
 import neuroarm.config.schema  # noqa: F401  (the schemas, for compose)
-from neuroarm.runs.build import build
+from neuroarm.recording.build import build
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import Recorder

@@ -21,8 +21,8 @@ from omegaconf import DictConfig
 
 from neuroarm.api import write_plots
 from neuroarm.cli import SKIPPED, exit_on_config_error, note_skipped, run_app
-from neuroarm.runs.lock import RunInProgress
-from neuroarm.runs.runner import run
+from neuroarm.recording.lock import RunInProgress
+from neuroarm.recording.runner import run
 from neuroarm.sweep import multirun, task_overrides
 
 

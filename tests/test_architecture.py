@@ -2,7 +2,7 @@
 
 Floors, bottom first (docs/explanation/architecture.md): the parameter checks (and the
 package data); the arm and the adaptive network; the controller; the task; configs;
-runs; figures; studies; then the entry points (api, cli, sweep, startup). A
+the recording of runs; figures; studies; then the entry points (api, cli, sweep, startup). A
 function-local import between packages says on its line why it must be lazy.
 """
 
@@ -20,7 +20,7 @@ FLOORS = [
     {"control"},
     {"task"},
     {"config"},
-    {"runs"},
+    {"recording"},
     {"viz"},
     {"studies", "benchmarking"},
     {"api", "cli", "sweep", "startup"},
@@ -83,12 +83,12 @@ def test_no_import_runs_back_up():
 
 
 def test_an_upward_import_is_caught(tmp_path):
-    """A checks module importing the runs (the floor above) is found, by hand."""
+    """A checks module importing the recording (a floor above) is found, by hand."""
     (tmp_path / "neuroarm" / "checks").mkdir(parents=True)
-    (tmp_path / "neuroarm" / "checks" / "x.py").write_text("from neuroarm.runs import a\n")
-    (tmp_path / "neuroarm" / "runs").mkdir()
-    (tmp_path / "neuroarm" / "runs" / "y.py").write_text("from neuroarm.checks import b\n")
-    assert upward(edges(tmp_path / "neuroarm")) == ["checks/x.py:1: checks -> runs"]
+    (tmp_path / "neuroarm" / "checks" / "x.py").write_text("from neuroarm.recording import a\n")
+    (tmp_path / "neuroarm" / "recording").mkdir()
+    (tmp_path / "neuroarm" / "recording" / "y.py").write_text("from neuroarm.checks import b\n")
+    assert upward(edges(tmp_path / "neuroarm")) == ["checks/x.py:1: checks -> recording"]
 
 
 STUDIES = PACKAGE / "studies"

@@ -293,12 +293,12 @@ def test_a_moved_path_or_module_is_found(tmp_path):
     """By hand: a page naming a test file that moved and a module that does not exist."""
     page = tmp_path / "stale.md"
     page.write_text(
-        "see `tests/adaptation/test_kernel_passes.py` and `neuroarm.runs.nowhere`, "
-        "not `tests/benchmarking/test_kernel_passes.py` or `neuroarm.runs.listing.find_runs`\n"
+        "see `tests/adaptation/test_kernel_passes.py` and `neuroarm.recording.nowhere`, "
+        "not `tests/benchmarking/test_kernel_passes.py` or `neuroarm.recording.listing.find_runs`\n"
     )
     assert stale_names([page]) == [
         "stale.md:1: tests/adaptation/test_kernel_passes.py",
-        "stale.md:1: neuroarm.runs.nowhere",
+        "stale.md:1: neuroarm.recording.nowhere",
     ]
 
 

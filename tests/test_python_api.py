@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 import neuroarm
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.records import load_tasks, read_metadata
-from neuroarm.runs.same_tasks import task_differences
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.records import load_tasks, read_metadata
+from neuroarm.recording.same_tasks import task_differences
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "how-to" / "python-api.md"

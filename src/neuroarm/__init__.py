@@ -51,7 +51,7 @@ _PUBLIC = {
     "schedule": "neuroarm.api",
     "tasks": "neuroarm.api",
     "run": "neuroarm.api",
-    "load_tasks": "neuroarm.runs.records",
+    "load_tasks": "neuroarm.recording.records",
 }
 __all__ = sorted(_PUBLIC)
 

@@ -34,10 +34,10 @@ from omegaconf import DictConfig
 from neuroarm.config.arm_checks import checked_arm, seed_streams
 from neuroarm.config.compose import CONF
 from neuroarm.config.compose import compose as compose_overrides
-from neuroarm.runs import runner
-from neuroarm.runs.build import Run, schedule_of
-from neuroarm.runs.build import build as build_run
-from neuroarm.runs.records import load_tasks
+from neuroarm.recording import runner
+from neuroarm.recording.build import Run, schedule_of
+from neuroarm.recording.build import build as build_run
+from neuroarm.recording.records import load_tasks
 from neuroarm.task.schedule import ScheduledTask
 
 __all__ = ["CONF", "build", "compose", "run", "schedule", "targets", "tasks", "write_plots"]
@@ -68,7 +68,7 @@ def compose(*overrides: str, results_root: str | Path = "results", **values: Any
 
 def build(cfg: DictConfig) -> Run:
     """The run of ``cfg``, checked and built, before its first simulation step
-    (:class:`neuroarm.runs.build.Run`: ``loop``, ``network``, ``targets``, ``tasks``)."""
+    (:class:`neuroarm.recording.build.Run`: ``loop``, ``network``, ``targets``, ``tasks``)."""
     return build_run(cfg)
 
 
@@ -102,7 +102,7 @@ def run(*overrides: str | DictConfig, results_root: str | Path = "results") -> P
 
 def tasks(*overrides: str | DictConfig, results_root: str | Path = "results") -> pd.DataFrame:
     """The task table of :func:`run`'s record: one row per task (``phase``, ``task``,
-    ``target``, ``steps``, ``reached``, ... as :mod:`neuroarm.runs.records` says)."""
+    ``target``, ``steps``, ``reached``, ... as :mod:`neuroarm.recording.records` says)."""
     return load_tasks(run(*overrides, results_root=results_root))
 
 

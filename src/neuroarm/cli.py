@@ -26,9 +26,9 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from neuroarm.config.schema import SCHEMAS
 from neuroarm.config.validation import ConfigError
-from neuroarm.runs.lock import NotWritable, RunInProgress
-from neuroarm.runs.provenance import CodeChanged
-from neuroarm.runs.records import DamagedRecord
+from neuroarm.recording.lock import NotWritable, RunInProgress
+from neuroarm.recording.provenance import CodeChanged
+from neuroarm.recording.records import DamagedRecord
 from neuroarm.startup import interrupt_at_ctrl_c, interrupted_status, leave_now, was_interrupted
 
 EXIT_INVALID_CONFIG = 2

@@ -20,8 +20,8 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error, plan_sweep
 from neuroarm.config.arm_checks import checked_arm
-from neuroarm.runs.runner import FINISHED, REUSED, TO_RUN, planned
-from neuroarm.runs.size import refuse_huge
+from neuroarm.recording.runner import FINISHED, REUSED, TO_RUN, planned
+from neuroarm.recording.size import refuse_huge
 
 
 def multirun() -> bool:

@@ -115,8 +115,8 @@ def test_state_can_be_saved_and_restored(backend):
 
 
 def test_a_closed_loop_run_is_the_same_on_both_backends(tiny_config):
-    from neuroarm.runs.records import load_tasks
-    from neuroarm.runs.runner import run
+    from neuroarm.recording.records import load_tasks
+    from neuroarm.recording.runner import run
 
     reference = load_tasks(run(tiny_config("adaptation.backend=nengo")))
     fused = load_tasks(run(tiny_config("adaptation.backend=fused")))

@@ -9,7 +9,7 @@ import time
 
 from conftest import ROOT
 
-from neuroarm.runs.records import read_metadata
+from neuroarm.recording.records import read_metadata
 
 spec = importlib.util.spec_from_file_location(
     "figures_profile", ROOT / "benchmarks" / "figures_profile.py"

@@ -12,7 +12,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import describe
 from neuroarm.config.validation import ConfigError, validate
-from neuroarm.runs.build import build
+from neuroarm.recording.build import build
 
 EXPERIMENTS = {
     "fig2_ensemble_size": {"n_neurons": "2500,5000,10000"},

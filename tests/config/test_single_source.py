@@ -102,7 +102,7 @@ def test_the_backend_defaults_to_its_declaration():
 
 # the packages whose functions and classes a run's config feeds (the studies read their
 # own analysis config; neuroarm.config.schema declares the keys, MISSING in each)
-RUN_LAYERS = ("plant", "control", "adaptation", "task", "runs", "config", "viz")
+RUN_LAYERS = ("plant", "control", "adaptation", "task", "recording", "config", "viz")
 SCHEMA_MODULE = "neuroarm.config.schema"
 
 

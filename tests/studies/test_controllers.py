@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 
 from neuroarm.config.digest import config_digest
-from neuroarm.runs.records import load_tasks, read_metadata
-from neuroarm.runs.runner import run
+from neuroarm.recording.records import load_tasks, read_metadata
+from neuroarm.recording.runner import run
 from neuroarm.studies.common.energy import (
     EnergyConstants,
     dense_macs_per_step,

@@ -11,7 +11,7 @@ import pytest
 from omegaconf import OmegaConf
 from synthetic import task_table
 
-from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+from neuroarm.recording.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.reading_names import under_reading

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.runs.saturation import (
+from neuroarm.recording.saturation import (
     NOT_SATURATED,
     SATURATED,
     SATURATION_THRESHOLD,
@@ -127,7 +127,7 @@ def test_the_conditions_are_the_rules_five():
 
 
 def test_the_input_line_counts_each_scaling_and_saturation():
-    from neuroarm.runs.saturation import input_line
+    from neuroarm.recording.saturation import input_line
 
     runs = [("calibrate", UNMEASURED)] * 3 + [("joint_range", NOT_SATURATED)] * 2
     runs += [("joint_range", SATURATED)]

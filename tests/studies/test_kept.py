@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from neuroarm.runs import parsed_cache
+from neuroarm.recording import parsed_cache
 from neuroarm.studies.common import kept as module
 from neuroarm.studies.common.kept import content_digest, kept
 

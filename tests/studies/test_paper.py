@@ -12,7 +12,7 @@ from conftest import analysis_settings
 from scipy import stats
 from synthetic import task_table
 
-from neuroarm.runs.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.recording.records import METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
 from neuroarm.studies.common.stats import (

@@ -178,7 +178,7 @@ def test_the_machines_table_counts_runs_per_strategy_and_machine():
     ],
 )  # fmt: skip
 def test_the_cpus_a_record_ran_on(segments, expected):
-    from neuroarm.runs.provenance import cpus_of
+    from neuroarm.recording.provenance import cpus_of
 
     assert cpus_of({} if segments is None else {"segments": segments}) == expected
 
@@ -195,7 +195,7 @@ def test_the_cpus_a_record_ran_on(segments, expected):
     ],
 )  # fmt: skip
 def test_the_machines_a_record_ran_on_tell_cpu_kinds_apart(segments, expected):
-    from neuroarm.runs.provenance import machines_of
+    from neuroarm.recording.provenance import machines_of
 
     assert machines_of({} if segments is None else {"segments": segments}) == expected
 
@@ -231,7 +231,7 @@ def test_each_input_scaling_is_compared_on_its_own_runs(compose_config, tmp_path
     from omegaconf import OmegaConf
     from synthetic import task_table
 
-    from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+    from neuroarm.recording.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
     from neuroarm.studies.pretraining import report
 
     shift = {"joint_range": -100.0, "calibrate": 300.0}

@@ -11,8 +11,8 @@ from omegaconf import OmegaConf
 from synthetic import task_table
 
 from neuroarm.config.validation import validate
-from neuroarm.runs.build import run_dir_of
-from neuroarm.runs.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
+from neuroarm.recording.build import run_dir_of
+from neuroarm.recording.records import CONFIG_FILE, METADATA_FILE, TASKS_TABLE
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.reading_names import (
     SPEC_LEVELS,

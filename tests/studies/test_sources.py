@@ -11,10 +11,10 @@ import pytest
 from conftest import ROOT, analysis_settings
 from test_paper import normal_steps, write_run
 
-from neuroarm.runs import reads
-from neuroarm.runs.listing import record_dirs
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import load_tasks, read_metadata
+from neuroarm.recording import reads
+from neuroarm.recording.listing import record_dirs
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import load_tasks, read_metadata
 from neuroarm.studies import registry, sources
 from neuroarm.studies.registry import build
 
@@ -62,14 +62,14 @@ def test_a_hidden_folder_is_never_listed(fig4_root):
 
 def test_the_import_closure_is_read_from_the_sources():
     """reads imports no neuroarm module; records imports (by hand, from its source)
-    adaptation.activity, runs.reads, runs.schema and runs.saturation."""
+    adaptation.activity, recording.reads, recording.schema and recording.saturation."""
     package = ROOT / "src" / "neuroarm"
-    assert sources.imported_closure("neuroarm.runs.reads") == {
-        package / "runs" / "reads.py",
-        package / "runs" / "__init__.py",
+    assert sources.imported_closure("neuroarm.recording.reads") == {
+        package / "recording" / "reads.py",
+        package / "recording" / "__init__.py",
     }
-    closure = sources.imported_closure("neuroarm.runs.records")
-    for module in ("adaptation/activity.py", "runs/schema.py", "runs/saturation.py"):
+    closure = sources.imported_closure("neuroarm.recording.records")
+    for module in ("adaptation/activity.py", "recording/schema.py", "recording/saturation.py"):
         assert package / module in closure
     assert package / "__init__.py" not in closure  # the top package would pull in all
 

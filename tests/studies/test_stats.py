@@ -138,7 +138,7 @@ def test_the_mean_ci_covers_the_true_mean_of_a_known_distribution():
 def test_a_bootstrap_is_kept_by_its_values_and_computed_once(tmp_path, monkeypatch):
     """The same values, resamples and seed give the kept CI, equal to the first to the
     last bit; another value, seed or resample count computes anew."""
-    from neuroarm.runs import parsed_cache
+    from neuroarm.recording import parsed_cache
     from neuroarm.studies.common import stats as module
 
     monkeypatch.setattr(parsed_cache, "MEASURES", tmp_path)

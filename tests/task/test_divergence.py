@@ -10,8 +10,8 @@ from neuroarm.adaptation.scaling import InputScaling
 from neuroarm.control.osc import OSC
 from neuroarm.plant.arm import Arm
 from neuroarm.plant.loads import NoLoad
-from neuroarm.runs.records import load_tasks, read_metadata
-from neuroarm.runs.runner import run
+from neuroarm.recording.records import load_tasks, read_metadata
+from neuroarm.recording.runner import run
 from neuroarm.studies.common.stats import compare_phases
 from neuroarm.studies.common.summary import summarize_runs
 from neuroarm.studies.common.verdicts import DIVERGED

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from neuroarm.runs.progress import wants_bar
-from neuroarm.runs.runner import run
+from neuroarm.recording.progress import wants_bar
+from neuroarm.recording.runner import run
 from neuroarm.viz.render import RenderError, render_frames, render_video
 
 

@@ -1,6 +1,6 @@
 """The closed loop's time per step, as a run steps it, without the run around it.
 
-:func:`closed_loop_ms` builds a run from its config (``neuroarm.runs.build.build``) and
+:func:`closed_loop_ms` builds a run from its config (``neuroarm.recording.build.build``) and
 times its reach to the first target with a threshold of 0, so that every step is taken:
 OSC + input scaling + network + load + MuJoCo and the reach checks, one compiled call
 per step where the loop has one. It excludes ``warmup`` steps, then returns the median
@@ -18,7 +18,7 @@ import time
 from neuroarm.benchmarking.run_parts import per_step_parts
 from neuroarm.benchmarking.stopwatch import Stopwatch
 from neuroarm.config.compose import compose
-from neuroarm.runs.build import build
+from neuroarm.recording.build import build
 from neuroarm.task.loop import ClosedLoop
 
 

@@ -1,7 +1,7 @@
 """A real run in a fresh process, timed part by part.
 
 :func:`timed_process` starts ``python`` on :data:`CHILD`, which imports neuroarm,
-composes the overrides and runs them with :func:`neuroarm.runs.runner.run` into a scratch
+composes the overrides and runs them with :func:`neuroarm.recording.runner.run` into a scratch
 results root, with the functions of :func:`stopwatch_parts` wrapped by a
 :class:`~neuroarm.benchmarking.stopwatch.Stopwatch`. Every part is a measured time [s]:
 
@@ -41,10 +41,10 @@ from numba.core.dispatcher import Dispatcher
 from neuroarm.adaptation.threads import ThreadChooser
 from neuroarm.benchmarking.stopwatch import Stopwatch
 from neuroarm.config.compose import compose
-from neuroarm.runs import build, checkpoint, execute, provenance, runner
-from neuroarm.runs.progress import RunProgress
-from neuroarm.runs.recorder import RunRecorder
-from neuroarm.runs.records import read_metadata
+from neuroarm.recording import build, checkpoint, execute, provenance, runner
+from neuroarm.recording.progress import RunProgress
+from neuroarm.recording.recorder import RunRecorder
+from neuroarm.recording.records import read_metadata
 from neuroarm.task import compiled_step
 from neuroarm.task.compiled_step import CompiledStep
 from neuroarm.task.loop import ClosedLoop

@@ -29,7 +29,7 @@ from pathlib import Path
 
 from joblib import Parallel, delayed
 
-from neuroarm.runs import reads
+from neuroarm.recording import reads
 from neuroarm.studies.causes import report as causes_report
 from neuroarm.studies.common.settings import OUTPUTS, AnalysisSettings
 from neuroarm.studies.common.staging import STAGING, publish, remove_dead_staging

@@ -7,7 +7,7 @@ Each study's files come with ``<out_dir>/sources/<study>.json`` (:func:`manifest
 - ``records``: each run record it read -> the record files it read (``metadata.json``,
   ``config.yaml``, the task table) and one digest of them, and ``listings``: each folder of
   records it listed -> the number of records in it and a digest of their names
-  (:mod:`neuroarm.runs.reads`);
+  (:mod:`neuroarm.recording.reads`);
 - ``code``: each file its result can depend on -> digest: the ``neuroarm`` modules its
   writer imports, directly or through others (found in their source, not by running
   them), the other files of their packages (the rules, the published numbers), ``conf/``
@@ -29,8 +29,8 @@ from collections import defaultdict
 from functools import cache
 from pathlib import Path
 
-from neuroarm.runs import reads
-from neuroarm.runs.reads import ReadLog
+from neuroarm.recording import reads
+from neuroarm.recording.reads import ReadLog
 
 SOURCES = "sources"  # <out_dir>/sources/<study>.json
 PACKAGE = Path(__file__).resolve().parents[1]  # src/neuroarm
@@ -125,7 +125,7 @@ def _record_now(run: str, stored: str) -> str | None:
 
 
 def _digest_now(path: Path) -> str | None:
-    """:func:`~neuroarm.runs.reads.digest_of` once per version of the file in a process (the
+    """:func:`~neuroarm.recording.reads.digest_of` once per version of the file in a process (the
     studies read most records alike, so the check meets each file once per study)."""
     try:
         stat = path.stat()

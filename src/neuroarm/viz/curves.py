@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 from neuroarm.viz.figures import (
     DIVERGED_COLOR,

@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import seaborn as sns
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 
 # seaborn's colour-blind-safe palette: blue and orange for the two phases

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 from neuroarm.viz.figures import (
     HISTOGRAM_WIDTH,

@@ -22,8 +22,8 @@ from omegaconf import OmegaConf
 from PIL import Image, ImageDraw
 
 from neuroarm.plant.arm import Arm
-from neuroarm.runs.records import CONFIG_FILE
-from neuroarm.runs.trajectories import load as load_trajectories
+from neuroarm.recording.records import CONFIG_FILE
+from neuroarm.recording.trajectories import load as load_trajectories
 
 RED = (0.95, 0.1, 0.1, 1.0)
 GREEN = (0.1, 0.85, 0.1, 1.0)

@@ -14,9 +14,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs import schema
-from neuroarm.runs.records import CONFIG_FILE, RUN_PLOTS
-from neuroarm.runs.trajectories import load as load_trajectories
+from neuroarm.recording import schema
+from neuroarm.recording.records import CONFIG_FILE, RUN_PLOTS
+from neuroarm.recording.trajectories import load as load_trajectories
 from neuroarm.viz import curves, figures
 
 
@@ -31,7 +31,7 @@ def write_run_plots(
     trajectories: dict[tuple[str, int], pd.DataFrame],
     targets: np.ndarray,
 ) -> list[Path]:
-    """Write :data:`~neuroarm.runs.records.RUN_PLOTS` into ``run_dir``, each whole or not
+    """Write :data:`~neuroarm.recording.records.RUN_PLOTS` into ``run_dir``, each whole or not
     at all (a full disk or a kill mid-write leaves the file missing, so the next rerun
     writes it); return their paths."""
     figures.set_style()

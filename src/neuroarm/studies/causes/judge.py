@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import STATUS_COMPLETE
+from neuroarm.recording.records import STATUS_COMPLETE
 from neuroarm.studies.causes import measure as m
 from neuroarm.studies.common.stats import TInterval, t_interval
 from neuroarm.studies.distance.measure import Law

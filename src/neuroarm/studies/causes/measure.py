@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.config.arm_checks import targets_seed_of
-from neuroarm.runs.records import STATUS_COMPLETE, load_tasks, read_metadata
+from neuroarm.recording.records import STATUS_COMPLETE, load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.reading_names import SPEC_LEVELS, factor_levels
 from neuroarm.studies.distance.measure import reach_distances

@@ -10,8 +10,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.records import STATUS_COMPLETE
+from neuroarm.recording.atomic_files import write_text
+from neuroarm.recording.records import STATUS_COMPLETE
 from neuroarm.studies.causes import claims
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m

@@ -22,13 +22,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.runs import provenance
-from neuroarm.runs.listing import record_dirs
-from neuroarm.runs.provenance import machines_of
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
-from neuroarm.runs.reuse import stored_outcome
-from neuroarm.runs.saturation import UNMEASURED
+from neuroarm.recording import provenance
+from neuroarm.recording.listing import record_dirs
+from neuroarm.recording.provenance import machines_of
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import CONFIG_FILE, FINAL_STATUSES, METADATA_FILE, read_metadata
+from neuroarm.recording.reuse import stored_outcome
+from neuroarm.recording.saturation import UNMEASURED
 from neuroarm.studies.common.reading_names import input_map_of, reading_of, scaling_of
 
 INDEX_FILE = "index.csv"

@@ -23,9 +23,9 @@ from omegaconf import DictConfig
 
 from neuroarm.config.compose import CONF
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import CONFIG_FILE, FINAL_STATUSES, load_tasks, readable
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import CONFIG_FILE, FINAL_STATUSES, load_tasks, readable
 
 PROFILE_PREFERENCE = ("paper", "quick")
 

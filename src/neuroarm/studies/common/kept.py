@@ -3,7 +3,7 @@ processes.
 
 A bootstrap of a thousand tasks, a permutation baseline of 200 random forests: the same
 inputs give the same result, bit for bit (every draw is seeded), so a result is kept
-under :data:`neuroarm.runs.parsed_cache.MEASURES` as a pickle named by the SHA-256 of its
+under :data:`neuroarm.recording.parsed_cache.MEASURES` as a pickle named by the SHA-256 of its
 inputs' content, the computing module's source and its libraries' versions. A changed
 input, a changed module or another library version computes anew; nothing is ever
 invalidated by hand, and an empty cache (a clean checkout) computes the same values.
@@ -20,7 +20,7 @@ from typing import Any, TypeVar
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs import parsed_cache
+from neuroarm.recording import parsed_cache
 
 T = TypeVar("T")
 

@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from neuroarm.runs.records import STATUS_DIVERGED
+from neuroarm.recording.records import STATUS_DIVERGED
 from neuroarm.studies.common.experiments import ConditionRuns
 from neuroarm.studies.common.stats import CONFIDENCE, Estimate
 

@@ -15,7 +15,7 @@ import yaml
 from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.config.compose import CONF
-from neuroarm.runs.record_configs import record_config_digest
+from neuroarm.recording.record_configs import record_config_digest
 from neuroarm.studies.common.experiments import EXPERIMENTS
 
 
@@ -72,7 +72,7 @@ def region_words(perturbation: float, separation: float, box: float | None) -> s
 def factor_levels(cfg: Any) -> dict[str, Any]:
     """The reading a run's config is under: one value per factor of the study (worked
     out once per record's config in a process, by
-    :func:`~neuroarm.runs.record_configs.record_config_digest`)."""
+    :func:`~neuroarm.recording.record_configs.record_config_digest`)."""
     digest = record_config_digest(cfg)
     if digest is None:
         return _factor_levels(cfg)

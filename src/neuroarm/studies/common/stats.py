@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.studies.common.kept import kept
 from neuroarm.task.schedule import TEST, TRAIN
 

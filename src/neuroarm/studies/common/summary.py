@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.records import load_tasks, readable
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.records import load_tasks, readable
 
 SUMMARY_KEYS = ("experiment", "run_name", "status", "n_neurons", "learning_rate", "n_targets")
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
 
 LATE_CYCLES = 5  # the "late training" the test phase is matched against

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import diverged_mask
+from neuroarm.recording.records import diverged_mask
 from neuroarm.studies.common.stats import Estimate, PhaseComparison, bootstrap_mean
 from neuroarm.task.schedule import TEST, TRAIN
 

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.runs.records import diverged_mask, load_tasks
+from neuroarm.recording.records import diverged_mask, load_tasks
 from neuroarm.studies.common.energy import (
     EnergyConstants,
     dense_macs_per_step,

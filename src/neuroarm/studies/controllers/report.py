@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from neuroarm.config.compose import compose
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.controllers.measure import (
     CONTROLLERS,

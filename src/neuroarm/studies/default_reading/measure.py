@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from neuroarm.config.arm_checks import targets_seed_of
-from neuroarm.runs.records import STATUS_DIVERGED
+from neuroarm.recording.records import STATUS_DIVERGED
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.default_condition import LEARNING_RATE, N_NEURONS, N_TARGETS

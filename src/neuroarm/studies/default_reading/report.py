@@ -9,7 +9,7 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.inputs import SCALING_TITLES
 from neuroarm.studies.common.rules import rule_text

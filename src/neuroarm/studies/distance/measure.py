@@ -26,7 +26,7 @@ import pandas as pd
 import statsmodels.api as sm
 
 from neuroarm.plant.arm import Arm
-from neuroarm.runs.records import load_tasks
+from neuroarm.recording.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.task.schedule import TEST

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.distance import measure

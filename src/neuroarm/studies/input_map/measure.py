@@ -20,9 +20,9 @@ from omegaconf import OmegaConf
 from scipy import stats
 
 from neuroarm.config.digest import config_digest
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import STATUS_COMPLETE, load_tasks, read_metadata
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import STATUS_COMPLETE, load_tasks, read_metadata
 from neuroarm.studies.common.reading_names import SPEC_LEVELS, reading_name, reading_of
 from neuroarm.studies.common.stats import CONFIDENCE
 from neuroarm.task.schedule import TEST, TRAIN

@@ -19,10 +19,10 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from neuroarm.config.digest import config_digest
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import FINAL_STATUSES, STATUS_COMPLETE, load_tasks, read_metadata
-from neuroarm.runs.saturation import UNMEASURED, saturation_label
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import FINAL_STATUSES, STATUS_COMPLETE, load_tasks, read_metadata
+from neuroarm.recording.saturation import UNMEASURED, saturation_label
 from neuroarm.studies.common.default_condition import DEFAULT, N_NEURONS
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.input_map.measure import (

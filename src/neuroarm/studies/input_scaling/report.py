@@ -13,8 +13,8 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.records import FINAL_STATUSES
+from neuroarm.recording.atomic_files import write_text
+from neuroarm.recording.records import FINAL_STATUSES
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.input_map.report import shown_judgement

@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.records import read_metadata
+from neuroarm.recording.atomic_files import write_text
+from neuroarm.recording.records import read_metadata
 from neuroarm.studies.common.experiments import EXPERIMENTS, collect, condition_label
 from neuroarm.studies.common.reading_names import map_of_reading, under_reading
 from neuroarm.studies.common.stats import Estimate

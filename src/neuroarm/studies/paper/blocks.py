@@ -11,8 +11,8 @@ import pandas as pd
 from neuroarm.blas import recorded_kernels
 from neuroarm.config.compose import compose
 from neuroarm.config.digest import outcome_digest
-from neuroarm.runs.records import read_metadata
-from neuroarm.runs.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAME, VERIFICATIONS
+from neuroarm.recording.records import read_metadata
+from neuroarm.recording.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAME, VERIFICATIONS
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.catalogue import INDEX_FILE
 from neuroarm.studies.common.settings import reading_folders

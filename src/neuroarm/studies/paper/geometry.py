@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.records import diverged_mask, load_tasks, read_metadata
+from neuroarm.recording.records import diverged_mask, load_tasks, read_metadata
 from neuroarm.studies.common.experiments import EXPERIMENTS, finished_runs
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.transitions import consecutive_distance

@@ -9,8 +9,8 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.config.compose import compose
-from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.listing import find_runs
+from neuroarm.recording.atomic_files import write_text
+from neuroarm.recording.listing import find_runs
 from neuroarm.studies.causes import claims
 from neuroarm.studies.causes.measure import EXPECTED_RUNS
 from neuroarm.studies.common.claim_sets import holdout_ids

@@ -8,9 +8,9 @@ from pathlib import Path
 import pandas as pd
 
 from neuroarm.config.validation import training_cycles
-from neuroarm.runs.atomic_files import write_text
-from neuroarm.runs.records import STATUS_DIVERGED
-from neuroarm.runs.saturation import SATURATED, input_line
+from neuroarm.recording.atomic_files import write_text
+from neuroarm.recording.records import STATUS_DIVERGED
+from neuroarm.recording.saturation import SATURATED, input_line
 from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,

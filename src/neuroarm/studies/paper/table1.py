@@ -6,7 +6,7 @@ import math
 
 import pandas as pd
 
-from neuroarm.runs.records import STATUS_DIVERGED
+from neuroarm.recording.records import STATUS_DIVERGED
 from neuroarm.studies.common.comparison import POOLED, Comparison
 from neuroarm.studies.common.experiments import experiment
 

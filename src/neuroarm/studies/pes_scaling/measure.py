@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.config.arm_checks import targets_seed_of
-from neuroarm.runs.records import STATUS_COMPLETE, load_tasks
+from neuroarm.recording.records import STATUS_COMPLETE, load_tasks
 from neuroarm.studies.common.default_condition import LEARNING_RATE, N_TARGETS
 from neuroarm.studies.common.experiments import collect, finished_runs
 from neuroarm.studies.common.reading_names import reading_of, under_reading

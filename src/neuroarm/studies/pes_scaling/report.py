@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.stats import TInterval, mean_sd, t_interval
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.pes_scaling import measure as m

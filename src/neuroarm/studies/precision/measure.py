@@ -18,7 +18,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 from scipy import stats
 
-from neuroarm.runs.records import load_tasks
+from neuroarm.recording.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.stats import CONFIDENCE

@@ -52,7 +52,7 @@ def compare_machines(records: pd.DataFrame, reruns: pd.DataFrame, finished: int)
 
 def reruns_only(reruns: pd.DataFrame) -> pd.DataFrame:
     """The runs that were made again: a record reused from the study's own run of the same
-    config (:mod:`neuroarm.runs.reuse`, ``reuse=true``) is a copy of it, not a rerun."""
+    config (:mod:`neuroarm.recording.reuse`, ``reuse=true``) is a copy of it, not a rerun."""
     if reruns.empty:
         return reruns
     return reruns[reruns.reused_from.isna()]

@@ -18,8 +18,8 @@ import pandas as pd
 from scipy import stats
 from statsmodels.stats.multitest import multipletests
 
-from neuroarm.runs.provenance import cpus_of, machines_of
-from neuroarm.runs.records import load_tasks, read_metadata
+from neuroarm.recording.provenance import cpus_of, machines_of
+from neuroarm.recording.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.reading_names import reading_of, scaling_of
 from neuroarm.studies.common.stats import CONFIDENCE

@@ -9,7 +9,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
 from neuroarm.studies.common.labels import runs_label
 from neuroarm.studies.common.rules import rule_text
@@ -45,7 +45,7 @@ OFF_DESIGN = (
 )
 MACHINES = (
     "One seed's runs share its draws, but the same code on another CPU can take other "
-    "steps (the last bits of numpy's vector kernels differ; `neuroarm.runs.provenance`), so "
+    "steps (the last bits of numpy's vector kernels differ; `neuroarm.recording.provenance`), so "
     "a strategy whose runs were made on another CPU than cyclic training's differs from it "
     "by that as well. The rule does not name the machine, and this report does not "
     "separate its part. The runs per strategy and machine (the CPU model, with its ISA "

@@ -21,9 +21,9 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.config.compose import compose
-from neuroarm.runs.listing import find_runs
-from neuroarm.runs.record_configs import read_config
-from neuroarm.runs.records import read_metadata, readable
+from neuroarm.recording.listing import find_runs
+from neuroarm.recording.record_configs import read_config
+from neuroarm.recording.records import read_metadata, readable
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import ConditionRuns

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.common.rules import rule_text

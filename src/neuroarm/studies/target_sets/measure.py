@@ -26,7 +26,7 @@ from statsmodels.stats.multitest import multipletests
 
 from neuroarm.config.arm_checks import targets_seed_of
 from neuroarm.plant.arm import Arm
-from neuroarm.runs.records import load_tasks, read_metadata
+from neuroarm.recording.records import load_tasks, read_metadata
 from neuroarm.studies.common.experiments import finished_runs
 from neuroarm.studies.common.kept import kept
 from neuroarm.studies.common.reading_names import reading_of, scaling_of

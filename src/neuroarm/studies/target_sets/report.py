@@ -15,7 +15,7 @@ import pandas as pd
 import seaborn as sns
 from statsmodels.stats.outliers_influence import variance_inflation_factor
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.inputs import SCALING_TITLES, reported_scalings, rows_on, stacked
 from neuroarm.studies.common.labels import runs_label
 from neuroarm.studies.common.rules import rule_text

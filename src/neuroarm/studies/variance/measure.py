@@ -18,7 +18,7 @@ import pandas as pd
 from scipy import stats
 
 from neuroarm.config.arm_checks import targets_seed_of
-from neuroarm.runs.records import load_tasks
+from neuroarm.recording.records import load_tasks
 from neuroarm.studies.common.experiments import finished_runs, published
 from neuroarm.studies.common.reading_names import reading_of
 from neuroarm.studies.common.stats import CONFIDENCE, Estimate

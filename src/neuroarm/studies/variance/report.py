@@ -8,7 +8,7 @@ from typing import Any
 
 import pandas as pd
 
-from neuroarm.runs.atomic_files import write_text
+from neuroarm.recording.atomic_files import write_text
 from neuroarm.studies.common.rules import rule_text
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.common.verdicts import NOT_JUDGED
