@@ -79,8 +79,8 @@ figures-check: ## say, in seconds and without running a study, whether every fil
 summary: ## per-run, per-phase summary of every stored run
 	$(PYTHON) analysis/summarize.py "$(RESULTS)"
 
-figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers (OUTPUTS=paper,causes: those studies only; JOBS=1: one at a time)
-	$(PYTHON) analysis/make_figures.py "results_root=$(RESULTS)" $(if $(OUTPUTS),"outputs=[$(OUTPUTS)]") $(if $(JOBS),jobs=$(JOBS))
+figures: ## every figure, Table 1 and the comparison report from the stored runs, then the docs' numbers; only the stale studies are written (ALL=1: every one; OUTPUTS=paper,causes: those studies only; JOBS=1: one at a time)
+	$(PYTHON) analysis/make_figures.py "results_root=$(RESULTS)" $(if $(OUTPUTS),"outputs=[$(OUTPUTS)]") $(if $(JOBS),jobs=$(JOBS)) $(if $(ALL),only_stale=false)
 	$(PYTHON) analysis/run_index.py "$(RESULTS)"
 	$(PYTHON) analysis/update_blocks.py
 

@@ -26,6 +26,7 @@ outputs: [paper, readings, controllers, precision, learning, input_map, input_sc
 replace_with_empty: false # true: write "not run yet" outputs over a stored report when no run is found
 skip_damaged: false       # true: leave damaged run records out (each logged); false: refuse, status 4
 jobs: 2                   # studies written side by side, each in its own process (1: one after another; the same bytes)
+only_stale: true          # true: write only the studies whose stored files are not what they would write now (their sources files tell); false: every study of outputs
 
 # the readings the paper's outputs are made for, each by its name in the readings study;
 # a run counts for the reading its stored config is under. The first writes

@@ -33,7 +33,7 @@ def test_the_analysis_reference_has_one_row_per_key_of_the_yaml():
     # conf/analysis.yaml's leaves, read off the file by hand (the groups opened)
     assert keys == [
         "results_root", "out_dir", "n_resamples", "seed", "rolling_window", "margin",
-        "outputs", "replace_with_empty", "skip_damaged", "jobs", "paper_readings",
+        "outputs", "replace_with_empty", "skip_damaged", "jobs", "only_stale", "paper_readings",
         "readings.results_root", "readings.fit", "readings.holdout_targets",
         "controllers.results_root", "energy.synaptic_op_pj", "energy.synaptic_update_pj",
         "energy.neuron_update_pj", "energy.mac_pj", "energy.operand_load_pj",

@@ -8,7 +8,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import ROOT, analysis_settings
+from conftest import CONF_DIR, ROOT, analysis_settings
+from hydra import compose, initialize_config_dir
 from test_paper import normal_steps, write_run
 
 from neuroarm.recording import reads
@@ -16,6 +17,7 @@ from neuroarm.recording.listing import record_dirs
 from neuroarm.recording.record_configs import read_config
 from neuroarm.recording.records import load_tasks, read_metadata
 from neuroarm.studies import registry, sources
+from neuroarm.studies.common.settings import AnalysisSettings
 from neuroarm.studies.registry import build
 
 
@@ -160,4 +162,69 @@ def test_the_committed_figures_are_what_the_committed_records_give(monkeypatch):
     figures runs): no new or changed record, no changed code, no edited or stray file
     (make figures writes them anew)."""
     monkeypatch.chdir(ROOT)
-    assert registry.stale(ROOT / "paper_figures") == []
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        made_by = compose("analysis", ["results_root=runs"])  # as make figures composes it
+    assert registry.stale(ROOT / "paper_figures", AnalysisSettings.from_config(made_by)) == []
+
+
+# the settings paper_build's outputs were written under
+BUILT = {"outputs": ["paper"], "n_resamples": 100}
+
+
+def stamps(out: Path) -> dict[str, tuple[int, bytes]]:
+    return {str(p): (p.stat().st_mtime_ns, p.read_bytes()) for p in out.rglob("*") if p.is_file()}
+
+
+@pytest.mark.reports
+def test_a_fresh_study_is_not_written_again(paper_build, caplog):
+    root, out = paper_build
+    before = stamps(out)
+    caplog.set_level("INFO")
+    assert build(analysis_settings(root, out, **BUILT)) == []
+    assert stamps(out) == before, "not one file touched"
+    assert "paper: its files are what it would write now" in caplog.text
+
+
+@pytest.mark.reports
+def test_a_new_record_has_its_study_written_again(paper_build):
+    root, out = paper_build
+    write_run(root, "fig4_target_count", "t6", train=[500.0] * 40, test=[400.0] * 40,
+              n_targets=6, n_neurons=5000, learning_rate=5e-5)  # fmt: skip
+    written = build(analysis_settings(root, out, **BUILT))
+    assert out / "table1.csv" in written
+    assert paper_problems(out) == []
+    assert (
+        "runs/fig4_target_count/t6"
+        in json.loads(sources.sources_path(out, "paper").read_text())["records"]
+    )
+
+
+@pytest.mark.reports
+@pytest.mark.parametrize(
+    "changed", [{"n_resamples": 101}, {"seed": 1}, {"margin": 0.1}, {"root": Path("elsewhere")}]
+)
+def test_other_settings_make_the_study_stale(paper_build, changed):
+    root, out = paper_build
+    same = registry.settings_digest(analysis_settings(root, out, **BUILT))
+    assert sources.problems(out, "paper", registry.STUDIES["paper"].__module__, same) == []
+    given = {**BUILT, **changed}
+    other = registry.settings_digest(analysis_settings(given.pop("root", root), out, **given))
+    assert sources.problems(out, "paper", registry.STUDIES["paper"].__module__, other) == [
+        "paper: written under other analysis settings than these"
+    ]
+
+
+@pytest.mark.parametrize("unshaping", [{"jobs": 2}, {"out": "x"}, {"only_stale": False},
+                                       {"outputs": ["paper", "readings"]}])  # fmt: skip
+def test_where_and_how_many_are_not_settings_of_the_files(tmp_path, unshaping):
+    base = analysis_settings(tmp_path, tmp_path / "out", **BUILT)
+    values = {**BUILT, **unshaping}
+    given = analysis_settings(tmp_path, tmp_path / values.pop("out", "out"), **values)
+    assert registry.settings_digest(given) == registry.settings_digest(base)
+
+
+@pytest.mark.reports
+def test_every_study_is_written_when_asked(paper_build):
+    root, out = paper_build
+    written = build(analysis_settings(root, out, only_stale=False, **BUILT))
+    assert out / "comparison.md" in written

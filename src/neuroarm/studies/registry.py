@@ -19,6 +19,8 @@ causes            causes.md|csv|png (the causes study, H1-H5)
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import logging
 import os
 import shutil
@@ -44,7 +46,14 @@ from neuroarm.studies.pes_scaling import report as pes_scaling_report
 from neuroarm.studies.precision import report as precision
 from neuroarm.studies.pretraining import report as pretraining_report
 from neuroarm.studies.readings import report as readings_report
-from neuroarm.studies.sources import claimed, manifest, problems, sources_path, unclaimed
+from neuroarm.studies.sources import (
+    claimed,
+    manifest,
+    problems,
+    short_digest,
+    sources_path,
+    unclaimed,
+)
 from neuroarm.studies.target_sets import report as target_sets_report
 from neuroarm.studies.variance import report as variance_report
 from neuroarm.viz import figures
@@ -69,10 +78,42 @@ STUDIES: dict[str, Writer] = {
     "causes": causes_report.write,
 }
 assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's studies"
+# the settings that do not shape a study's files: where they go, which studies are
+# written, how many at once, and whether fresh ones are written again
+NOT_SHAPING = ("out_dir", "outputs", "jobs", "only_stale")
+
+
+def settings_digest(settings: AnalysisSettings) -> str:
+    """A digest of the settings that shape a study's files: every key of
+    ``conf/analysis.yaml`` but :data:`NOT_SHAPING` (the records' roots count: the same
+    records under another root are other paths in the files)."""
+    shaping = {key: value for key, value in dataclasses.asdict(settings).items()
+               if key not in NOT_SHAPING}  # fmt: skip
+    return short_digest(json.dumps(shaping, sort_keys=True, default=str).encode())
+
+
+def to_write(settings: AnalysisSettings) -> list[str]:
+    """The studies of ``settings.outputs`` to write, in the registry's order: with
+    ``only_stale``, only those whose stored files are not what they would write now
+    (:func:`~neuroarm.studies.sources.problems`, under these settings); each study left
+    as it is is logged."""
+    chosen = [output for output in STUDIES if output in settings.outputs]
+    if not settings.only_stale:
+        return chosen
+    digest = settings_digest(settings)
+    stale_ones = []
+    for output in chosen:
+        found = problems(settings.out_dir, output, STUDIES[output].__module__, digest)
+        if found:
+            stale_ones.append(output)
+        else:
+            log.info("%s: its files are what it would write now; left as they are", output)
+    return stale_ones
 
 
 def build(settings: AnalysisSettings) -> list[Path]:
-    """Write each study of ``settings.outputs``, ``settings.jobs`` of them at a time.
+    """Write each study of ``settings.outputs`` (with ``settings.only_stale``, each whose
+    stored files are stale: :func:`to_write`), ``settings.jobs`` of them at a time.
 
     Every study reads only run records and writes only its own files, so none waits for
     another: with ``jobs`` above 1 they are written side by side, each in a process of
@@ -88,8 +129,10 @@ def build(settings: AnalysisSettings) -> list[Path]:
     """
     settings.out_dir.mkdir(parents=True, exist_ok=True)
     remove_dead_staging(settings.out_dir)
+    chosen = to_write(settings)
+    if not chosen:
+        return []
     staging = Path(tempfile.mkdtemp(prefix=f"{STAGING}{os.getpid()}-", dir=settings.out_dir))
-    chosen = [output for output in STUDIES if output in settings.outputs]
     try:
         staged, retired = [], set()
         jobs = Parallel(n_jobs=min(settings.jobs, max(len(chosen), 1)), return_as="generator")
@@ -116,16 +159,20 @@ def _write_one(output: str, settings: AnalysisSettings, staging: Path) -> tuple[
         written = STUDIES[output](settings, staging)
     kept = sources_path(staging, output)
     kept.parent.mkdir(parents=True, exist_ok=True)
-    kept.write_text(manifest(STUDIES[output].__module__, staging, written, read))
+    kept.write_text(
+        manifest(STUDIES[output].__module__, staging, written, read, settings_digest(settings))
+    )
     return [*written, kept], time.perf_counter() - started
 
 
-def stale(out_dir: Path) -> list[str]:
+def stale(out_dir: Path, settings: AnalysisSettings | None = None) -> list[str]:
     """Why the files under ``out_dir`` may not be what the registry's studies would write
-    from the records and code as they are now, one line each (empty: they are), from the
-    sources files alone, no study run (:func:`~neuroarm.studies.sources.problems`)."""
+    from the records and code as they are now (and, given ``settings``, under them), one
+    line each (empty: they are), from the sources files alone, no study run
+    (:func:`~neuroarm.studies.sources.problems`)."""
+    digest = None if settings is None else settings_digest(settings)
     found = [line for output, writer in STUDIES.items()
-             for line in problems(out_dir, output, writer.__module__)]  # fmt: skip
+             for line in problems(out_dir, output, writer.__module__, digest)]  # fmt: skip
     if all(sources_path(out_dir, output).is_file() for output in STUDIES):
         found += unclaimed(out_dir, set().union(*(claimed(out_dir, o) for o in STUDIES)))
     return found

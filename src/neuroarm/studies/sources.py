@@ -11,13 +11,16 @@ Each study's files come with ``<out_dir>/sources/<study>.json`` (:func:`manifest
 - ``code``: each file its result can depend on -> digest: the ``neuroarm`` modules its
   writer imports, directly or through others (found in their source, not by running
   them), the other files of their packages (the rules, the published numbers), ``conf/``
-  and the lock file ``requirements.lock``.
+  and the lock file ``requirements.lock``;
+- ``settings``: a digest of the analysis settings it was written under (those that shape
+  its files: :func:`neuroarm.studies.registry.settings_digest`).
 
 A digest is the first 16 hex digits of the SHA-256. :func:`problems` compares all of it
 with the files as they are now: a study is stale when a file it wrote was edited or
 lost, a record it read changed or left, a folder it listed holds another set of records
-(a new run), or its code changed. A file under ``out_dir`` that no study wrote is named
-too. Checking hashes the files and never runs a study: seconds, not minutes.
+(a new run), its code changed, or (when asked) it was written under other settings. A
+file under ``out_dir`` that no study wrote is named too. Checking hashes the files and
+never runs a study: seconds, not minutes.
 """
 
 from __future__ import annotations
@@ -48,9 +51,12 @@ def sources_path(out_dir: Path, study: str) -> Path:
     return Path(out_dir) / SOURCES / f"{study}.json"
 
 
-def manifest(study_module: str, out_dir: Path, written: list[Path], read: ReadLog) -> str:
+def manifest(
+    study_module: str, out_dir: Path, written: list[Path], read: ReadLog, settings: str
+) -> str:
     """The sources file's text for a study whose writer is in ``study_module``, which wrote
-    ``written`` (paths under ``out_dir``) and read what ``read`` holds."""
+    ``written`` (paths under ``out_dir``) and read what ``read`` holds, under the analysis
+    settings whose digest is ``settings``."""
     outputs = {p.relative_to(out_dir).as_posix(): short_digest(p.read_bytes()) for p in written}
     by_record: dict[str, list[str]] = defaultdict(list)
     for path, digest in sorted(read.files.items()):
@@ -62,6 +68,7 @@ def manifest(study_module: str, out_dir: Path, written: list[Path], read: ReadLo
         "records": records,
         "listings": listings,
         "code": code_digests(study_module),
+        "settings": settings,
     }
     return json.dumps(sources, indent=1, sort_keys=True) + "\n"
 
@@ -76,8 +83,11 @@ def _listing(names: list[str]) -> str:
     return f"{len(names)} {short_digest(chr(10).join(sorted(names)).encode())}"
 
 
-def problems(out_dir: Path, study: str, study_module: str) -> list[str]:
-    """Why the study's stored outputs may not be what it would write now (empty: they are)."""
+def problems(
+    out_dir: Path, study: str, study_module: str, settings: str | None = None
+) -> list[str]:
+    """Why the study's stored outputs may not be what it would write now (empty: they
+    are); with ``settings`` (a settings digest), also when they were written under others."""
     path = sources_path(out_dir, study)
     if not path.is_file():
         return [f"{study}: no {path} (its files were written before sources were kept)"]
@@ -109,6 +119,8 @@ def problems(out_dir: Path, study: str, study_module: str) -> list[str]:
     edited = sorted(name for name in now.keys() | code.keys() if now.get(name) != code.get(name))
     if edited:
         found.append(f"{study}: its code changed ({_some(edited)})")
+    if settings is not None and sources.get("settings") != settings:
+        found.append(f"{study}: written under other analysis settings than these")
     return found
 
 

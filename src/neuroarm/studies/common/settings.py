@@ -87,6 +87,7 @@ class AnalysisSettings:
     replace_with_empty: bool = MISSING
     skip_damaged: bool = MISSING
     jobs: int = MISSING
+    only_stale: bool = MISSING
     # reading key -> reading name; the first writes out_dir itself, each other
     # out_dir/reading_<key>/; empty counts every run
     paper_readings: dict[str, str] = MISSING
