@@ -50,6 +50,7 @@ nav:
       - Speed and reliability: explanation/speed-and-reliability.md
   - Results:
       - The paper's claims: results/claims.md
+      - What else the records show: results/findings.md
       - Does the paper hold?: results/comparison.md
       - Table 1: results/table1.md
       - Learning, transient and geometry: results/learning.md

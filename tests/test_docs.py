@@ -104,6 +104,9 @@ def test_the_readme_is_short_and_shows_a_result_early():
     assert len(lines) <= 200
     first_block = next(i for i, line in enumerate(lines) if line.startswith("<!-- block:"))
     assert first_block < 40, "the first result within the first screen after set-up"
+    named = [line.removeprefix("<!-- block: ").removesuffix(" -->") for line in lines
+             if line.startswith("<!-- block:")]  # fmt: skip
+    assert named[:3] == ["default-run", "answer", "claims"], "the answer after the main job"
 
 
 def test_the_worked_example_runs(tmp_path, monkeypatch):

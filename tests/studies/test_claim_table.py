@@ -187,3 +187,27 @@ def test_the_table_waits_for_the_causes_study_and_then_applies(tmp_path):
     table = pd.read_csv(csv)
     assert list(table.claim) == [f"C{i}" for i in range(1, 12)]
     assert ct.overall(table.fillna("")) in md.read_text()
+
+
+def test_the_readmes_answer_and_claim_table_are_read_from_claims_md(tmp_path):
+    """Before the rule applies the answer block is claims.md's waiting line and the table
+    block says it follows; after, the answer is the overall paragraph (recomputed here
+    from claims.csv) and the table has one line per claim under its header."""
+    from types import SimpleNamespace
+
+    from neuroarm.studies.paper import blocks
+    from neuroarm.studies.paper.outputs import claims_outputs
+
+    out = tmp_path / "paper_figures"
+    out.mkdir()
+    rows = pd.read_csv(ROOT / "paper_figures" / "comparison.csv", dtype=str).fillna("")
+    comparison = SimpleNamespace(draws={})
+    claims_outputs(rows, comparison, SimpleNamespace(finished=False, runs=[0] * 7), "r", out)
+    assert blocks.answer(tmp_path).startswith("Under reading `r`. Not applied yet")
+    assert "(7 of 234 finished)" in blocks.answer(tmp_path)
+    assert blocks.claims(tmp_path) == "The claim table follows once the claims rule applies.\n"
+    done = SimpleNamespace(finished=True, runs=[0] * 234)
+    csv, _ = claims_outputs(rows, comparison, done, "r", out)
+    assert blocks.answer(tmp_path) == ct.overall(pd.read_csv(csv).fillna("")) + "\n"
+    lines = blocks.claims(tmp_path).splitlines()
+    assert len(lines) == 2 + 11 and lines[0].startswith("| claim |")

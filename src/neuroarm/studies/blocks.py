@@ -35,6 +35,8 @@ PATTERN = re.compile(r"(<!-- block: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- en
 
 
 BLOCKS: dict[str, Callable[[Path], str]] = {
+    "answer": paper_blocks.answer,
+    "claims": paper_blocks.claims,
     "plain-words": plain_words.plain_words,
     "verdicts": paper_blocks.verdicts,
     "input-map": input_map_blocks.input_map,

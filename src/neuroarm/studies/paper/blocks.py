@@ -1,6 +1,7 @@
-"""The README's and docs' generated blocks of the paper's comparison: the verdict counts
-and the default run (:mod:`neuroarm.studies.blocks` lists every block; each
-computes its text from paper_figures/, conf/ and the run records)."""
+"""The README's and docs' generated blocks of the paper's comparison: the answer and the
+claim table (from claims.md), the verdict counts and the default run
+(:mod:`neuroarm.studies.blocks` lists every block; each computes its text from
+paper_figures/, conf/ and the run records)."""
 
 from __future__ import annotations
 
@@ -59,6 +60,8 @@ def default_run(root: Path) -> str:
     saturation = meta.get("input_saturation", {})
     clipped = (f", input clipped on {100 * saturation['input_clipped_fraction']:.1f}% of steps"
                if "input_clipped_fraction" in saturation else "")  # fmt: skip
+    if clipped and "angle_clipped_fraction" in saturation:  # the rest clip a joint velocity
+        clipped += f" (angles {100 * saturation['angle_clipped_fraction']:.1f}%)"
     threads = f"{meta['threads']} thread" + ("s" if meta["threads"] != 1 else "")
     pin = (
         " under the BLAS pin" if recorded_kernels(root / "runs" / name) else " before the BLAS pin"
@@ -89,3 +92,31 @@ def _verified(root: Path, name: str) -> str:
         found.append(f"{VERIFIED_AS[verdict]} on {', '.join(kinds)} ({reruns})")
     return (f"`make verify` {'; it '.join(found)}; on any other CPU kind it is not yet "
             "verified.")  # fmt: skip
+
+
+CLAIMS_FILE = "claims.md"  # claim_table.markdown_text or waiting_markdown, in paper_figures/
+
+
+def _claims_lines(root: Path) -> list[str]:
+    return (root / "paper_figures" / CLAIMS_FILE).read_text().splitlines()
+
+
+def answer(root: Path) -> str:
+    """The README's answer to "did the paper reproduce?": the overall paragraph of
+    ``claims.md`` (:func:`~neuroarm.studies.paper.claim_table.overall`), the first
+    paragraph after the line that names the reading and the rule; before the claims rule
+    applies, that line itself, which says how many runs it waits for."""
+    paragraphs = [line for line in _claims_lines(root)[1:] if line.strip()]
+    said = paragraphs[0]
+    if "Not applied yet" in said or len(paragraphs) < 2:
+        return said + "\n"
+    return paragraphs[1] + "\n"
+
+
+def claims(root: Path) -> str:
+    """The claim table of ``claims.md``, as it stands there (none before the rule applies:
+    then one line that says so)."""
+    table = [line for line in _claims_lines(root) if line.startswith("|")]
+    if not table:
+        return "The claim table follows once the claims rule applies.\n"
+    return "\n".join(table) + "\n"
