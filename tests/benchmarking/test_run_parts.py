@@ -38,10 +38,11 @@ def test_each_step_is_split_into_its_calls(tmp_path):
     """With per_step, MuJoCo's four calls and the compiled step are timed once per step
     (no trajectory is stored: a stored task takes the Python step), and the run still
     adds up."""
-    env = {"NUMBA_CACHE_DIR": str(tmp_path / "numba")}
     unstored = ["record.trajectories.first=0", "record.trajectories.last=0"]
     overrides = [*TINY, *unstored, "adaptation.threads=1"]
-    timed = timed_process(overrides, tmp_path / "split", env, per_step=True)
+    # the usual compile cache (what the split is about is not the compile: the cold
+    # and warm test above owns that)
+    timed = timed_process(overrides, tmp_path / "split", per_step=True)
     steps = timed["record"]["total_steps"]
     for part in ("MuJoCo mj_jac", "MuJoCo mj_fullM", "MuJoCo mj_step2", "control step (compiled)"):
         assert timed["calls"][part] >= steps

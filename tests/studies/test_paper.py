@@ -2,6 +2,7 @@
 records whose distributions we know."""
 
 import json
+import shutil
 from pathlib import Path
 
 import matplotlib.image
@@ -80,13 +81,12 @@ def normal_steps(mean, sd, n, seed):
     return np.clip(rng.normal(mean, sd, n), 1, 2000).round()
 
 
-@pytest.fixture
-def fig4_root(tmp_path):
+def write_fig4(root: Path) -> Path:
     """Fig 4 runs whose means sit on the paper's Table 1 values (4 and 5 targets)."""
     rows = {r["targets"]: r for r in published()["table1"]["rows"]}
     for n in (4, 5):
         write_run(
-            tmp_path,
+            root,
             "fig4_target_count",
             f"t{n}",
             train=normal_steps(rows[n]["mean_train"], 60, 400, n),
@@ -96,7 +96,22 @@ def fig4_root(tmp_path):
             learning_rate=5e-5,
             task_name="paper",
         )
-    return tmp_path
+    return root
+
+
+@pytest.fixture
+def fig4_root(tmp_path):
+    return write_fig4(tmp_path)
+
+
+@pytest.fixture(scope="module")
+def fig4_built(tmp_path_factory):
+    """The paper's outputs and the readings report built once (n_resamples=200) from
+    :func:`write_fig4`'s runs: (results root, out folder, the files written). Tests copy
+    the folder before they change it."""
+    root = write_fig4(tmp_path_factory.mktemp("fig4"))
+    out = tmp_path_factory.mktemp("fig4_out") / "serial"
+    return root, out, build(analysis_settings(root, out, n_resamples=200))
 
 
 def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_root):
@@ -237,25 +252,19 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
 
 
 @pytest.mark.reports
-def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_root, tmp_path_factory):
-    """jobs=2 (two processes) against jobs=1: the same files, byte for byte (written
-    outside the results root, whose listing the sources files hold)."""
-    tmp_path = tmp_path_factory.mktemp("outputs")
-    outputs = {"outputs": ["paper", "readings"]}
-    serial = build(analysis_settings(fig4_root, tmp_path / "serial", n_resamples=200, **outputs))
-    build(analysis_settings(fig4_root, tmp_path / "parallel", n_resamples=200, jobs=2, **outputs))
-    names = sorted(p.relative_to(tmp_path / "serial") for p in serial)
+def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_built, tmp_path_factory):
+    """jobs=2 (two processes) against jobs=1 (the paper's and the readings' outputs):
+    the same files, byte for byte (written outside the results root, whose listing the
+    sources files hold)."""
+    root, serial_out, serial = fig4_built
+    parallel_out = tmp_path_factory.mktemp("outputs") / "parallel"
+    build(analysis_settings(root, parallel_out, n_resamples=200, jobs=2))
+    names = sorted(p.relative_to(serial_out) for p in serial)
     assert len(names) > 20
-    parallel = sorted(
-        p.relative_to(tmp_path / "parallel")
-        for p in (tmp_path / "parallel").rglob("*")
-        if p.is_file()
-    )
+    parallel = sorted(p.relative_to(parallel_out) for p in parallel_out.rglob("*") if p.is_file())
     assert parallel == names
     for name in names:
-        assert (tmp_path / "serial" / name).read_bytes() == (
-            tmp_path / "parallel" / name
-        ).read_bytes(), name
+        assert (serial_out / name).read_bytes() == (parallel_out / name).read_bytes(), name
 
 
 @pytest.mark.reports
@@ -380,9 +389,9 @@ def test_a_partial_run_gets_no_verdict(tmp_path):
 
 
 @pytest.mark.reports
-def test_no_runs_never_replace_a_stored_report(fig4_root, tmp_path):
+def test_no_runs_never_replace_a_stored_report(fig4_built, tmp_path):
     out = tmp_path / "figures"
-    build(analysis_settings(fig4_root, out, n_resamples=200, outputs=["paper"]))
+    shutil.copytree(fig4_built[1], out)
     before = (out / "comparison.md").read_text()
     empty = analysis_settings(tmp_path / "typo", out, n_resamples=200, outputs=["paper"])
     with pytest.raises(NoRuns, match=r"no runs of the paper's experiments under .*typo"):
@@ -410,9 +419,10 @@ def test_a_truncated_task_table_skips_that_run_and_finishes_the_rest(
 
 
 @pytest.mark.reports
-def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_path, monkeypatch):
+def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_built, tmp_path, monkeypatch):
+    root, built, _ = fig4_built
     out = tmp_path / "out"
-    build(analysis_settings(fig4_root, out, n_resamples=200, outputs=["paper"]))
+    shutil.copytree(built, out)
     stored = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
     def broken(*args, **kwargs):
@@ -420,7 +430,7 @@ def test_an_error_midway_leaves_the_stored_outputs_as_they_were(fig4_root, tmp_p
 
     monkeypatch.setattr(paper, "comparison_markdown", broken)
     with pytest.raises(RuntimeError, match="simulated failure"):
-        build(analysis_settings(fig4_root, out, n_resamples=200, seed=1, outputs=["paper"]))
+        build(analysis_settings(root, out, n_resamples=200, seed=1, outputs=["paper"]))
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == stored, "none replaced"
 
 
