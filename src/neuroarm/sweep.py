@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import collections
 import itertools
+import os
 import sys
 from collections.abc import Iterator
 from typing import Any
@@ -20,6 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from neuroarm.cli import EXIT_INVALID_CONFIG, PREFIX, describe, exit_on_config_error, plan_sweep
 from neuroarm.config.arm_checks import checked_arm
+from neuroarm.recording.progress import SWEEP_SIZE
 from neuroarm.recording.runner import FINISHED, REUSED, TO_RUN, planned
 from neuroarm.recording.size import refuse_huge
 
@@ -44,7 +46,8 @@ class CheckSweep(Callback):
     it with :func:`neuroarm.config.arm_checks.checked_arm`. The first broken rule ends the sweep
     with one line and exit status 2 (by ``SystemExit``: Hydra turns exceptions raised in
     callbacks into warnings). Sweepers other than the basic one are left to their jobs'
-    own checks.
+    own checks. It also tells the jobs the sweep's size, so each run's lines say its
+    place in it (``run (3 of 8) ...``).
     """
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
@@ -62,6 +65,7 @@ class CheckSweep(Callback):
                 refuse_huge(cfg)
                 plans[planned(cfg)] += 1
         plan_sweep(points)
+        os.environ[SWEEP_SIZE] = str(len(points))  # each job's "run (k of n)" line
         print(
             f"neuroarm: {plans.total()} runs in this sweep: {plans[FINISHED]} finished "
             f"(skipped), {plans[REUSED]} reuse another experiment's finished run of the same "

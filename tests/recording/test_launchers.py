@@ -48,6 +48,16 @@ def test_a_two_point_sweep_runs_in_separate_processes(tmp_path, launcher, thread
     pids = {meta["pid"] for meta in metadata}
     assert len(pids) == 2 and os.getpid() not in pids, "each run in a process of its own"
     assert [meta["threads"] for meta in metadata] == [threads, threads]
+    if "hydra/launcher=joblib" in launcher:  # submitit's jobs log into its own files
+        said = result.stdout + result.stderr
+        for place in ("(1 of 2)", "(2 of 2)"):
+            assert f"run {place} " in said and f"done {place}: " in said, said[-2000:]
+
+
+def test_a_run_outside_a_sweep_has_no_place_in_one():
+    from neuroarm.recording.progress import sweep_place
+
+    assert sweep_place() == ""
 
 
 def test_the_cluster_launcher_config_composes():

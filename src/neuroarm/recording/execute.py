@@ -24,7 +24,7 @@ from neuroarm.adaptation.activity import NO_NETWORK
 from neuroarm.recording import checkpoint, provenance
 from neuroarm.recording.build import Run
 from neuroarm.recording.checkpoint import Checkpoint
-from neuroarm.recording.progress import RunProgress, wants_bar
+from neuroarm.recording.progress import RunProgress, sweep_place, wants_bar
 from neuroarm.recording.recorder import RunRecorder
 from neuroarm.recording.records import (
     STATUS_COMPLETE,
@@ -143,7 +143,8 @@ def _log_start(run: Run) -> None:
     else:
         term = "PD only (no adaptive term)"
     log.info(
-        "run %s: %d tasks, %s, seed %d, load %s",
+        "run%s %s: %d tasks, %s, seed %d, load %s",
+        sweep_place(),
         run.run_dir,
         len(run.tasks),
         term,
@@ -266,8 +267,9 @@ def _finish(
     if warnings:
         log.warning("MuJoCo warnings during the run: %s", warnings)
     log.info(
-        "done: %d tasks (%s), %.1f%% reached, %d diverged, mean %.1f steps, %.1f s "
+        "done%s: %d tasks (%s), %.1f%% reached, %d diverged, mean %.1f steps, %.1f s "
         "(%.3f ms/step)%s",
+        sweep_place(),
         len(tasks),
         status,
         100.0 * tasks.reached.mean(),

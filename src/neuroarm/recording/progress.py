@@ -2,19 +2,38 @@
 
 The bar shows the phase, tasks done of all, the mean steps and reach rate of the last
 ``window`` tasks, and tqdm's ETA. It is off when stdout is not a terminal (CI logs,
-files) and in Hydra multiruns, where a summary line per run is logged instead.
+files) and in Hydra multiruns, where a summary line per run is logged instead, with the
+run's place in its sweep (:func:`sweep_place`).
 """
 
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 from collections import deque
 
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from tqdm import tqdm
 from tqdm.contrib.logging import logging_redirect_tqdm
 
 from neuroarm.config.own_params import OWN
+
+# the number of runs of the sweep this process's run belongs to, set for the sweep's jobs
+# by neuroarm.sweep.CheckSweep before Hydra launches them
+SWEEP_SIZE = "NEUROARM_SWEEP_SIZE"
+
+
+def sweep_place() -> str:
+    """``" (3 of 8)"`` for the third run of an eight-run sweep (Hydra's job number, from
+    0, and :data:`SWEEP_SIZE`), ``" (3)"`` where the size is not known, ``""`` outside a
+    sweep."""
+    if not HydraConfig.initialized() or HydraConfig.get().mode != RunMode.MULTIRUN:
+        return ""
+    number = HydraConfig.get().job.num + 1
+    size = os.environ.get(SWEEP_SIZE)
+    return f" ({number} of {size})" if size else f" ({number})"
 
 
 def wants_bar(mode: str, multirun: bool) -> bool:
