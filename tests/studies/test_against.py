@@ -105,3 +105,37 @@ def test_the_figure_has_a_panel_per_unit_and_names_its_reading():
     assert len(fig.axes) == 2  # steps and p; no % row
     assert fig.get_suptitle().endswith("reading gravity x4 / mid")
     plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    ("cell", "words"),
+    [
+        ("", ""),
+        ("none tested", "none tested"),
+        ("causes study not finished (206 of 234 runs)", "cause: not yet"),
+        ("no tested cause explains it. H4 refuted (x1.02)", "no tested cause"),
+        ("explained by H1. H1 confirmed: reference x1.31, towards the paper",
+         "explained by distance"),
+        ("explained by H1, H3; reproduced under the reference region. H1 confirmed: ...",
+         "explained by distance, dwell; reproduced in the reference region"),
+        ("no tested cause explains it; reproduced under the reference region. H2 ...",
+         "no tested cause; reproduced in the reference region"),
+    ],
+)  # fmt: skip
+def test_a_cause_cell_in_a_few_words(cell, words):
+    from neuroarm.studies.causes.words import short_cause
+
+    assert short_cause(cell) == words
+
+
+def test_the_causes_stand_right_of_their_rows_only_where_the_rows_carry_them():
+    with_causes = ROWS.assign(cause=["explained by H1. H1 confirmed", "none tested", ""])
+    fig = figure(points(with_causes, max_steps=2000), "t")
+    right = [ax for ax in fig.axes if ax.yaxis.get_label_position() == "right"
+             or ax.get_yaxis().get_ticks_position() == "right"]  # fmt: skip
+    shown = {t.get_text() for ax in right for t in ax.get_yticklabels()}
+    assert {"explained by distance", "none tested"} <= shown
+    plt.close(fig)
+    fig = figure(points(ROWS, max_steps=2000), "t")
+    assert len(fig.axes) == len({p for p in points(ROWS, 2000).panel}), "no cause axis"
+    plt.close(fig)

@@ -32,6 +32,12 @@ import pandas as pd
 
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m
+from neuroarm.studies.causes.words import (
+    NONE_EXPLAINS,
+    NONE_TESTED,
+    REFERENCE_REPRODUCES,
+    WAITING,
+)
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.comparison import Comparison, Row
 from neuroarm.studies.common.experiments import ConditionRuns, published
@@ -62,7 +68,6 @@ ROW_CONDITIONS = {
 DECISION_TARGETS = (6, 9)  # Table 1's target counts the study ran (R1, R2)
 REPLACE_BY = 2  # a reading replaces best_fit only if its score exceeds best_fit's by this
 TABLE1_MEANS = ("mean_test", "mean_train", "test_ci", "train_ci")
-NONE_EXPLAINS = "no tested cause explains it"
 
 
 def claim_causes(row_id: str) -> tuple[str, ...]:
@@ -239,10 +244,10 @@ def cause_cell(row: Any, evidence: Evidence | None) -> str:
         return ""
     causes = claim_causes(row.id)
     if not causes:
-        return "none tested"
+        return NONE_TESTED
     if evidence is None or not evidence.finished:
         done = 0 if evidence is None else len(evidence.runs)
-        return f"causes study not finished ({done} of {m.EXPECTED_RUNS} runs)"
+        return f"{WAITING} ({done} of {m.EXPECTED_RUNS} runs)"
     clauses, explained = [], []
     for cause in causes:
         if cause in CONTRASTS:
@@ -256,7 +261,7 @@ def cause_cell(row: Any, evidence: Evidence | None) -> str:
     head = f"explained by {', '.join(explained)}" if explained else NONE_EXPLAINS
     reference = evidence.verdict(REFERENCE, row.id)
     if reference == v.REPRODUCED:
-        head += "; reproduced under the reference region"
+        head += f"; {REFERENCE_REPRODUCES}"
     return f"{head}. " + "; ".join(clauses)
 
 

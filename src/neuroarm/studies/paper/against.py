@@ -7,7 +7,9 @@ the seeds' standard deviation cut at what the quantity can be (steps at 1 and th
 timeout, a percentage of tasks at 0 and 100, a relative difference at 100%), and the
 method's 95% prediction interval as a grey band, hatched where it is uninformative
 (it counts neither way). Each verdict has its colour (Okabe-Ito, colour-blind safe) and
-its marker shape. Steps, percentages and p values have a panel each.
+its marker shape. Steps, percentages and p values have a panel each. Where the rows
+carry the causes study's cause column, each row's measured cause stands on the right, in
+a few words (:func:`~neuroarm.studies.causes.words.short_cause`).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Patch
 
+from neuroarm.studies.causes.words import short_cause
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.prediction import UNINFORMATIVE
 
@@ -76,7 +79,7 @@ def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
     """One row per published number: label, panel, the published mark, ours (the seeds'
     mean and sd, or the pooled value) with the sd's ends cut at :func:`possible_range`
     (the runs' timeout ``max_steps``), the prediction interval, whether it is
-    uninformative, and the verdict."""
+    uninformative, the verdict, and its cause in a few words ("" without a cause column)."""
     out = []
     for row in rows.itertuples():
         low, high, kind = published_mark(row.published)
@@ -90,6 +93,7 @@ def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
             ours, sd = pooled, 0.0  # the pooled test's p; the seeds' mean of p says little
         bottom, top = possible_range(row.quantity, max_steps)
         prediction = PREDICTION.search(str(row.prediction))
+        cause = getattr(row, "cause", "")  # the default reading's rows alone carry one
         where = str(row.where).removeprefix("text on ")
         quantity = re.sub(r" \[[^\]]*\]", "", row.quantity)
         if str(row.id).startswith("lr_"):  # Fig 3's numbers differ by their learning rate
@@ -104,6 +108,7 @@ def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
             "prediction_high": float(prediction[2]) if prediction else np.nan,
             "uninformative": str(row.prediction).startswith(UNINFORMATIVE),
             "verdict": row.verdict,
+            "cause": short_cause(cause if isinstance(cause, str) else ""),
         })  # fmt: skip
     return pd.DataFrame(out)
 
@@ -119,8 +124,9 @@ def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
     """The figure of :func:`points`' rows, one panel per unit, rows top to bottom."""
     panels = [p for p in PANELS if (frame.panel == p).any()]
     heights = [max(int((frame.panel == p).sum()), 2) for p in panels]
+    with_causes = bool(frame.cause.astype(bool).any())
     fig, axes = plt.subplots(
-        len(panels), 1, figsize=(9, 0.26 * sum(heights) + 1.6 * len(panels)),
+        len(panels), 1, figsize=(12 if with_causes else 9, 0.26 * sum(heights) + 1.6 * len(panels)),
         gridspec_kw={"height_ratios": heights}, squeeze=False, layout="constrained",
     )  # fmt: skip
     for ax, panel in zip(axes[:, 0], panels, strict=True):
@@ -149,6 +155,11 @@ def figure(frame: pd.DataFrame, title: str) -> plt.Figure:
                         transform=ax.get_yaxis_transform(), fontsize=8)  # fmt: skip
         ax.set_yticks(y, mine.label, fontsize=7)
         ax.set_ylim(-0.7, len(mine) - 0.3)
+        if with_causes:
+            causes = ax.twinx()
+            causes.set_ylim(ax.get_ylim())
+            causes.set_yticks(y, mine.cause, fontsize=6, color="0.3")
+            causes.tick_params(length=0)
         if panel == "steps":
             ax.set_xlim(left=0)
         if panel == "p":

@@ -21,13 +21,13 @@ A claim that does not hold gets the cause its numbers' ``cause`` cells name most
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 from importlib import resources
 
 import pandas as pd
 import yaml
 
+from neuroarm.studies.causes.words import EXPLAINED
 from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.tables import markdown
@@ -37,7 +37,6 @@ NOT_YET = "not yet judged"
 HOLDS, LARGER = "holds", "holds, and larger"
 DIRECTION_ONLY, DOES_NOT_HOLD = "holds in direction only", "does not hold"
 NO_CAUSE = "no measured cause"
-EXPLAINED = re.compile(r"^explained by ([^.;]+)")
 
 
 @dataclass(frozen=True)
