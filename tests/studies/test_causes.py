@@ -41,3 +41,25 @@ def test_the_reference_region_file_is_current(tmp_path):
     )
     committed = ROOT / "src/neuroarm/studies/causes/reference_region.md"
     assert out.read_text() == committed.read_text()
+
+
+def test_the_studys_seeds_and_run_count_are_what_make_causes_runs(sweep_overrides):
+    """``make causes`` (its seeds and its four sweeps per seed, expanded as Hydra's basic
+    sweeper expands them over the causes experiment's own sweep) runs exactly the
+    study's seeds and the number of runs it waits for before it judges."""
+    import re
+
+    from conftest import ROOT
+
+    from neuroarm.studies.causes import measure
+
+    makefile = (ROOT / "Makefile").read_text()
+    seeds = tuple(int(s) for s in re.search(r"^CAUSES_SEEDS \?= (.+)$", makefile, re.M)[1].split())
+    assert seeds == measure.SEEDS
+    sweeps = re.findall(r"\$\(CAUSE_RUN\) seed=\$\$seed (.+?) \|\| exit 1", makefile)
+    assert len(sweeps) == 4
+    points = []
+    for seed in seeds:
+        for sweep in sweeps:
+            points += sweep_overrides("+experiment=causes", f"seed={seed}", *sweep.split())
+    assert len(points) == measure.EXPECTED_RUNS

@@ -149,3 +149,28 @@ def test_the_answer_waits_for_the_same_code_check():
     assert "1.95% fewer tasks" in text and "0.47 to 3.43" in text and "**direction only**" in text
     checks["pes_scaling_same_code_rule.md"] = m.VOID
     assert report.answer(judged, checks) == "Not answered yet: the same-code check is void."
+
+
+@pytest.mark.parametrize("experiment", [m.EXPERIMENT, m.SAME_CODE_EXPERIMENT])
+def test_the_rules_sizes_and_seeds_are_what_its_experiments_run(compose_config, experiment):
+    """The sizes and seeds the study judges (its rules' literals) are the sizes the side
+    test sweeps (the same-code comparison runs 2500 and 5000 of them, by its rule) and
+    the seeds ``make pes-scaling`` passes: a drift in conf/ or the Makefile fails here,
+    never silently in the report."""
+    import re
+
+    from conftest import ROOT
+
+    cfg = compose_config(f"+experiment={experiment}", return_hydra_config=True)
+    swept = tuple(int(n) for n in str(cfg.hydra.sweeper.params.n_neurons).split(","))
+    assert swept == (m.SIZES if experiment == m.EXPERIMENT else m.SIZES[:2])
+    line = re.search(rf"\+experiment={experiment} seed=([\d,]+)", (ROOT / "Makefile").read_text())
+    assert tuple(int(s) for s in line[1].split(",")) == m.SEEDS
+
+
+def test_the_side_tests_reference_size_is_its_experiments():
+    from conftest import CONF_DIR
+    from omegaconf import OmegaConf
+
+    side = OmegaConf.load(CONF_DIR / "experiment" / f"{m.EXPERIMENT}.yaml")
+    assert side.adaptation.pes_reference_neurons == m.REFERENCE_NEURONS
