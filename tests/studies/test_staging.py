@@ -101,7 +101,8 @@ def test_a_retired_file_leaves_with_the_exchange_and_a_rewritten_one_stays(
 
 
 def test_a_rebuilt_study_retires_only_its_own_old_files(tmp_path):
-    """Build the paper study alone over an output folder where it once wrote a file it no
+    """Build one study (the 32-against-64-bit comparison: the retiring is the registry's,
+    the same for every study) over an output folder where it once wrote a file it no
     longer writes, beside another study's file: the first goes, the second stays."""
     import json
 
@@ -111,16 +112,15 @@ def test_a_rebuilt_study_retires_only_its_own_old_files(tmp_path):
     from neuroarm.studies.sources import sources_path
 
     out = tmp_path / "out"
-    settings = analysis_settings(
-        tmp_path / "none", out, n_resamples=200, outputs=["paper"], replace_with_empty=True
-    )
+    (tmp_path / "none").mkdir()
+    settings = analysis_settings(tmp_path / "none", out, outputs=["precision"])
     build(settings)
-    paper = sources_path(out, "paper")
-    claimed = json.loads(paper.read_text())
+    study = sources_path(out, "precision")
+    claimed = json.loads(study.read_text())
     (out / "reading_x").mkdir()
-    (out / "reading_x" / "old.png").write_text("a figure the paper study drew once")
+    (out / "reading_x" / "old.png").write_text("a figure the study drew once")
     claimed["outputs"]["reading_x/old.png"] = "0" * 16
-    paper.write_text(json.dumps(claimed))
+    study.write_text(json.dumps(claimed))
     (out / "sources" / "other.json").write_text(json.dumps({"outputs": {"other.md": "0"}}))
     (out / "other.md").write_text("another study's")
     build(settings)
