@@ -223,8 +223,12 @@ def test_where_and_how_many_are_not_settings_of_the_files(tmp_path, unshaping):
     assert registry.settings_digest(given) == registry.settings_digest(base)
 
 
-@pytest.mark.reports
-def test_every_study_is_written_when_asked(paper_build):
-    root, out = paper_build
-    written = build(analysis_settings(root, out, only_stale=False, **BUILT))
-    assert out / "comparison.md" in written
+def test_every_study_is_written_when_asked(tmp_path):
+    """A fresh study (the 32-against-64 comparison over no runs: the choice is the
+    registry's, the same for every study) is left alone, and written with only_stale off."""
+    (tmp_path / "runs").mkdir()
+    fresh = {"outputs": ["precision"]}
+    assert build(analysis_settings(tmp_path / "runs", tmp_path / "out", **fresh))
+    assert build(analysis_settings(tmp_path / "runs", tmp_path / "out", **fresh)) == []
+    again = build(analysis_settings(tmp_path / "runs", tmp_path / "out", only_stale=False, **fresh))
+    assert tmp_path / "out" / "sources" / "precision.json" in again
