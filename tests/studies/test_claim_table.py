@@ -153,6 +153,8 @@ def test_the_cause_named_for_the_most_numbers_comes_first():
     )
     assert ct.claim_cause(claim("a", "b", "c"), given) == "distance"
     assert ct.claim_cause(claim("c"), given) == ct.NO_CAUSE
+    coded = rows(a=(v.NOT_REPRODUCED, "1", "explained by H2, H3. the rest"))
+    assert ct.claim_cause(claim("a"), coded) == "H2 (input scaling)"
 
 
 def test_the_overall_answer_is_read_from_the_table_in_at_most_five_sentences():

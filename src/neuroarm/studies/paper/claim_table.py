@@ -27,7 +27,7 @@ from importlib import resources
 import pandas as pd
 import yaml
 
-from neuroarm.studies.causes.words import EXPLAINED
+from neuroarm.studies.causes.words import CAUSE_NAMES, EXPLAINED
 from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.tables import markdown
@@ -143,13 +143,17 @@ def _unjudged(claim: Claim, rows: dict[str, pd.Series]) -> bool:
 
 def claim_cause(claim: Claim, rows: dict[str, pd.Series]) -> str:
     """The cause the judged numbers' ``cause`` cells name as explaining them most often
-    (the first named on a tie), or :data:`NO_CAUSE`."""
+    (the first named on a tie), with its name (``H2 (input scaling)``), or
+    :data:`NO_CAUSE`."""
     named: dict[str, int] = {}
     for number in claim.judged:
         found = EXPLAINED.match(str(rows[number].get("cause", "") or ""))
         for cause in found[1].split(", ") if found else []:
             named[cause.strip()] = named.get(cause.strip(), 0) + 1
-    return max(named, key=named.get) if named else NO_CAUSE
+    if not named:
+        return NO_CAUSE
+    cause = max(named, key=named.get)
+    return f"{cause} ({CAUSE_NAMES[cause]})" if cause in CAUSE_NAMES else cause
 
 
 COLUMNS = ("claim", "the paper says", "ours against the paper", "does our value hold",
