@@ -125,6 +125,23 @@ def test_the_second_verdict_counts_the_intervals_that_exclude_the_paper():
     )
 
 
+def test_a_claim_without_any_interval_reads_no_interval():
+    """claims_no_interval_rule.md: no interval at all is not 'uninformative'; one wide
+    interval beside a bound makes the claim uninformative with that number's seeds, and
+    an informative one is judged as before."""
+    given = rows(bound=v.REPRODUCED, shape=v.NOT_REPRODUCED, a=v.REPRODUCED)
+    assert ct.second_verdict(claim("bound", "shape"), given, {}) == ct.NO_INTERVAL
+    assert ct.second_verdict(claim("bound"), given, {}) == "no interval (a bound or a shape)"
+    wide = {"a": draws([200.0, 900.0, 1700.0, 400.0], 800.0)}
+    assert ct.second_verdict(claim("bound", "a"), given, wide) == (
+        f"{predict.UNINFORMATIVE} (4 seeds)"
+    )
+    tight = {"a": draws([800.0, 810.0, 820.0, 830.0, 840.0], 1500.0)}
+    assert ct.second_verdict(claim("bound", "a"), given, tight) == (
+        f"{predict.NOT_PLAUSIBLE} (1 of 2)"
+    )
+
+
 def test_the_bonferroni_level_can_hold_what_95_percent_excludes():
     """A published value just past the 95% interval's end of one number of three is
     inside the 1 - 0.05/3 interval: the claim's value is a plausible draw."""

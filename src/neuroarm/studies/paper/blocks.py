@@ -17,6 +17,7 @@ from neuroarm.recording.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAM
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.catalogue import INDEX_FILE
 from neuroarm.studies.common.settings import reading_folders
+from neuroarm.studies.paper import claim_table
 
 VERDICT_ORDER = (v.REPRODUCED, v.SEEDS_DISAGREE, v.DIRECTION, v.NOT_REPRODUCED, v.DIVERGED,
                  v.NOT_RUN)  # fmt: skip
@@ -108,7 +109,7 @@ def answer(root: Path) -> str:
     applies, that line itself, which says how many runs it waits for."""
     paragraphs = [line for line in _claims_lines(root)[1:] if line.strip()]
     said = paragraphs[0]
-    if "Not applied yet" in said or len(paragraphs) < 2:
+    if claim_table.NOT_APPLIED in said or len(paragraphs) < 2:
         return said + "\n"
     return paragraphs[1] + "\n"
 

@@ -12,7 +12,9 @@ Each claim gets two verdicts that are never merged:
   per-seed values, each prediction interval at level 1 - 0.05/m for a claim of m numbers
   (Bonferroni), on the bounded scales of ``bounded_prediction_rule.md`` with the
   published value held as in ``bounded_prediction_bounds_rule.md``: ``not a plausible
-  draw (k of m)``, ``plausible draw`` or ``uninformative (n seeds)``.
+  draw (k of m)``, ``plausible draw``, ``uninformative (n seeds)``, or
+  :data:`NO_INTERVAL` for a claim judged only on bounds and shapes
+  (``claims_no_interval_rule.md``).
 
 A claim that does not hold gets the cause its numbers' ``cause`` cells name most often
 (``causes_rule.md``), and :func:`overall` says all of it in at most five sentences.
@@ -37,6 +39,7 @@ NOT_YET = "not yet judged"
 HOLDS, LARGER = "holds", "holds, and larger"
 DIRECTION_ONLY, DOES_NOT_HOLD = "holds in direction only", "does not hold"
 NO_CAUSE = "no measured cause"
+NO_INTERVAL = "no interval (a bound or a shape)"
 
 
 @dataclass(frozen=True)
@@ -106,7 +109,8 @@ def second_verdict(
 ) -> str:
     """Is the paper's value a plausible draw of our method? Each judged number's interval
     at :func:`bonferroni_level`; a class-valued p excludes the paper's class when fewer
-    than half its seeds fall on that side."""
+    than half its seeds fall on that side. A claim none of whose numbers has an interval
+    (a bound or a shape) is :data:`NO_INTERVAL`."""
     if _unjudged(claim, rows):
         return NOT_YET
     level = bonferroni_level(len(claim.judged))
@@ -132,8 +136,9 @@ def second_verdict(
         return f"{predict.NOT_PLAUSIBLE} ({excluded} of {len(claim.judged)})"
     if informative:
         return predict.PLAUSIBLE
-    seeds = "no" if fewest == math.inf else str(fewest)
-    return f"{predict.UNINFORMATIVE} ({seeds} seeds)"
+    if fewest == math.inf:
+        return NO_INTERVAL
+    return f"{predict.UNINFORMATIVE} ({fewest} seeds)"
 
 
 def _unjudged(claim: Claim, rows: dict[str, pd.Series]) -> bool:
@@ -247,7 +252,9 @@ def _listed(items: list[str]) -> str:
 
 
 RULE_PATH = "src/neuroarm/studies/paper/claims_rule.md"
+AMENDMENT_PATH = "src/neuroarm/studies/paper/claims_no_interval_rule.md"
 HEAD = "# Did the paper reproduce? Claim by claim"
+NOT_APPLIED = "Not applied yet"  # opens the line claims.md holds before the rule applies
 
 
 def _under(reading: str | None) -> str:
@@ -257,8 +264,9 @@ def _under(reading: str | None) -> str:
 def markdown_text(claim_rows: pd.DataFrame, reading: str | None) -> str:
     """claims.md: the overall answer, then the claim table (``claims_rule.md``)."""
     return "\n".join([
-        HEAD, "", f"{_under(reading)} By `{RULE_PATH}`, committed before it was first "
-        "applied; each number's own verdict is in `comparison.md`.", "",
+        HEAD, "", f"{_under(reading)} By `{RULE_PATH}` (amended by "
+        f"`{AMENDMENT_PATH}`), each committed before it was first applied; each number's "
+        "own verdict is in `comparison.md`.", "",
         overall(claim_rows), "",
         "Two questions, never merged: does our value hold (from the numbers' verdicts), "
         "and is the paper's value a plausible draw of our method (each number's "
@@ -270,7 +278,7 @@ def markdown_text(claim_rows: pd.DataFrame, reading: str | None) -> str:
 def waiting_markdown(finished_runs: int, expected_runs: int, reading: str | None) -> str:
     """claims.md before the rule applies: what it waits for."""
     return "\n".join([
-        HEAD, "", f"{_under(reading)} Not applied yet: `{RULE_PATH}` applies to the "
+        HEAD, "", f"{_under(reading)} {NOT_APPLIED}: `{RULE_PATH}` applies to the "
         "comparison as regenerated once the causes study has all its runs "
         f"({finished_runs} of {expected_runs} finished).", "",
     ])  # fmt: skip
