@@ -17,6 +17,8 @@ from neuroarm.studies.common.prediction import (
     UNINFORMATIVE,
     Scale,
     Target,
+    plausible,
+    possible_range,
     prediction_cell,
     prediction_interval,
 )
@@ -253,3 +255,34 @@ def test_the_prediction_block_names_the_unpaired_cell_where_there_is_one():
     )
     assert unpaired_clause(rows.iloc[[0, 2]]) == ""  # not run yet
     assert unpaired_clause(pd.DataFrame({"prediction": ["x"]})) == ""  # an older report
+
+
+def test_what_a_quantity_can_be_by_its_scale():
+    assert possible_range(STEPS, 2000) == (1.0, 2000.0)
+    assert possible_range(PERCENT) == (0.0, 100.0)
+    assert possible_range(RELATIVE) == (-math.inf, 100.0)
+    assert possible_range(P_VALUE) == (0.0, 1.0)
+    with pytest.raises(ValueError, match="steps need max_steps"):
+        possible_range(STEPS)
+    with pytest.raises(ValueError, match="none of"):
+        possible_range("seconds")
+
+
+def test_a_cell_says_what_the_interval_and_plausible_say():
+    """The cell computes its interval once; its ends and its word are those of
+    prediction_interval and plausible, computed apart, for draws either side."""
+    rng = np.random.default_rng(3)
+    judged = set()
+    for _ in range(100):
+        centre = rng.uniform(300, 1200)
+        values = list(rng.normal(centre, 60, size=int(rng.integers(3, 8))))
+        published = float(rng.uniform(centre - 300, centre + 300))
+        interval = prediction_interval(values, STEPS_2000)
+        word = PLAUSIBLE if plausible(values, published, STEPS_2000) else NOT_PLAUSIBLE
+        shown = f"({interval.low:.1f}-{interval.high:.1f}, n={len(values)})"
+        cell = prediction_cell(values, Target(published), STEPS_2000)
+        if cell.startswith(UNINFORMATIVE):
+            continue
+        assert cell == f"{word} {shown}"
+        judged.add(word)
+    assert judged == {PLAUSIBLE, NOT_PLAUSIBLE}

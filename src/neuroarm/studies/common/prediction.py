@@ -66,6 +66,23 @@ class Target:
             raise ValueError(f"scale {self.scale!r} is none of {SCALES}")
 
 
+def possible_range(kind: str, max_steps: int | None = None) -> tuple[float, float]:
+    """What a quantity of scale ``kind`` (one of :data:`SCALES`) can be: steps in
+    [1, ``max_steps``], a percentage of tasks in [0, 100], a relative difference
+    x = 100 (1 - ratio) [%] below 100, a p in [0, 1]."""
+    if kind == STEPS:
+        if max_steps is None:
+            raise ValueError("steps need max_steps")
+        return 1.0, float(max_steps)
+    if kind == PERCENT:
+        return 0.0, 100.0
+    if kind == RELATIVE:
+        return -math.inf, 100.0
+    if kind == P_VALUE:
+        return 0.0, 1.0
+    raise ValueError(f"scale {kind!r} is none of {SCALES}")
+
+
 @dataclass(frozen=True)
 class Scale:
     """The unbounded scale y = f(x) of one quantity (``bounded_prediction_rule.md``):
@@ -179,7 +196,11 @@ def prediction_interval(
     x = _finite(values)
     if len(x) < MIN_SEEDS:
         return None
-    mean, low, high = _interval_on_scale(x, scale, confidence)
+    return _moved_back(*_interval_on_scale(x, scale, confidence), scale)
+
+
+def _moved_back(mean: float, low: float, high: float, scale: Scale | None) -> Estimate:
+    """An interval on ``scale``'s y as values of the quantity (as it is without a scale)."""
     if scale is None:
         return Estimate(mean, low, high)
     low, high = sorted((scale.back(low), scale.back(high)))  # f may fall
@@ -194,6 +215,11 @@ def plausible(
     a published 100% beside seeds that all timed out is a plausible draw, though the
     interval moved back ends at 100 (1 - h)."""
     _, low, high = _interval_on_scale(_finite(values), scale, confidence)
+    return _holds(low, high, published, scale)
+
+
+def _holds(low: float, high: float, published: float, scale: Scale) -> bool:
+    """Whether the published value, held as the seeds' are, lies in [low, high] on y."""
     return min(low, high) <= scale.to(published) <= max(low, high)
 
 
@@ -210,13 +236,14 @@ def prediction_cell(values: list[float], target: Target | None, scale: Scale | N
         below = target.p_class.startswith("<")
         k = sum((p < 0.05) == below for p in finite)
         return f"{k} of {n} on the published side"
-    interval = prediction_interval(finite, scale)
-    if interval is None:
+    if n < MIN_SEEDS:
         return f"n < {MIN_SEEDS}"
+    on_y = _interval_on_scale(np.asarray(finite, dtype=float), scale)
+    interval = _moved_back(*on_y, scale)
     shown = f"({scale.shown(interval.low)}-{scale.shown(interval.high)}, n={n})"
     if scale.uninformative(interval.low, interval.high):
         return f"{UNINFORMATIVE} ({n} seeds) {shown}"
-    where = PLAUSIBLE if plausible(finite, target.value, scale) else NOT_PLAUSIBLE
+    where = PLAUSIBLE if _holds(on_y[1], on_y[2], target.value, scale) else NOT_PLAUSIBLE
     return f"{where} {shown}"
 
 

@@ -22,6 +22,7 @@ import pandas as pd
 from matplotlib.patches import Patch
 
 from neuroarm.studies.causes.words import short_cause
+from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.prediction import UNINFORMATIVE
 
@@ -64,20 +65,22 @@ def panel_of(quantity: str) -> str:
     return "%" if "[%]" in quantity else "steps"
 
 
-def possible_range(quantity: str, max_steps: float) -> tuple[float, float]:
-    """What a quantity can be: steps in [1, ``max_steps``], a percentage of tasks in
-    [0, 100], a relative difference of two phases or sizes below 100%, a p in [0, 1]."""
+def scale_of(quantity: str) -> str:
+    """The scale (:data:`~neuroarm.studies.common.prediction.SCALES`) of a comparison
+    row's quantity: steps, a p, a percentage of tasks, or else a relative difference of
+    two phases or sizes."""
     panel = panel_of(quantity)
     if panel == "steps":
-        return 1.0, float(max_steps)
+        return predict.STEPS
     if panel == "p":
-        return 0.0, 1.0
-    return (0.0, 100.0) if "timeouts" in quantity or "reached" in quantity else (-np.inf, 100.0)
+        return predict.P_VALUE
+    return predict.PERCENT if "timeouts" in quantity or "reached" in quantity else predict.RELATIVE
 
 
 def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
     """One row per published number: label, panel, the published mark, ours (the seeds'
-    mean and sd, or the pooled value) with the sd's ends cut at :func:`possible_range`
+    mean and sd, or the pooled value) with the sd's ends cut at what the quantity can be
+    (:func:`~neuroarm.studies.common.prediction.possible_range` of :func:`scale_of`)
     (the runs' timeout ``max_steps``), the prediction interval, whether it is
     uninformative, the verdict, and its cause in a few words ("" without a cause column)."""
     out = []
@@ -91,7 +94,7 @@ def points(rows: pd.DataFrame, max_steps: float) -> pd.DataFrame:
         ours, sd = (float(spread[1]), float(spread[2])) if spread else (pooled, 0.0)
         if panel_of(row.quantity) == "p":
             ours, sd = pooled, 0.0  # the pooled test's p; the seeds' mean of p says little
-        bottom, top = possible_range(row.quantity, max_steps)
+        bottom, top = predict.possible_range(scale_of(row.quantity), max_steps)
         prediction = PREDICTION.search(str(row.prediction))
         cause = getattr(row, "cause", "")  # the default reading's rows alone carry one
         where = str(row.where).removeprefix("text on ")
