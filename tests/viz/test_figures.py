@@ -32,11 +32,21 @@ def test_histogram_panels_axes_and_missing_runs():
     (legend,) = figure.legends
     assert [t.get_text() for t in legend.get_texts()] == [
         "training", "test", "training mean", "test mean"]  # fmt: skip
-    outlines = [line for line in first.lines if len(line.get_xdata()) > 2]
-    means = [line for line in first.lines if len(line.get_xdata()) == 2]
-    assert not first.patches, "outlines, no filled bars: the phases never mix"
-    colors = {tuple(line.get_color()[:3]) for line in outlines}
+    outlines = list(first.patches)
+    means = list(first.lines)
+    assert not any(o.get_fill() for o in outlines), "outlines, no filled bars: no mixing"
+    colors = {tuple(o.get_edgecolor()[:3]) for o in outlines}
     assert len(outlines) == len(colors) == 2, "a blue training and an orange test outline"
+    # each phase a percentage of its own timed tasks, by hand in 100-step bins (the last,
+    # 1900-2000, holds the timeout): training one task in five (20%) in the bins from 700,
+    # 800, 900, 1500 and 1900; test 500 (25%), 600 and 650 (50%), 2000 (25%)
+    heights = {}
+    for o in outlines:
+        data = o.get_data()
+        heights[o.get_label()] = dict(zip(data.edges[:-1], data.values, strict=True))
+    training = {edge: 20.0 for edge in (700, 800, 900, 1500, 1900)}
+    assert {e: h for e, h in heights["training"].items() if h} == training
+    assert {e: h for e, h in heights["test"].items() if h} == {500: 25.0, 600: 50.0, 1900: 25.0}
     # the timed tasks' means by hand: (2000 + 1500 + 900 + 800 + 700) / 5 = 1180 and
     # (650 + 600 + 2000 + 500) / 4 = 937.5, as lines and in numbers
     assert sorted(line.get_xdata()[0] for line in means) == [937.5, 1180.0]
@@ -130,6 +140,6 @@ def test_coinciding_phases_both_show():
     test one, so both colours are drawn."""
     tasks = pd.DataFrame({"phase": ["train"] * 3 + ["test"] * 3, "steps": [2000] * 6})
     (ax,) = histograms.histograms("A", [("lr 0", tasks)], 2000).axes
-    train, test = (line for line in ax.lines if len(line.get_xdata()) > 2)
+    train, test = ax.patches
     assert train.get_linewidth() > test.get_linewidth()
     assert train.get_zorder() <= test.get_zorder()

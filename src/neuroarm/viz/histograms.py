@@ -12,7 +12,6 @@ from collections.abc import Iterable, Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-import seaborn as sns
 
 from neuroarm.recording.records import diverged_mask
 from neuroarm.task.schedule import TEST, TRAIN
@@ -120,10 +119,10 @@ def _histogram(
             steps = timed.loc[timed.phase == phase, "steps"]
             if len(steps):
                 counts, _ = np.histogram(steps, bins=bins)
-                tallest = max(tallest, 100 * counts.max() / len(steps))
-                sns.histplot(x=steps, bins=bins, stat="percent", ax=ax, element="step",
-                             fill=False, lw=OUTLINE_WIDTHS[phase], color=PHASE_COLORS[phase],
-                             label=PHASE_NAMES[phase])  # fmt: skip
+                percent = 100 * counts / len(steps)
+                tallest = max(tallest, float(percent.max()))
+                ax.stairs(percent, bins, fill=False, lw=OUTLINE_WIDTHS[phase],
+                          color=PHASE_COLORS[phase], label=PHASE_NAMES[phase])  # fmt: skip
         means = phase_means(tasks)
         for phase, mean in means.items():
             ax.axvline(mean, color=PHASE_COLORS[phase], **MEAN_STYLE)
@@ -132,7 +131,6 @@ def _histogram(
                 transform=ax.transAxes, ha="right", va="top", fontsize="small")  # fmt: skip
         counts_line = phase_counts(tasks, title_chars(HISTOGRAM_WIDTH))
         heading = f"{heading}\n{counts_line}" if heading else counts_line
-    # after seaborn, which sets its own labels
     ax.set_title(heading)
     ax.set_xlabel(STEPS_LABEL)
     ax.set_ylabel(TASKS_LABEL)
