@@ -106,7 +106,9 @@ def test_the_readme_is_short_and_shows_a_result_early():
     assert first_block < 40, "the first result within the first screen after set-up"
     named = [line.removeprefix("<!-- block: ").removesuffix(" -->") for line in lines
              if line.startswith("<!-- block:")]  # fmt: skip
-    assert named[:3] == ["default-run", "answer", "claims"], "the answer after the main job"
+    assert named[:4] == ["durations", "default-run", "answer", "claims"], (
+        "the main job's durations, then the answer"
+    )
 
 
 def test_the_worked_example_runs(tmp_path, monkeypatch):

@@ -18,6 +18,7 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+from neuroarm.benchmarking import durations
 from neuroarm.studies.controllers import blocks as controllers_blocks
 from neuroarm.studies.default_reading import blocks as default_reading_blocks
 from neuroarm.studies.input_map import blocks as input_map_blocks
@@ -43,6 +44,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "input-scaling": input_scaling_report.block,
     "learning": learning_blocks.learning,
     "default-run": paper_blocks.default_run,
+    "durations": durations.block,
     "follow-on": follow_on_blocks.follow_on,
     "holdout": readings_blocks.holdout,
     "default-reading": default_reading_blocks.default_reading,
