@@ -35,7 +35,7 @@ CAUSES_SEEDS ?= 200 201 202
 CAUSE_RUN = $(PYTHON) reproduce/run.py -m +experiment=causes "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
 TEN_SEEDS = 3,4,5,6,7,8,9
 
-.PHONY: figures-check causes pes-scaling ten-seeds lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
+.PHONY: figures-check verify-sample causes pes-scaling ten-seeds lock verify target-sets pretraining claims docs mutation input-map-effect help setup test test-fast lint format smoke smoke-sweep summary figures reproduce \
 	reproduce-quick load-sensitivity load-sensitivity-quick readings
 
 help:
@@ -72,6 +72,9 @@ verify: ## rerun a committed record and compare it (RUN=runs/<experiment>/<run>;
 	@$(PYTHON) analysis/verify.py "$(RUN)" --log runs/verifications.csv || { status=$$?; \
 	  echo "make verify: analysis/verify.py exited $$status (0 same, 1 differ, 4 unreadable, 7 not comparable)" >&2; \
 	  exit $$status; }
+
+verify-sample: ## rerun the smallest record of every experiment in runs/ and compare each (logged like make verify)
+	$(PYTHON) analysis/verify_sample.py runs --log runs/verifications.csv
 
 figures-check: ## say, in seconds and without running a study, whether every file under paper_figures/ is what make figures would write now
 	$(PYTHON) analysis/check_figures.py paper_figures

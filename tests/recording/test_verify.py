@@ -1,10 +1,12 @@
 """neuroarm verify (src/neuroarm/data/verify_rule.md): the committed short record
 rerun exactly, a record edited by hand refused, and the tolerance rule at its edges."""
 
+import importlib.util
 import json
 import shutil
 import subprocess
 import sys
+from collections import Counter
 from pathlib import Path
 
 import pandas as pd
@@ -22,6 +24,7 @@ from neuroarm.recording.verify import (
     append_verification,
     compare,
     same_setting,
+    sample,
     stored_setting,
 )
 
@@ -31,6 +34,7 @@ ROOT = Path(__file__).resolve().parents[2]
 RECORDS = sorted(run for folder in (ROOT / "runs").glob("verify*") for run in folder.iterdir())
 RECORD = RECORDS[0]
 VERIFY = ROOT / "analysis" / "verify.py"
+VERIFY_SAMPLE = ROOT / "analysis" / "verify_sample.py"
 
 
 def _tasks(test_steps, test_reached):
@@ -172,3 +176,39 @@ def test_each_verdict_is_logged_with_the_machine_and_code_that_reran_it(tmp_path
     assert rows.iloc[0][["cpu", "isa_level", "blas_kernels", "rerun_commit"]].tolist() == [
         "AMD EPYC", "x86-64-v4", "a: Haswell", "0123456789ab",
     ]  # fmt: skip
+
+
+def _meta(path: Path, **fields) -> None:
+    path.mkdir(parents=True)
+    (path / "metadata.json").write_text(json.dumps(fields))
+
+
+def test_the_sample_is_each_experiments_smallest_made_record(tmp_path):
+    """By hand: in fig2 the 300-step record, not the smaller reused or running ones; in
+    fig3 the first by name of two 500-step records; an experiment of only a diverged
+    record is left out."""
+    _meta(tmp_path / "fig2" / "a", status="complete", total_steps=900)
+    _meta(tmp_path / "fig2" / "b", status="complete", total_steps=300)
+    _meta(tmp_path / "fig2" / "c", status="complete", total_steps=100, reused_from="fig2/b")
+    _meta(tmp_path / "fig2" / "d", status="running", total_steps=50)
+    _meta(tmp_path / "fig3" / "y", status="complete", total_steps=500)
+    _meta(tmp_path / "fig3" / "x", status="complete", total_steps=500)
+    _meta(tmp_path / "fig5" / "z", status="diverged", total_steps=10)
+    (tmp_path / "fig5" / "no_metadata").mkdir()
+    assert sample(tmp_path) == [tmp_path / "fig2" / "b", tmp_path / "fig3" / "x"]
+    (tmp_path / "fig3" / "x" / "metadata.json").write_text("{torn")
+    with pytest.raises(DamagedRecord, match=r"fig3/x: its metadata\.json cannot be read"):
+        sample(tmp_path)
+
+
+def test_the_samples_status_is_its_worst_processs():
+    spec = importlib.util.spec_from_file_location("verify_sample", VERIFY_SAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    status = module.overall_status
+    assert status(Counter({0: 5})) == 0
+    assert status(Counter({0: 4, 7: 1})) == 7
+    assert status(Counter({0: 3, 7: 1, 2: 1})) == 2  # a crash outranks not comparable
+    assert status(Counter({2: 1, 1: 1})) == 1
+    assert status(Counter({1: 1, 4: 1})) == 4
+    assert status(Counter({0: 1, 7: 0})) == 0

@@ -23,6 +23,7 @@ from neuroarm.recording.damage import damage_of
 from neuroarm.recording.records import (
     CONFIG_FILE,
     FINAL_STATUSES,
+    STATUS_COMPLETE,
     DamagedRecord,
     load_tasks,
     read_metadata,
@@ -151,6 +152,28 @@ def stored_setting(record: Path) -> dict:
     if why is not None:
         raise DamagedRecord(f"{record}: {why}")
     return provenance.last_segment(metadata)
+
+
+def sample(runs_root: Path) -> list[Path]:
+    """The records ``make verify-sample`` reruns: one per experiment folder of
+    ``runs_root``, its complete record made by a run (not reused from a twin) with the
+    fewest simulated steps (``total_steps``; the first by name on a tie), so that every
+    experiment's code path is rerun at the least cost. An experiment with no such record
+    is left out; an unreadable metadata.json is a :class:`DamagedRecord`."""
+    chosen = []
+    for experiment in sorted(p for p in runs_root.iterdir() if p.is_dir()):
+        candidates = []
+        for record in sorted(p for p in experiment.iterdir() if (p / "metadata.json").is_file()):
+            try:
+                meta = read_metadata(record)
+            except (OSError, ValueError) as error:
+                why = f"{record}: its metadata.json cannot be read ({error})"
+                raise DamagedRecord(why) from None
+            if meta.get("status") == STATUS_COMPLETE and not meta.get("reused_from"):
+                candidates.append((int(meta.get("total_steps") or 0), record.name, record))
+        if candidates:
+            chosen.append(min(candidates)[2])
+    return chosen
 
 
 def rerun_config(record: Path, scratch: Path):

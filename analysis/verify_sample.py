@@ -1,0 +1,63 @@
+"""Rerun one record of every experiment in runs/ and compare each with its rerun.
+
+python analysis/verify_sample.py [runs] [--log runs/verifications.csv]
+
+The sample is :func:`neuroarm.recording.verify.sample`'s (each experiment's complete,
+non-reused record with the fewest steps). Each record is verified by its own
+``analysis/verify.py`` process (which pins that record's OpenBLAS kernels before numpy
+loads), one after another; each verdict line is printed as it comes, then how many of
+each verdict. Exit status 0 when every rerun is the same or within tolerance, 1 when any
+differs, 7 when none differs but some are not comparable, 4 for an unreadable record (a
+crashed rerun's own status before 7).
+"""
+
+import argparse
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+from neuroarm.recording.records import DamagedRecord
+from neuroarm.recording.verify import sample
+
+VERIFY = Path(__file__).resolve().parent / "verify.py"
+UNREADABLE, DIFFER, NOT_COMPARABLE = 4, 1, 7  # analysis/verify.py's exit statuses
+
+
+def overall_status(statuses: Counter[int]) -> int:
+    """The sample's exit status from its processes': 4 if a record was unreadable, else 1
+    if a rerun differed, else a crashed process's own status, else 7 if any was not
+    comparable, else 0."""
+    for code in (UNREADABLE, DIFFER):
+        if statuses[code]:
+            return code
+    crashed = sorted(c for c in statuses if statuses[c] and c not in (0, NOT_COMPARABLE))
+    if crashed:
+        return crashed[0]
+    return NOT_COMPARABLE if statuses[NOT_COMPARABLE] else 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", type=Path, nargs="?", default=Path("runs"))
+    parser.add_argument("--log", type=Path, help="a CSV every verdict is added to")
+    args = parser.parse_args()
+    try:
+        records = sample(args.runs)
+    except DamagedRecord as error:
+        print(f"neuroarm: verify-sample: {error}", file=sys.stderr)
+        return 4
+    print(f"verify-sample: {len(records)} records, one per experiment of {args.runs}", flush=True)
+    statuses: Counter[int] = Counter()
+    for place, record in enumerate(records, 1):
+        print(f"verify ({place} of {len(records)}): {record}", flush=True)
+        log = ["--log", str(args.log)] if args.log else []
+        statuses[subprocess.run([sys.executable, str(VERIFY), str(record), *log]).returncode] += 1
+    print(
+        "verify-sample: " + ", ".join(f"{n} exited {code}" for code, n in sorted(statuses.items()))
+    )
+    return overall_status(statuses)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
