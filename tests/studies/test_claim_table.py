@@ -230,3 +230,69 @@ def test_the_readmes_answer_and_claim_table_are_read_from_claims_md(tmp_path):
     assert blocks.answer(tmp_path) == ct.overall(pd.read_csv(csv).fillna("")) + "\n"
     lines = blocks.claims(tmp_path).splitlines()
     assert len(lines) == 2 + 11 and lines[0].startswith("| claim |")
+
+
+def test_the_answer_carries_the_ten_seed_progress_line(tmp_path):
+    """claims_ten_seeds_rule.md: the default reading's claims.md says how many of the 42
+    runs are in; the README's answer carries that line with the overall paragraph."""
+    from types import SimpleNamespace
+
+    from neuroarm.studies.paper import blocks
+    from neuroarm.studies.paper.outputs import claims_outputs
+
+    out = tmp_path / "paper_figures"
+    out.mkdir()
+    rows = pd.read_csv(ROOT / "paper_figures" / "comparison.csv", dtype=str).fillna("")
+    done = SimpleNamespace(finished=True, runs=[0] * 234)
+    csv, _ = claims_outputs(rows, SimpleNamespace(draws={}), done, "r", out, ten_seeds=17)
+    overall = ct.overall(pd.read_csv(csv).fillna(""))
+    assert blocks.answer(tmp_path) == (
+        f"{overall}\n\nFigs 3 and 5 at ten seeds: 17 of 42 runs in; until all are, this "
+        "table is a state of progress, not the result "
+        "(`src/neuroarm/studies/paper/claims_ten_seeds_rule.md`).\n"
+    )
+    claims_outputs(rows, SimpleNamespace(draws={}), done, "r", out, ten_seeds=42)
+    rule = "(`src/neuroarm/studies/paper/claims_ten_seeds_rule.md`)"
+    assert blocks.answer(tmp_path).endswith(f"ten seeds: all 42 runs in {rule}.\n")
+
+
+@pytest.mark.parametrize(("cells", "expected"), [
+    (["10/10 reproduced; s0: ..."], "10"),
+    (["3/3 reproduced; s0: ...", "4/10 reproduced; s0: ..."], "3-10"),
+    (["", "2/6 reproduced; s0: ..."], "1-6"),  # no per-seed verdicts: one seed
+    ([""], "1"),
+])  # fmt: skip
+def test_the_seeds_a_claim_rests_on(cells, expected):
+    given = {f"n{i}": pd.Series({"seeds": cell}) for i, cell in enumerate(cells)}
+    assert ct.seeds_of(claim(*given), given) == expected
+
+
+def test_the_ten_seed_runs_are_counted_finished_and_at_their_seeds():
+    """By hand: fig3 lr 1e-3 finished at seeds 3 and 4 and running at 5 (2); lr 5e-5 at
+    seed 3 is the default condition, not one of the 42 (0); fig5 A finished at seeds 0-2
+    and 9 (1)."""
+    from neuroarm.studies.common.experiments import ConditionRuns
+
+    def runs(**status):
+        return ConditionRuns(None, status={int(k[1:]): v for k, v in status.items()})
+
+    study = {
+        "fig3_learning_rate": {1e-3: runs(s3="complete", s4="diverged", s5="running"),
+                               5e-5: runs(s3="complete")},
+        "fig5_training_variants": {"no_learning": runs(s0="complete", s1="complete",
+                                                       s2="complete", s9="complete")},
+    }  # fmt: skip
+    assert ct.ten_seed_runs_in(study) == 3
+    assert ct.TEN_SEED_RUNS == 42
+
+
+def test_the_ten_seed_conditions_are_the_makefiles():
+    makefile = (ROOT / "Makefile").read_text()
+    seeds = re.search(r"^TEN_SEEDS = (.+)$", makefile, flags=re.M)[1]
+    assert tuple(int(s) for s in seeds.split(",")) == ct.TEN_SEEDS
+    target = re.search(r"^ten-seeds:.*\n((?:\t.*\n)+)", makefile, flags=re.M)[1]
+    assert "learning_rate=1e-3,1e-4,1e-5" in target
+    assert "task=no_learning,frozen_test,test_only" in target
+    assert ct.TEN_SEED_CONDITIONS["fig3_learning_rate"] == (1e-3, 1e-4, 1e-5)
+    assert ct.TEN_SEED_CONDITIONS["fig5_training_variants"] == (
+        "no_learning", "frozen_test", "test_only")  # fmt: skip

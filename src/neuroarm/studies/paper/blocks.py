@@ -105,13 +105,15 @@ def _claims_lines(root: Path) -> list[str]:
 def answer(root: Path) -> str:
     """The README's answer to "did the paper reproduce?": the overall paragraph of
     ``claims.md`` (:func:`~neuroarm.studies.paper.claim_table.overall`), the first
-    paragraph after the line that names the reading and the rule; before the claims rule
-    applies, that line itself, which says how many runs it waits for."""
+    paragraph after the line that names the reading and the rule, with the ten-seed
+    runs' progress line where claims.md has one; before the claims rule applies, that
+    line itself, which says how many runs it waits for."""
     paragraphs = [line for line in _claims_lines(root)[1:] if line.strip()]
     said = paragraphs[0]
     if claim_table.NOT_APPLIED in said or len(paragraphs) < 2:
         return said + "\n"
-    return paragraphs[1] + "\n"
+    progress = [p for p in paragraphs[2:3] if p.startswith(claim_table.TEN_SEEDS_OPENING)]
+    return "\n\n".join([paragraphs[1], *progress]) + "\n"
 
 
 def claims(root: Path) -> str:

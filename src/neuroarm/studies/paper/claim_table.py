@@ -23,6 +23,7 @@ A claim that does not hold gets the cause its numbers' ``cause`` cells name most
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 
@@ -161,8 +162,9 @@ def claim_cause(claim: Claim, rows: dict[str, pd.Series]) -> str:
     return f"{cause} ({CAUSE_NAMES[cause]})" if cause in CAUSE_NAMES else cause
 
 
-COLUMNS = ("claim", "the paper says", "ours against the paper", "does our value hold",
-           "the paper's value, a draw of ours?", "cause")  # fmt: skip
+COLUMNS = ("claim", "the paper says", "ours against the paper", "seeds",
+           "does our value hold", "the paper's value, a draw of ours?", "cause")  # fmt: skip
+PER_SEED = re.compile(r"^\d+/(\d+) ")  # comparison.csv's seeds cell: "4/10 reproduced; s0: ..."
 TABLED = 3  # a claim of up to this many numbers lists each; a longer one counts them
 
 
@@ -181,6 +183,18 @@ def ours_against(claim: Claim, rows: dict[str, pd.Series]) -> str:
     shown = v.fmt_p if all(x < 1 for x in theirs) else (lambda x: f"{x:.0f}")
     return (f"{n} of {len(judged)} reproduced; ours {shown(min(ours))}-{shown(max(ours))}, "
             f"the paper's {shown(min(theirs))}-{shown(max(theirs))}")  # fmt: skip
+
+
+def seeds_of(claim: Claim, rows: dict[str, pd.Series]) -> str:
+    """How many seeds the claim's judged numbers rest on (``claims_ten_seeds_rule.md``):
+    ``n`` when they agree, ``n-m`` from the fewest to the most; a number without per-seed
+    verdicts counts as one."""
+    counts = []
+    for number in claim.judged:
+        found = PER_SEED.match(str(rows[number].get("seeds", "") or ""))
+        counts.append(int(found[1]) if found else 1)
+    low, high = min(counts), max(counts)
+    return str(low) if low == high else f"{low}-{high}"
 
 
 def _numbers(texts) -> list[float]:
@@ -202,7 +216,8 @@ def table(rows: pd.DataFrame, draws: dict[str, predict.Draws], published: dict) 
     for claim in claims():
         first = first_verdict(claim, by_id, bounds)
         cause = "" if first in (HOLDS, LARGER, NOT_YET) else claim_cause(claim, by_id)
-        out.append(dict(zip(COLUMNS, (claim.id, claim.says, ours_against(claim, by_id), first,
+        out.append(dict(zip(COLUMNS, (claim.id, claim.says, ours_against(claim, by_id),
+                                      seeds_of(claim, by_id), first,
                                       second_verdict(claim, by_id, draws), cause),
                             strict=True)))  # fmt: skip
     return pd.DataFrame(out, columns=list(COLUMNS))
@@ -252,22 +267,61 @@ def _listed(items: list[str]) -> str:
 
 
 RULE_PATH = "src/neuroarm/studies/paper/claims_rule.md"
-AMENDMENT_PATH = "src/neuroarm/studies/paper/claims_no_interval_rule.md"
+AMENDMENTS = ("src/neuroarm/studies/paper/claims_no_interval_rule.md",
+              "src/neuroarm/studies/paper/claims_ten_seeds_rule.md")  # fmt: skip
 HEAD = "# Did the paper reproduce? Claim by claim"
 NOT_APPLIED = "Not applied yet"  # opens the line claims.md holds before the rule applies
+
+
+# ten_seeds_rule.md's runs: these conditions of Figs 3 and 5 at these seeds
+TEN_SEEDS = (3, 4, 5, 6, 7, 8, 9)
+TEN_SEED_CONDITIONS = {
+    "fig3_learning_rate": (1e-3, 1e-4, 1e-5),
+    "fig5_training_variants": ("no_learning", "frozen_test", "test_only"),
+}
+TEN_SEED_RUNS = len(TEN_SEEDS) * sum(map(len, TEN_SEED_CONDITIONS.values()))
+TEN_SEEDS_OPENING = "Figs 3 and 5 at ten seeds"  # opens claims.md's line after the answer
+
+
+def ten_seed_runs_in(study: dict) -> int:
+    """How many of ``ten_seeds_rule.md``'s runs the collected ``study`` (experiment ->
+    condition value -> its runs) holds finished."""
+    found = 0
+    for name, values in TEN_SEED_CONDITIONS.items():
+        for value in values:
+            runs = study.get(name, {}).get(value)
+            done = runs.complete if runs else {}
+            found += sum(bool(done.get(seed)) for seed in TEN_SEEDS)
+    return found
+
+
+def ten_seeds_line(finished: int) -> str:
+    """What ``claims_ten_seeds_rule.md`` makes of the table: a result once all its runs
+    are in, a state of progress before."""
+    rule = "`src/neuroarm/studies/paper/claims_ten_seeds_rule.md`"
+    if finished >= TEN_SEED_RUNS:
+        return f"{TEN_SEEDS_OPENING}: all {TEN_SEED_RUNS} runs in ({rule})."
+    return (f"{TEN_SEEDS_OPENING}: {finished} of {TEN_SEED_RUNS} runs in; until all "
+            f"are, this table is a state of progress, not the result ({rule}).")  # fmt: skip
 
 
 def _under(reading: str | None) -> str:
     return f"Under reading `{reading}`." if reading else "Over every run."
 
 
-def markdown_text(claim_rows: pd.DataFrame, reading: str | None) -> str:
-    """claims.md: the overall answer, then the claim table (``claims_rule.md``)."""
+def markdown_text(
+    claim_rows: pd.DataFrame, reading: str | None, ten_seeds: int | None = None
+) -> str:
+    """claims.md: the overall answer, then the claim table (``claims_rule.md``);
+    ``ten_seeds``, for the default reading, how many ten-seed runs are in
+    (:func:`ten_seeds_line`)."""
+    progress = [ten_seeds_line(ten_seeds), ""] if ten_seeds is not None else []
     return "\n".join([
         HEAD, "", f"{_under(reading)} By `{RULE_PATH}` (amended by "
-        f"`{AMENDMENT_PATH}`), each committed before it was first applied; each number's "
-        "own verdict is in `comparison.md`.", "",
-        overall(claim_rows), "",
+        + " and ".join(f"`{path}`" for path in AMENDMENTS)
+        + "), each committed before it was first applied; each number's own verdict is "
+        "in `comparison.md`.", "",
+        overall(claim_rows), "", *progress,
         "Two questions, never merged: does our value hold (from the numbers' verdicts), "
         "and is the paper's value a plausible draw of our method (each number's "
         "prediction interval at 1 - 0.05/m for a claim of m numbers).", "",

@@ -184,7 +184,14 @@ def _outputs_of(
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),
         write_text(out / RUNS_FILE, runs_markdown(study)),
-        *claims_outputs(rows, comparison, causes, reading, out),
+        *claims_outputs(
+            rows,
+            comparison,
+            causes,
+            reading,
+            out,
+            claim_table.ten_seed_runs_in(study) if main else None,
+        ),
     ]
     return written, rows
 
@@ -195,10 +202,12 @@ def claims_outputs(
     causes: claims.Evidence | None,
     reading: str | None,
     out: Path,
+    ten_seeds: int | None = None,
 ) -> list[Path]:
     """claims.md (and claims.csv once it applies): the claims rule's table, applied to
     the comparison as regenerated once the causes study has all its runs, as the rule
-    names its data; until then claims.md says how many runs it waits for."""
+    names its data; until then claims.md says how many runs it waits for. ``ten_seeds``
+    (the default reading's): how many of the ten-seed runs are in."""
     if causes is None or not causes.finished:
         done = 0 if causes is None else len(causes.runs)
         waiting = claim_table.waiting_markdown(done, EXPECTED_RUNS, reading)
@@ -206,7 +215,7 @@ def claims_outputs(
     table = claim_table.table(rows, comparison.draws, published())
     return [
         write_text(out / "claims.csv", table.to_csv(index=False)),
-        write_text(out / "claims.md", claim_table.markdown_text(table, reading)),
+        write_text(out / "claims.md", claim_table.markdown_text(table, reading, ten_seeds)),
     ]
 
 
