@@ -212,3 +212,28 @@ def test_the_samples_status_is_its_worst_processs():
     assert status(Counter({2: 1, 1: 1})) == 1
     assert status(Counter({1: 1, 4: 1})) == 4
     assert status(Counter({0: 1, 7: 0})) == 0
+
+
+def test_a_rerun_config_fills_the_keys_added_since_the_record(tmp_path):
+    """A committed record made before checkpoint.allow_code_change existed (the verify
+    sample's controllers record) reruns with that key at today's default; a key the
+    record holds keeps its value, and its outcome keys are untouched."""
+    from omegaconf import OmegaConf
+
+    from neuroarm.recording.verify import rerun_config
+
+    made = (
+        ROOT / "runs" / "controllers" / "jaco2_extra_gravity_paper_integral_ki20.0_t3_s2_77b3ae6f"
+    )
+    stored = OmegaConf.load(made / "config.yaml")
+    assert "allow_code_change" not in stored.checkpoint
+    stored.checkpoint.every_tasks = 7
+    record = tmp_path / "controllers" / made.name
+    record.mkdir(parents=True)
+    OmegaConf.save(stored, record / "config.yaml")
+    cfg = rerun_config(record, tmp_path / "scratch")
+    assert cfg.checkpoint.allow_code_change is False
+    assert cfg.checkpoint.every_tasks == 7
+    assert cfg.results_root == str(tmp_path / "scratch") and cfg.record.plots is False
+    for key, value in OmegaConf.to_container(stored.adaptation).items():
+        assert OmegaConf.to_container(cfg.adaptation)[key] == value, key

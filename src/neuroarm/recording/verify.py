@@ -15,9 +15,10 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pandas as pd
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
-from neuroarm.config.digest import ADDED_AT_DEFAULT, SCALING_MODE_ONLY
+from neuroarm.config.compose import compose
+from neuroarm.config.digest import ADDED_AT_DEFAULT, NOT_HASHED, SCALING_MODE_ONLY
 from neuroarm.recording import provenance
 from neuroarm.recording.damage import damage_of
 from neuroarm.recording.records import (
@@ -177,11 +178,27 @@ def sample(runs_root: Path) -> list[Path]:
 
 
 def rerun_config(record: Path, scratch: Path):
-    """The record's stored config, to be run into ``scratch`` (no reuse, no plots)."""
+    """The record's stored config, to be run into ``scratch`` (no reuse, no plots).
+
+    A key added since the record was made is filled in: an outcome key at the value
+    every earlier run had (:data:`~neuroarm.config.digest.ADDED_AT_DEFAULT`, and a
+    scaling mode's keys), a key that shapes no outcome (the digest's ``NOT_HASHED``:
+    checkpointing, recording, progress) at today's default; every key the record holds
+    keeps its value."""
     cfg = OmegaConf.load(record / CONFIG_FILE)
     for dotted, earlier in {**ADDED_AT_DEFAULT, **KEYS_OF_OTHER_MODES}.items():
         if OmegaConf.select(cfg, dotted, default=_MISSING) is _MISSING:
             OmegaConf.update(cfg, dotted, earlier, force_add=True)  # a key added since
+    today = compose()
+    for dotted in NOT_HASHED:
+        default = OmegaConf.select(today, dotted, default=_MISSING)
+        stored = OmegaConf.select(cfg, dotted, default=_MISSING)
+        if default is _MISSING or dotted == "hydra":
+            continue
+        if stored is _MISSING:
+            OmegaConf.update(cfg, dotted, default, force_add=True)
+        elif isinstance(default, DictConfig) and isinstance(stored, DictConfig):
+            OmegaConf.update(cfg, dotted, OmegaConf.merge(default, stored), force_add=True)
     cfg.results_root = str(scratch)
     cfg.reuse = False
     cfg.record.plots = False
