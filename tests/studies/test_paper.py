@@ -268,9 +268,8 @@ def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_built, t
 
 
 @pytest.mark.reports
-def test_build_writes_every_file_on_partial_results(fig4_root, tmp_path):
-    out = tmp_path / "figures"
-    written = build(analysis_settings(fig4_root, out, n_resamples=N_RESAMPLES))
+def test_build_writes_every_file_on_partial_results(fig4_built):
+    _, out, written = fig4_built
     names = {p.name for p in written}
     for stem in (
         "fig1_block_diagram",
