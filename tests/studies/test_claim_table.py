@@ -13,6 +13,7 @@ from neuroarm.studies.common import prediction as predict
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.paper import claim_table as ct
+from neuroarm.studies.paper import claims_page
 
 RULE = ROOT / "src" / "neuroarm" / "studies" / "paper" / "claims_rule.md"
 
@@ -282,17 +283,17 @@ def test_the_ten_seed_runs_are_counted_finished_and_at_their_seeds():
         "fig5_training_variants": {"no_learning": runs(s0="complete", s1="complete",
                                                        s2="complete", s9="complete")},
     }  # fmt: skip
-    assert ct.ten_seed_runs_in(study) == 3
-    assert ct.TEN_SEED_RUNS == 42
+    assert claims_page.ten_seed_runs_in(study) == 3
+    assert claims_page.TEN_SEED_RUNS == 42
 
 
 def test_the_ten_seed_conditions_are_the_makefiles():
     makefile = (ROOT / "Makefile").read_text()
     seeds = re.search(r"^TEN_SEEDS = (.+)$", makefile, flags=re.M)[1]
-    assert tuple(int(s) for s in seeds.split(",")) == ct.TEN_SEEDS
+    assert tuple(int(s) for s in seeds.split(",")) == claims_page.TEN_SEEDS
     target = re.search(r"^ten-seeds:.*\n((?:\t.*\n)+)", makefile, flags=re.M)[1]
     assert "learning_rate=1e-3,1e-4,1e-5" in target
     assert "task=no_learning,frozen_test,test_only" in target
-    assert ct.TEN_SEED_CONDITIONS["fig3_learning_rate"] == (1e-3, 1e-4, 1e-5)
-    assert ct.TEN_SEED_CONDITIONS["fig5_training_variants"] == (
+    assert claims_page.TEN_SEED_CONDITIONS["fig3_learning_rate"] == (1e-3, 1e-4, 1e-5)
+    assert claims_page.TEN_SEED_CONDITIONS["fig5_training_variants"] == (
         "no_learning", "frozen_test", "test_only")  # fmt: skip

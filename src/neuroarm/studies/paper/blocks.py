@@ -17,7 +17,7 @@ from neuroarm.recording.verify import AGREE, BEYOND, DIFFER, NOT_COMPARABLE, SAM
 from neuroarm.studies.common import verdicts as v
 from neuroarm.studies.common.catalogue import INDEX_FILE
 from neuroarm.studies.common.settings import reading_folders
-from neuroarm.studies.paper import claim_table
+from neuroarm.studies.paper import claims_page
 
 VERDICT_ORDER = (v.REPRODUCED, v.SEEDS_DISAGREE, v.DIRECTION, v.NOT_REPRODUCED, v.DIVERGED,
                  v.NOT_RUN)  # fmt: skip
@@ -95,7 +95,7 @@ def _verified(root: Path, name: str) -> str:
             "verified.")  # fmt: skip
 
 
-CLAIMS_FILE = "claims.md"  # claim_table.markdown_text or waiting_markdown, in paper_figures/
+CLAIMS_FILE = "claims.md"  # claims_page.markdown_text or waiting_markdown, in paper_figures/
 
 
 def _claims_lines(root: Path) -> list[str]:
@@ -110,9 +110,9 @@ def answer(root: Path) -> str:
     line itself, which says how many runs it waits for."""
     paragraphs = [line for line in _claims_lines(root)[1:] if line.strip()]
     said = paragraphs[0]
-    if claim_table.NOT_APPLIED in said or len(paragraphs) < 2:
+    if claims_page.NOT_APPLIED in said or len(paragraphs) < 2:
         return said + "\n"
-    progress = [p for p in paragraphs[2:3] if p.startswith(claim_table.TEN_SEEDS_OPENING)]
+    progress = [p for p in paragraphs[2:3] if p.startswith(claims_page.TEN_SEEDS_OPENING)]
     return "\n\n".join([paragraphs[1], *progress]) + "\n"
 
 

@@ -32,7 +32,7 @@ from neuroarm.studies.common.reading_names import (
     under_reading,
 )
 from neuroarm.studies.common.settings import AnalysisSettings
-from neuroarm.studies.paper import against, claim_table
+from neuroarm.studies.paper import against, claim_table, claims_page
 from neuroarm.studies.paper.geometry import distance_frame, explained
 from neuroarm.studies.paper.report import (
     RUNS_FILE,
@@ -190,7 +190,7 @@ def _outputs_of(
             causes,
             reading,
             out,
-            claim_table.ten_seed_runs_in(study) if main else None,
+            claims_page.ten_seed_runs_in(study) if main else None,
         ),
     ]
     return written, rows
@@ -210,12 +210,12 @@ def claims_outputs(
     (the default reading's): how many of the ten-seed runs are in."""
     if causes is None or not causes.finished:
         done = 0 if causes is None else len(causes.runs)
-        waiting = claim_table.waiting_markdown(done, EXPECTED_RUNS, reading)
+        waiting = claims_page.waiting_markdown(done, EXPECTED_RUNS, reading)
         return [write_text(out / "claims.md", waiting)]
     table = claim_table.table(rows, comparison.draws, published())
     return [
         write_text(out / "claims.csv", table.to_csv(index=False)),
-        write_text(out / "claims.md", claim_table.markdown_text(table, reading, ten_seeds)),
+        write_text(out / "claims.md", claims_page.markdown_text(table, reading, ten_seeds)),
     ]
 
 
