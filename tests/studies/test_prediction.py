@@ -286,3 +286,16 @@ def test_a_cell_says_what_the_interval_and_plausible_say():
         assert cell == f"{word} {shown}"
         judged.add(word)
     assert judged == {PLAUSIBLE, NOT_PLAUSIBLE}
+
+
+def test_a_p_moves_back_without_overflow():
+    """log10(p/(1-p)) back to p: 1/(1 + 10^-y) by hand where it is finite, 0 and 1 at
+    the far ends, and no overflow warning there."""
+    import warnings
+
+    scale = Scale(P_VALUE)
+    for y in (-300.0, -5.0, -1.0, 0.0, 2.0, 300.0):
+        assert scale.back(y) == pytest.approx(1 / (1 + 10.0 ** (-y)), rel=1e-12, abs=1e-300)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert scale.back(-400.0) == 0.0 and scale.back(400.0) == 1.0

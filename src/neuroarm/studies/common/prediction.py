@@ -124,7 +124,7 @@ class Scale:
             return 100 * _expit(y)
         if self.kind == RELATIVE:
             return 100 * (1 - math.exp(y))
-        return 1 / (1 + 10 ** (-y))
+        return _expit(y * math.log(10))  # 1 / (1 + 10^-y), without overflow
 
     def uninformative(self, low: float, high: float) -> bool:
         """Whether the interval [low, high] covers most of what the quantity can be."""
