@@ -156,9 +156,11 @@ pes-scaling: ## the PES-scaling side test's 30 runs and its 20 comparison runs (
 	$(PYTHON) reproduce/run.py -m +experiment=pes_scaling_nengo seed=0,1,2,3,4,5,6,7,8,9 "results_root=$(RESULTS)" $(PARALLEL) $(ARGS)
 	$(MAKE) figures
 
-ten-seeds: ## Figs 3 and 5 at seeds 3-9 under the default reading (ten_seeds_rule.md; resumable), then figures
+ten-seeds: ## Figs 3 and 5 at seeds 3-9 under the default reading (ten_seeds_rule.md; resumable; lr 5e-5 and Fig 5 D reuse Fig 2's records), then figures
 	$(PYTHON) reproduce/run.py -m +experiment=fig3_learning_rate learning_rate=1e-3,1e-4,1e-5 seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(PARALLEL) $(ARGS)
 	$(PYTHON) reproduce/run.py -m +experiment=fig5_training_variants task=no_learning,frozen_test,test_only seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(PARALLEL) $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=fig3_learning_rate learning_rate=5e-5 seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(ARGS)
+	$(PYTHON) reproduce/run.py -m +experiment=fig5_training_variants task=paper seed=$(TEN_SEEDS) "results_root=$(RESULTS)" record.plots=false $(ARGS)
 	$(MAKE) figures
 
 target-sets: ## the target-set study's 150 runs (target_sets_rule.md; resumable), then figures
