@@ -65,3 +65,17 @@ def test_the_readme_bibtex_cites_the_same_paper():
     assert f"year      = {{{paper['year']}}}" in bibtex
     for author in paper["authors"]:
         assert f"{author['family-names']}, {author['given-names']}" in bibtex
+
+
+def test_the_newest_release_is_the_changelogs_and_the_citations():
+    """CHANGELOG.md's first release heading, `## <version> (<date>)`, names the version
+    and date CITATION.cff and pyproject.toml give."""
+    import datetime
+    import re
+
+    changelog = (ROOT / "CHANGELOG.md").read_text()
+    version, date = re.search(r"^## (\d+\.\d+\.\d+) \((\d{4}-\d{2}-\d{2})\)$", changelog,
+                              flags=re.M).groups()  # fmt: skip
+    assert version == str(CFF["version"])
+    released = CFF["date-released"]
+    assert date == (released.isoformat() if isinstance(released, datetime.date) else released)
