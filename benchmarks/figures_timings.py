@@ -29,12 +29,11 @@ import re
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results import REPOSITORY, Recorder
+from results import REPOSITORY, Recorder, head_checkout
 
 HELD_BACK_FROM = "causes"  # the experiment whose newest record is held back, then added
 WRITTEN = re.compile(r"(\w+): \d+ files in [\d.]+ s")  # the registry's line per study written
@@ -67,11 +66,8 @@ def main() -> int:
     chosen = [f"outputs=[{','.join(studies)}]"] if args.outputs else []
     command = "python benchmarks/figures_timings.py " + " ".join(sys.argv[1:])
     recorder = Recorder("figures_timings", command.strip())
-    work = Path(tempfile.mkdtemp(prefix="neuroarm-timings-"))
-    checkout, cache, out = work / "checkout", work / "cache", work / "figures"
-    subprocess.run(["git", "worktree", "add", "--detach", str(checkout), "HEAD"],
-                   cwd=REPOSITORY, check=True, capture_output=True)  # fmt: skip
-    try:
+    with head_checkout("neuroarm-timings-") as (work, checkout):
+        cache, out = work / "cache", work / "figures"
         newest = sorted((checkout / "runs" / HELD_BACK_FROM).iterdir())[-1]
         held = work / newest.name
         shutil.move(newest, held)
@@ -89,10 +85,6 @@ def main() -> int:
             seconds, _ = make_figures(checkout, cache, out, f"outputs=[{study}]",
                                       "only_stale=false", "jobs=1")  # fmt: skip
             alone.append(f"| {study} | {seconds:.1f} |")
-    finally:
-        subprocess.run(["git", "worktree", "remove", "--force", str(checkout)], cwd=REPOSITORY,
-                       capture_output=True)  # fmt: skip
-        shutil.rmtree(work, ignore_errors=True)
     recorder.add(
         "`make figures` as four processes in a checkout of this commit, from its committed "
         f"records ({'studies ' + ', '.join(studies) if args.outputs else 'every study'}), "

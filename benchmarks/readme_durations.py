@@ -20,15 +20,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results import REPOSITORY, Recorder
+from results import Recorder, head_checkout
 
 from neuroarm.benchmarking.durations import STEPS
 
@@ -60,18 +58,10 @@ def main() -> int:
     args = parser.parse_args()
     command = "python benchmarks/readme_durations.py " + " ".join(sys.argv[1:])
     recorder = Recorder("readme_durations", command.strip())
-    work = Path(tempfile.mkdtemp(prefix="neuroarm-durations-"))
-    checkout = work / "checkout"
-    subprocess.run(["git", "worktree", "add", "--detach", str(checkout), "HEAD"],
-                   cwd=REPOSITORY, check=True, capture_output=True)  # fmt: skip
     rows = ["| step | command | wall [s] |", "|---|---|---:|"]
-    try:
+    with head_checkout("neuroarm-durations-") as (work, checkout):
         for name, step in STEPS:
             rows.append(f"| {name} | `{step}` | {timed(checkout, work, step):.1f} |")
-    finally:
-        subprocess.run(["git", "worktree", "remove", "--force", str(checkout)], cwd=REPOSITORY,
-                       capture_output=True)  # fmt: skip
-        shutil.rmtree(work, ignore_errors=True)
     recorder.add(
         "The README's commands, each one process in a checkout of this commit (the runs "
         "into an empty results root, numba's cache empty at the start); each wall time "

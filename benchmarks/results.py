@@ -11,17 +11,38 @@ a rerun on another machine writes ``<name>.<host>.md`` beside them with ``--host
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import os
 import platform
+import shutil
 import subprocess
+import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numba
 
 RESULTS_DIR = Path(__file__).resolve().parent / "results"
 REPOSITORY = Path(__file__).resolve().parents[1]
+
+
+@contextlib.contextmanager
+def head_checkout(prefix: str) -> Iterator[tuple[Path, Path]]:
+    """(work, checkout): a new temporary folder ``work`` and, in it, a git worktree of
+    the commit at hand (``work / "checkout"``, its committed records included); both
+    removed on leaving, whatever happened inside."""
+    work = Path(tempfile.mkdtemp(prefix=prefix))
+    checkout = work / "checkout"
+    subprocess.run(["git", "worktree", "add", "--detach", str(checkout), "HEAD"],
+                   cwd=REPOSITORY, check=True, capture_output=True)  # fmt: skip
+    try:
+        yield work, checkout
+    finally:
+        subprocess.run(["git", "worktree", "remove", "--force", str(checkout)], cwd=REPOSITORY,
+                       capture_output=True)  # fmt: skip
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def _lscpu() -> dict[str, str]:
