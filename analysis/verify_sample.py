@@ -17,24 +17,25 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+from neuroarm.cli import EXIT_DAMAGED_RECORD
 from neuroarm.recording.records import DamagedRecord
-from neuroarm.recording.verify import sample
+from neuroarm.recording.verify import DIFFER, EXIT_STATUS, NOT_COMPARABLE, sample
 
 VERIFY = Path(__file__).resolve().parent / "verify.py"
-UNREADABLE, DIFFER, NOT_COMPARABLE = 4, 1, 7  # analysis/verify.py's exit statuses
 
 
 def overall_status(statuses: Counter[int]) -> int:
     """The sample's exit status from its processes': 4 if a record was unreadable, else 1
     if a rerun differed, else a crashed process's own status, else 7 if any was not
     comparable, else 0."""
-    for code in (UNREADABLE, DIFFER):
+    differ, not_comparable = EXIT_STATUS[DIFFER], EXIT_STATUS[NOT_COMPARABLE]
+    for code in (EXIT_DAMAGED_RECORD, differ):
         if statuses[code]:
             return code
-    crashed = sorted(c for c in statuses if statuses[c] and c not in (0, NOT_COMPARABLE))
+    crashed = sorted(c for c in statuses if statuses[c] and c not in (0, not_comparable))
     if crashed:
         return crashed[0]
-    return NOT_COMPARABLE if statuses[NOT_COMPARABLE] else 0
+    return not_comparable if statuses[not_comparable] else 0
 
 
 def main() -> int:
@@ -46,7 +47,7 @@ def main() -> int:
         records = sample(args.runs)
     except DamagedRecord as error:
         print(f"neuroarm: verify-sample: {error}", file=sys.stderr)
-        return 4
+        return EXIT_DAMAGED_RECORD
     print(f"verify-sample: {len(records)} records, one per experiment of {args.runs}", flush=True)
     statuses: Counter[int] = Counter()
     for place, record in enumerate(records, 1):

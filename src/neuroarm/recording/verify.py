@@ -139,12 +139,17 @@ def compare(record: Path, rerun: Path, differs: list[str], machine_check: Path) 
     return Verdict(AGREE if within else BEYOND, f"{setting}; {shown}")
 
 
-def stored_setting(record: Path) -> dict:
-    """The record's last segment, after checking it is a finished, readable record."""
+def _readable_metadata(record: Path):
+    """The record's metadata.json, or a :class:`DamagedRecord` saying it cannot be read."""
     try:
-        metadata = read_metadata(record)
+        return read_metadata(record)
     except (OSError, ValueError) as error:
         raise DamagedRecord(f"{record}: its metadata.json cannot be read ({error})") from None
+
+
+def stored_setting(record: Path) -> dict:
+    """The record's last segment, after checking it is a finished, readable record."""
+    metadata = _readable_metadata(record)
     if not isinstance(metadata, dict) or metadata.get("status") not in FINAL_STATUSES:
         raise DamagedRecord(f"{record}: not a finished record (status missing or unfinished)")
     if not (record / CONFIG_FILE).is_file():
@@ -165,11 +170,7 @@ def sample(runs_root: Path) -> list[Path]:
     for experiment in sorted(p for p in runs_root.iterdir() if p.is_dir()):
         candidates = []
         for record in sorted(p for p in experiment.iterdir() if (p / "metadata.json").is_file()):
-            try:
-                meta = read_metadata(record)
-            except (OSError, ValueError) as error:
-                why = f"{record}: its metadata.json cannot be read ({error})"
-                raise DamagedRecord(why) from None
+            meta = _readable_metadata(record)
             if meta.get("status") == STATUS_COMPLETE and not meta.get("reused_from"):
                 candidates.append((int(meta.get("total_steps") or 0), record.name, record))
         if candidates:
