@@ -7,8 +7,8 @@ non-reused record with the fewest steps). Each record is verified by its own
 ``analysis/verify.py`` process (which pins that record's OpenBLAS kernels before numpy
 loads), one after another; each verdict line is printed as it comes, then how many of
 each verdict. Exit status 0 when every rerun is the same or within tolerance, 1 when any
-differs, 7 when none differs but some are not comparable, 4 for an unreadable record (a
-crashed rerun's own status before 7).
+differs, 7 when none differs but some are not comparable (a crashed rerun's own status
+before 7), 4 for an unreadable record, 2 for a runs folder that is not a folder.
 """
 
 import argparse
@@ -17,7 +17,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from neuroarm.cli import EXIT_DAMAGED_RECORD
+from neuroarm.cli import EXIT_DAMAGED_RECORD, EXIT_INVALID_CONFIG
 from neuroarm.recording.records import DamagedRecord
 from neuroarm.recording.verify import DIFFER, EXIT_STATUS, NOT_COMPARABLE, sample
 
@@ -43,6 +43,9 @@ def main() -> int:
     parser.add_argument("runs", type=Path, nargs="?", default=Path("runs"))
     parser.add_argument("--log", type=Path, help="a CSV every verdict is added to")
     args = parser.parse_args()
+    if not args.runs.is_dir():
+        print(f"neuroarm: verify-sample: {args.runs} is not a folder of records", file=sys.stderr)
+        return EXIT_INVALID_CONFIG
     try:
         records = sample(args.runs)
     except DamagedRecord as error:

@@ -237,3 +237,13 @@ def test_a_rerun_config_fills_the_keys_added_since_the_record(tmp_path):
     assert cfg.results_root == str(tmp_path / "scratch") and cfg.record.plots is False
     for key, value in OmegaConf.to_container(stored.adaptation).items():
         assert OmegaConf.to_container(cfg.adaptation)[key] == value, key
+
+
+def test_the_sample_of_a_missing_folder_is_one_line_and_status_2(tmp_path):
+    done = subprocess.run([sys.executable, str(VERIFY_SAMPLE), str(tmp_path / "nowhere")],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 2
+    assert (
+        done.stderr
+        == f"neuroarm: verify-sample: {tmp_path / 'nowhere'} is not a folder of records\n"
+    )
