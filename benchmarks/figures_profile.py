@@ -3,6 +3,7 @@
     python benchmarks/figures_profile.py                          # every study, warm cache
     python benchmarks/figures_profile.py --studies learning paper --cold
     python benchmarks/figures_profile.py --host zen5              # -> figures_profile.zen5.md
+    python benchmarks/figures_profile.py --stats /tmp/prof        # also /tmp/prof/<study>.prof
 
 Each study is written once, one after another in this process, into a temporary folder
 from the committed records (``runs/``), under :mod:`cProfile`. ``--cold`` starts from an
@@ -86,6 +87,7 @@ def main() -> int:
     parser.add_argument("--studies", nargs="*", help="these studies only (default: every one)")
     parser.add_argument("--cold", action="store_true", help="from an empty parse cache")
     parser.add_argument("--host", help="write figures_profile.<host>.md")
+    parser.add_argument("--stats", type=Path, help="save each study's profile as <study>.prof here")
     args = parser.parse_args()
     os.chdir(REPOSITORY)
     cache = tempfile.mkdtemp(prefix="neuroarm-cache-") if args.cold else None
@@ -107,6 +109,9 @@ def main() -> int:
     total = scan
     for study in studies:
         seconds, stats = profile_study(study, ["results_root=runs"])
+        if args.stats:
+            args.stats.mkdir(parents=True, exist_ok=True)
+            stats.dump_stats(args.stats / f"{study}.prof")
         total += seconds
         parts = part_seconds(stats)
         rows.append(f"| {study} | {seconds:.1f} | "
