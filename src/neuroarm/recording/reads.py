@@ -16,6 +16,7 @@ import os
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 
 
@@ -76,9 +77,14 @@ def note_listing(folder: Path, names: Iterable[str]) -> None:
 
 def shown(path: Path) -> str:
     """``path`` relative to the working directory where it lies under it, else absolute."""
-    absolute = Path(os.path.abspath(path))
+    return _shown(str(path), os.getcwd())
+
+
+@cache
+def _shown(path: str, cwd: str) -> str:
+    absolute = Path(os.path.abspath(os.path.join(cwd, path)))
     try:
-        return absolute.relative_to(Path.cwd()).as_posix()
+        return absolute.relative_to(cwd).as_posix()
     except ValueError:
         return absolute.as_posix()
 
@@ -90,6 +96,19 @@ def listed(folder: Path) -> list[str]:
     if not folder.is_dir():
         return []
     return sorted(p.name for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+
+
+def digest_now(path: Path) -> str:
+    """The SHA-256 of ``path``'s bytes, hashed once per version of the file in a process
+    (its size and modification time): a study reads most records several times.
+    OSError where it cannot be read."""
+    stat = os.stat(path)
+    return _digest(os.path.abspath(path), stat.st_size, stat.st_mtime_ns)
+
+
+@cache
+def _digest(path: str, size: int, mtime_ns: int) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def digest_of(path: Path) -> str | None:

@@ -27,8 +27,10 @@ def read_config(run_dir: Path) -> DictConfig:
     (:mod:`neuroarm.recording.parsed_cache`) and noted by :mod:`neuroarm.recording.reads`. It is
     read-only: one object per content serves every reader in the process."""
     path = Path(run_dir) / CONFIG_FILE
-    content = path.read_bytes()
-    digest = hashlib.sha256(content).hexdigest()
+    digest = reads.digest_now(path)
+    if digest not in _CONFIGS:
+        content = path.read_bytes()  # the bytes parsed are the bytes noted
+        digest = hashlib.sha256(content).hexdigest()
     reads.note_file(path, digest=digest)
     if digest not in _CONFIGS:
         key = f"{digest[:32]}-{_READER_KEY}"

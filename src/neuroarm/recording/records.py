@@ -206,17 +206,62 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     Raises :class:`DamagedRecord` (one line naming the run and the remedy) when neither
     exists (a finished record whose table was lost: the committed layout keeps no log),
     the table cannot be read (truncated, not parquet), or it breaks the schema (a NaN,
-    negative or repeated task, a gap, phases out of order)."""
+    negative or repeated task, a gap, phases out of order).
+
+    A table is parsed once per content across processes (:mod:`neuroarm.recording.parsed_cache`)
+    and held once per content in a process; each call gives its own copy."""
     run_dir = Path(run_dir)
     max_steps = schema.max_steps_in(run_dir / CONFIG_FILE)
     table = run_dir / TASKS_TABLE
     if not table.exists():  # a live log grows: read and checked every time
         return _checked(run_dir, max_steps)
-    content = table.read_bytes()
-    digest = hashlib.sha256(content).hexdigest()
-    reads.note_file(table, digest=digest)
+    digest = reads.digest_now(table)
     key = f"{digest[:32]}-{max_steps}-{_READER_KEY}"
-    return parsed_cache.kept("tasks", key, lambda: _checked(run_dir, max_steps, content))
+    if key not in _TABLES:
+        content = table.read_bytes()  # the bytes parsed are the bytes noted
+        digest = hashlib.sha256(content).hexdigest()
+        key = f"{digest[:32]}-{max_steps}-{_READER_KEY}"
+        if len(_TABLES) >= TABLES_HELD:
+            _TABLES.pop(next(iter(_TABLES)))  # the one held longest
+        packed = parsed_cache.kept(
+            "tasks", key, lambda: _packed(_checked(run_dir, max_steps, content))
+        )
+        _TABLES[key] = _unpacked(packed)
+    reads.note_file(table, digest=digest)
+    return _TABLES[key].copy()
+
+
+# the task tables load_tasks gave in this process, by content (a study reads each record
+# several times; copying a table is ~0.15 ms): at most TABLES_HELD of them, ~250 kB
+# each, so every committed record fits
+_TABLES: dict[str, pd.DataFrame] = {}
+TABLES_HELD = 4096
+Packed = tuple[pd.DataFrame, list[str], dict[str, np.ndarray]]
+
+
+def _packed(tasks: pd.DataFrame) -> Packed:
+    """``tasks`` as it is kept: each object column whose cells are arrays of one shape
+    and dtype (``target_xyz``) as one stacked array, which unpickles in microseconds
+    where a thousand small arrays take milliseconds; (the other columns, the column
+    order, column -> stacked array)."""
+    stacked = {}
+    for column in [c for c in tasks.columns if tasks[c].dtype == object]:
+        values = tasks[column].tolist()
+        kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
+        if values and len(kinds) == 1 and None not in kinds:
+            stacked[column] = np.stack(values)
+    return tasks.drop(columns=list(stacked)), list(tasks.columns), stacked
+
+
+def _unpacked(packed: Packed) -> pd.DataFrame:
+    """The table :func:`_packed` kept, with each stacked column's cells its rows again,
+    read-only: a copy of the frame shares them, so no reader can change another's."""
+    plain, order, stacked = packed
+    columns = {}
+    for column, array in stacked.items():
+        array.flags.writeable = False
+        columns[column] = pd.Series(list(array), index=plain.index, dtype=object)
+    return plain.assign(**columns)[order] if stacked else plain
 
 
 def _checked(run_dir: Path, max_steps: int | None, content: bytes | None = None) -> pd.DataFrame:

@@ -142,8 +142,15 @@ def read_config(config: Path) -> Any:
 
 @cache
 def _parsed(path: str, size: int, mtime_ns: int) -> Any:
+    """The file's YAML, parsed once per content across processes (a parse is ~2 ms, a
+    kept one ~0.05 ms: the damage scan reads every record's config in each process)."""
+    content = Path(path).read_bytes()
+    key = f"{hashlib.sha256(content).hexdigest()[:32]}-{_YAML_KEY}"
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-    return yaml.load(Path(path).read_text(), Loader=loader)
+    return parsed_cache.kept("plain_configs", key, lambda: yaml.load(content, Loader=loader))
+
+
+_YAML_KEY = parsed_cache.code_key(libraries=("pyyaml",))
 
 
 def max_steps_in(config: Path) -> int | None:
