@@ -30,6 +30,30 @@ def test_any_change_of_a_frame_changes_its_digest(changed):
     assert content_digest(changed) != content_digest(FRAME)
 
 
+def test_an_array_in_a_cell_counts_by_every_digit():
+    # as text both read [0.12345679 0.  0.  ]: a digest of the text would call them equal
+    a = pd.DataFrame({"xyz": [np.array([0.123456789, 0.0, 0.0])]})
+    b = pd.DataFrame({"xyz": [np.array([0.123456788, 0.0, 0.0])]})
+    assert str(a.xyz.iloc[0]) == str(b.xyz.iloc[0])
+    assert content_digest(a) != content_digest(b)
+    assert content_digest(a) == content_digest(a.copy())
+
+
+def test_containers_count_by_their_items_and_non_data_is_refused():
+    panels = [("A", FRAME), ("B", None)]
+    assert content_digest(panels) == content_digest([("A", FRAME.copy()), ("B", None)])
+    # a list's repr shows a long frame's first and last rows only: the change is inside
+    long = pd.DataFrame({"x": np.arange(100.0)})
+    inside = long.assign(x=long.x.where(long.index != 50, -1.0))
+    assert repr([long]) == repr([inside])
+    assert content_digest([long]) != content_digest([inside])
+    assert content_digest(FRAME.x) != content_digest(FRAME.x.rename("y"))
+    with pytest.raises(TypeError, match="PosixPath has no content digest"):
+        content_digest(Path("runs/some_record"))  # a file's name, not what it holds
+    with pytest.raises(TypeError, match="object has no content digest"):
+        content_digest([object()])
+
+
 def test_equal_content_gives_one_digest_and_kinds_stay_apart():
     assert content_digest(FRAME.copy()) == content_digest(FRAME)
     array = np.arange(4.0)

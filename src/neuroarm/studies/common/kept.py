@@ -12,6 +12,7 @@ invalidated by hand, and an empty cache (a clean checkout) computes the same val
 from __future__ import annotations
 
 import hashlib
+import pickle
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -26,22 +27,60 @@ T = TypeVar("T")
 
 
 def content_digest(*parts: Any) -> str:
-    """The SHA-256 of ``parts``' content: an array by its dtype, shape and bytes, a
+    """The SHA-256 of ``parts``' content: an array by its dtype, shape and bytes; a
     DataFrame by its columns, dtypes, index and values (an object column by its values'
-    text), anything else by its ``repr``."""
+    pickle, so an array in a cell counts by its bytes); a Series as a one-column frame;
+    a list, tuple, dict or set by its items; a scalar (text, a number, None) by its
+    ``repr``. Anything else is refused (TypeError): an object that reads files or holds
+    state would be digested by its name, not by what it gives."""
     digest = hashlib.sha256()
     for part in parts:
-        if isinstance(part, np.ndarray):
-            digest.update(f"array|{part.dtype.str}{part.shape}|".encode())
-            digest.update(np.ascontiguousarray(part).tobytes())
-        elif isinstance(part, pd.DataFrame):
-            digest.update(f"frame|{list(part.columns)}|{list(map(str, part.dtypes))}|".encode())
-            texts = {c: str for c in part.columns if part[c].dtype == object}  # paths, names
-            hashed = pd.util.hash_pandas_object(part.astype(texts), index=True)
-            digest.update(hashed.to_numpy().tobytes())
-        else:
-            digest.update(f"value|{part!r}|".encode())
+        _update(digest, part)
     return digest.hexdigest()
+
+
+SCALARS = (str, bytes, int, float, bool, type(None), np.generic)
+
+
+def _update(digest: Any, part: Any) -> None:
+    if isinstance(part, np.ndarray):
+        digest.update(f"array|{part.dtype.str}{part.shape}|".encode())
+        digest.update(np.ascontiguousarray(part).tobytes())
+    elif isinstance(part, pd.Series):
+        digest.update(f"series|{part.name!r}|".encode())
+        _update(digest, part.to_frame(name="values"))
+    elif isinstance(part, pd.DataFrame):
+        digest.update(f"frame|{list(part.columns)}|{list(map(str, part.dtypes))}|".encode())
+        objects = [c for c in part.columns if part[c].dtype == object]  # paths, arrays
+        plain = part.drop(columns=objects)
+        digest.update(pd.util.hash_pandas_object(plain, index=True).to_numpy().tobytes())
+        for column in objects:
+            _object_column(digest, part[column].tolist())
+    elif isinstance(part, list | tuple):
+        digest.update(f"{type(part).__name__}|{len(part)}|".encode())
+        for item in part:
+            _update(digest, item)
+    elif isinstance(part, dict):
+        digest.update(f"dict|{len(part)}|".encode())
+        for key in sorted(part, key=repr):
+            _update(digest, key)
+            _update(digest, part[key])
+    elif isinstance(part, set | frozenset):
+        _update(digest, ("set", sorted(part, key=repr)))
+    elif isinstance(part, SCALARS):
+        digest.update(f"value|{part!r}|".encode())
+    else:
+        raise TypeError(f"content_digest: a {type(part).__name__} has no content digest")
+
+
+def _object_column(digest: Any, values: list[Any]) -> None:
+    """An object column's values: arrays of one shape and dtype (``target_xyz``) as one
+    stacked array, anything else by its pickle."""
+    kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
+    if values and len(kinds) == 1 and None not in kinds:
+        _update(digest, ("arrays", np.stack(values)))
+    else:
+        digest.update(pickle.dumps(values, protocol=pickle.HIGHEST_PROTOCOL))
 
 
 def kept(
