@@ -13,7 +13,9 @@ from conftest import analysis_settings
 from scipy import stats
 from synthetic import task_table
 
+from neuroarm.recording import parsed_cache
 from neuroarm.recording.records import METADATA_FILE, TASKS_TABLE
+from neuroarm.studies.common import drawn as drawn_module
 from neuroarm.studies.common.comparison import Comparison
 from neuroarm.studies.common.experiments import DuplicateRuns, collect, published
 from neuroarm.studies.common.stats import (
@@ -111,7 +113,15 @@ def fig4_built(tmp_path_factory):
     the folder before they change it."""
     root = write_fig4(tmp_path_factory.mktemp("fig4"))
     out = tmp_path_factory.mktemp("fig4_out") / "serial"
-    return root, out, build(analysis_settings(root, out, n_resamples=200))
+    with pytest.MonkeyPatch.context() as patch:  # uncached: nothing parsed or drawn before
+        patch.setattr(parsed_cache, "CACHE", fig4_cache(tmp_path_factory) / "parsed")
+        patch.setattr(parsed_cache, "MEASURES", fig4_cache(tmp_path_factory) / "measures")
+        return root, out, build(analysis_settings(root, out, n_resamples=200))
+
+
+def fig4_cache(factory) -> Path:
+    """The cache folder fig4_built starts empty and fills (one per test session)."""
+    return factory.getbasetemp() / "fig4_cache"
 
 
 def test_the_phase_statistics_of_a_run_against_independent_computations(fig4_root):
@@ -252,19 +262,29 @@ def test_paper_profile_is_preferred_over_quick(tmp_path):
 
 
 @pytest.mark.reports
-def test_studies_side_by_side_write_the_bytes_of_one_after_another(fig4_built, tmp_path_factory):
-    """jobs=2 (two processes) against jobs=1 (the paper's and the readings' outputs):
-    the same files, byte for byte (written outside the results root, whose listing the
+def test_studies_side_by_side_write_the_bytes_of_one_after_another(
+    fig4_built, tmp_path_factory, monkeypatch
+):
+    """jobs=2 (two processes) and jobs=1 from a cache that holds every figure, against
+    jobs=1 from an empty cache (fig4_built; the paper's and the readings' outputs): the
+    same files, byte for byte (written outside the results root, whose listing the
     sources files hold)."""
     root, serial_out, serial = fig4_built
     parallel_out = tmp_path_factory.mktemp("outputs") / "parallel"
     build(analysis_settings(root, parallel_out, n_resamples=200, jobs=2))
+    warm_out = tmp_path_factory.mktemp("outputs") / "warm"
+    monkeypatch.setattr(parsed_cache, "CACHE", fig4_cache(tmp_path_factory) / "parsed")
+    monkeypatch.setattr(parsed_cache, "MEASURES", fig4_cache(tmp_path_factory) / "measures")
+    drawings = []
+    monkeypatch.setattr(drawn_module, "_drawn_bytes", lambda *a: drawings.append(a))
+    build(analysis_settings(root, warm_out, n_resamples=200))
+    assert drawings == []  # every figure came from the cache fig4_built filled
     names = sorted(p.relative_to(serial_out) for p in serial)
     assert len(names) > 20
-    parallel = sorted(p.relative_to(parallel_out) for p in parallel_out.rglob("*") if p.is_file())
-    assert parallel == names
-    for name in names:
-        assert (serial_out / name).read_bytes() == (parallel_out / name).read_bytes(), name
+    for out in (parallel_out, warm_out):
+        assert sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file()) == names
+        for name in names:
+            assert (serial_out / name).read_bytes() == (out / name).read_bytes(), (out, name)
 
 
 @pytest.mark.reports

@@ -15,6 +15,7 @@ from neuroarm.recording.records import STATUS_COMPLETE
 from neuroarm.studies.causes import claims
 from neuroarm.studies.causes import judge as j
 from neuroarm.studies.causes import measure as m
+from neuroarm.studies.common.drawn import drawn
 from neuroarm.studies.common.stats import mean_sd
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.distance.measure import Law
@@ -156,7 +157,7 @@ def write(settings: Any, out: Path) -> list[Path]:
         empty = j.h1_cells(runs, {}, m.FIRST_TOUCH, j.H1_ROWS)
         return [
             write_text(out / "causes.md", "\n".join(lines) + "\n"),
-            *figures.save(figure(empty), out, "causes", formats=("png",)),
+            *drawn(out, "causes", figure, empty, formats=("png",)),
         ]
     laws = claims.laws_of(settings.results_root)
     hypotheses = j.all_hypotheses(runs, laws)
@@ -226,5 +227,5 @@ def write(settings: Any, out: Path) -> list[Path]:
     return [
         write_text(out / "causes.md", "\n".join(lines) + "\n"),
         write_text(out / "causes.csv", runs.drop(columns="run_dir").to_csv(index=False)),
-        *figures.save(figure(h1_cells), out, "causes", formats=("png",)),
+        *drawn(out, "causes", figure, h1_cells, formats=("png",)),
     ]

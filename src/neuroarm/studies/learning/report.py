@@ -25,6 +25,7 @@ import pandas as pd
 
 from neuroarm.recording.atomic_files import write_text
 from neuroarm.recording.records import read_metadata
+from neuroarm.studies.common.drawn import drawn
 from neuroarm.studies.common.experiments import EXPERIMENTS, collect, condition_label
 from neuroarm.studies.common.reading_names import map_of_reading, under_reading
 from neuroarm.studies.common.stats import Estimate
@@ -40,7 +41,6 @@ from neuroarm.studies.common.transitions import (
 from neuroarm.studies.common.verdicts import fmt
 from neuroarm.studies.learning.measure import PARTS, across_runs, phase_split
 from neuroarm.task.schedule import TEST, TRAIN
-from neuroarm.viz import figures
 
 
 def run_frames(results_root: Path, reading: str) -> dict[str, dict[Any, dict[int, pd.DataFrame]]]:
@@ -231,5 +231,7 @@ def write(settings: Any, out: Path) -> list[Path]:
     if every_curve is not None:
         written.append(write_text(out / "learning_curves.csv", every_curve.to_csv(index=False)))
     default = next(iter(settings.paper_readings.values()), "")
-    figure = learning_figure(every_curve, default)
-    return [*written, *figures.save(figure, out, "learning", formats=("png",))]
+    return [
+        *written,
+        *drawn(out, "learning", learning_figure, every_curve, default, formats=("png",)),
+    ]

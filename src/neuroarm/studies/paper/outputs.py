@@ -15,6 +15,7 @@ from neuroarm.studies.causes import claims
 from neuroarm.studies.causes.measure import EXPECTED_RUNS
 from neuroarm.studies.common.claim_sets import holdout_ids
 from neuroarm.studies.common.comparison import Comparison
+from neuroarm.studies.common.drawn import drawn
 from neuroarm.studies.common.experiments import (
     EXPERIMENTS,
     UNPAIRED,
@@ -118,8 +119,9 @@ def _geometry_outputs(settings: AnalysisSettings, out: Path) -> list[Path]:
     table1 = frame[frame.experiment == "fig4_target_count"]
     r2 = {column: explained(table1, column) for column in ("train_mean", "test_mean")}
     # the figure's legend names every map; the CSV keeps the readings' own names
-    figure = figures.steps_against_distance(frame.assign(reading=frame.reading.map(with_map)), r2)
-    written = figures.save(figure, out, "steps_vs_distance", formats=("png",))
+    shown = frame.assign(reading=frame.reading.map(with_map))
+    written = drawn(out, "steps_vs_distance", figures.steps_against_distance, shown, r2,
+                    formats=("png",))  # fmt: skip
     return [*written, write_text(out / "steps_vs_distance.csv", frame.to_csv(index=False))]
 
 
@@ -153,7 +155,7 @@ def _outputs_of(
     )
     written = []
     if main:
-        written += figures.save(block_diagram.block_diagram(), out, "fig1_block_diagram")
+        written += drawn(out, "fig1_block_diagram", block_diagram.block_diagram)
     for exp in EXPERIMENTS:
         if not main and not any(study[exp.name].values()):
             continue
@@ -163,14 +165,16 @@ def _outputs_of(
         named = _label(reading, load_per_panel="load" in exp.keys)
         title = f"{exp.figure}: time to target by {exp.label}\n{named}\n{shown}"
         max_steps = _max_steps(study[exp.name].values())
-        written += figures.save(histograms.histograms(title, panels, max_steps), out, exp.name)
-        learning = curves.learning_curves(
+        written += drawn(out, exp.name, histograms.histograms, title, panels, max_steps)
+        written += drawn(
+            out,
+            f"learning_curves_{exp.name}",
+            curves.learning_curves,
             f"{exp.figure}: learning over time\n{named}\n{shown}",
             panels,
             max_steps,
             window=settings.rolling_window,
         )
-        written += figures.save(learning, out, f"learning_curves_{exp.name}")
     written += write_table1(comparison, out)
     rows = pd.DataFrame([r.as_dict() for r in comparison.rows()])
     rows.insert(1, "set", [claim_set(i, settings) for i in rows.id])
@@ -178,8 +182,8 @@ def _outputs_of(
         rows["cause"] = [claims.cause_cell(row, causes) for row in rows.itertuples()]
     markdown_text = comparison_markdown(rows, study, comparison, other_readings)
     timeout = _max_steps(c for exp in EXPERIMENTS for c in study[exp.name].values())
-    against_us = against.figure(against.points(rows, timeout), label)
-    written += figures.save(against_us, out, "paper_vs_us", formats=("png",))
+    points = against.points(rows, timeout)
+    written += drawn(out, "paper_vs_us", against.figure, points, label, formats=("png",))
     written += [
         write_text(out / "comparison.csv", rows.to_csv(index=False)),
         write_text(out / "comparison.md", markdown_text),

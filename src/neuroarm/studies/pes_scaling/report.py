@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.recording.atomic_files import write_text
+from neuroarm.studies.common.drawn import drawn
 from neuroarm.studies.common.stats import TInterval, mean_sd, t_interval
 from neuroarm.studies.common.tables import markdown
 from neuroarm.studies.pes_scaling import measure as m
@@ -188,5 +189,5 @@ def write(settings: Any, out: Path) -> list[Path]:
     return [
         write_text(out / "pes_scaling.md", "\n".join(lines) + "\n"),
         write_text(out / "pes_scaling.csv", numbers.to_csv(index=False)),
-        *figures.save(figure(deficits), out, "pes_scaling", formats=("png",)),
+        *drawn(out, "pes_scaling", figure, deficits, formats=("png",)),
     ]

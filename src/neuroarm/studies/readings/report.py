@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.recording.atomic_files import write_text
+from neuroarm.studies.common.drawn import drawn
 from neuroarm.studies.common.experiments import published
 from neuroarm.studies.common.reading_names import spec_reading
 from neuroarm.studies.common.rules import rule_text
@@ -28,7 +29,6 @@ from neuroarm.studies.readings.holdout_report import holdout_section
 from neuroarm.studies.readings.measure import STAGES, Reading, collect_readings
 from neuroarm.studies.readings.measure import ranking as rank_readings
 from neuroarm.task.schedule import TEST
-from neuroarm.viz import figures
 
 FIT_CONDITIONS = {"timeouts_lr0": "fig5a_no_learning", "test_mean_lr5e-5": "fig3d_lr5e-5"}
 
@@ -272,11 +272,12 @@ def write(settings: Any, out: Path) -> list[Path]:
     ]
     if not holdout.empty:
         written.append(write_text(out / "readings_holdout.csv", holdout.to_csv(index=False)))
-    written += figures.save(
-        readings_figures.verdict_heatmap(frame, claim_ids), out, "readings", formats=("png",)
+    written += drawn(
+        out, "readings", readings_figures.verdict_heatmap, frame, claim_ids, formats=("png",)
     )
     if not sensitivity.empty:
         claims = {c["id"]: c for c in published()["claims"]}
-        figure = readings_figures.sensitivity(sensitivity, claims["fig5d_test_mean"]["value"])
-        written += figures.save(figure, out, "sensitivity", formats=("png",))
+        published_value = claims["fig5d_test_mean"]["value"]
+        written += drawn(out, "sensitivity", readings_figures.sensitivity, sensitivity,
+                         published_value, formats=("png",))  # fmt: skip
     return written
