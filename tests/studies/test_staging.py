@@ -126,3 +126,14 @@ def test_a_rebuilt_study_retires_only_its_own_old_files(tmp_path):
     build(settings)
     assert not (out / "reading_x" / "old.png").exists()
     assert (out / "other.md").read_text() == "another study's"
+
+
+def test_the_longest_studies_start_first_and_every_chosen_one_starts_once():
+    from neuroarm.studies.registry import LONGEST_COLD, STUDIES, started_first
+
+    assert set(LONGEST_COLD) <= set(STUDIES)
+    assert started_first(["paper", "readings", "target_sets", "causes"]) == [
+        "target_sets", "paper", "readings", "causes"
+    ]  # fmt: skip
+    assert started_first(["readings", "causes"]) == ["readings", "causes"]
+    assert sorted(started_first(list(STUDIES))) == sorted(STUDIES)

@@ -78,6 +78,10 @@ STUDIES: dict[str, Writer] = {
     "causes": causes_report.write,
 }
 assert tuple(STUDIES) == OUTPUTS, "common.settings.OUTPUTS names the registry's studies"
+# the studies that take longest from an empty cache, longest first (target_sets: 800
+# random forests fitted for its permutation baseline; paper: some sixty figures drawn;
+# benchmarks/results/figures_timings.md): started first, so the others fill the other core
+LONGEST_COLD = ("target_sets", "paper")
 # the settings that do not shape a study's files: where they go, which studies are
 # written, how many at once, and whether fresh ones are written again
 NOT_SHAPING = ("out_dir", "outputs", "jobs", "only_stale")
@@ -118,7 +122,7 @@ def build(settings: AnalysisSettings) -> list[Path]:
     Every study reads only run records and writes only its own files, so none waits for
     another: with ``jobs`` above 1 they are written side by side, each in a process of
     its own (joblib), and the files are the same bytes as one after another (tested).
-    Each study is logged as it finishes, in the registry's order.
+    They start longest first (:func:`started_first`); each is logged as it finishes.
 
     All or nothing: every file is written into a staging folder inside ``out_dir`` first
     and published only once all of them are written, in one atomic exchange of the whole
@@ -136,9 +140,10 @@ def build(settings: AnalysisSettings) -> list[Path]:
     try:
         staged, retired = [], set()
         jobs = Parallel(n_jobs=min(settings.jobs, max(len(chosen), 1)), return_as="generator")
+        started = started_first(chosen)
         for output, (written, seconds) in zip(
-            chosen,
-            jobs(delayed(_write_one)(output, settings, staging) for output in chosen),
+            started,
+            jobs(delayed(_write_one)(output, settings, staging) for output in started),
             strict=True,
         ):
             log.info("%s: %d files in %.1f s", output, len(written), seconds)
@@ -148,6 +153,12 @@ def build(settings: AnalysisSettings) -> list[Path]:
         return publish(settings.out_dir, staging, staged, retired)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def started_first(chosen: list[str]) -> list[str]:
+    """``chosen`` in the order they are started: :data:`LONGEST_COLD` first, then the
+    registry's order (the longest first keeps both cores busy to the end)."""
+    return [o for o in LONGEST_COLD if o in chosen] + [o for o in chosen if o not in LONGEST_COLD]
 
 
 def _write_one(output: str, settings: AnalysisSettings, staging: Path) -> tuple[list[Path], float]:
