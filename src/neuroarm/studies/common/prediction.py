@@ -230,15 +230,15 @@ def prediction_cell(values: list[float], target: Target | None, scale: Scale | N
     ``n < 3``, or empty (nothing to predict)."""
     if target is None or (target.value is None and target.p_class is None):
         return ""
-    finite = [v for v in values if np.isfinite(v)]
+    finite = _finite(values)
     n = len(finite)
     if target.p_class is not None:
         below = target.p_class.startswith("<")
-        k = sum((p < 0.05) == below for p in finite)
+        k = int(np.sum((finite < 0.05) == below))
         return f"{k} of {n} on the published side"
     if n < MIN_SEEDS:
         return f"n < {MIN_SEEDS}"
-    on_y = _interval_on_scale(np.asarray(finite, dtype=float), scale)
+    on_y = _interval_on_scale(finite, scale)
     interval = _moved_back(*on_y, scale)
     shown = f"({scale.shown(interval.low)}-{scale.shown(interval.high)}, n={n})"
     if scale.uninformative(interval.low, interval.high):
