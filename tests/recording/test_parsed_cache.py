@@ -7,7 +7,7 @@ import pytest
 from omegaconf import OmegaConf
 from synthetic import task_table
 
-from neuroarm.recording import listing, parsed_cache, records
+from neuroarm.recording import held_tables, listing, parsed_cache
 from neuroarm.recording.listing import find_runs
 from neuroarm.recording.record_configs import read_config
 from neuroarm.recording.records import CONFIG_FILE, TASKS_TABLE, DamagedRecord, load_tasks
@@ -18,7 +18,7 @@ CONFIG = "seed: 3\nlearning_rate: 5.0e-05\ntask: {max_steps: 2000}\narm: {joints
 @pytest.fixture
 def record(tmp_path, monkeypatch):
     monkeypatch.setattr(parsed_cache, "CACHE", tmp_path / "cache")
-    monkeypatch.setattr(records, "_TABLES", {})  # nothing held from another test
+    monkeypatch.setattr(held_tables, "_TABLES", {})  # nothing held from another test
     run = tmp_path / "runs" / "exp" / "run"
     run.mkdir(parents=True)
     (run / CONFIG_FILE).write_text(CONFIG)
@@ -32,7 +32,7 @@ def kept_files(run):
 
 def another_process():
     """What a new process holds: nothing parsed in this one (the kept files stay)."""
-    records._TABLES.clear()
+    held_tables._TABLES.clear()
 
 
 def test_a_kept_parse_is_the_parse_itself(record):

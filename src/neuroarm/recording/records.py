@@ -36,6 +36,7 @@ import json
 import logging
 import math
 from dataclasses import asdict, dataclass, fields
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -43,7 +44,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.adaptation.activity import COLUMNS as ACTIVITY_COLUMNS
-from neuroarm.recording import parsed_cache, reads, schema
+from neuroarm.recording import held_tables, parsed_cache, reads, schema
 from neuroarm.recording.saturation import SATURATION_COLUMNS
 
 logger = logging.getLogger(__name__)
@@ -216,52 +217,18 @@ def load_tasks(run_dir: Path) -> pd.DataFrame:
     if not table.exists():  # a live log grows: read and checked every time
         return _checked(run_dir, max_steps)
     digest = reads.digest_now(table)
-    key = f"{digest[:32]}-{max_steps}-{_READER_KEY}"
-    if key not in _TABLES:
+    if not held_tables.holds(_table_key(digest, max_steps)):
         content = table.read_bytes()  # the bytes parsed are the bytes noted
         digest = hashlib.sha256(content).hexdigest()
-        key = f"{digest[:32]}-{max_steps}-{_READER_KEY}"
-        if len(_TABLES) >= TABLES_HELD:
-            _TABLES.pop(next(iter(_TABLES)))  # the one held longest
-        packed = parsed_cache.kept(
-            "tasks", key, lambda: _packed(_checked(run_dir, max_steps, content))
-        )
-        _TABLES[key] = _unpacked(packed)
+        parse = partial(_checked, run_dir, max_steps, content)
+        held_tables.hold(_table_key(digest, max_steps), parse)
     reads.note_file(table, digest=digest)
-    return _TABLES[key].copy()
+    return held_tables.copy_of(_table_key(digest, max_steps))
 
 
-# the task tables load_tasks gave in this process, by content (a study reads each record
-# several times; copying a table is ~0.15 ms): at most TABLES_HELD of them, ~250 kB
-# each, so every committed record fits
-_TABLES: dict[str, pd.DataFrame] = {}
-TABLES_HELD = 4096
-Packed = tuple[pd.DataFrame, list[str], dict[str, np.ndarray]]
-
-
-def _packed(tasks: pd.DataFrame) -> Packed:
-    """``tasks`` as it is kept: each object column whose cells are arrays of one shape
-    and dtype (``target_xyz``) as one stacked array, which unpickles in microseconds
-    where a thousand small arrays take milliseconds; (the other columns, the column
-    order, column -> stacked array)."""
-    stacked = {}
-    for column in [c for c in tasks.columns if tasks[c].dtype == object]:
-        values = tasks[column].tolist()
-        kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
-        if values and len(kinds) == 1 and None not in kinds:
-            stacked[column] = np.stack(values)
-    return tasks.drop(columns=list(stacked)), list(tasks.columns), stacked
-
-
-def _unpacked(packed: Packed) -> pd.DataFrame:
-    """The table :func:`_packed` kept, with each stacked column's cells its rows again,
-    read-only: a copy of the frame shares them, so no reader can change another's."""
-    plain, order, stacked = packed
-    columns = {}
-    for column, array in stacked.items():
-        array.flags.writeable = False
-        columns[column] = pd.Series(list(array), index=plain.index, dtype=object)
-    return plain.assign(**columns)[order] if stacked else plain
+def _table_key(digest: str, max_steps: int | None) -> str:
+    """What a parsed table is kept by: its bytes' digest, the schema's bound, the reader."""
+    return f"{digest[:32]}-{max_steps}-{_READER_KEY}"
 
 
 def _checked(run_dir: Path, max_steps: int | None, content: bytes | None = None) -> pd.DataFrame:
