@@ -97,7 +97,8 @@ STUDIES = PACKAGE / "studies"
 # study, which names each number's measured cause; the registry and the README's blocks,
 # which gather every study
 STUDY_FLOORS = [
-    {"common", "sources"},
+    {"sources"},  # what a study read and wrote, and its code's digests
+    {"common"},
     {"controllers", "distance", "input_map", "learning", "pes_scaling", "precision",
      "prediction", "pretraining", "readings", "variance"},
     {"causes", "default_reading", "input_scaling", "target_sets"},
@@ -167,7 +168,7 @@ def test_no_import_inside_studies_runs_back_up():
 
 
 def test_a_study_imports_another_only_through_what_it_offers():
-    free = STUDY_FLOORS[0] | GATHERING
+    free = STUDY_FLOORS[0] | STUDY_FLOORS[1] | GATHERING
     assert undeclared(study_edges(STUDIES), STUDIES, free) == []
 
 
