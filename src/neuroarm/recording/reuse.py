@@ -22,6 +22,7 @@ from omegaconf import DictConfig, OmegaConf
 from neuroarm.config.digest import outcome_digest
 from neuroarm.recording.atomic_files import write_text
 from neuroarm.recording.listing import record_dirs
+from neuroarm.recording.record_configs import read_config
 from neuroarm.recording.recorder import write_metadata
 from neuroarm.recording.records import (
     CONFIG_FILE,
@@ -48,7 +49,8 @@ def stored_outcome(run_dir: Path, metadata: dict[str, Any]) -> str:
 
 @functools.lru_cache(maxsize=4096)
 def _config_outcome(config_path: Path, mtime_ns: int) -> str:
-    return outcome_digest(OmegaConf.load(config_path))
+    """The config's outcome digest, from its parse kept by content (read_config)."""
+    return outcome_digest(read_config(config_path.parent))
 
 
 def finished_twin(cfg: DictConfig) -> Path | None:
