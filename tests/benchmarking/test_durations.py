@@ -58,7 +58,8 @@ def test_the_block_says_each_step_with_its_machine(tmp_path):
     assert durations.block(tmp_path) == (
         "On AMD EPYC 9B14, 2 cores, idle (commit abc1234): the suite 10.2 min, the smoke "
         "run 41 s, the small sweep 90 s (`benchmarks/results/readme_durations.md`). "
-        "`make figures` takes 5.0 min from a clean checkout, 12 s when nothing changed, "
+        "`make figures`' studies (`analysis/make_figures.py`, before the run index and the "
+        "blocks) take 5.0 min from a clean checkout, 12 s when nothing changed, "
         "1.6 min after one new record (on AMD EPYC 9B14, 2 cores, a busy machine, commit "
         "abc1234; `benchmarks/results/figures_timings.md`).\n"
     )

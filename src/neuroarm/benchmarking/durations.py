@@ -64,7 +64,8 @@ def block(root: Path) -> str:
                      for row, name in FIGURES_CASES)  # fmt: skip
     return (
         f"On {machine(steps)} (commit {steps.header['commit']}): {said} "
-        f"(`benchmarks/results/{READ}`). `make figures` takes {made} "
+        f"(`benchmarks/results/{READ}`). `make figures`' studies "
+        f"(`analysis/make_figures.py`, before the run index and the blocks) take {made} "
         f"(on {machine(figures)}, commit {figures.header['commit']}; "
         f"`benchmarks/results/{FIGURES}`).\n"
     )
