@@ -137,18 +137,11 @@ def _record_now(run: str, stored: str) -> str | None:
 
 
 def _digest_now(path: Path) -> str | None:
-    """:func:`~neuroarm.recording.reads.digest_of` once per version of the file in a process (the
-    studies read most records alike, so the check meets each file once per study)."""
+    """:func:`~neuroarm.recording.reads.digest_now`, or None where the file is gone."""
     try:
-        stat = path.stat()
+        return reads.digest_now(path)
     except OSError:
         return None
-    return _digest(str(path), stat.st_size, stat.st_mtime_ns)
-
-
-@cache
-def _digest(path: str, size: int, mtime_ns: int) -> str | None:
-    return reads.digest_of(Path(path))
 
 
 def _some(names: list[str], shown: int = 3) -> str:
