@@ -34,6 +34,7 @@ import matplotlib
 import matplotlib.pyplot as plt
 
 from neuroarm.recording import parsed_cache
+from neuroarm.recording.atomic_files import write_bytes
 from neuroarm.studies.common.kept import content_digest
 from neuroarm.studies.sources import code_digests
 from neuroarm.viz import figures
@@ -59,15 +60,7 @@ def drawn(
     files = parsed_cache.kept(
         KIND, key, lambda: _drawn_bytes(draw, args, kwargs, formats), root=parsed_cache.MEASURES
     )
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-    for fmt in formats:
-        path = out_dir / f"{name}.{fmt}"
-        partial = path.with_name(f".{path.stem}.tmp{path.suffix}")
-        partial.write_bytes(files[fmt])
-        partial.replace(path)
-        written.append(path)
-    return written
+    return [write_bytes(out_dir / f"{name}.{fmt}", files[fmt]) for fmt in formats]
 
 
 def figure_key(
