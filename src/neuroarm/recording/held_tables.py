@@ -34,9 +34,10 @@ def holds(key: str) -> bool:
 def hold(key: str, parse: Callable[[], pd.DataFrame]) -> None:
     """Hold the table kept by ``key``: read from the cache, else ``parse()`` and keep it
     (``parse`` raising holds and keeps nothing)."""
+    table = unpacked(parsed_cache.kept(KIND, key, lambda: packed(parse())))
     if len(_TABLES) >= TABLES_HELD:
         _TABLES.pop(next(iter(_TABLES)))
-    _TABLES[key] = unpacked(parsed_cache.kept(KIND, key, lambda: packed(parse())))
+    _TABLES[key] = table
 
 
 def copy_of(key: str) -> pd.DataFrame:
@@ -50,11 +51,19 @@ def packed(tasks: pd.DataFrame) -> Packed:
     order, column -> stacked array)."""
     stacked = {}
     for column in [c for c in tasks.columns if tasks[c].dtype == object]:
-        values = tasks[column].tolist()
-        kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
-        if values and len(kinds) == 1 and None not in kinds:
-            stacked[column] = np.stack(values)
+        array = stacked_cells(tasks[column].tolist())
+        if array is not None:
+            stacked[column] = array
     return tasks.drop(columns=list(stacked)), list(tasks.columns), stacked
+
+
+def stacked_cells(values: list[object]) -> np.ndarray | None:
+    """A column's cells as one array (one row per cell) where every cell is an array of
+    one shape and dtype (``target_xyz``); None otherwise (or for no cells)."""
+    kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
+    if values and len(kinds) == 1 and None not in kinds:
+        return np.stack(values)
+    return None
 
 
 def unpacked(kept: Packed) -> pd.DataFrame:

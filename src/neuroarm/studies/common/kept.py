@@ -22,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from neuroarm.recording import parsed_cache
+from neuroarm.recording.held_tables import stacked_cells
 
 T = TypeVar("T")
 
@@ -76,9 +77,9 @@ def _update(digest: Any, part: Any) -> None:
 def _object_column(digest: Any, values: list[Any]) -> None:
     """An object column's values: arrays of one shape and dtype (``target_xyz``) as one
     stacked array, anything else by its pickle."""
-    kinds = {(v.shape, v.dtype.str) if isinstance(v, np.ndarray) else None for v in values}
-    if values and len(kinds) == 1 and None not in kinds:
-        _update(digest, ("arrays", np.stack(values)))
+    array = stacked_cells(values)
+    if array is not None:
+        _update(digest, ("arrays", array))
     else:
         digest.update(pickle.dumps(values, protocol=pickle.HIGHEST_PROTOCOL))
 
